@@ -124,6 +124,41 @@ impl Sym3 {
     }
 }
 
+/// Body i's own terms of the mass matrix from its pose: its parent, its joint's unit motion
+/// and its inertia about the world origin (mass, first moment, rotational inertia).
+#[inline(always)]
+fn body_terms(model: &Model, data: &mut Data, i: usize) {
+    let b = &model.bodies[i];
+    data.parent[i] = b.parent.unwrap_or(ROOT);
+    let s = data.axis[i];
+    data.motion[i] = if b.kind.is_rotational() {
+        (s, data.pose[i].pos.cross(&s))
+    } else {
+        (Vector3::zeros(), s)
+    };
+    let m = b.inertia.mass;
+    if m == 0.0 && b.inertia.tensor == Matrix3::zeros() {
+        data.ic_mass[i] = 0.0;
+        data.ic_first[i] = Vector3::zeros();
+        data.ic_rot[i] = Sym3::default();
+        return;
+    }
+    let c = data.com[i];
+    let mc = c * m;
+    // Rotational inertia about the world origin: R I R^T + m (|c|^2 1 - c c^T).
+    let mut ir = Sym3::rotated(&data.pose[i].rot, &b.inertia.tensor);
+    let (xx, yy, zz) = (mc.x * c.x, mc.y * c.y, mc.z * c.z);
+    ir.xx += yy + zz;
+    ir.yy += xx + zz;
+    ir.zz += xx + yy;
+    ir.xy -= mc.x * c.y;
+    ir.xz -= mc.x * c.z;
+    ir.yz -= mc.y * c.z;
+    data.ic_mass[i] = m;
+    data.ic_first[i] = mc;
+    data.ic_rot[i] = ir;
+}
+
 /// M(q) from the poses already in `data`, into the column-major `data.mass`. With `full` all of
 /// M is written; without, for [`Structure::Chain`] and [`Structure::Tree`], only the entries
 /// (j, i) with j on the path of i to the base, in the upper triangle, which is all the
@@ -131,35 +166,8 @@ impl Sym3 {
 fn composite_mass_matrix(model: &Model, data: &mut Data, structure: Structure, full: bool) {
     let n = model.bodies.len();
     let nv = model.nv();
-    for (i, b) in model.bodies.iter().enumerate() {
-        data.parent[i] = b.parent.unwrap_or(ROOT);
-        let s = data.axis[i];
-        data.motion[i] = if b.kind.is_rotational() {
-            (s, data.pose[i].pos.cross(&s))
-        } else {
-            (Vector3::zeros(), s)
-        };
-        let m = b.inertia.mass;
-        if m == 0.0 && b.inertia.tensor == Matrix3::zeros() {
-            data.ic_mass[i] = 0.0;
-            data.ic_first[i] = Vector3::zeros();
-            data.ic_rot[i] = Sym3::default();
-            continue;
-        }
-        let c = data.com[i];
-        let mc = c * m;
-        // Rotational inertia about the world origin: R I R^T + m (|c|^2 1 - c c^T).
-        let mut ir = Sym3::rotated(&data.pose[i].rot, &b.inertia.tensor);
-        let (xx, yy, zz) = (mc.x * c.x, mc.y * c.y, mc.z * c.z);
-        ir.xx += yy + zz;
-        ir.yy += xx + zz;
-        ir.zz += xx + yy;
-        ir.xy -= mc.x * c.y;
-        ir.xz -= mc.x * c.z;
-        ir.yz -= mc.y * c.z;
-        data.ic_mass[i] = m;
-        data.ic_first[i] = mc;
-        data.ic_rot[i] = ir;
+    for i in 0..n {
+        body_terms(model, data, i);
     }
     let mass = data.mass.as_mut_slice();
     // A chain writes every entry; mimic joints add into theirs.
