@@ -9,6 +9,11 @@ use crate::error::{Error, Result};
 
 /// Writes `contents` to `path` through a temporary file in the same folder, then renames it.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    write_atomic_parts(path, &[contents])
+}
+
+/// [`write_atomic`] of the concatenation of `parts`, without joining them in memory first.
+pub fn write_atomic_parts(path: &Path, parts: &[&[u8]]) -> Result<()> {
     let file = path.display().to_string();
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -25,7 +30,9 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         // No fsync: the rename already keeps readers from ever seeing a partial file, and a
         // result file is cheap to recompute after a power cut; fsync would triple the wall time.
-        f.write_all(contents)?;
+        for part in parts {
+            f.write_all(part)?;
+        }
         std::fs::rename(&tmp, path)
     })();
     result.map_err(|e| {
@@ -34,10 +41,10 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     })
 }
 
-/// Appends `v` to a CSV line in the shortest text that reads back to the same number (Ryu).
-/// Non-finite values are refused before anything is written, so they never reach this point;
-/// they would print as `NaN`/`inf`.
+/// Appends `v` to a CSV line in the shortest text that reads back to the same number (Schubfach,
+/// the `zmij` crate). Non-finite values are refused before anything is written, so they never
+/// reach this point; they would print as `NaN`/`inf`.
 #[inline]
-pub fn push_number(line: &mut String, buf: &mut ryu::Buffer, v: f64) {
+pub fn push_number(line: &mut String, buf: &mut zmij::Buffer, v: f64) {
     line.push_str(buf.format(v));
 }

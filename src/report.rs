@@ -149,32 +149,38 @@ fn violations(d: &Dof, q: &Extremes, qd: &Extremes, tau: &Extremes) -> Vec<Strin
 /// The trajectory as CSV: time, q, qd, qdd, tau per joint, achieved end-effector position, path
 /// errors. Radians, metres, seconds, N m.
 pub fn trajectory_csv(task: &Task, sol: &Solution) -> String {
-    let names: Vec<&str> = task.model.dofs.iter().map(|d| d.name.as_str()).collect();
-    let mut s = String::with_capacity(sol.len() * (sol.nv * 4 + 6) * 22 + 1024);
-    s.push_str("time");
-    for prefix in ["q", "qd", "qdd", "tau"] {
-        for n in &names {
-            let _ = write!(s, ",{prefix}.{n}");
-        }
-    }
-    s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error\n");
-    // The rows are formatted in two halves on two threads: number formatting is most of the
-    // cost of writing a long run.
+    trajectory_csv_parts(task, sol).concat()
+}
+
+/// [`trajectory_csv`] as consecutive pieces (the header, then blocks of rows), to be written one
+/// after the other without joining them in memory. The row blocks are formatted on two threads:
+/// number formatting is most of the cost of writing a long run.
+pub fn trajectory_csv_parts(task: &Task, sol: &Solution) -> Vec<String> {
     let half = sol.len() / 2;
     let (first, second) = std::thread::scope(|scope| {
         let first = scope.spawn(|| csv_rows(sol, 0..half));
         let second = csv_rows(sol, half..sol.len());
         (first.join().expect("formatting does not panic"), second)
     });
-    s.push_str(&first);
-    s.push_str(&second);
+    vec![csv_header(task), first, second]
+}
+
+/// The header line of the trajectory CSV.
+pub fn csv_header(task: &Task) -> String {
+    let mut s = String::from("time");
+    for prefix in ["q", "qd", "qdd", "tau"] {
+        for d in &task.model.dofs {
+            let _ = write!(s, ",{prefix}.{}", d.name);
+        }
+    }
+    s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error\n");
     s
 }
 
 /// The CSV lines of samples `rows`.
-fn csv_rows(sol: &Solution, rows: std::ops::Range<usize>) -> String {
+pub fn csv_rows(sol: &Solution, rows: std::ops::Range<usize>) -> String {
     let mut s = String::with_capacity(rows.len() * (sol.nv * 4 + 6) * 22);
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let push = crate::output::push_number;
     for k in rows {
         push(&mut s, &mut buf, sol.time[k]);
@@ -337,9 +343,10 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
 /// summaries.
 pub fn write(dir: &std::path::Path, task: &Task, sol: &Solution) -> crate::Result<Vec<JointSummary>> {
     let joints = summarise(task, sol);
-    let csv = trajectory_csv(task, sol);
+    let csv = trajectory_csv_parts(task, sol);
     let summary = serde_json::to_string_pretty(&summary_json(task, sol, &joints)).expect("JSON of plain values");
-    crate::output::write_atomic(&dir.join("trajectory.csv"), csv.as_bytes())?;
+    let parts: Vec<&[u8]> = csv.iter().map(|p| p.as_bytes()).collect();
+    crate::output::write_atomic_parts(&dir.join("trajectory.csv"), &parts)?;
     crate::output::write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     Ok(joints)
 }

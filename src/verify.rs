@@ -551,7 +551,7 @@ pub fn replay_csv(task: &Task, sol: &Solution, replay: &Replay) -> String {
         }
     }
     s.push_str(",replay_ee.x,replay_ee.y,replay_ee.z,kinematic_error\n");
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let push = crate::output::push_number;
     for k in 0..sol.len() {
         push(&mut s, &mut buf, sol.time[k]);
