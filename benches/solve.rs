@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
-use evasolve::kane;
 use evasolve::kinematics::{self, Data};
 use evasolve::redundancy::Resolver;
+use evasolve::solve::{sample, stage_velocity};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -69,15 +69,9 @@ fn solver_step(c: &mut Criterion) {
                 t = (t + 1e-3) % task.duration;
                 let target = task.path.at(t, &rot0);
                 let q = &task.q0;
-                resolver
-                    .velocity(model, &mut data, q, &target, true, &mut qd)
-                    .expect("velocity");
-                resolver.acceleration(model, &mut data, q, &qd, &target, task.acceleration, &mut qdd);
-                kane::inverse_dynamics(model, &mut data, q, &qd, &qdd, &task.loads, &mut tau);
+                sample(&task, &mut resolver, &mut data, q, &target, &mut qd, &mut qdd, &mut tau).expect("sample");
                 for _ in 0..3 {
-                    resolver
-                        .velocity(model, &mut data, q, &target, false, &mut k)
-                        .expect("velocity");
+                    stage_velocity(&task, &mut resolver, &mut data, q, &target, &mut k).expect("velocity");
                 }
                 black_box((tau[0], k[0]))
             })

@@ -355,19 +355,18 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
                 let target = task.path.at(t, &ins.target[0].rot);
                 // One output sample at one sub-step: velocity with the singular value,
                 // consistent acceleration, torques, and the three further RK4 stages.
-                let _ = resolver.velocity(model, &mut data, &ins.q[i], &target, true, &mut qd);
-                resolver.acceleration(
-                    model,
+                let _ = crate::solve::sample(
+                    &task,
+                    &mut resolver,
                     &mut data,
                     &ins.q[i],
-                    &qd,
                     &target,
-                    Acceleration::Consistent,
+                    &mut qd,
                     &mut qdd,
+                    &mut out,
                 );
-                kane::inverse_dynamics(model, &mut data, &ins.q[i], &qd, &qdd, &loads, &mut out);
                 for _ in 0..3 {
-                    let _ = resolver.velocity(model, &mut data, &ins.q[i], &target, false, &mut qn);
+                    let _ = crate::solve::stage_velocity(&task, &mut resolver, &mut data, &ins.q[i], &target, &mut qn);
                 }
                 black_box((out[0], qn[0]));
             },

@@ -55,6 +55,21 @@ pub fn inverse_dynamics(
     backward(model, data, loads, tau);
 }
 
+/// [`inverse_dynamics`] on the poses already in `data` (from [`kinematics::positions`] or a
+/// richer pass at the same `q`): the solver has them from its velocity step, so only the
+/// velocities, accelerations and the force pass are computed.
+pub fn inverse_dynamics_at_poses(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: &[f64],
+    loads: &Loads,
+    tau: &mut [f64],
+) {
+    kinematics::accelerations_at_poses(model, data, qd, qdd);
+    backward(model, data, loads, tau);
+}
+
 /// Inertia force `m (a_c - g)` and moment `I alpha + w x I w + (c - o) x m (a_c - g)` about the
 /// body origin o, of a body turned by `rot` with centre of mass `rc = c - o` (world axes),
 /// angular velocity `w`, angular acceleration `alpha` and origin acceleration `acc`. Zero for

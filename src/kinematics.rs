@@ -98,85 +98,158 @@ pub fn accelerations(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd:
     forward::<2>(model, data, q, qd, qdd);
 }
 
-/// The recursion of the module header, parents before children. `LEVEL` says how far it goes:
-/// 0 poses, 1 velocities too, 2 accelerations too (`qd`, `qdd` are read only when needed).
+/// Poses of the bodies `chain` only (indices in increasing order, each body's parent listed
+/// before it, as [`chain_to`] gives them), without centres of mass: what a frame Jacobian and
+/// pose need. The other bodies keep what they held.
+pub fn positions_of_chain(model: &Model, data: &mut Data, q: &[f64], chain: &[usize]) {
+    assert_eq!(q.len(), model.nv(), "q has the wrong length");
+    for &i in chain {
+        let b = &model.bodies[i];
+        let (rot, pos, s, _) = body_pose(b, b.parent.map(|p| &data.pose[p]), q);
+        data.pose[i] = Pose { rot, pos };
+        data.axis[i] = s;
+    }
+}
+
+/// The bodies from the root to the body frame `f` is fixed to, root first (empty for a frame
+/// on the base).
+pub fn chain_to(model: &Model, f: usize) -> Vec<usize> {
+    let mut chain = Vec::new();
+    let mut next = model.frames[f].body;
+    while let Some(i) = next {
+        chain.push(i);
+        next = model.bodies[i].parent;
+    }
+    chain.reverse();
+    chain
+}
+
+/// Velocities of every body on the poses already in `data` (from [`positions`] at the same
+/// `q`): the second half of [`velocities`] without recomputing the poses.
+pub fn velocities_at_poses(model: &Model, data: &mut Data, qd: &[f64]) {
+    rates::<1>(model, data, qd, &[]);
+}
+
+/// Velocities and accelerations of every body on the poses already in `data` (from
+/// [`positions`] at the same `q`); [`accelerations`] without recomputing the poses.
+pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64]) {
+    rates::<2>(model, data, qd, qdd);
+}
+
+/// World pose of body `b` from its parent's pose: its rotation and origin, its world joint axis
+/// and the parent-to-child origin offset.
 ///
 /// A body's world rotation is `R_p R_o R(axis, value)`: `R_p R_o` is one 3 x 3 product (none
 /// when the joint origin has no rotation), and a rotation about a coordinate axis mixes only two
 /// of its columns, with the third, the world joint axis, left as it is.
 #[inline(always)]
+fn body_pose(
+    b: &crate::tree::Body,
+    parent: Option<&Pose>,
+    q: &[f64],
+) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let value = b.scale * q[b.dof] + b.offset;
+    // Joint frame at zero joint value, in world axes, and the parent-to-joint offset.
+    let (frame, mut r, parent_pos) = match parent {
+        Some(p) => (
+            if is_identity(&b.origin.rot) {
+                p.rot
+            } else {
+                p.rot * b.origin.rot
+            },
+            p.rot * b.origin.pos,
+            p.pos,
+        ),
+        None => (b.origin.rot, b.origin.pos, Vector3::zeros()),
+    };
+    let (rot, s) = if b.kind.is_rotational() {
+        let (sin, cos) = sin_cos(value);
+        turn(&frame, &b.axis, sin, cos)
+    } else {
+        let s = frame * b.axis;
+        r += s * value;
+        (frame, s)
+    };
+    (rot, parent_pos + r, s, r)
+}
+
+/// The recursion of the module header, parents before children. `LEVEL` says how far it goes:
+/// 0 poses, 1 velocities too, 2 accelerations too (`qd`, `qdd` are read only when needed).
+#[inline(always)]
 fn forward<const LEVEL: u8>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
     assert_eq!(q.len(), model.nv(), "q has the wrong length");
-    let z = Vector3::zeros();
     for (i, b) in model.bodies.iter().enumerate() {
-        let value = b.scale * q[b.dof] + b.offset;
-        let (parent_rot, parent_pos, w_p, v_p, al_p, a_p) = match b.parent {
-            Some(p) => {
-                let (w, v) = if LEVEL >= 1 {
-                    (data.omega[p], data.vel[p])
-                } else {
-                    (z, z)
-                };
-                let (al, a) = if LEVEL >= 2 {
-                    (data.alpha[p], data.acc[p])
-                } else {
-                    (z, z)
-                };
-                (Some(data.pose[p].rot), data.pose[p].pos, w, v, al, a)
-            }
-            None => (None, z, z, z, z, z),
-        };
-        // Joint frame at zero joint value, in world axes, and the parent-to-joint offset.
-        let (frame, mut r) = match &parent_rot {
-            Some(pr) => (
-                if is_identity(&b.origin.rot) {
-                    *pr
-                } else {
-                    pr * b.origin.rot
-                },
-                pr * b.origin.pos,
-            ),
-            None => (b.origin.rot, b.origin.pos),
-        };
-        let (rot, s) = if b.kind.is_rotational() {
-            let (sin, cos) = sin_cos(value);
-            turn(&frame, &b.axis, sin, cos)
-        } else {
-            let s = frame * b.axis;
-            r += s * value;
-            (frame, s)
-        };
-        let pos = parent_pos + r;
+        let (rot, pos, s, r) = body_pose(b, b.parent.map(|p| &data.pose[p]), q);
         data.pose[i] = Pose { rot, pos };
         data.axis[i] = s;
         data.com[i] = rot * b.inertia.com + pos;
-        if LEVEL == 0 {
-            continue;
+        if LEVEL > 0 {
+            motion_of::<LEVEL>(b, i, data, &r, &s, qd, qdd);
         }
-        let rate = b.scale * qd[b.dof];
-        let rotational = b.kind.is_rotational();
-        let wr = w_p.cross(&r);
-        if rotational {
-            data.omega[i] = w_p + s * rate;
-            data.vel[i] = v_p + wr;
-        } else {
-            data.omega[i] = w_p;
-            data.vel[i] = v_p + wr + s * rate;
-        }
-        if LEVEL == 1 {
-            continue;
-        }
-        let accel = b.scale * qdd[b.dof];
-        let base = a_p + al_p.cross(&r) + w_p.cross(&wr);
-        let ws = w_p.cross(&s) * rate;
-        let (alpha, acc) = if rotational {
-            (al_p + ws + s * accel, base)
-        } else {
-            (al_p, base + ws * 2.0 + s * accel)
-        };
-        data.alpha[i] = alpha;
-        data.acc[i] = acc;
     }
+}
+
+/// [`forward`]'s velocities and accelerations on the poses in `data`.
+#[inline(always)]
+fn rates<const LEVEL: u8>(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64]) {
+    assert_eq!(qd.len(), model.nv(), "qd has the wrong length");
+    for (i, b) in model.bodies.iter().enumerate() {
+        let r = match b.parent {
+            Some(p) => data.pose[i].pos - data.pose[p].pos,
+            None => data.pose[i].pos,
+        };
+        let s = data.axis[i];
+        motion_of::<LEVEL>(b, i, data, &r, &s, qd, qdd);
+    }
+}
+
+/// Velocity (and with `LEVEL` 2 acceleration) of body `i` from its parent's, with `r` the
+/// parent-to-child origin offset and `s` the world joint axis.
+#[inline(always)]
+fn motion_of<const LEVEL: u8>(
+    b: &crate::tree::Body,
+    i: usize,
+    data: &mut Data,
+    r: &Vector3<f64>,
+    s: &Vector3<f64>,
+    qd: &[f64],
+    qdd: &[f64],
+) {
+    let z = Vector3::zeros();
+    let (w_p, v_p, al_p, a_p) = match b.parent {
+        Some(p) => {
+            let (al, a) = if LEVEL >= 2 {
+                (data.alpha[p], data.acc[p])
+            } else {
+                (z, z)
+            };
+            (data.omega[p], data.vel[p], al, a)
+        }
+        None => (z, z, z, z),
+    };
+    let rate = b.scale * qd[b.dof];
+    let rotational = b.kind.is_rotational();
+    let wr = w_p.cross(r);
+    if rotational {
+        data.omega[i] = w_p + s * rate;
+        data.vel[i] = v_p + wr;
+    } else {
+        data.omega[i] = w_p;
+        data.vel[i] = v_p + wr + s * rate;
+    }
+    if LEVEL == 1 {
+        return;
+    }
+    let accel = b.scale * qdd[b.dof];
+    let base = a_p + al_p.cross(r) + w_p.cross(&wr);
+    let ws = w_p.cross(s) * rate;
+    let (alpha, acc) = if rotational {
+        (al_p + ws + s * accel, base)
+    } else {
+        (al_p, base + ws * 2.0 + s * accel)
+    };
+    data.alpha[i] = alpha;
+    data.acc[i] = acc;
 }
 
 #[inline(always)]

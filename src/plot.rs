@@ -83,18 +83,34 @@ const END_EFFECTOR: RGBColor = RGBColor(200, 30, 30);
 
 /// Writes `angles.svg`, `velocities.svg`, `accelerations.svg`, `torques.svg`, `path.svg` and
 /// `posture.svg` for a solved task into `dir`.
+///
+/// The six plots are drawn on two threads, three each.
 pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<()> {
-    for q in Quantity::ALL {
-        let path = dir.join(q.file());
-        render(&path, time_plot_size(&task.model), |root| {
-            let title = format!("{} — {}", q.title(), task.name);
-            time_plot(root, &title, task, sol, q, q.solved(sol), None)
-        })?;
-    }
-    let path = dir.join("path.svg");
-    render(&path, (WIDTH, HEIGHT), |root| path_plot(root, task, sol))?;
-    let path = dir.join("posture.svg");
-    render(&path, (WIDTH, HEIGHT), |root| posture_plot(root, task, sol))
+    let time_plots = |quantities: &[Quantity]| -> Result<()> {
+        for &q in quantities {
+            let path = dir.join(q.file());
+            render(&path, time_plot_size(&task.model), |root| {
+                let title = format!("{} — {}", q.title(), task.name);
+                time_plot(root, &title, task, sol, q, q.solved(sol), None)
+            })?;
+        }
+        Ok(())
+    };
+    std::thread::scope(|scope| {
+        let other = scope.spawn(|| {
+            time_plots(&[Quantity::Position, Quantity::Velocity])?;
+            render(&dir.join("path.svg"), (WIDTH, HEIGHT), |root| {
+                path_plot(root, task, sol)
+            })
+        });
+        let here = time_plots(&[Quantity::Acceleration, Quantity::Effort]).and_then(|()| {
+            render(&dir.join("posture.svg"), (WIDTH, HEIGHT), |root| {
+                posture_plot(root, task, sol)
+            })
+        });
+        let other = other.join().expect("plotting does not panic");
+        here.and(other)
+    })
 }
 
 /// Writes `replay_angles.svg`, `replay_velocities.svg`, `replay_accelerations.svg`,
@@ -906,10 +922,11 @@ fn draw_mesh(
         .draw()
 }
 
-/// At most about 2,000 buckets of a long curve, each kept as its first, lowest, highest and last
-/// point in order: far fewer points than a 20,001-sample run, the same picture (no peak lost).
+/// At most about 700 buckets of a long curve (more than one per displayed pixel of a chart about
+/// 560 pixels wide), each kept as its first, lowest, highest and last point in order: far fewer
+/// points than a 20,001-sample run, the same picture (no peak lost).
 fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    const BUCKETS: usize = 2000;
+    const BUCKETS: usize = 700;
     if points.len() <= 4 * BUCKETS {
         return points;
     }

@@ -37,6 +37,17 @@ pub enum Failure {
     Singular { sigma: f64 },
 }
 
+/// Which velocity evaluation [`Resolver::velocity`] makes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Evaluation {
+    /// At an output sample: the poses of every body (so that [`Resolver::acceleration`] and
+    /// the torques can follow on them) and the smallest singular value for the report.
+    Sample,
+    /// A Runge-Kutta stage between samples: only the bodies from the root to the controlled
+    /// frame are placed, and the singular value is found only when the damping needs it.
+    Stage,
+}
+
 /// What one velocity evaluation found.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepInfo {
@@ -63,6 +74,10 @@ pub struct Resolver {
     /// Middle of the range of each limited joint, NaN for unlimited ones.
     mid: Vec<f64>,
     frame: usize,
+    /// The bodies from the root to the controlled frame.
+    chain: Vec<usize>,
+    /// Whether the last velocity evaluation placed every body.
+    all_placed: bool,
     /// Full 6 x n frame Jacobian and its derivative.
     pub jac: Matrix6xX<f64>,
     pub jdot: Matrix6xX<f64>,
@@ -103,6 +118,8 @@ impl Resolver {
             q0: task.q0.clone(),
             mid,
             frame: task.frame,
+            chain: kinematics::chain_to(model, task.frame),
+            all_placed: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
             z: vec![0.0; n],
@@ -136,19 +153,26 @@ impl Resolver {
         g
     }
 
-    /// Joint velocities `qd` at `(q, target)`; leaves in `data` the poses at `q`. With
-    /// `want_sigma` it also finds the smallest singular value (always for `damped`).
+    /// Joint velocities `qd` at `(q, target)`; leaves in `data` the poses at `q` (of every body
+    /// for [`Evaluation::Sample`], of the controlled frame's chain for [`Evaluation::Stage`]).
+    /// A sample also finds the smallest singular value (a stage only for `damped`).
     pub fn velocity(
         &mut self,
         model: &Model,
         data: &mut Data,
         q: &[f64],
         target: &Target,
-        want_sigma: bool,
+        evaluation: Evaluation,
         qd: &mut [f64],
     ) -> Result<StepInfo, Failure> {
         let n = model.nv();
-        kinematics::positions(model, data, q);
+        let want_sigma = evaluation == Evaluation::Sample;
+        if want_sigma {
+            kinematics::positions(model, data, q);
+        } else {
+            kinematics::positions_of_chain(model, data, q, &self.chain);
+        }
+        self.all_placed = want_sigma;
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
         let pose = kinematics::frame_pose(model, data, self.frame);
         let e_pos = target.pos - pose.pos;
@@ -273,8 +297,10 @@ impl Resolver {
         self.eig_min_vec = vector;
     }
 
-    /// Joint accelerations for the velocities `qd` just returned by [`Resolver::velocity`] at
-    /// the same `(q, target)`.
+    /// Joint accelerations for the velocities `qd` just returned by an [`Evaluation::Sample`]
+    /// of [`Resolver::velocity`] at the same `(q, target)`; leaves in `data` the body
+    /// velocities on its poses, so the torques can follow
+    /// ([`crate::kane::inverse_dynamics_at_poses`]).
     pub fn acceleration(
         &mut self,
         model: &Model,
@@ -287,7 +313,9 @@ impl Resolver {
     ) {
         let n = model.nv();
         let m = self.m();
-        kinematics::velocities(model, data, q, qd);
+        assert!(self.all_placed, "acceleration() follows a velocity() sample evaluation");
+        debug_assert_eq!(q.len(), n);
+        kinematics::velocities_at_poses(model, data, qd);
         kinematics::frame_jacobian_dot(model, data, self.frame, &mut self.jdot);
         let pose = kinematics::frame_pose(model, data, self.frame);
         // Task velocity achieved, and the derivative of the task error.

@@ -149,20 +149,7 @@ fn violations(d: &Dof, q: &Extremes, qd: &Extremes, tau: &Extremes) -> Vec<Strin
 /// The trajectory as CSV: time, q, qd, qdd, tau per joint, achieved end-effector position, path
 /// errors. Radians, metres, seconds, N m.
 pub fn trajectory_csv(task: &Task, sol: &Solution) -> String {
-    trajectory_csv_parts(task, sol).concat()
-}
-
-/// [`trajectory_csv`] as consecutive pieces (the header, then blocks of rows), to be written one
-/// after the other without joining them in memory. The row blocks are formatted on two threads:
-/// number formatting is most of the cost of writing a long run.
-pub fn trajectory_csv_parts(task: &Task, sol: &Solution) -> Vec<String> {
-    let half = sol.len() / 2;
-    let (first, second) = std::thread::scope(|scope| {
-        let first = scope.spawn(|| csv_rows(sol, 0..half));
-        let second = csv_rows(sol, half..sol.len());
-        (first.join().expect("formatting does not panic"), second)
-    });
-    vec![csv_header(task), first, second]
+    csv_header(task) + &csv_rows(sol, 0..sol.len())
 }
 
 /// The header line of the trajectory CSV.
@@ -179,30 +166,124 @@ pub fn csv_header(task: &Task) -> String {
 
 /// The CSV lines of samples `rows`.
 pub fn csv_rows(sol: &Solution, rows: std::ops::Range<usize>) -> String {
-    let mut s = String::with_capacity(rows.len() * (sol.nv * 4 + 6) * 22);
-    let mut buf = zmij::Buffer::new();
-    let push = crate::output::push_number;
+    let mut values = Vec::with_capacity(rows.len() * row_width(sol.nv));
     for k in rows {
-        push(&mut s, &mut buf, sol.time[k]);
-        for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
-            for &v in &arr[k * sol.nv..(k + 1) * sol.nv] {
-                s.push(',');
-                push(&mut s, &mut buf, v);
+        row_values(sol, k, &mut values);
+    }
+    let mut s = String::new();
+    format_rows(&values, row_width(sol.nv), &mut s);
+    s
+}
+
+/// Numbers in one trajectory CSV row: time, q, qd, qdd, tau, the end-effector position and the
+/// two path errors.
+pub fn row_width(nv: usize) -> usize {
+    4 * nv + 6
+}
+
+/// Appends the numbers of sample `k` to `out` in the CSV's column order.
+pub fn row_values(sol: &Solution, k: usize, out: &mut Vec<f64>) {
+    let n = sol.nv;
+    out.push(sol.time[k]);
+    for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
+        out.extend_from_slice(&arr[k * n..(k + 1) * n]);
+    }
+    let e = sol.ee[k];
+    out.extend_from_slice(&[e.x, e.y, e.z, sol.position_error[k], sol.orientation_error[k]]);
+}
+
+/// Appends CSV lines of `width` numbers each, taken from `values` row after row.
+pub fn format_rows(values: &[f64], width: usize, out: &mut String) {
+    out.reserve(values.len() * 20);
+    let mut buf = zmij::Buffer::new();
+    for row in values.chunks_exact(width) {
+        for (i, &v) in row.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            crate::output::push_number(out, &mut buf, v);
+        }
+        out.push('\n');
+    }
+}
+
+/// Writes `trajectory.csv` while the solve runs: blocks of rows go to a thread of their own,
+/// which formats them and appends them to the file under its temporary name, so a long run's
+/// number formatting and file writing take the other core instead of following the solve.
+/// [`TrajectoryWriter::finish`] hands back the complete file to be committed with the others;
+/// dropped unfinished (a failed solve), it leaves nothing behind.
+#[derive(Debug)]
+pub struct TrajectoryWriter {
+    width: usize,
+    block: Vec<f64>,
+    sender: Option<std::sync::mpsc::SyncSender<Vec<f64>>>,
+    thread: Option<std::thread::JoinHandle<crate::Result<crate::output::AtomicFile>>>,
+}
+
+/// Rows per block handed to the writing thread.
+const BLOCK_ROWS: usize = 512;
+
+impl TrajectoryWriter {
+    /// Opens the temporary file for `path` and writes the header of `task`'s trajectory.
+    pub fn start(path: &std::path::Path, task: &Task) -> crate::Result<TrajectoryWriter> {
+        let mut file = crate::output::AtomicFile::create(path)?;
+        file.write(csv_header(task).as_bytes())?;
+        let width = row_width(task.model.nv());
+        let (sender, receiver) = std::sync::mpsc::sync_channel::<Vec<f64>>(16);
+        let thread = std::thread::spawn(move || {
+            let mut text = String::new();
+            for block in receiver {
+                text.clear();
+                format_rows(&block, width, &mut text);
+                file.write(text.as_bytes())?;
+            }
+            Ok(file)
+        });
+        Ok(TrajectoryWriter {
+            width,
+            block: Vec::with_capacity(BLOCK_ROWS * width),
+            sender: Some(sender),
+            thread: Some(thread),
+        })
+    }
+
+    /// Queues samples `rows` of `sol`.
+    pub fn push(&mut self, sol: &Solution, rows: std::ops::Range<usize>) {
+        for k in rows {
+            row_values(sol, k, &mut self.block);
+            if self.block.len() >= BLOCK_ROWS * self.width {
+                self.send();
             }
         }
-        for v in [
-            sol.ee[k].x,
-            sol.ee[k].y,
-            sol.ee[k].z,
-            sol.position_error[k],
-            sol.orientation_error[k],
-        ] {
-            s.push(',');
-            push(&mut s, &mut buf, v);
-        }
-        s.push('\n');
     }
-    s
+
+    fn send(&mut self) {
+        let block = std::mem::replace(&mut self.block, Vec::with_capacity(BLOCK_ROWS * self.width));
+        if let Some(sender) = &self.sender {
+            // A closed channel means the thread stopped on a write error, which finish() reports.
+            let _ = sender.send(block);
+        }
+    }
+
+    /// Writes what is queued and returns the complete file, not yet renamed into place.
+    pub fn finish(mut self) -> crate::Result<crate::output::AtomicFile> {
+        if !self.block.is_empty() {
+            self.send();
+        }
+        self.sender = None;
+        let thread = self.thread.take().expect("finished once");
+        thread.join().expect("the CSV thread does not panic")
+    }
+}
+
+impl Drop for TrajectoryWriter {
+    fn drop(&mut self) {
+        // Close the channel and wait, so the temporary file is gone before the caller goes on.
+        self.sender = None;
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
 }
 
 fn method_name(m: &Method) -> &'static str {
@@ -339,14 +420,17 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
     s
 }
 
-/// Writes `DIR/trajectory.csv` and `DIR/summary.json` (each atomically) and returns the joint
-/// summaries.
-pub fn write(dir: &std::path::Path, task: &Task, sol: &Solution) -> crate::Result<Vec<JointSummary>> {
+/// Puts `DIR/trajectory.csv` in place (written by a [`TrajectoryWriter`]), writes
+/// `DIR/summary.json` atomically and returns the joint summaries.
+pub fn write(
+    dir: &std::path::Path,
+    task: &Task,
+    sol: &Solution,
+    trajectory: crate::output::AtomicFile,
+) -> crate::Result<Vec<JointSummary>> {
     let joints = summarise(task, sol);
-    let csv = trajectory_csv_parts(task, sol);
     let summary = serde_json::to_string_pretty(&summary_json(task, sol, &joints)).expect("JSON of plain values");
-    let parts: Vec<&[u8]> = csv.iter().map(|p| p.as_bytes()).collect();
-    crate::output::write_atomic_parts(&dir.join("trajectory.csv"), &parts)?;
+    trajectory.commit()?;
     crate::output::write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     Ok(joints)
 }

@@ -56,16 +56,20 @@ pub fn solve(path: &Path, dir: Option<&Path>, acceleration: Option<&str>, verify
             ))
         }
     }
-    let solution = solve::solve(&task)?;
+    let dir = dir
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("results").join(&task.name));
+    // The trajectory is formatted and written under a temporary name while the solve runs; it
+    // is put in place only when the solve (and the verification, if asked) has succeeded.
+    let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
+    let solution = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows))?;
+    let trajectory = writer.finish()?;
     let replay = if verify {
         Some(verify::verify(&task, &solution)?)
     } else {
         None
     };
-    let dir = dir
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("results").join(&task.name));
-    let joints = report::write(&dir, &task, &solution)?;
+    let joints = report::write(&dir, &task, &solution, trajectory)?;
     crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?;
     let mut text = report::table(&task, &solution, &joints);
     if let Some(r) = &replay {

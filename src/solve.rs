@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::kane;
 use crate::kinematics::{self, Data};
 use crate::path::Target;
-use crate::redundancy::{Failure, Resolver};
+use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};
 use crate::task::Task;
 
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
@@ -100,6 +100,16 @@ fn failure_error(task: &Task, t: f64, f: Failure) -> Error {
 
 /// Solves `task` over its whole duration.
 pub fn solve(task: &Task) -> Result<Solution> {
+    solve_observed(task, &mut |_, _| {})
+}
+
+/// Samples solved between two calls of the observer of [`solve_observed`].
+const OBSERVED_BLOCK: usize = 256;
+
+/// [`solve`], handing `observe` every block of samples as soon as it is solved (the solution so
+/// far and the range of new samples), so that writing can run alongside; the blocks cover every
+/// sample once, in order, when the solve succeeds.
+pub fn solve_observed(task: &Task, observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>)) -> Result<Solution> {
     let model = &task.model;
     let n = model.nv();
     let samples = sample_count(task);
@@ -155,12 +165,9 @@ pub fn solve(task: &Task) -> Result<Solution> {
     for k in 0..samples {
         let t = k as f64 * dt;
         let target = task.path.at(t, &rot0);
-        let info = resolver
-            .velocity(model, &mut data, &q, &target, true, &mut qd)
+        let info = sample(task, &mut resolver, &mut data, &q, &target, &mut qd, &mut qdd, &mut tau)
             .map_err(|f| failure_error(task, t, f))?;
         let ee = kinematics::frame_pose(model, &data, task.frame).pos;
-        resolver.acceleration(model, &mut data, &q, &qd, &target, task.acceleration, &mut qdd);
-        kane::inverse_dynamics(model, &mut data, &q, &qd, &qdd, &task.loads, &mut tau);
         let finite = q.iter().chain(&qd).chain(&qdd).chain(&tau).all(|x| x.is_finite());
         if !finite {
             return Err(Error::input(
@@ -193,6 +200,9 @@ pub fn solve(task: &Task) -> Result<Solution> {
         sol.target.push(target.pos);
         sol.position_error.push(info.position_error);
         sol.orientation_error.push(info.orientation_error);
+        if (k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples {
+            observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1);
+        }
         if k + 1 == samples {
             break;
         }
@@ -220,6 +230,39 @@ pub fn solve(task: &Task) -> Result<Solution> {
     Ok(sol)
 }
 
+/// One output sample at `(q, target)`: the joint velocities (with the smallest singular value),
+/// their consistent derivative and Kane's torques, one forward pass of poses shared by all
+/// three. Leaves in `data` the kinematics of every body at the sample.
+#[allow(clippy::too_many_arguments)]
+pub fn sample(
+    task: &Task,
+    resolver: &mut Resolver,
+    data: &mut Data,
+    q: &[f64],
+    target: &Target,
+    qd: &mut [f64],
+    qdd: &mut [f64],
+    tau: &mut [f64],
+) -> std::result::Result<StepInfo, Failure> {
+    let model = &task.model;
+    let info = resolver.velocity(model, data, q, target, Evaluation::Sample, qd)?;
+    resolver.acceleration(model, data, q, qd, target, task.acceleration, qdd);
+    kane::inverse_dynamics_at_poses(model, data, qd, qdd, &task.loads, tau);
+    Ok(info)
+}
+
+/// The joint velocities at a Runge-Kutta stage between samples.
+pub fn stage_velocity(
+    task: &Task,
+    resolver: &mut Resolver,
+    data: &mut Data,
+    q: &[f64],
+    target: &Target,
+    qd: &mut [f64],
+) -> std::result::Result<StepInfo, Failure> {
+    resolver.velocity(&task.model, data, q, target, Evaluation::Stage, qd)
+}
+
 fn stage(q: &[f64], k: &[f64], h: f64, out: &mut [f64]) {
     for j in 0..q.len() {
         out[j] = q[j] + h * k[j];
@@ -235,8 +278,7 @@ fn eval(
     out: &mut [f64],
     t: f64,
 ) -> Result<()> {
-    resolver
-        .velocity(&task.model, data, q, target, false, out)
+    stage_velocity(task, resolver, data, q, target, out)
         .map(|_| ())
         .map_err(|f| failure_error(task, t, f))
 }

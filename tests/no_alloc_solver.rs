@@ -6,7 +6,6 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::PathBuf;
 
-use evasolve::kane;
 use evasolve::kinematics::{self, Data};
 use evasolve::redundancy::Resolver;
 use evasolve::task::Acceleration;
@@ -66,13 +65,19 @@ fn a_solver_sample_allocates_nothing() {
         let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut step = |t: f64| {
             let target = task.path.at(t, &rot0);
-            resolver
-                .velocity(model, &mut data, &task.q0, &target, true, &mut qd)
-                .unwrap();
-            for mode in [Acceleration::Consistent, Acceleration::Paper] {
-                resolver.acceleration(model, &mut data, &task.q0, &qd, &target, mode, &mut qdd);
-            }
-            kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+            evasolve::solve::sample(
+                &task,
+                &mut resolver,
+                &mut data,
+                &task.q0,
+                &target,
+                &mut qd,
+                &mut qdd,
+                &mut tau,
+            )
+            .unwrap();
+            resolver.acceleration(model, &mut data, &task.q0, &qd, &target, Acceleration::Paper, &mut qdd);
+            evasolve::solve::stage_velocity(&task, &mut resolver, &mut data, &task.q0, &target, &mut qd).unwrap();
         };
         step(0.0);
         let before = allocations();

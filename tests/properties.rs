@@ -12,7 +12,7 @@ use evasolve::dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
 use evasolve::path::{Path, Target};
-use evasolve::redundancy::Resolver;
+use evasolve::redundancy::{Evaluation, Resolver};
 use evasolve::spatial::{axis_angle, rotation_log, Pose};
 use evasolve::task::{Acceleration, Method, Task};
 use evasolve::tree::{JointKind, Model};
@@ -235,7 +235,7 @@ proptest! {
         };
         let mut resolver = Resolver::new(&task);
         let mut qd = vec![0.0; n];
-        let step = resolver.velocity(&model, &mut data, &q, &target, true, &mut qd);
+        let step = resolver.velocity(&model, &mut data, &q, &target, Evaluation::Sample, &mut qd);
         prop_assert!(step.is_ok(), "resolver: {:?}", step);
         let qd = DVector::from_column_slice(&qd);
         let xi = DVector::from_fn(rows.len(), |a, _| v[rows[a]]);
