@@ -356,3 +356,78 @@ fn fixed_joint_lumping_keeps_mass_and_centre_of_mass() {
         }
     }
 }
+
+/// The solver's shortcuts give what the full passes give: velocities and accelerations on the
+/// poses of one `positions` pass, torques on them, and the poses of the controlled chain alone
+/// (every frame, so every chain of the model is tried).
+#[test]
+fn passes_on_shared_poses_match_the_full_passes() {
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    for (name, model) in models() {
+        let n = model.nv();
+        let mut r = Rng::new(17);
+        let q = random_q(&model, &mut r);
+        let qd = r.vec(n, -2.0, 2.0);
+        let qdd = r.vec(n, -3.0, 3.0);
+        let loads = Loads::gravity(g);
+        let (mut full, mut shared) = (Data::new(&model), Data::new(&model));
+        let close = |a: &Vector3<f64>, b: &Vector3<f64>, what: &str, i: usize| {
+            let err = (a - b).norm();
+            assert!(err <= 1e-12 * (1.0 + b.norm()), "{name}: {what} of body {i}: {err:e}");
+        };
+
+        kinematics::accelerations(&model, &mut full, &q, &qd, &qdd);
+        kinematics::positions(&model, &mut shared, &q);
+        kinematics::velocities_at_poses(&model, &mut shared, &qd);
+        for i in 0..model.bodies.len() {
+            close(&shared.omega[i], &full.omega[i], "angular velocity", i);
+            close(&shared.vel[i], &full.vel[i], "velocity", i);
+        }
+        kinematics::accelerations_at_poses(&model, &mut shared, &qd, &qdd);
+        for i in 0..model.bodies.len() {
+            close(&shared.alpha[i], &full.alpha[i], "angular acceleration", i);
+            close(&shared.acc[i], &full.acc[i], "acceleration", i);
+        }
+
+        let (mut tau, mut tau_shared) = (vec![0.0; n], vec![0.0; n]);
+        inverse_dynamics(&model, &mut full, &q, &qd, &qdd, &loads, &mut tau);
+        kinematics::positions(&model, &mut shared, &q);
+        evasolve::kane::inverse_dynamics_at_poses(&model, &mut shared, &qd, &qdd, &loads, &mut tau_shared);
+        let scale = 1.0 + tau.iter().map(|t| t.abs()).fold(0.0, f64::max);
+        for j in 0..n {
+            assert!(
+                (tau[j] - tau_shared[j]).abs() <= 1e-12 * scale,
+                "{name}: torque {j}: {} vs {}",
+                tau_shared[j],
+                tau[j]
+            );
+        }
+
+        for f in 0..model.frames.len() {
+            let chain = kinematics::chain_to(&model, f);
+            // Root first, each body after its parent, ending at the frame's body.
+            assert_eq!(
+                chain.last().copied(),
+                model.frames[f].body,
+                "{name}: chain of frame {f}"
+            );
+            for w in chain.windows(2) {
+                assert_eq!(model.bodies[w[1]].parent, Some(w[0]), "{name}: chain of frame {f}");
+            }
+            let mut part = Data::new(&model);
+            kinematics::positions_of_chain(&model, &mut part, &q, &chain);
+            let (a, b) = (
+                kinematics::frame_pose(&model, &part, f),
+                kinematics::frame_pose(&model, &full, f),
+            );
+            assert!(
+                (a.pos - b.pos).norm() <= 1e-12 && (a.rot - b.rot).norm() <= 1e-12,
+                "{name}: frame {f}"
+            );
+            let (mut ja, mut jb) = (Matrix6xX::zeros(n), Matrix6xX::zeros(n));
+            kinematics::frame_jacobian(&model, &part, f, &mut ja);
+            kinematics::frame_jacobian(&model, &full, f, &mut jb);
+            assert!((ja - jb).norm() <= 1e-12, "{name}: Jacobian of frame {f}");
+        }
+    }
+}

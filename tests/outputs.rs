@@ -1,0 +1,154 @@
+//! How `solve` writes its files: the trajectory streamed to disk during the solve is exactly the
+//! library's CSV, a run that fails part-way leaves nothing behind (not even the folders it made),
+//! and a second run replaces the first one's files without leaving anything aside.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use evasolve::report::trajectory_csv;
+use evasolve::solve::{solve, solve_observed};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every path (files and folders, hidden ones included) under `dir`.
+fn everything_under(dir: &Path) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            v.extend(everything_under(&p));
+        }
+        v.push(p);
+    }
+    v.sort();
+    v
+}
+
+fn solve_cli(task: &Path, out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(["solve"])
+        .arg(task)
+        .arg("-o")
+        .arg(out)
+        .current_dir(root())
+        .output()
+        .expect("runs evasolve")
+}
+
+/// The paper's task at `rate` samples per second, in `dir`, with the robot path made absolute.
+fn paper_task_at(dir: &Path, rate: u32) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("tasks/spartan_circle.yaml")).unwrap();
+    assert!(text.contains("rate: 100 "), "the bundled task's rate line changed");
+    let text = text
+        .replace("rate: 100 ", &format!("rate: {rate} "))
+        .replace("../robots", &root().join("robots").display().to_string());
+    let path = dir.join(format!("circle_{rate}.yaml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const TWO_LINK: &str = r#"<?xml version="1.0"?>
+<robot name="two">
+  <link name="base"/>
+  <link name="upper"><inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.08" izz="0.08" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="fore"><inertial><origin xyz="0.5 0 0"/><mass value="1"/><inertia ixx="0.01" iyy="0.08" izz="0.08" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tip"/>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="10"/></joint>
+  <joint name="tip_joint" type="fixed"><parent link="fore"/><child link="tip"/><origin xyz="1 0 0"/></joint>
+</robot>
+"#;
+
+#[test]
+fn the_streamed_trajectory_is_the_library_csv_byte_for_byte() {
+    let tmp = tempfile::tempdir().unwrap();
+    // 1 kHz: 20,001 rows, many blocks through the writing thread.
+    let task_path = paper_task_at(tmp.path(), 1000);
+    let out = tmp.path().join("out");
+    let o = solve_cli(&task_path, &out);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let written = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let task = evasolve::task::load(&task_path).unwrap();
+    let expected = trajectory_csv(&task, &solve(&task).unwrap());
+    assert_eq!(written.lines().count(), 20_002);
+    assert!(written == expected, "the streamed file differs from trajectory_csv");
+}
+
+#[test]
+fn the_observer_sees_every_sample_once_in_order_as_it_is_solved() {
+    let tmp = tempfile::tempdir().unwrap();
+    let task = evasolve::task::load(&paper_task_at(tmp.path(), 130)).unwrap();
+    let mut seen = Vec::new();
+    let mut rows_at_call = Vec::new();
+    let sol = solve_observed(&task, &mut |sol, rows| {
+        // Every sample of the block is already solved when the block is handed over.
+        assert_eq!(sol.len(), rows.end);
+        rows_at_call.push(sol.q[(rows.end - 1) * sol.nv]);
+        seen.push(rows);
+    })
+    .unwrap();
+    assert!(seen.len() > 5, "{} blocks", seen.len());
+    let mut next = 0;
+    for r in &seen {
+        assert_eq!(r.start, next, "blocks {seen:?}");
+        assert!(r.end > r.start);
+        next = r.end;
+    }
+    assert_eq!(next, sol.len());
+    for (r, q) in seen.iter().zip(rows_at_call) {
+        assert_eq!(q, sol.q[(r.end - 1) * sol.nv]);
+    }
+    // Observing changes nothing.
+    let plain = solve(&task).unwrap();
+    assert_eq!(plain.q, sol.q);
+    assert_eq!(plain.tau, sol.tau);
+}
+
+#[test]
+fn a_solve_failing_part_way_leaves_no_file_and_no_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("two.urdf"), TWO_LINK).unwrap();
+    // Heavy damping and no feedback: the hand falls behind the line until, after several
+    // hundred samples have gone to the writing thread, the path error passes its bound.
+    let task = tmp.path().join("drift.yaml");
+    std::fs::write(
+        &task,
+        "robot: two.urdf\nend_effector: tip\nduration: 2\nrate: 1000\n\
+         initial: { shoulder: -0.5, elbow: 1.0 }\npath: { kind: line, to: [1.2, 0.8, 0] }\n\
+         task_space: [x, y]\nredundancy: { method: damped, damping: 0.5, threshold: 10 }\n\
+         feedback: 0\nmax_path_error: 0.02\n",
+    )
+    .unwrap();
+    let before = everything_under(tmp.path());
+    let o = solve_cli(&task, &tmp.path().join("new/nested/out"));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    let t: f64 = stderr
+        .split("t = ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no time in {stderr}"));
+    assert!(t > 0.3, "fails at t = {t} s, before the first block was streamed");
+    assert_eq!(everything_under(tmp.path()), before, "{stderr}");
+}
+
+#[test]
+fn a_second_run_replaces_the_first_and_leaves_nothing_aside() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    for rate in [200, 50] {
+        let task_path = paper_task_at(tmp.path(), rate);
+        let o = solve_cli(&task_path, &out);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let written = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        assert_eq!(written.lines().count(), 20 * rate as usize + 2, "rate {rate}");
+    }
+    let hidden: Vec<PathBuf> = everything_under(&out)
+        .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
+        .collect();
+    assert!(hidden.is_empty(), "left behind: {hidden:?}");
+}
