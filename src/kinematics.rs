@@ -351,7 +351,19 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// World position of frame `f`'s origin (after [`positions`] or a richer pass): the translation
+/// of [`frame_pose`] without its rotation product.
+#[inline]
+pub fn frame_position(model: &Model, data: &Data, f: usize) -> Vector3<f64> {
+    let frame = &model.frames[f];
+    match frame.body {
+        Some(b) => data.pose[b].rot * frame.offset.pos + data.pose[b].pos,
+        None => frame.offset.pos,
+    }
+}
+
 /// World pose of frame `f` (after [`positions`] or a richer pass).
+#[inline]
 pub fn frame_pose(model: &Model, data: &Data, f: usize) -> Pose {
     let frame = &model.frames[f];
     match frame.body {
@@ -365,7 +377,7 @@ pub fn frame_velocity(model: &Model, data: &Data, f: usize) -> (Vector3<f64>, Ve
     let Some(b) = model.frames[f].body else {
         return (Vector3::zeros(), Vector3::zeros());
     };
-    let r = frame_pose(model, data, f).pos - data.pose[b].pos;
+    let r = frame_position(model, data, f) - data.pose[b].pos;
     (data.vel[b] + data.omega[b].cross(&r), data.omega[b])
 }
 
@@ -375,7 +387,7 @@ pub fn frame_acceleration(model: &Model, data: &Data, f: usize) -> (Vector3<f64>
     let Some(b) = model.frames[f].body else {
         return (Vector3::zeros(), Vector3::zeros());
     };
-    let r = frame_pose(model, data, f).pos - data.pose[b].pos;
+    let r = frame_position(model, data, f) - data.pose[b].pos;
     let w = data.omega[b];
     (
         data.acc[b] + data.alpha[b].cross(&r) + w.cross(&w.cross(&r)),
@@ -388,7 +400,7 @@ pub fn frame_acceleration(model: &Model, data: &Data, f: usize) -> (Vector3<f64>
 /// move the frame are zero.
 pub fn frame_jacobian(model: &Model, data: &Data, f: usize, jac: &mut Matrix6xX<f64>) {
     jac.fill(0.0);
-    let p = frame_pose(model, data, f).pos;
+    let p = frame_position(model, data, f);
     let mut next = model.frames[f].body;
     while let Some(i) = next {
         let b = &model.bodies[i];
@@ -414,7 +426,7 @@ pub fn frame_jacobian(model: &Model, data: &Data, f: usize, jac: &mut Matrix6xX<
 /// `d/dt (s x (p - o)) = s' x (p - o) + s x (v_p - v_o)`.
 pub fn frame_jacobian_dot(model: &Model, data: &Data, f: usize, jdot: &mut Matrix6xX<f64>) {
     jdot.fill(0.0);
-    let p = frame_pose(model, data, f).pos;
+    let p = frame_position(model, data, f);
     let (vp, _) = frame_velocity(model, data, f);
     let mut next = model.frames[f].body;
     while let Some(i) = next {

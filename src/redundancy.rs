@@ -76,6 +76,8 @@ pub struct Resolver {
     frame: usize,
     /// The bodies from the root to the controlled frame.
     chain: Vec<usize>,
+    /// Whether a rotation row is controlled (the orientation error matters).
+    rotation_rows: bool,
     /// Whether the last velocity evaluation placed every body.
     all_placed: bool,
     /// Full 6 x n frame Jacobian and its derivative.
@@ -119,12 +121,13 @@ impl Resolver {
             mid,
             frame: task.frame,
             chain: kinematics::chain_to(model, task.frame),
+            rotation_rows: task.rows.iter().any(|&r| r >= 3),
             all_placed: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
             z: vec![0.0; n],
             zd: vec![0.0; n],
-            a: Matrix6::identity(),
+            a: Matrix6::zeros(),
             y: Vector6::zeros(),
             e_rot: Vector3::zeros(),
             lambda2: 0.0,
@@ -137,7 +140,7 @@ impl Resolver {
         self.rows.len()
     }
 
-    /// `J W^-1 J^T` over the selected rows, padded with the identity.
+    /// `left W^-1 right^T` over the selected rows, zero outside the leading m x m block.
     fn weighted_gram(&self, left: &Matrix6xX<f64>, right: &Matrix6xX<f64>) -> Matrix6<f64> {
         let mut g = Matrix6::zeros();
         let n = self.winv.len();
@@ -174,13 +177,14 @@ impl Resolver {
         }
         self.all_placed = want_sigma;
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
-        let pose = kinematics::frame_pose(model, data, self.frame);
-        let e_pos = target.pos - pose.pos;
         // The orientation error only matters when a rotation row is controlled.
-        self.e_rot = if self.rows.iter().any(|&r| r >= 3) {
-            rotation_log(&(target.rot * pose.rot.transpose()))
+        let e_pos = if self.rotation_rows {
+            let pose = kinematics::frame_pose(model, data, self.frame);
+            self.e_rot = rotation_log(&(target.rot * pose.rot.transpose()));
+            target.pos - pose.pos
         } else {
-            Vector3::zeros()
+            self.e_rot = Vector3::zeros();
+            target.pos - kinematics::frame_position(model, data, self.frame)
         };
         let xi = Vector6::new(
             target.vel.x,
@@ -208,10 +212,24 @@ impl Resolver {
             }
             self.z[k] = z;
         }
-        let a0 = self.weighted_gram(&self.jac, &self.jac);
+        // A = J W^-1 J^T, symmetric, in its leading m x m block (the rest stays zero).
+        for a in 0..m {
+            let ra = self.rows[a];
+            for b in a..m {
+                let rb = self.rows[b];
+                let mut s = 0.0;
+                for (k, w) in self.winv.iter().enumerate() {
+                    s += self.jac[(ra, k)] * self.jac[(rb, k)] * w;
+                }
+                self.a[(a, b)] = s;
+                self.a[(b, a)] = s;
+            }
+        }
         let damped = matches!(self.method, Method::Damped { .. });
         if want_sigma || damped {
-            self.smallest_singular_value(&a0, damped);
+            let (value, vector) = smallest_eigen(&self.a, m, damped, &self.eig_min_vec);
+            self.sigma_min = value.max(0.0).sqrt();
+            self.eig_min_vec = vector;
         } else {
             self.sigma_min = f64::NAN;
         }
@@ -222,23 +240,17 @@ impl Resolver {
             }
             _ => 0.0,
         };
-        let mut a = a0;
         let mut u = Vector6::zeros();
-        for k in 0..6 {
-            if k < m {
-                a[(k, k)] += self.lambda2;
-                let r = self.rows[k];
-                let mut jz = 0.0;
-                for j in 0..n {
-                    jz += self.jac[(r, j)] * self.z[j];
-                }
-                u[k] = xi[r] + self.feedback * e[r] - jz;
-            } else {
-                a[(k, k)] = 1.0;
+        for k in 0..m {
+            self.a[(k, k)] += self.lambda2;
+            let r = self.rows[k];
+            let mut jz = 0.0;
+            for j in 0..n {
+                jz += self.jac[(r, j)] * self.z[j];
             }
+            u[k] = xi[r] + self.feedback * e[r] - jz;
         }
-        self.a = a;
-        let Some(y) = solve_block(&a, &u, m, true) else {
+        let Some(y) = solve_block(&self.a, &u, m, true) else {
             return Err(Failure::Singular { sigma: self.sigma_min });
         };
         self.y = y;
@@ -255,46 +267,6 @@ impl Resolver {
             position_error: pe.sqrt(),
             orientation_error: oe.sqrt(),
         })
-    }
-
-    /// Smallest singular value of the task Jacobian (W-weighted), and the eigenvector of
-    /// `J W^-1 J^T` it belongs to. `exact` (the damped method, whose damping and its derivative
-    /// depend on it) uses a full symmetric eigendecomposition beyond 2 rows; otherwise, for the
-    /// report only, inverse iteration warm-started from the previous sample's vector.
-    fn smallest_singular_value(&mut self, a0: &Matrix6<f64>, exact: bool) {
-        let m = self.m();
-        if !exact && m > 2 {
-            let (value, vector) = inverse_iteration(a0, m, &self.eig_min_vec);
-            self.sigma_min = value.max(0.0).sqrt();
-            self.eig_min_vec = vector;
-            return;
-        }
-        let (value, vector) = match m {
-            1 => (a0[(0, 0)], Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
-            2 => {
-                let (p, r, d) = (a0[(0, 0)], a0[(0, 1)], a0[(1, 1)]);
-                let half = 0.5 * (p - d);
-                let root = half.hypot(r);
-                let value = 0.5 * (p + d) - root;
-                // Eigenvector of the smaller eigenvalue, from the better-conditioned row.
-                let (x, y) = if half >= 0.0 { (r, value - p) } else { (value - d, r) };
-                let norm = x.hypot(y);
-                let (x, y) = if norm > 0.0 { (x / norm, y / norm) } else { (0.0, 1.0) };
-                (value, Vector6::new(x, y, 0.0, 0.0, 0.0, 0.0))
-            }
-            _ => {
-                let mut padded = *a0;
-                let pad = 1.0 + a0.trace();
-                for k in m..6 {
-                    padded[(k, k)] = pad;
-                }
-                let eig = SymmetricEigen::new(padded);
-                let idx = eig.eigenvalues.imin();
-                (eig.eigenvalues[idx], eig.eigenvectors.column(idx).into())
-            }
-        };
-        self.sigma_min = value.max(0.0).sqrt();
-        self.eig_min_vec = vector;
     }
 
     /// Joint accelerations for the velocities `qd` just returned by an [`Evaluation::Sample`]
@@ -317,7 +289,6 @@ impl Resolver {
         debug_assert_eq!(q.len(), n);
         kinematics::velocities_at_poses(model, data, qd);
         kinematics::frame_jacobian_dot(model, data, self.frame, &mut self.jdot);
-        let pose = kinematics::frame_pose(model, data, self.frame);
         // Task velocity achieved, and the derivative of the task error.
         let mut jqd = Vector6::zeros();
         let mut jdqd = Vector6::zeros();
@@ -331,9 +302,13 @@ impl Resolver {
             jdqd[r] = sd;
         }
         let e_pos_dot = target.vel - Vector3::new(jqd[0], jqd[1], jqd[2]);
-        let omega = Vector3::new(jqd[3], jqd[4], jqd[5]);
-        let rel = target.rot * pose.rot.transpose();
-        let e_rot_dot = inv_left_jacobian(&self.e_rot) * (target.omega - rel * omega);
+        let e_rot_dot = if self.rotation_rows {
+            let omega = Vector3::new(jqd[3], jqd[4], jqd[5]);
+            let rel = target.rot * kinematics::frame_pose(model, data, self.frame).rot.transpose();
+            inv_left_jacobian(&self.e_rot) * (target.omega - rel * omega)
+        } else {
+            Vector3::zeros()
+        };
         let e_dot = Vector6::new(
             e_pos_dot.x,
             e_pos_dot.y,
@@ -411,6 +386,47 @@ impl Resolver {
                     qdd[k] = self.zd[k] + self.winv[k] * s;
                 }
             }
+        }
+    }
+}
+
+/// The smallest eigenvalue of `J W^-1 J^T` (the leading `m x m` block of `a0`, zero outside it)
+/// and its eigenvector: the square of the task Jacobian's smallest singular value. `exact` (the
+/// damped method, whose damping and its derivative depend on it) uses a full symmetric
+/// eigendecomposition beyond 2 rows; otherwise, for the report only, inverse iteration
+/// warm-started from `start`, the previous sample's vector.
+fn smallest_eigen(a0: &Matrix6<f64>, m: usize, exact: bool, start: &Vector6<f64>) -> (f64, Vector6<f64>) {
+    if !exact && m > 2 {
+        return inverse_iteration(a0, m, start);
+    }
+    match m {
+        1 => (a0[(0, 0)], Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
+        2 => {
+            // Closed form; the entries are squared lengths, far from overflow, so plain square
+            // roots do what `hypot` would at a fraction of its cost.
+            let (p, r, d) = (a0[(0, 0)], a0[(0, 1)], a0[(1, 1)]);
+            let half = 0.5 * (p - d);
+            let root = (half * half + r * r).sqrt();
+            let value = 0.5 * (p + d) - root;
+            // Eigenvector of the smaller eigenvalue, from the better-conditioned row.
+            let (x, y) = if half >= 0.0 { (r, value - p) } else { (value - d, r) };
+            let norm = (x * x + y * y).sqrt();
+            let (x, y) = if norm > 0.0 && norm.is_finite() {
+                (x / norm, y / norm)
+            } else {
+                (0.0, 1.0)
+            };
+            (value, Vector6::new(x, y, 0.0, 0.0, 0.0, 0.0))
+        }
+        _ => {
+            let mut padded = *a0;
+            let pad = 1.0 + (0..m).map(|k| a0[(k, k)]).sum::<f64>();
+            for k in m..6 {
+                padded[(k, k)] = pad;
+            }
+            let eig = SymmetricEigen::new(padded);
+            let idx = eig.eigenvalues.imin();
+            (eig.eigenvalues[idx], eig.eigenvectors.column(idx).into())
         }
     }
 }

@@ -167,7 +167,7 @@ pub fn solve_observed(task: &Task, observe: &mut dyn FnMut(&Solution, std::ops::
         let target = task.path.at(t, &rot0);
         let info = sample(task, &mut resolver, &mut data, &q, &target, &mut qd, &mut qdd, &mut tau)
             .map_err(|f| failure_error(task, t, f))?;
-        let ee = kinematics::frame_pose(model, &data, task.frame).pos;
+        let ee = kinematics::frame_position(model, &data, task.frame);
         let finite = q.iter().chain(&qd).chain(&qdd).chain(&tau).all(|x| x.is_finite());
         if !finite {
             return Err(Error::input(
