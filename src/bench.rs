@@ -294,11 +294,13 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
             opts,
         ),
     );
+    // The Jacobian needs the poses of the frame's chain only (as Pinocchio's jac_frame).
+    let chain = kinematics::chain_to(model, frame);
     record(
         "jac",
         time(
             &mut |i| {
-                kinematics::positions(model, &mut data, &ins.q[i]);
+                kinematics::positions_of_chain(model, &mut data, &ins.q[i], &chain);
                 kinematics::frame_jacobian(model, &data, frame, &mut jac);
                 black_box(jac[(0, 0)]);
             },
@@ -311,7 +313,7 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
         time(
             &mut |i| {
                 let t = (i * 7 + 3) % SLOTS;
-                kinematics::positions(model, &mut data, &ins.q[i]);
+                kinematics::positions_of_chain(model, &mut data, &ins.q[i], &chain);
                 kinematics::frame_jacobian(model, &data, frame, &mut jac);
                 let pose = kinematics::frame_pose(model, &data, frame);
                 let dp = ins.target[t].pos - pose.pos;

@@ -28,12 +28,12 @@ use crate::tree::Model;
 /// Fills `data.mass` with M(q) (symmetric, nv x nv).
 pub fn mass_matrix(model: &Model, data: &mut Data, q: &[f64]) {
     kinematics::positions(model, data, q);
-    composite_mass_matrix(model, data, Structure::of(model), true);
+    composite_mass_matrix(model, data, data.structure, true);
 }
 
 /// How the bodies map onto the degrees of freedom, which decides the pattern of M(q).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Structure {
+pub(crate) enum Structure {
     /// Body i is degree of freedom i and the tree is one chain: M is dense, and the bodies on
     /// the path of body i to the base are 0..=i.
     Chain,
@@ -45,7 +45,7 @@ enum Structure {
 }
 
 impl Structure {
-    fn of(model: &Model) -> Structure {
+    pub(crate) fn of(model: &Model) -> Structure {
         if model.bodies.len() != model.nv() {
             return Structure::Mimic;
         }
@@ -65,7 +65,7 @@ impl Structure {
 }
 
 /// Marks "no parent" in `Data::parent`.
-const ROOT: usize = usize::MAX;
+pub(crate) const ROOT: usize = usize::MAX;
 
 /// A symmetric 3 x 3 matrix by its six distinct entries.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -129,7 +129,6 @@ impl Sym3 {
 #[inline(always)]
 fn body_terms(model: &Model, data: &mut Data, i: usize) {
     let b = &model.bodies[i];
-    data.parent[i] = b.parent.unwrap_or(ROOT);
     let s = data.axis[i];
     data.motion[i] = if b.kind.is_rotational() {
         (s, data.pose[i].pos.cross(&s))
@@ -137,7 +136,7 @@ fn body_terms(model: &Model, data: &mut Data, i: usize) {
         (Vector3::zeros(), s)
     };
     let m = b.inertia.mass;
-    if m == 0.0 && b.inertia.tensor == Matrix3::zeros() {
+    if data.massless[i] {
         data.ic_mass[i] = 0.0;
         data.ic_first[i] = Vector3::zeros();
         data.ic_rot[i] = Sym3::default();
@@ -275,7 +274,7 @@ pub fn forward_dynamics(
         qdd[k] = tau[k] - h[k];
     }
     data.tau_tmp = h;
-    let structure = Structure::of(model);
+    let structure = data.structure;
     let large = structure != Structure::Tree && nv >= LARGE;
     composite_mass_matrix(model, data, structure, large);
     let mass = data.mass.as_mut_slice();

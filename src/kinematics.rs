@@ -46,6 +46,10 @@ pub struct Data {
     pub(crate) motion: Vec<(Vector3<f64>, Vector3<f64>)>,
     /// Parent of each body, `usize::MAX` for the base.
     pub(crate) parent: Vec<usize>,
+    /// Bodies with neither mass nor rotational inertia.
+    pub(crate) massless: Vec<bool>,
+    /// The pattern of the model's mass matrix.
+    pub(crate) structure: crate::dynamics::Structure,
     /// Working memory of the factorisation of large mass matrices.
     pub(crate) solve_scratch: Vec<std::mem::MaybeUninit<u8>>,
     /// Joint-space mass matrix (filled by [`crate::dynamics::mass_matrix`]).
@@ -53,6 +57,8 @@ pub struct Data {
     /// Generalised-force scratch of length nv.
     pub(crate) tau_tmp: Vec<f64>,
     pub(crate) zeros: Vec<f64>,
+    /// Sine and cosine of each body's joint value (the value itself for prismatic joints).
+    trig: Vec<(f64, f64)>,
 }
 
 impl Data {
@@ -74,11 +80,22 @@ impl Data {
             ic_first: v3,
             ic_rot: vec![crate::dynamics::Sym3::default(); n],
             motion: vec![(Vector3::zeros(), Vector3::zeros()); n],
-            parent: vec![usize::MAX; n],
+            parent: model
+                .bodies
+                .iter()
+                .map(|b| b.parent.unwrap_or(crate::dynamics::ROOT))
+                .collect(),
+            massless: model
+                .bodies
+                .iter()
+                .map(|b| b.inertia.mass == 0.0 && b.inertia.tensor == Matrix3::zeros())
+                .collect(),
+            structure: crate::dynamics::Structure::of(model),
             solve_scratch: vec![std::mem::MaybeUninit::uninit(); crate::dynamics::blocked_scratch_bytes(model.nv())],
             mass: DMatrix::zeros(model.nv(), model.nv()),
             tau_tmp: vec![0.0; model.nv()],
             zeros: vec![0.0; model.nv()],
+            trig: vec![(0.0, 0.0); n],
         }
     }
 }
@@ -104,8 +121,11 @@ pub fn accelerations(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd:
 pub fn positions_of_chain(model: &Model, data: &mut Data, q: &[f64], chain: &[usize]) {
     assert_eq!(q.len(), model.nv(), "q has the wrong length");
     for &i in chain {
+        data.trig[i] = joint_trig(&model.bodies[i], q);
+    }
+    for &i in chain {
         let b = &model.bodies[i];
-        let (rot, pos, s, _) = body_pose(b, b.parent.map(|p| &data.pose[p]), q);
+        let (rot, pos, s, _) = body_pose(b, b.parent.map(|p| &data.pose[p]), data.trig[i]);
         data.pose[i] = Pose { rot, pos };
         data.axis[i] = s;
     }
@@ -146,31 +166,36 @@ pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &
 fn body_pose(
     b: &crate::tree::Body,
     parent: Option<&Pose>,
-    q: &[f64],
+    trig: (f64, f64),
 ) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let value = b.scale * q[b.dof] + b.offset;
     // Joint frame at zero joint value, in world axes, and the parent-to-joint offset.
     let (frame, mut r, parent_pos) = match parent {
         Some(p) => (
-            if is_identity(&b.origin.rot) {
-                p.rot
-            } else {
-                p.rot * b.origin.rot
-            },
+            if b.origin_turns { p.rot * b.origin.rot } else { p.rot },
             p.rot * b.origin.pos,
             p.pos,
         ),
         None => (b.origin.rot, b.origin.pos, Vector3::zeros()),
     };
     let (rot, s) = if b.kind.is_rotational() {
-        let (sin, cos) = sin_cos(value);
-        turn(&frame, &b.axis, sin, cos)
+        turn(&frame, &b.axis, trig.0, trig.1)
     } else {
         let s = frame * b.axis;
-        r += s * value;
+        r += s * trig.0;
         (frame, s)
     };
     (rot, parent_pos + r, s, r)
+}
+
+/// `(sin, cos)` of body `b`'s joint value for a rotational joint, `(value, 0)` for a prismatic one.
+#[inline(always)]
+fn joint_trig(b: &crate::tree::Body, q: &[f64]) -> (f64, f64) {
+    let value = b.scale * q[b.dof] + b.offset;
+    if b.kind.is_rotational() {
+        sin_cos(value)
+    } else {
+        (value, 0.0)
+    }
 }
 
 /// The recursion of the module header, parents before children. `LEVEL` says how far it goes:
@@ -178,8 +203,13 @@ fn body_pose(
 #[inline(always)]
 fn forward<const LEVEL: u8>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
     assert_eq!(q.len(), model.nv(), "q has the wrong length");
+    // The sines and cosines first, in a loop of their own: they do not depend on one another,
+    // so their long chains of arithmetic overlap instead of waiting on each parent's pose.
+    for (t, b) in data.trig.iter_mut().zip(&model.bodies) {
+        *t = joint_trig(b, q);
+    }
     for (i, b) in model.bodies.iter().enumerate() {
-        let (rot, pos, s, r) = body_pose(b, b.parent.map(|p| &data.pose[p]), q);
+        let (rot, pos, s, r) = body_pose(b, b.parent.map(|p| &data.pose[p]), data.trig[i]);
         data.pose[i] = Pose { rot, pos };
         data.axis[i] = s;
         data.com[i] = rot * b.inertia.com + pos;
@@ -250,11 +280,6 @@ fn motion_of<const LEVEL: u8>(
     };
     data.alpha[i] = alpha;
     data.acc[i] = acc;
-}
-
-#[inline(always)]
-fn is_identity(m: &Matrix3<f64>) -> bool {
-    *m == Matrix3::identity()
 }
 
 /// `frame * R(axis, angle)` from the sine and cosine of the angle, and the world axis

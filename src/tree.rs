@@ -98,6 +98,9 @@ pub struct Body {
     pub subtree_end: usize,
     /// Joint frame at zero joint value, in the parent body's frame.
     pub origin: Pose,
+    /// Whether `origin` rotates (its rotation is not the identity): most URDF joints do not,
+    /// and the pose recursion then skips a 3 x 3 product.
+    pub origin_turns: bool,
     /// Unit joint axis in the body frame.
     pub axis: Vector3<f64>,
     pub kind: JointKind,

@@ -844,6 +844,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
                     joint: j.name.clone(),
                     parent: link_body[parent],
                     subtree_end: index + 1,
+                    origin_turns: origin.rot != nalgebra::Matrix3::identity(),
                     origin,
                     axis,
                     kind,
