@@ -182,7 +182,8 @@ fn time(body: &mut dyn FnMut(usize), opts: &Options) -> Vec<f64> {
 }
 
 /// A task for `solve_step`: the frame moves along a line from its pose at the first input,
-/// min-norm (the default method), consistent accelerations, one sub-step per sample.
+/// damped least squares (damping up to 0.05 below a singular value of 1e-3), consistent
+/// accelerations, one sub-step per sample.
 fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &Loads) -> Task {
     let mut data = Data::new(model);
     kinematics::positions(model, &mut data, q0);

@@ -31,6 +31,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod bench;
+pub mod cholesky;
 pub mod dynamics;
 pub mod error;
 pub mod inspect;

@@ -19,10 +19,12 @@
 //!
 //! which keeps the null-space term `(I - J+ J) J'^T y` that Eq. 16 drops with phi-dot = 0. The
 //! paper's own choice, `J+ (v' - J' qd) + (I - J+ J) z'`, is kept as an option to compare.
-//! The m x m system is solved in a fixed 6 x 6 frame (unused rows padded with the identity), so
-//! nothing is allocated per sample.
+//! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
+//! size ([`crate::cholesky`]), so nothing is allocated per sample.
 
-use nalgebra::{Cholesky, Matrix6, Matrix6xX, SMatrix, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
+
+use crate::cholesky::Factor;
 
 use crate::kinematics::{self, Data};
 use crate::path::Target;
@@ -83,10 +85,16 @@ pub struct Resolver {
     /// Full 6 x n frame Jacobian and its derivative.
     pub jac: Matrix6xX<f64>,
     pub jdot: Matrix6xX<f64>,
+    /// Column k of J and of J-dot over the selected rows (row a of the task in entry a, zero
+    /// past the m rows): the m x m products become sums of small outer products.
+    sel: Vec<Vector6<f64>>,
+    sel_dot: Vec<Vector6<f64>>,
     z: Vec<f64>,
     zd: Vec<f64>,
     // From the last velocity evaluation:
     a: Matrix6<f64>,
+    /// Cholesky factor of `a` (damping included), for the acceleration to reuse.
+    factor: Factor,
     y: Vector6<f64>,
     e_rot: Vector3<f64>,
     lambda2: f64,
@@ -125,9 +133,12 @@ impl Resolver {
             all_placed: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
+            sel: vec![Vector6::zeros(); n],
+            sel_dot: vec![Vector6::zeros(); n],
             z: vec![0.0; n],
             zd: vec![0.0; n],
             a: Matrix6::zeros(),
+            factor: Factor::identity(task.rows.len()),
             y: Vector6::zeros(),
             e_rot: Vector3::zeros(),
             lambda2: 0.0,
@@ -138,22 +149,6 @@ impl Resolver {
 
     fn m(&self) -> usize {
         self.rows.len()
-    }
-
-    /// `left W^-1 right^T` over the selected rows, zero outside the leading m x m block.
-    fn weighted_gram(&self, left: &Matrix6xX<f64>, right: &Matrix6xX<f64>) -> Matrix6<f64> {
-        let mut g = Matrix6::zeros();
-        let n = self.winv.len();
-        for (a, &ra) in self.rows.iter().enumerate() {
-            for (b, &rb) in self.rows.iter().enumerate() {
-                let mut s = 0.0;
-                for k in 0..n {
-                    s += left[(ra, k)] * right[(rb, k)] * self.winv[k];
-                }
-                g[(a, b)] = s;
-            }
-        }
-        g
     }
 
     /// Joint velocities `qd` at `(q, target)`; leaves in `data` the poses at `q` (of every body
@@ -212,26 +207,44 @@ impl Resolver {
             }
             self.z[k] = z;
         }
-        // A = J W^-1 J^T, symmetric, in its leading m x m block (the rest stays zero).
-        for a in 0..m {
-            let ra = self.rows[a];
-            for b in a..m {
-                let rb = self.rows[b];
-                let mut s = 0.0;
-                for (k, w) in self.winv.iter().enumerate() {
-                    s += self.jac[(ra, k)] * self.jac[(rb, k)] * w;
+        // A = J W^-1 J^T over the selected rows, as a sum over the joints of w_k c_k c_k^T (c_k
+        // column k over the rows; zero outside the leading m x m block), and J z alike.
+        let mut a = Matrix6::zeros();
+        let mut jz = Vector6::zeros();
+        for k in 0..n {
+            let c = select(&self.rows, &self.jac, k);
+            self.sel[k] = c;
+            let wc = c * self.winv[k];
+            for i in 0..m {
+                for j in 0..=i {
+                    a[(i, j)] += wc[i] * c[j];
                 }
-                self.a[(a, b)] = s;
-                self.a[(b, a)] = s;
+            }
+            jz += c * self.z[k];
+        }
+        for i in 0..m {
+            for j in 0..i {
+                a[(j, i)] = a[(i, j)];
             }
         }
+        self.a = a;
         let damped = matches!(self.method, Method::Damped { .. });
-        if want_sigma || damped {
-            let (value, vector) = smallest_eigen(&self.a, m, damped, &self.eig_min_vec);
+        // The damping needs the exact smallest singular value only below its threshold. Beyond
+        // two rows a Cholesky factorisation of A - threshold^2 I first tells whether it is above
+        // (A - threshold^2 I positive definite); then the damping is zero, and the value is
+        // estimated only for a sample's report (inverse iteration: never below the true value,
+        // so never below the threshold either).
+        let clear = match self.method {
+            Method::Damped { threshold, .. } if m > 2 => exceeds(&self.a, m, threshold * threshold),
+            _ => false,
+        };
+        if damped && !clear || want_sigma {
+            let (value, vector) = smallest_eigen(&self.a, m, damped && !clear, &self.eig_min_vec);
             self.sigma_min = value.max(0.0).sqrt();
             self.eig_min_vec = vector;
         } else {
-            self.sigma_min = f64::NAN;
+            // Not needed: no damping (clear of the threshold, or another method).
+            self.sigma_min = if clear { f64::INFINITY } else { f64::NAN };
         }
         self.lambda2 = match self.method {
             Method::Damped { max, threshold } if self.sigma_min < threshold => {
@@ -241,25 +254,18 @@ impl Resolver {
             _ => 0.0,
         };
         let mut u = Vector6::zeros();
-        for k in 0..m {
+        for (k, &r) in self.rows.iter().enumerate() {
             self.a[(k, k)] += self.lambda2;
-            let r = self.rows[k];
-            let mut jz = 0.0;
-            for j in 0..n {
-                jz += self.jac[(r, j)] * self.z[j];
-            }
-            u[k] = xi[r] + self.feedback * e[r] - jz;
+            u[k] = xi[r] + self.feedback * e[r] - jz[k];
         }
-        let Some(y) = solve_block(&self.a, &u, m, true) else {
+        let Some(factor) = Factor::new(&self.a, m, 1e-14) else {
             return Err(Failure::Singular { sigma: self.sigma_min });
         };
+        self.factor = factor;
+        let y = factor.solve(&u);
         self.y = y;
         for k in 0..n {
-            let mut s = 0.0;
-            for (a, &r) in self.rows.iter().enumerate() {
-                s += self.jac[(r, k)] * self.y[a];
-            }
-            qd[k] = self.z[k] + self.winv[k] * s;
+            qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
         }
         Ok(StepInfo {
             sigma_min: self.sigma_min,
@@ -292,14 +298,9 @@ impl Resolver {
         // Task velocity achieved, and the derivative of the task error.
         let mut jqd = Vector6::zeros();
         let mut jdqd = Vector6::zeros();
-        for r in 0..6 {
-            let (mut s, mut sd) = (0.0, 0.0);
-            for k in 0..n {
-                s += self.jac[(r, k)] * qd[k];
-                sd += self.jdot[(r, k)] * qd[k];
-            }
-            jqd[r] = s;
-            jdqd[r] = sd;
+        for k in 0..n {
+            jqd += self.jac.fixed_view::<6, 1>(0, k) * qd[k];
+            jdqd += self.jdot.fixed_view::<6, 1>(0, k) * qd[k];
         }
         let e_pos_dot = target.vel - Vector3::new(jqd[0], jqd[1], jqd[2]);
         let e_rot_dot = if self.rotation_rows {
@@ -334,13 +335,27 @@ impl Resolver {
             self.zd[k] = zd;
         }
         let mut rhs = Vector6::zeros();
+        // J z' and (consistent mode) J' over the rows, J' W^-1 J^T and J' z.
+        let mut jzd = Vector6::zeros();
+        for k in 0..n {
+            jzd += self.sel[k] * self.zd[k];
+        }
         match mode {
             Acceleration::Consistent => {
-                let g = self.weighted_gram(&self.jdot, &self.jac);
-                let mut a_dot = g + g.transpose();
-                for k in m..6 {
-                    a_dot[(k, k)] = 0.0;
+                let mut g = Matrix6::zeros();
+                let mut jdz = Vector6::zeros();
+                for k in 0..n {
+                    let c = select(&self.rows, &self.jdot, k);
+                    self.sel_dot[k] = c;
+                    let (wc, sk) = (c * self.winv[k], &self.sel[k]);
+                    for i in 0..m {
+                        for j in 0..m {
+                            g[(i, j)] += wc[i] * sk[j];
+                        }
+                    }
+                    jdz += c * self.z[k];
                 }
+                let mut a_dot = g + g.transpose();
                 if let Method::Damped { max, threshold } = self.method {
                     if self.sigma_min < threshold {
                         // sigma^2 is the smallest eigenvalue of J W^-1 J^T: its rate is e^T A0' e.
@@ -353,41 +368,36 @@ impl Resolver {
                 }
                 let ay = a_dot * self.y;
                 for (a, &r) in self.rows.iter().enumerate() {
-                    let (mut jdz, mut jzd) = (0.0, 0.0);
-                    for k in 0..n {
-                        jdz += self.jdot[(r, k)] * self.z[k];
-                        jzd += self.jac[(r, k)] * self.zd[k];
-                    }
-                    rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdz - jzd - ay[a];
+                    rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdz[a] - jzd[a] - ay[a];
                 }
-                let y_dot = solve_block(&self.a, &rhs, m, false).expect("factorised in velocity()");
+                let y_dot = self.factor.solve(&rhs);
                 for k in 0..n {
-                    let mut s = 0.0;
-                    for (a, &r) in self.rows.iter().enumerate() {
-                        s += self.jdot[(r, k)] * self.y[a] + self.jac[(r, k)] * y_dot[a];
-                    }
+                    let s = self.sel_dot[k].dot(&self.y) + self.sel[k].dot(&y_dot);
                     qdd[k] = self.zd[k] + self.winv[k] * s;
                 }
             }
             Acceleration::Paper => {
                 for (a, &r) in self.rows.iter().enumerate() {
-                    let mut jzd = 0.0;
-                    for k in 0..n {
-                        jzd += self.jac[(r, k)] * self.zd[k];
-                    }
-                    rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdqd[r] - jzd;
+                    rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdqd[r] - jzd[a];
                 }
-                let w = solve_block(&self.a, &rhs, m, false).expect("factorised in velocity()");
+                let w = self.factor.solve(&rhs);
                 for k in 0..n {
-                    let mut s = 0.0;
-                    for (a, &r) in self.rows.iter().enumerate() {
-                        s += self.jac[(r, k)] * w[a];
-                    }
-                    qdd[k] = self.zd[k] + self.winv[k] * s;
+                    qdd[k] = self.zd[k] + self.winv[k] * self.sel[k].dot(&w);
                 }
             }
         }
     }
+}
+
+/// Column `k` of `jac` over the task `rows` (entry a holds row `rows[a]`), zero past them.
+#[inline(always)]
+fn select(rows: &[usize], jac: &Matrix6xX<f64>, k: usize) -> Vector6<f64> {
+    let col = jac.fixed_view::<6, 1>(0, k);
+    let mut c = Vector6::zeros();
+    for (a, &r) in rows.iter().enumerate() {
+        c[a] = col[r];
+    }
+    c
 }
 
 /// The smallest eigenvalue of `J W^-1 J^T` (the leading `m x m` block of `a0`, zero outside it)
@@ -431,68 +441,41 @@ fn smallest_eigen(a0: &Matrix6<f64>, m: usize, exact: bool, start: &Vector6<f64>
     }
 }
 
-/// Solves `a x = b` on the leading `m x m` block of `a` by a fixed-size Cholesky factorisation
-/// (monomorphised per m, so small task spaces cost what they should). With `check`, a pivot
-/// below 1e-14 of the largest diagonal entry counts as singular.
-fn solve_block(a: &Matrix6<f64>, b: &Vector6<f64>, m: usize, check: bool) -> Option<Vector6<f64>> {
-    fn go<const M: usize>(a: &Matrix6<f64>, b: &Vector6<f64>, check: bool) -> Option<Vector6<f64>> {
-        let block: SMatrix<f64, M, M> = a.fixed_view::<M, M>(0, 0).into_owned();
-        let chol = Cholesky::new(block)?;
-        if check {
-            let scale = (0..M).fold(0.0f64, |s, k| s.max(block[(k, k)].abs())).max(1e-300);
-            let l = chol.l_dirty();
-            if (0..M).any(|k| l[(k, k)] * l[(k, k)] <= 1e-14 * scale) {
-                return None;
-            }
-        }
-        let x = chol.solve(&b.fixed_rows::<M>(0).into_owned());
-        let mut out = Vector6::zeros();
-        out.fixed_rows_mut::<M>(0).copy_from(&x);
-        Some(out)
+/// Whether every eigenvalue of the leading `m x m` block of the symmetric `a` exceeds `level`:
+/// `a - level I` has a Cholesky factorisation.
+fn exceeds(a: &Matrix6<f64>, m: usize, level: f64) -> bool {
+    let mut shifted = *a;
+    for k in 0..m {
+        shifted[(k, k)] -= level;
     }
-    match m {
-        1 => go::<1>(a, b, check),
-        2 => go::<2>(a, b, check),
-        3 => go::<3>(a, b, check),
-        4 => go::<4>(a, b, check),
-        5 => go::<5>(a, b, check),
-        _ => go::<6>(a, b, check),
-    }
+    Factor::new(&shifted, m, 0.0).is_some()
 }
 
 /// The smallest eigenvalue of the leading `m x m` block of the symmetric positive semi-definite
 /// `a` and its vector, by four steps of inverse iteration from `start` and the Rayleigh
 /// quotient (which never falls below the true value and converges quadratically in the vector).
 fn inverse_iteration(a: &Matrix6<f64>, m: usize, start: &Vector6<f64>) -> (f64, Vector6<f64>) {
-    fn go<const M: usize>(a: &Matrix6<f64>, start: &Vector6<f64>) -> (f64, Vector6<f64>) {
-        let block: SMatrix<f64, M, M> = a.fixed_view::<M, M>(0, 0).into_owned();
-        let shift = 1e-13 * block.trace().abs().max(1e-300);
-        let Some(chol) = Cholesky::new(block + SMatrix::<f64, M, M>::identity() * shift) else {
+    let mut shifted = *a;
+    let trace: f64 = (0..m).map(|k| a[(k, k)]).sum();
+    let shift = 1e-13 * trace.abs().max(1e-300);
+    for k in 0..m {
+        shifted[(k, k)] += shift;
+    }
+    let Some(factor) = Factor::new(&shifted, m, 0.0) else {
+        return (0.0, *start);
+    };
+    let mut x = Vector6::from_fn(|i, _| if i < m { start[i] } else { 0.0 });
+    if x.norm().is_nan() || x.norm() <= 0.5 {
+        x = Vector6::from_fn(|i, _| if i < m { 1.0 / (m as f64).sqrt() } else { 0.0 });
+    }
+    for _ in 0..4 {
+        x = factor.solve(&x);
+        let n = x.norm();
+        if !(n.is_finite() && n > 0.0) {
             return (0.0, *start);
-        };
-        let mut x: SMatrix<f64, M, 1> = start.fixed_rows::<M>(0).into_owned();
-        if x.norm().is_nan() || x.norm() <= 0.5 {
-            x = SMatrix::<f64, M, 1>::repeat(1.0 / (M as f64).sqrt());
         }
-        for _ in 0..4 {
-            x = chol.solve(&x);
-            let n = x.norm();
-            if !(n.is_finite() && n > 0.0) {
-                return (0.0, *start);
-            }
-            x /= n;
-        }
-        let value = (x.transpose() * block * x)[(0, 0)];
-        let mut out = Vector6::zeros();
-        out.fixed_rows_mut::<M>(0).copy_from(&x);
-        (value, out)
+        x /= n;
     }
-    match m {
-        1 => go::<1>(a, start),
-        2 => go::<2>(a, start),
-        3 => go::<3>(a, start),
-        4 => go::<4>(a, start),
-        5 => go::<5>(a, start),
-        _ => go::<6>(a, start),
-    }
+    // Outside the leading block a is zero and x too, so the whole product is the block's.
+    (x.dot(&(a * x)), x)
 }
