@@ -9,7 +9,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 /// The lower Cholesky factor `L` (`A = L L^T`) of the leading m x m block of a symmetric
-/// matrix, in the leading block of a 6 x 6 matrix (zero elsewhere).
+/// matrix, in the leading block of a 6 x 6 matrix (only its lower triangle is used).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Factor {
     m: usize,
@@ -23,18 +23,24 @@ impl Factor {
     /// when the block is not positive definite, or, with `tolerance` > 0, when a pivot `L_kk^2`
     /// falls to `tolerance` times the largest diagonal entry or below (numerically singular).
     pub fn new(a: &Matrix6<f64>, m: usize, tolerance: f64) -> Option<Factor> {
-        let l = match m {
-            0 => Some(Matrix6::zeros()),
-            1 => factor::<1>(a, tolerance),
-            2 => factor::<2>(a, tolerance),
-            3 => factor::<3>(a, tolerance),
-            4 => factor::<4>(a, tolerance),
-            5 => factor::<5>(a, tolerance),
-            6 => factor::<6>(a, tolerance),
+        let mut f = Factor::identity(m);
+        f.refactor(a, m, tolerance).then_some(f)
+    }
+
+    /// [`Factor::new`] in place (no 6 x 6 copies on the per-sample path): false, and the
+    /// factor unusable, when the block is not positive definite (or singular to `tolerance`).
+    pub fn refactor(&mut self, a: &Matrix6<f64>, m: usize, tolerance: f64) -> bool {
+        self.m = m;
+        match m {
+            0 => true,
+            1 => factor::<1>(a, tolerance, self),
+            2 => factor::<2>(a, tolerance, self),
+            3 => factor::<3>(a, tolerance, self),
+            4 => factor::<4>(a, tolerance, self),
+            5 => factor::<5>(a, tolerance, self),
+            6 => factor::<6>(a, tolerance, self),
             _ => panic!("at most 6 task rows, got {m}"),
-        }?;
-        let inv_diag = Vector6::from_fn(|k, _| if k < m { 1.0 / l[(k, k)] } else { 0.0 });
-        Some(Factor { m, l, inv_diag })
+        }
     }
 
     /// A placeholder for a system of `m` rows not factorised yet (the identity).
@@ -61,25 +67,26 @@ impl Factor {
 }
 
 #[inline(always)]
-fn factor<const M: usize>(a: &Matrix6<f64>, tolerance: f64) -> Option<Matrix6<f64>> {
+fn factor<const M: usize>(a: &Matrix6<f64>, tolerance: f64, f: &mut Factor) -> bool {
     let mut scale: f64 = 0.0;
     for k in 0..M {
         scale = scale.max(a[(k, k)].abs());
     }
-    let floor = tolerance * scale.max(1e-300);
-    let mut l = Matrix6::zeros();
+    let floor = (tolerance * scale.max(1e-300)).max(0.0);
+    let l = &mut f.l;
     for j in 0..M {
         let mut d = a[(j, j)];
         for k in 0..j {
             d -= l[(j, k)] * l[(j, k)];
         }
         // Not positive (or NaN), or numerically zero: not factorisable.
-        if d.is_nan() || d <= floor.max(0.0) {
-            return None;
+        if d.is_nan() || d <= floor {
+            return false;
         }
         let pivot = d.sqrt();
         l[(j, j)] = pivot;
         let inv = 1.0 / pivot;
+        f.inv_diag[j] = inv;
         for i in j + 1..M {
             let mut s = a[(i, j)];
             for k in 0..j {
@@ -88,7 +95,7 @@ fn factor<const M: usize>(a: &Matrix6<f64>, tolerance: f64) -> Option<Matrix6<f6
             l[(i, j)] = s * inv;
         }
     }
-    Some(l)
+    true
 }
 
 #[inline(always)]

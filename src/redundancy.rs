@@ -209,7 +209,8 @@ impl Resolver {
         }
         // A = J W^-1 J^T over the selected rows, as a sum over the joints of w_k c_k c_k^T (c_k
         // column k over the rows; zero outside the leading m x m block), and J z alike.
-        let mut a = Matrix6::zeros();
+        let a = &mut self.a;
+        a.fill(0.0);
         let mut jz = Vector6::zeros();
         for k in 0..n {
             let c = select(&self.rows, &self.jac, k);
@@ -227,7 +228,6 @@ impl Resolver {
                 a[(j, i)] = a[(i, j)];
             }
         }
-        self.a = a;
         let damped = matches!(self.method, Method::Damped { .. });
         // The damping needs the exact smallest singular value only below its threshold. Beyond
         // two rows a Cholesky factorisation of A - threshold^2 I first tells whether it is above
@@ -258,11 +258,10 @@ impl Resolver {
             self.a[(k, k)] += self.lambda2;
             u[k] = xi[r] + self.feedback * e[r] - jz[k];
         }
-        let Some(factor) = Factor::new(&self.a, m, 1e-14) else {
+        if !self.factor.refactor(&self.a, m, 1e-14) {
             return Err(Failure::Singular { sigma: self.sigma_min });
-        };
-        self.factor = factor;
-        let y = factor.solve(&u);
+        }
+        let y = self.factor.solve(&u);
         self.y = y;
         for k in 0..n {
             qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
