@@ -1,6 +1,7 @@
 //! Criterion benches of the whole job and of one solver step: the paper's task at 1 kHz output
-//! (20,001 samples: read the task and robot, solve, Kane torques, format the CSV), and one output
-//! sample of `solve` per robot.
+//! (20,001 samples) as the `solve` command runs it (read the task and robot, solve, Kane torques,
+//! the CSV written alongside, summary and plots), its parts (parse + solve + CSV in memory; the
+//! solve alone), and one output sample of `solve` per robot.
 
 use std::path::PathBuf;
 
@@ -36,6 +37,19 @@ fn whole_solve(c: &mut Criterion) {
             let task = evasolve::task::load(&path).expect("task");
             let sol = evasolve::solve::solve(&task).expect("solve");
             black_box(evasolve::report::trajectory_csv(&task, &sol).len())
+        })
+    });
+    // The `solve` command's whole job as main runs it: read, solve with the trajectory streamed
+    // to disk on a second thread, summary, the six plots.
+    let out = std::env::temp_dir().join("evasolve-bench").join("out");
+    g.bench_function("spartan_circle_1khz_command", |b| {
+        b.iter(|| {
+            black_box(
+                evasolve::run::solve(&path, Some(&out), None, false)
+                    .expect("run")
+                    .solution
+                    .len(),
+            )
         })
     });
     g.bench_function("spartan_circle_1khz_solve_only", |b| {
