@@ -44,6 +44,9 @@ enum Command {
         /// Override the task's acceleration: consistent or paper.
         #[arg(long, value_name = "MODE")]
         acceleration: Option<String>,
+        /// Override the task's rate (output samples per second).
+        #[arg(long, value_name = "HZ")]
+        rate: Option<f64>,
     },
     /// Solve a task, then replay it kinematically and under forward dynamics and compare.
     Verify {
@@ -55,6 +58,9 @@ enum Command {
         /// Override the task's acceleration: consistent or paper.
         #[arg(long, value_name = "MODE")]
         acceleration: Option<String>,
+        /// Override the task's rate (output samples per second).
+        #[arg(long, value_name = "HZ")]
+        rate: Option<f64>,
     },
     /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
     Bench {
@@ -111,8 +117,15 @@ fn run(cli: Cli) -> Result<(), Error> {
             strict,
             verify,
             acceleration,
+            rate,
         } => {
-            let outcome = evasolve::run::solve(&task, output.as_deref(), acceleration.as_deref(), verify)?;
+            let options = evasolve::run::Options {
+                output,
+                acceleration,
+                rate,
+                verify,
+            };
+            let outcome = evasolve::run::solve(&task, &options)?;
             print!("{}", outcome.text);
             let broken = outcome.violations();
             if let Some(failed) = outcome.failed_checks() {
@@ -126,8 +139,15 @@ fn run(cli: Cli) -> Result<(), Error> {
             task,
             output,
             acceleration,
+            rate,
         } => {
-            let outcome = evasolve::run::solve(&task, output.as_deref(), acceleration.as_deref(), true)?;
+            let options = evasolve::run::Options {
+                output,
+                acceleration,
+                rate,
+                verify: true,
+            };
+            let outcome = evasolve::run::solve(&task, &options)?;
             print!("{}", outcome.text);
             if let Some(failed) = outcome.failed_checks() {
                 return Err(Error::Check(failed));

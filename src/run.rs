@@ -40,11 +40,34 @@ impl Outcome {
     }
 }
 
-/// Solves the task file at `path` into `dir` (default `results/<task name>`), with an optional
-/// acceleration override, and verifies when asked.
-pub fn solve(path: &Path, dir: Option<&Path>, acceleration: Option<&str>, verify: bool) -> Result<Outcome> {
-    let mut task = task::load(path)?;
-    match acceleration {
+/// What the command line may change of a task, and what to do besides solving.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// Output folder; default `results/<task name>`.
+    pub output: Option<PathBuf>,
+    /// Acceleration mode in place of the task's: `consistent` or `paper`.
+    pub acceleration: Option<String>,
+    /// Output samples per second in place of the task's `rate`.
+    pub rate: Option<f64>,
+    /// Verify the solution (kinematic and dynamic replay, torques by a second algorithm).
+    pub verify: bool,
+}
+
+/// Solves the task file at `path` with `options`, writes every output file and says what
+/// happened.
+pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
+    if let Some(rate) = options.rate {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(Error::input(
+                "",
+                "--rate",
+                format!("rate must be a positive number, not {rate}"),
+            ));
+        }
+    }
+    let overrides = task::Overrides { rate: options.rate };
+    let mut task = task::load_with(path, &overrides)?;
+    match options.acceleration.as_deref() {
         None => {}
         Some("consistent") => task.acceleration = Acceleration::Consistent,
         Some("paper") => task.acceleration = Acceleration::Paper,
@@ -56,6 +79,8 @@ pub fn solve(path: &Path, dir: Option<&Path>, acceleration: Option<&str>, verify
             ))
         }
     }
+    let verify = options.verify;
+    let dir = options.output.as_deref();
     let dir = dir
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("results").join(&task.name));

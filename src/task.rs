@@ -251,8 +251,21 @@ fn line_of(text: &str, key: &str, from: usize) -> Option<usize> {
         })
 }
 
+/// What may replace a task file's own values (the command line's `--rate`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// Output samples per second in place of `rate`.
+    pub rate: Option<f64>,
+}
+
 /// Reads and checks the task file at `path`.
 pub fn load(path: &FsPath) -> Result<Task> {
+    load_with(path, &Overrides::default())
+}
+
+/// [`load`] with some of the file's values replaced; the replaced values are checked as the
+/// file's would be (and what depends on them, such as the default `substeps`, follows).
+pub fn load_with(path: &FsPath, overrides: &Overrides) -> Result<Task> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| {
         let why = match e.kind() {
@@ -266,11 +279,16 @@ pub fn load(path: &FsPath) -> Result<Task> {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "task".into());
-    parse(&text, &file, &dir, &stem)
+    parse_with(&text, &file, &dir, &stem, overrides)
 }
 
 /// Parses task text; `file` names it in messages, `dir` resolves relative paths.
 pub fn parse(text: &str, file: &str, dir: &FsPath, stem: &str) -> Result<Task> {
+    parse_with(text, file, dir, stem, &Overrides::default())
+}
+
+/// [`parse`] with some of the file's values replaced.
+pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &Overrides) -> Result<Task> {
     let raw: TaskFile = serde_yaml::from_str(text).map_err(|e| {
         let place = e
             .location()
@@ -317,7 +335,7 @@ pub fn parse(text: &str, file: &str, dir: &FsPath, stem: &str) -> Result<Task> {
     if duration <= 0.0 {
         return Err(bad("duration", format!("duration must be positive, not {duration}")));
     }
-    let rate = raw.rate.0;
+    let rate = overrides.rate.unwrap_or(raw.rate.0);
     if rate <= 0.0 {
         return Err(bad("rate", format!("rate must be positive, not {rate}")));
     }

@@ -152,3 +152,43 @@ fn a_second_run_replaces_the_first_and_leaves_nothing_aside() {
         .collect();
     assert!(hidden.is_empty(), "left behind: {hidden:?}");
 }
+
+#[test]
+fn rate_on_the_command_line_replaces_the_task_rate() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(["solve", "tasks/spartan_circle.yaml", "--rate", "1000", "-o"])
+        .arg(&out)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let written = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    // The same as the task file written at 1 kHz, byte for byte.
+    let task = evasolve::task::load(&paper_task_at(tmp.path(), 1000)).unwrap();
+    assert_eq!(task.substeps, 1);
+    assert!(written == trajectory_csv(&task, &solve(&task).unwrap()));
+
+    // Numbers that are not a rate get evasolve's one-line error; what is not a number at all
+    // gets the argument parser's (with its hint to try --help).
+    for (bad, one_line) in [("0", true), ("-5", true), ("nan", true), ("inf", true), ("fast", false)] {
+        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+            .args(["solve", "tasks/spartan_circle.yaml", "-o"])
+            .arg(tmp.path().join("bad"))
+            .arg(format!("--rate={bad}"))
+            .current_dir(root())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "--rate {bad}: {stderr}");
+        if one_line {
+            assert_eq!(stderr.lines().count(), 1, "--rate {bad}: {stderr}");
+        }
+        assert!(
+            stderr.starts_with("error: ") && stderr.contains("rate"),
+            "--rate {bad}: {stderr}"
+        );
+        assert!(!tmp.path().join("bad").exists(), "--rate {bad}");
+    }
+}
