@@ -217,6 +217,9 @@ pub struct TrajectoryWriter {
     width: usize,
     block: Vec<f64>,
     sender: Option<std::sync::mpsc::SyncSender<Vec<f64>>>,
+    /// Blocks the thread has written, sent back to be filled again: after the first few, no
+    /// block is allocated.
+    recycled: std::sync::mpsc::Receiver<Vec<f64>>,
     thread: Option<std::thread::JoinHandle<crate::Result<crate::output::AtomicFile>>>,
 }
 
@@ -230,12 +233,18 @@ impl TrajectoryWriter {
         file.write(csv_header(task).as_bytes())?;
         let width = row_width(task.model.nv());
         let (sender, receiver) = std::sync::mpsc::sync_channel::<Vec<f64>>(16);
+        // Bounded (so preallocated) and never full: at most 16 queued blocks, one being written
+        // and one being filled exist before one comes back.
+        let (give_back, recycled) = std::sync::mpsc::sync_channel::<Vec<f64>>(32);
         let thread = std::thread::spawn(move || {
             let mut text = String::new();
-            for block in receiver {
+            for mut block in receiver {
                 text.clear();
                 format_rows(&block, width, &mut text);
                 file.write(text.as_bytes())?;
+                block.clear();
+                // The writer may be gone already (finished or dropped): the block is then freed.
+                let _ = give_back.send(block);
             }
             Ok(file)
         });
@@ -243,6 +252,7 @@ impl TrajectoryWriter {
             width,
             block: Vec::with_capacity(BLOCK_ROWS * width),
             sender: Some(sender),
+            recycled,
             thread: Some(thread),
         })
     }
@@ -258,7 +268,11 @@ impl TrajectoryWriter {
     }
 
     fn send(&mut self) {
-        let block = std::mem::replace(&mut self.block, Vec::with_capacity(BLOCK_ROWS * self.width));
+        let empty = self
+            .recycled
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(BLOCK_ROWS * self.width));
+        let block = std::mem::replace(&mut self.block, empty);
         if let Some(sender) = &self.sender {
             // A closed channel means the thread stopped on a write error, which finish() reports.
             let _ = sender.send(block);

@@ -88,3 +88,34 @@ fn a_solver_sample_allocates_nothing() {
         assert!(tau.iter().all(|x| x.is_finite()));
     }
 }
+
+/// A whole solve with its trajectory streamed to the writing thread allocates a fixed number of
+/// times on the solving thread, however long the run: the solution's arrays once, and at most
+/// the few blocks in flight to the writer, which come back to be refilled.
+#[test]
+fn a_streamed_solve_allocates_a_fixed_amount_whatever_its_length() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root.join("tasks/spartan_circle.yaml")).unwrap();
+    let text = text.replace("../robots", &root.join("robots").display().to_string());
+    let mut counts = Vec::new();
+    for rate in [100, 5000] {
+        let path = tmp.path().join(format!("circle_{rate}.yaml"));
+        std::fs::write(&path, text.replace("rate: 100 ", &format!("rate: {rate} "))).unwrap();
+        let task = evasolve::task::load(&path).unwrap();
+        let out = tmp.path().join(format!("out_{rate}/trajectory.csv"));
+        let mut writer = evasolve::report::TrajectoryWriter::start(&out, &task).unwrap();
+        let before = allocations();
+        let sol = evasolve::solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows)).unwrap();
+        counts.push(allocations() - before);
+        assert_eq!(sol.len(), 20 * rate + 1);
+        writer.finish().unwrap().commit().unwrap();
+        let lines = std::fs::read_to_string(&out).unwrap().lines().count();
+        assert_eq!(lines, 20 * rate + 2);
+    }
+    // 100,001 samples are 196 blocks of 512 rows: one allocation per block would show here.
+    assert!(
+        counts[1] <= counts[0] + 20,
+        "allocations at 100 Hz and 5 kHz: {counts:?}"
+    );
+}
