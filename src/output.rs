@@ -1,11 +1,44 @@
 //! Writing result files atomically: each file goes to a temporary name in the same folder and
-//! is renamed when complete, so a failed run never leaves a half-written file and the previous
-//! results stay intact.
+//! is renamed when the whole run has succeeded ([`Batch::commit`]), so a failed run never leaves a
+//! half-written file and the previous results stay intact. An interrupted run (Ctrl-C, SIGTERM)
+//! removes its temporary files too, once [`remove_temporaries_on_interrupt`] is installed.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use crate::error::{Error, Result};
+
+/// Temporary files not yet committed or removed, with the folders their creation made: what an
+/// interrupt handler must take away.
+static PENDING: Mutex<Vec<(PathBuf, Vec<PathBuf>)>> = Mutex::new(Vec::new());
+
+fn pending() -> std::sync::MutexGuard<'static, Vec<(PathBuf, Vec<PathBuf>)>> {
+    PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Removes `tmp`, then the `dirs` (innermost first) as long as they are empty.
+fn remove_with_dirs(tmp: &Path, dirs: &[PathBuf]) {
+    let _ = std::fs::remove_file(tmp);
+    for dir in dirs {
+        if std::fs::remove_dir(dir).is_err() {
+            break;
+        }
+    }
+}
+
+/// Installs a handler for Ctrl-C and SIGTERM that removes every temporary result file of this
+/// process (and the folders creating them made) and exits with code 130. For the command line;
+/// a library user with a handler of its own can ignore it.
+pub fn remove_temporaries_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        for (tmp, dirs) in pending().drain(..) {
+            remove_with_dirs(&tmp, &dirs);
+        }
+        eprintln!("error: interrupted; no result written");
+        std::process::exit(130);
+    });
+}
 
 /// A file being written under a temporary name beside its final one. [`AtomicFile::commit`]
 /// renames it into place; dropped uncommitted (an error, a failed solve) it is removed, and so are
@@ -20,6 +53,35 @@ pub struct AtomicFile {
     created_dirs: Vec<PathBuf>,
 }
 
+/// Creates the folder `dir` and whichever of its ancestors are missing, one at a time, and
+/// returns those this call created, innermost first. Going component by component (rather than
+/// judging from the path's text) keeps `a/../b` from being mistaken for a folder we made.
+fn create_dirs(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut created = Vec::new();
+    let mut at = PathBuf::new();
+    for part in dir.components() {
+        at.push(part);
+        match std::fs::create_dir(&at) {
+            Ok(()) => created.push(at.clone()),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            // Roots, prefixes and `..` of an existing path cannot be created and need not be.
+            Err(_) if at.is_dir() => {}
+            Err(e) => {
+                created.reverse();
+                remove_with_dirs(Path::new(""), &created);
+                return Err(e);
+            }
+        }
+    }
+    if !dir.is_dir() {
+        created.reverse();
+        remove_with_dirs(Path::new(""), &created);
+        return Err(std::io::Error::other("something that is not a folder is in the way"));
+    }
+    created.reverse();
+    Ok(created)
+}
+
 impl AtomicFile {
     /// Creates the temporary file for `path` (and its folder if missing).
     pub fn create(path: &Path) -> Result<AtomicFile> {
@@ -27,12 +89,7 @@ impl AtomicFile {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let created_dirs: Vec<PathBuf> = dir
-            .ancestors()
-            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
-            .map(Path::to_path_buf)
-            .collect();
-        std::fs::create_dir_all(&dir)
+        let created_dirs = create_dirs(&dir)
             .map_err(|e| Error::input(dir.display().to_string(), "", format!("cannot create the folder ({e})")))?;
         let name = path
             .file_name()
@@ -46,6 +103,7 @@ impl AtomicFile {
             committed: false,
             created_dirs,
         };
+        pending().push((out.tmp.clone(), out.created_dirs.clone()));
         out.file = Some(std::fs::File::create(&out.tmp).map_err(|e| out.error(e))?);
         Ok(out)
     }
@@ -69,7 +127,12 @@ impl AtomicFile {
         // (its `auto_da_alloc` safeguard), about 5 ms for an 11 MB trajectory, more than the
         // rest of the commit. Readers still never see a partial file; for the instant between the
         // two renames they see none.
-        let aside = self.tmp.with_extension("old");
+        let name = self
+            .tmp
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let aside = self.tmp.with_file_name(name.replacen(".tmp", ".old", 1));
         let moved_aside = std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.is_file())
             && std::fs::rename(&self.path, &aside).is_ok();
         if let Err(e) = std::fs::rename(&self.tmp, &self.path) {
@@ -98,21 +161,73 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         drop(self.file.take());
         if !self.committed {
-            let _ = std::fs::remove_file(&self.tmp);
-            for dir in &self.created_dirs {
-                if std::fs::remove_dir(dir).is_err() {
-                    break;
-                }
+            remove_with_dirs(&self.tmp, &self.created_dirs);
+        }
+        pending().retain(|(tmp, _)| *tmp != self.tmp);
+    }
+}
+
+/// Writes `contents` under a temporary name for `path`, to be committed later with the others
+/// of the run ([`Batch`]).
+pub fn prepare(path: &Path, contents: &[u8]) -> Result<AtomicFile> {
+    let mut f = AtomicFile::create(path)?;
+    f.write(contents)?;
+    Ok(f)
+}
+
+/// The files of one run, prepared under temporary names and put in place together by
+/// [`Batch::commit`]. Dropped uncommitted, or when a rename fails, the files not yet in place
+/// are removed, and then the folders made for them (a folder made for several, the plots, is
+/// empty only once all of them are gone).
+#[derive(Debug, Default)]
+pub struct Batch(Vec<AtomicFile>);
+
+impl Batch {
+    /// Adds a prepared file.
+    pub fn push(&mut self, file: AtomicFile) {
+        self.0.push(file);
+    }
+
+    /// Adds prepared files.
+    pub fn extend(&mut self, files: impl IntoIterator<Item = AtomicFile>) {
+        self.0.extend(files);
+    }
+
+    /// Renames every file into place, in the order they were added.
+    pub fn commit(mut self) -> Result<()> {
+        let files = std::mem::take(&mut self.0);
+        let mut files = files.into_iter();
+        while let Some(f) = files.next() {
+            if let Err(e) = f.commit() {
+                self.0 = files.collect();
+                return Err(e);
             }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Batch {
+    fn drop(&mut self) {
+        // Every temporary file first, then the folders they made (several files may share one).
+        let mut dirs: Vec<PathBuf> = self
+            .0
+            .iter_mut()
+            .flat_map(|f| std::mem::take(&mut f.created_dirs))
+            .collect();
+        self.0.clear();
+        // Deepest first, so a folder is empty when its turn comes.
+        dirs.sort_by_key(|d| std::cmp::Reverse(d.components().count()));
+        dirs.dedup();
+        for d in dirs {
+            let _ = std::fs::remove_dir(d);
         }
     }
 }
 
 /// Writes `contents` to `path` through a temporary file in the same folder, then renames it.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let mut f = AtomicFile::create(path)?;
-    f.write(contents)?;
-    f.commit()
+    prepare(path, contents)?.commit()
 }
 
 /// Appends `v` to a CSV line in the shortest text that reads back to the same number (Schubfach,

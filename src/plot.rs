@@ -23,6 +23,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
+use crate::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::{Task, ROW_NAMES};
 use crate::tree::Model;
@@ -81,41 +82,51 @@ const REPLAYED: RGBColor = RGBColor(205, 85, 0);
 const START: RGBColor = RGBColor(30, 140, 60);
 const END_EFFECTOR: RGBColor = RGBColor(200, 30, 30);
 
-/// Writes `angles.svg`, `velocities.svg`, `accelerations.svg`, `torques.svg`, `path.svg` and
-/// `posture.svg` for a solved task into `dir`.
+/// Draws `angles.svg`, `velocities.svg`, `accelerations.svg`, `torques.svg`, `path.svg` and
+/// `posture.svg` for a solved task into `dir`, each under a temporary name, to be committed with
+/// the run's other files ([`crate::output::Batch`]).
 ///
 /// The six plots are drawn on two threads, three each.
-pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<()> {
-    let time_plots = |quantities: &[Quantity]| -> Result<()> {
+pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
+    let time_plots = |quantities: &[Quantity], files: &mut Vec<AtomicFile>| -> Result<()> {
         for &q in quantities {
             let path = dir.join(q.file());
-            render(&path, time_plot_size(&task.model), |root| {
+            files.push(render(&path, time_plot_size(&task.model), |root| {
                 let title = format!("{} — {}", q.title(), task.name);
                 time_plot(root, &title, task, sol, q, q.solved(sol), None)
-            })?;
+            })?);
         }
         Ok(())
     };
     std::thread::scope(|scope| {
-        let other = scope.spawn(|| {
-            time_plots(&[Quantity::Position, Quantity::Velocity])?;
-            render(&dir.join("path.svg"), (WIDTH, HEIGHT), |root| {
+        let other = scope.spawn(|| -> Result<Vec<AtomicFile>> {
+            let mut files = Vec::new();
+            time_plots(&[Quantity::Position, Quantity::Velocity], &mut files)?;
+            files.push(render(&dir.join("path.svg"), (WIDTH, HEIGHT), |root| {
                 path_plot(root, task, sol)
-            })
+            })?);
+            Ok(files)
         });
-        let here = time_plots(&[Quantity::Acceleration, Quantity::Effort]).and_then(|()| {
-            render(&dir.join("posture.svg"), (WIDTH, HEIGHT), |root| {
+        let here = (|| -> Result<Vec<AtomicFile>> {
+            let mut files = Vec::new();
+            time_plots(&[Quantity::Acceleration, Quantity::Effort], &mut files)?;
+            files.push(render(&dir.join("posture.svg"), (WIDTH, HEIGHT), |root| {
                 posture_plot(root, task, sol)
-            })
-        });
+            })?);
+            Ok(files)
+        })();
         let other = other.join().expect("plotting does not panic");
-        here.and(other)
+        let (mut first, second) = (other?, here?);
+        first.extend(second);
+        Ok(first)
     })
 }
 
-/// Writes `replay_angles.svg`, `replay_velocities.svg`, `replay_accelerations.svg`,
-/// `replay_torques.svg` and `replay_path.svg` for a verified task into `dir`.
-pub fn verify_plots(dir: &Path, task: &Task, sol: &Solution, replay: &Replay) -> Result<()> {
+/// Draws `replay_angles.svg`, `replay_velocities.svg`, `replay_accelerations.svg`,
+/// `replay_torques.svg` and `replay_path.svg` for a verified task into `dir`, each under a
+/// temporary name (as [`solve_plots`]).
+pub fn verify_plots(dir: &Path, task: &Task, sol: &Solution, replay: &Replay) -> Result<Vec<AtomicFile>> {
+    let mut files = Vec::new();
     for q in Quantity::ALL {
         let path = dir.join(format!("replay_{}", q.file()));
         let other = match q {
@@ -133,21 +144,24 @@ pub fn verify_plots(dir: &Path, task: &Task, sol: &Solution, replay: &Replay) ->
                 "dynamic replay"
             },
         };
-        render(&path, time_plot_size(&task.model), |root| {
+        files.push(render(&path, time_plot_size(&task.model), |root| {
             let title = if q == Quantity::Effort {
                 format!("Joint torques: Kane vs mass matrix — {}", task.name)
             } else {
                 format!("{}: solved vs dynamic replay — {}", q.title(), task.name)
             };
             time_plot(root, &title, task, sol, q, q.solved(sol), Some(&compare))
-        })?;
+        })?);
     }
     let path = dir.join("replay_path.svg");
-    render(&path, (WIDTH, HEIGHT), |root| replay_path_plot(root, task, sol, replay))
+    files.push(render(&path, (WIDTH, HEIGHT), |root| {
+        replay_path_plot(root, task, sol, replay)
+    })?);
+    Ok(files)
 }
 
-/// Renders one SVG in memory with `draw` and writes it atomically to `path`.
-fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawResult) -> Result<()> {
+/// Renders one SVG in memory with `draw` and writes it under a temporary name for `path`.
+fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawResult) -> Result<AtomicFile> {
     let fail = |msg: String| Error::input(path.display().to_string(), "", msg);
     let (w, h) = size;
     let (sw, sh) = (w * S as u32, h * S as u32);
@@ -168,7 +182,7 @@ fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawRes
     if svg.contains("NaN") {
         return Err(fail("the plot would hold a value that is not a number".into()));
     }
-    crate::output::write_atomic(path, svg.as_bytes())
+    crate::output::prepare(path, svg.as_bytes())
 }
 
 /// Backend pixels for `v` displayed pixels.

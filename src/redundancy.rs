@@ -259,6 +259,8 @@ impl Resolver {
             u[k] = xi[r] + self.feedback * e[r] - jz[k];
         }
         if !self.factor.refactor(&self.a, m, 1e-14) {
+            // No velocity, so no acceleration may follow on this evaluation.
+            self.all_placed = false;
             return Err(Failure::Singular { sigma: self.sigma_min });
         }
         let y = self.factor.solve(&u);
@@ -411,15 +413,22 @@ fn smallest_eigen(a0: &Matrix6<f64>, m: usize, exact: bool, start: &Vector6<f64>
     match m {
         1 => (a0[(0, 0)], Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)),
         2 => {
-            // Closed form; the entries are squared lengths, far from overflow, so plain square
-            // roots do what `hypot` would at a fraction of its cost.
+            // Closed form. The entries are squared lengths (over the weights), nearly always far
+            // from overflow: plain square roots then, `hypot` only for extreme weights.
             let (p, r, d) = (a0[(0, 0)], a0[(0, 1)], a0[(1, 1)]);
             let half = 0.5 * (p - d);
-            let root = (half * half + r * r).sqrt();
+            let hypot = |x: f64, y: f64| {
+                if x.abs().max(y.abs()) < 1e150 {
+                    (x * x + y * y).sqrt()
+                } else {
+                    x.hypot(y)
+                }
+            };
+            let root = hypot(half, r);
             let value = 0.5 * (p + d) - root;
             // Eigenvector of the smaller eigenvalue, from the better-conditioned row.
             let (x, y) = if half >= 0.0 { (r, value - p) } else { (value - d, r) };
-            let norm = (x * x + y * y).sqrt();
+            let norm = hypot(x, y);
             let (x, y) = if norm > 0.0 && norm.is_finite() {
                 (x / norm, y / norm)
             } else {

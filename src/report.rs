@@ -166,12 +166,14 @@ pub fn csv_header(task: &Task) -> String {
 
 /// The CSV lines of samples `rows`.
 pub fn csv_rows(sol: &Solution, rows: std::ops::Range<usize>) -> String {
-    let mut values = Vec::with_capacity(rows.len() * row_width(sol.nv));
+    let width = row_width(sol.nv);
+    let mut s = String::with_capacity(rows.len() * width * 20);
+    let mut values = Vec::with_capacity(width);
     for k in rows {
+        values.clear();
         row_values(sol, k, &mut values);
+        format_rows(&values, width, &mut s);
     }
-    let mut s = String::new();
-    format_rows(&values, row_width(sol.nv), &mut s);
     s
 }
 
@@ -220,6 +222,8 @@ pub struct TrajectoryWriter {
     /// Blocks the thread has written, sent back to be filled again: after the first few, no
     /// block is allocated.
     recycled: std::sync::mpsc::Receiver<Vec<f64>>,
+    /// Set by the thread when a write failed: the solve can stop early.
+    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
     thread: Option<std::thread::JoinHandle<crate::Result<crate::output::AtomicFile>>>,
 }
 
@@ -236,12 +240,17 @@ impl TrajectoryWriter {
         // Bounded (so preallocated) and never full: at most 16 queued blocks, one being written
         // and one being filled exist before one comes back.
         let (give_back, recycled) = std::sync::mpsc::sync_channel::<Vec<f64>>(32);
+        let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = failed.clone();
         let thread = std::thread::spawn(move || {
             let mut text = String::new();
             for mut block in receiver {
                 text.clear();
                 format_rows(&block, width, &mut text);
-                file.write(text.as_bytes())?;
+                if let Err(e) = file.write(text.as_bytes()) {
+                    flag.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return Err(e);
+                }
                 block.clear();
                 // The writer may be gone already (finished or dropped): the block is then freed.
                 let _ = give_back.send(block);
@@ -253,18 +262,24 @@ impl TrajectoryWriter {
             block: Vec::with_capacity(BLOCK_ROWS * width),
             sender: Some(sender),
             recycled,
+            failed,
             thread: Some(thread),
         })
     }
 
-    /// Queues samples `rows` of `sol`.
-    pub fn push(&mut self, sol: &Solution, rows: std::ops::Range<usize>) {
+    /// Queues samples `rows` of `sol`; `Break` once a write has failed (there is no point
+    /// solving on: [`TrajectoryWriter::finish`] reports the error).
+    pub fn push(&mut self, sol: &Solution, rows: std::ops::Range<usize>) -> std::ops::ControlFlow<()> {
+        if self.failed.load(std::sync::atomic::Ordering::Relaxed) {
+            return std::ops::ControlFlow::Break(());
+        }
         for k in rows {
             row_values(sol, k, &mut self.block);
             if self.block.len() >= BLOCK_ROWS * self.width {
                 self.send();
             }
         }
+        std::ops::ControlFlow::Continue(())
     }
 
     fn send(&mut self) {
@@ -432,19 +447,4 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         sol.sigma_min_time
     );
     s
-}
-
-/// Puts `DIR/trajectory.csv` in place (written by a [`TrajectoryWriter`]), writes
-/// `DIR/summary.json` atomically and returns the joint summaries.
-pub fn write(
-    dir: &std::path::Path,
-    task: &Task,
-    sol: &Solution,
-    trajectory: crate::output::AtomicFile,
-) -> crate::Result<Vec<JointSummary>> {
-    let joints = summarise(task, sol);
-    let summary = serde_json::to_string_pretty(&summary_json(task, sol, &joints)).expect("JSON of plain values");
-    trajectory.commit()?;
-    crate::output::write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
-    Ok(joints)
 }

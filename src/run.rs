@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::output;
 use crate::report::{self, JointSummary};
 use crate::solve::{self, Solution};
 use crate::task::{self, Acceleration, Task};
@@ -85,27 +86,35 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
         .map(Path::to_path_buf)
         .unwrap_or_else(|| PathBuf::from("results").join(&task.name));
     // The trajectory is formatted and written under a temporary name while the solve runs; it
-    // is put in place only when the solve (and the verification, if asked) has succeeded.
+    // and every other file are put in place only when the whole run has succeeded. A failed
+    // write stops the solve; its error is the one to report.
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
-    let solution = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows))?;
+    let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
     let trajectory = writer.finish()?;
+    let solution = solved?;
     let replay = if verify {
         Some(verify::verify(&task, &solution)?)
     } else {
         None
     };
-    let joints = report::write(&dir, &task, &solution, trajectory)?;
-    crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?;
+    let joints = report::summarise(&task, &solution);
+    let summary =
+        serde_json::to_string_pretty(&report::summary_json(&task, &solution, &joints)).expect("JSON of plain values");
+    let mut files = output::Batch::default();
+    files.push(trajectory);
+    files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
+    files.extend(crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
     if let Some(r) = &replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
-        crate::output::write_atomic(&dir.join("verify.json"), json.as_bytes())?;
+        files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
         let csv = verify::replay_csv(&task, &solution, r);
-        crate::output::write_atomic(&dir.join("replay.csv"), csv.as_bytes())?;
-        crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?;
+        files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
+        files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
     }
+    files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
     Ok(Outcome {
         task,

@@ -100,7 +100,7 @@ fn failure_error(task: &Task, t: f64, f: Failure) -> Error {
 
 /// Solves `task` over its whole duration.
 pub fn solve(task: &Task) -> Result<Solution> {
-    solve_observed(task, &mut |_, _| {})
+    solve_observed(task, &mut |_, _| std::ops::ControlFlow::Continue(()))
 }
 
 /// Samples solved between two calls of the observer of [`solve_observed`].
@@ -108,8 +108,12 @@ const OBSERVED_BLOCK: usize = 256;
 
 /// [`solve`], handing `observe` every block of samples as soon as it is solved (the solution so
 /// far and the range of new samples), so that writing can run alongside; the blocks cover every
-/// sample once, in order, when the solve succeeds.
-pub fn solve_observed(task: &Task, observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>)) -> Result<Solution> {
+/// sample once, in order, when the solve succeeds. `observe` returning `Break` stops the solve
+/// with an error.
+pub fn solve_observed(
+    task: &Task,
+    observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>) -> std::ops::ControlFlow<()>,
+) -> Result<Solution> {
     let model = &task.model;
     let n = model.nv();
     let samples = sample_count(task);
@@ -200,8 +204,14 @@ pub fn solve_observed(task: &Task, observe: &mut dyn FnMut(&Solution, std::ops::
         sol.target.push(target.pos);
         sol.position_error.push(info.position_error);
         sol.orientation_error.push(info.orientation_error);
-        if (k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples {
-            observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1);
+        if ((k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples)
+            && observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1).is_break()
+        {
+            return Err(Error::input(
+                &task.file,
+                format!("t = {t:.4} s"),
+                "the solve was stopped",
+            ));
         }
         if k + 1 == samples {
             break;

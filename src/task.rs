@@ -336,14 +336,27 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
         return Err(bad("duration", format!("duration must be positive, not {duration}")));
     }
     let rate = overrides.rate.unwrap_or(raw.rate.0);
-    if rate <= 0.0 {
-        return Err(bad("rate", format!("rate must be positive, not {rate}")));
+    // A rate given on the command line is blamed there, not on the file's line.
+    let bad_rate = |msg: String| -> Error {
+        if overrides.rate.is_some() {
+            Error::input("", "--rate", msg)
+        } else {
+            bad("rate", msg)
+        }
+    };
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(bad_rate(format!("rate must be a positive number, not {rate}")));
+    }
+    if !(1.0 / rate).is_finite() {
+        return Err(bad_rate(format!(
+            "rate {rate:e} is too small: one sample period is not a number"
+        )));
     }
     if duration * rate > 5e7 {
-        return Err(bad(
-            "rate",
-            format!("{} samples is more than evasolve writes (50 million)", duration * rate),
-        ));
+        return Err(bad_rate(format!(
+            "{} samples is more than evasolve writes (50 million)",
+            duration * rate
+        )));
     }
     let n = model.nv();
     let mut q0 = vec![0.0; n];
@@ -471,11 +484,13 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     // 1e-9 over 1e10 s would integrate for ever); a large `substeps` that many per sample.
     let steps = (duration * rate + 1e-9).floor() * substeps as f64;
     if steps > 1e9 {
-        let key = if raw.substeps.is_some() { "substeps" } else { "rate" };
-        return Err(bad(
-            key,
-            format!("{steps:.3e} integration steps (duration x rate x substeps) is more than evasolve runs (1e9)"),
-        ));
+        let msg =
+            format!("{steps:.3e} integration steps (duration x rate x substeps) is more than evasolve runs (1e9)");
+        return Err(if raw.substeps.is_some() {
+            bad("substeps", msg)
+        } else {
+            bad_rate(msg)
+        });
     }
     let max_path_error = raw.max_path_error.map_or(1e-3, |q| q.0);
     if max_path_error <= 0.0 {

@@ -121,7 +121,7 @@ fn zero_rate() {
     let name = "task_zero_rate.yaml";
     let line = refused(name);
     at(&line, name, "line 5, key 'rate'");
-    assert!(line.contains("rate must be positive, not 0"), "{line}");
+    assert!(line.contains("rate must be a positive number, not 0"), "{line}");
 }
 
 #[test]

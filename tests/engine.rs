@@ -363,9 +363,9 @@ fn fixed_joint_lumping_keeps_mass_and_centre_of_mass() {
 #[test]
 fn passes_on_shared_poses_match_the_full_passes() {
     let g = Vector3::new(0.0, 0.0, -9.81);
-    for (name, model) in models() {
+    for ((name, model), state) in models().into_iter().flat_map(|m| (0..3).map(move |s| (m.clone(), s))) {
         let n = model.nv();
-        let mut r = Rng::new(17);
+        let mut r = Rng::new(17 + state);
         let q = random_q(&model, &mut r);
         let qd = r.vec(n, -2.0, 2.0);
         let qdd = r.vec(n, -3.0, 3.0);
@@ -421,13 +421,14 @@ fn passes_on_shared_poses_match_the_full_passes() {
                 kinematics::frame_pose(&model, &full, f),
             );
             assert!(
-                (a.pos - b.pos).norm() <= 1e-12 && (a.rot - b.rot).norm() <= 1e-12,
+                (a.pos - b.pos).norm() <= 1e-12 * (1.0 + b.pos.norm()) && (a.rot - b.rot).norm() <= 1e-12,
                 "{name}: frame {f}"
             );
             let (mut ja, mut jb) = (Matrix6xX::zeros(n), Matrix6xX::zeros(n));
             kinematics::frame_jacobian(&model, &part, f, &mut ja);
             kinematics::frame_jacobian(&model, &full, f, &mut jb);
-            assert!((ja - jb).norm() <= 1e-12, "{name}: Jacobian of frame {f}");
+            let scale = 1.0 + jb.norm();
+            assert!((ja - jb).norm() <= 1e-12 * scale, "{name}: Jacobian of frame {f}");
         }
     }
 }

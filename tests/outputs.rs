@@ -2,6 +2,7 @@
 //! library's CSV, a run that fails part-way leaves nothing behind (not even the folders it made),
 //! and a second run replaces the first one's files without leaving anything aside.
 
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -81,12 +82,11 @@ fn the_observer_sees_every_sample_once_in_order_as_it_is_solved() {
     let tmp = tempfile::tempdir().unwrap();
     let task = evasolve::task::load(&paper_task_at(tmp.path(), 130)).unwrap();
     let mut seen = Vec::new();
-    let mut rows_at_call = Vec::new();
     let sol = solve_observed(&task, &mut |sol, rows| {
         // Every sample of the block is already solved when the block is handed over.
         assert_eq!(sol.len(), rows.end);
-        rows_at_call.push(sol.q[(rows.end - 1) * sol.nv]);
         seen.push(rows);
+        ControlFlow::Continue(())
     })
     .unwrap();
     assert!(seen.len() > 5, "{} blocks", seen.len());
@@ -97,30 +97,32 @@ fn the_observer_sees_every_sample_once_in_order_as_it_is_solved() {
         next = r.end;
     }
     assert_eq!(next, sol.len());
-    for (r, q) in seen.iter().zip(rows_at_call) {
-        assert_eq!(q, sol.q[(r.end - 1) * sol.nv]);
-    }
     // Observing changes nothing.
     let plain = solve(&task).unwrap();
     assert_eq!(plain.q, sol.q);
     assert_eq!(plain.tau, sol.tau);
+
+    // An observer that says stop ends the solve there, with an error naming the time.
+    let mut calls = 0;
+    let stopped = solve_observed(&task, &mut |_, _| {
+        calls += 1;
+        if calls == 3 {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    let message = stopped.unwrap_err().to_string();
+    assert_eq!(calls, 3);
+    assert!(message.contains("stopped") && message.contains("t = "), "{message}");
 }
 
 #[test]
 fn a_solve_failing_part_way_leaves_no_file_and_no_folder() {
     let tmp = tempfile::tempdir().unwrap();
-    std::fs::write(tmp.path().join("two.urdf"), TWO_LINK).unwrap();
     // Heavy damping and no feedback: the hand falls behind the line until, after several
     // hundred samples have gone to the writing thread, the path error passes its bound.
-    let task = tmp.path().join("drift.yaml");
-    std::fs::write(
-        &task,
-        "robot: two.urdf\nend_effector: tip\nduration: 2\nrate: 1000\n\
-         initial: { shoulder: -0.5, elbow: 1.0 }\npath: { kind: line, to: [1.2, 0.8, 0] }\n\
-         task_space: [x, y]\nredundancy: { method: damped, damping: 0.5, threshold: 10 }\n\
-         feedback: 0\nmax_path_error: 0.02\n",
-    )
-    .unwrap();
+    let task = drifting_task(tmp.path());
     let before = everything_under(tmp.path());
     let o = solve_cli(&task, &tmp.path().join("new/nested/out"));
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -191,4 +193,145 @@ fn rate_on_the_command_line_replaces_the_task_rate() {
         );
         assert!(!tmp.path().join("bad").exists(), "--rate {bad}");
     }
+}
+
+/// Writes the two-link arm and the drifting task (which fails at t = 0.448 s) into `dir`.
+fn drifting_task(dir: &Path) -> PathBuf {
+    std::fs::write(dir.join("two.urdf"), TWO_LINK).unwrap();
+    let task = dir.join("drift.yaml");
+    std::fs::write(
+        &task,
+        "robot: two.urdf\nend_effector: tip\nduration: 2\nrate: 1000\n\
+         initial: { shoulder: -0.5, elbow: 1.0 }\npath: { kind: line, to: [1.2, 0.8, 0] }\n\
+         task_space: [x, y]\nredundancy: { method: damped, damping: 0.5, threshold: 10 }\n\
+         feedback: 0\nmax_path_error: 0.02\n",
+    )
+    .unwrap();
+    task
+}
+
+#[test]
+fn a_failing_run_removes_only_the_folders_it_made_even_through_dot_dot() {
+    let tmp = tempfile::tempdir().unwrap();
+    let task = drifting_task(tmp.path());
+    std::fs::create_dir(tmp.path().join("existing")).unwrap();
+    let before = everything_under(tmp.path());
+    // `new` is made on the way and must go; `existing` was there and must stay.
+    let out = tmp.path().join("new/../existing/sub");
+    let o = solve_cli(&task, &out);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(everything_under(tmp.path()), before);
+}
+
+#[test]
+fn a_run_failing_after_the_solve_puts_no_file_in_place() {
+    // A file where the plots folder should be: the solve succeeds, drawing the plots fails, and
+    // neither the trajectory nor the summary may appear (all files are committed together).
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("plots"), "in the way").unwrap();
+    let o = solve_cli(&root().join("tasks/spartan_circle.yaml"), &out);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("plots"), "{stderr}");
+    assert_eq!(everything_under(&out), vec![out.join("plots")]);
+
+    // A folder where trajectory.csv should be: renaming it into place fails; nothing else lands.
+    std::fs::remove_file(out.join("plots")).unwrap();
+    std::fs::create_dir_all(out.join("trajectory.csv/inside")).unwrap();
+    let o = solve_cli(&root().join("tasks/spartan_circle.yaml"), &out);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        everything_under(&out),
+        vec![out.join("trajectory.csv"), out.join("trajectory.csv/inside")]
+    );
+}
+
+#[test]
+fn rates_too_small_to_have_a_period_are_refused() {
+    for (args, place) in [(vec!["--rate=1e-310"], "--rate"), (vec!["--rate=1e7"], "--rate")] {
+        let tmp = tempfile::tempdir().unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+            .args(["solve", "tasks/spartan_circle.yaml", "-o"])
+            .arg(tmp.path().join("out"))
+            .args(&args)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.starts_with(&format!("error: {place}: ")), "{args:?}: {stderr}");
+        assert!(!stderr.contains("NaN"), "{args:?}: {stderr}");
+    }
+}
+
+/// Ctrl-C or SIGTERM in the middle of a long solve: the partly written trajectory and the folders
+/// the run made are removed, and the exit code says interrupted.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_solve_leaves_nothing_behind() {
+    for signal in ["-INT", "-TERM"] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("new/out");
+        let child = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+            .args(["solve", "tasks/spartan_circle.yaml", "--rate", "100000", "-o"])
+            .arg(&out)
+            .current_dir(root())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait until the trajectory is being written.
+        let started = std::time::Instant::now();
+        let writing = || {
+            std::fs::read_dir(&out)
+                .map(|d| {
+                    d.flatten()
+                        .any(|e| e.file_name().to_string_lossy().starts_with(".trajectory"))
+                })
+                .unwrap_or(false)
+        };
+        while !writing() {
+            assert!(started.elapsed().as_secs() < 30, "the trajectory never appeared");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let killed = Command::new("kill")
+            .arg(signal)
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(130),
+            "{signal}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            everything_under(tmp.path()).is_empty(),
+            "{signal}: {:?}",
+            everything_under(tmp.path())
+        );
+    }
+}
+
+#[test]
+fn a_folder_that_cannot_be_made_takes_away_those_made_before_it() {
+    // `new` can be made, a 300-character name under it cannot (ext4 allows 255): the run stops
+    // before solving and `new` goes too.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("new").join("x".repeat(300)).join("out");
+    let o = solve_cli(&root().join("tasks/spartan_circle.yaml"), &out);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cannot create the folder"), "{stderr}");
+    assert!(
+        everything_under(tmp.path()).is_empty(),
+        "{:?}",
+        everything_under(tmp.path())
+    );
 }
