@@ -150,6 +150,21 @@ pub fn velocities_at_poses(model: &Model, data: &mut Data, qd: &[f64]) {
     rates::<1>(model, data, qd, &[]);
 }
 
+/// Velocities of the bodies `chain` (as [`chain_to`] gives them) on the poses already in
+/// `data`: what the frame's J-dot needs.
+pub fn velocities_of_chain(model: &Model, data: &mut Data, qd: &[f64], chain: &[usize]) {
+    assert_eq!(qd.len(), model.nv(), "qd has the wrong length");
+    for &i in chain {
+        let b = &model.bodies[i];
+        let r = match b.parent {
+            Some(p) => data.pose[i].pos - data.pose[p].pos,
+            None => data.pose[i].pos,
+        };
+        let s = data.axis[i];
+        motion_of::<1>(b, i, data, &r, &s, qd, &[]);
+    }
+}
+
 /// Velocities and accelerations of every body on the poses already in `data` (from
 /// [`positions`] at the same `q`); [`accelerations`] without recomputing the poses.
 pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64]) {

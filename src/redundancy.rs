@@ -42,8 +42,9 @@ pub enum Failure {
 /// Which velocity evaluation [`Resolver::velocity`] makes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Evaluation {
-    /// At an output sample: the poses of every body (so that [`Resolver::acceleration`] and
-    /// the torques can follow on them) and the smallest singular value for the report.
+    /// At an output sample: the poses of every body (so that the torques can follow on them,
+    /// [`crate::kane::inverse_dynamics_at_poses`]) and the smallest singular value for the
+    /// report.
     Sample,
     /// A Runge-Kutta stage between samples: only the bodies from the root to the controlled
     /// frame are placed, and the singular value is found only when the damping needs it.
@@ -80,8 +81,9 @@ pub struct Resolver {
     chain: Vec<usize>,
     /// Whether a rotation row is controlled (the orientation error matters).
     rotation_rows: bool,
-    /// Whether the last velocity evaluation placed every body.
-    all_placed: bool,
+    /// Whether the last velocity evaluation succeeded (its poses, factor and `y` are there for
+    /// an acceleration to use).
+    ready: bool,
     /// Full 6 x n frame Jacobian and its derivative.
     pub jac: Matrix6xX<f64>,
     pub jdot: Matrix6xX<f64>,
@@ -130,7 +132,7 @@ impl Resolver {
             frame: task.frame,
             chain: kinematics::chain_to(model, task.frame),
             rotation_rows: task.rows.iter().any(|&r| r >= 3),
-            all_placed: false,
+            ready: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
             sel: vec![Vector6::zeros(); n],
@@ -170,7 +172,7 @@ impl Resolver {
         } else {
             kinematics::positions_of_chain(model, data, q, &self.chain);
         }
-        self.all_placed = want_sigma;
+        self.ready = false;
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
         // The orientation error only matters when a rotation row is controlled.
         let e_pos = if self.rotation_rows {
@@ -259,12 +261,11 @@ impl Resolver {
             u[k] = xi[r] + self.feedback * e[r] - jz[k];
         }
         if !self.factor.refactor(&self.a, m, 1e-14) {
-            // No velocity, so no acceleration may follow on this evaluation.
-            self.all_placed = false;
             return Err(Failure::Singular { sigma: self.sigma_min });
         }
         let y = self.factor.solve(&u);
         self.y = y;
+        self.ready = true;
         for k in 0..n {
             qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
         }
@@ -276,10 +277,10 @@ impl Resolver {
         })
     }
 
-    /// Joint accelerations for the velocities `qd` just returned by an [`Evaluation::Sample`]
-    /// of [`Resolver::velocity`] at the same `(q, target)`; leaves in `data` the body
-    /// velocities on its poses, so the torques can follow
-    /// ([`crate::kane::inverse_dynamics_at_poses`]).
+    /// Joint accelerations for the velocities `qd` just returned by [`Resolver::velocity`] at
+    /// the same `(q, target)`: the exact time derivative of `qd` along the motion (or the
+    /// paper's). Only the controlled chain's velocities are computed, on the poses the velocity
+    /// evaluation left.
     pub fn acceleration(
         &mut self,
         model: &Model,
@@ -292,9 +293,9 @@ impl Resolver {
     ) {
         let n = model.nv();
         let m = self.m();
-        assert!(self.all_placed, "acceleration() follows a velocity() sample evaluation");
+        assert!(self.ready, "acceleration() follows a successful velocity()");
         debug_assert_eq!(q.len(), n);
-        kinematics::velocities_at_poses(model, data, qd);
+        kinematics::velocities_of_chain(model, data, qd, &self.chain);
         kinematics::frame_jacobian_dot(model, data, self.frame, &mut self.jdot);
         // Task velocity achieved, and the derivative of the task error.
         let mut jqd = Vector6::zeros();
