@@ -9,7 +9,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 use evasolve::kinematics::{self, Data};
 use evasolve::redundancy::Resolver;
-use evasolve::solve::{sample, stage_velocity};
+use evasolve::solve::{sample, stage};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -56,7 +56,7 @@ fn whole_solve(c: &mut Criterion) {
 }
 
 /// One output sample of `solve` as it runs (velocity with the singular value, consistent
-/// acceleration, torques, and the three further RK4 stages), on each bundled task's robot.
+/// acceleration, torques, and the further integration stage), on each bundled task's robot.
 fn solver_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("solver_step");
     for name in [
@@ -80,9 +80,7 @@ fn solver_step(c: &mut Criterion) {
                 let target = task.path.at(t, &rot0);
                 let q = &task.q0;
                 sample(&task, &mut resolver, &mut data, q, &target, &mut qd, &mut qdd, &mut tau).expect("sample");
-                for _ in 0..3 {
-                    stage_velocity(&task, &mut resolver, &mut data, q, &target, &mut k).expect("velocity");
-                }
+                stage(&task, &mut resolver, &mut data, q, &target, &mut k, &mut qdd).expect("stage");
                 black_box((tau[0], k[0]))
             })
         });

@@ -357,7 +357,7 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
                 let t = (i as f64 / SLOTS as f64) * 0.9;
                 let target = task.path.at(t, &ins.target[0].rot);
                 // One output sample at one sub-step: velocity with the singular value,
-                // consistent acceleration, torques, and the three further RK4 stages.
+                // consistent acceleration, torques, and the further integration stage.
                 let _ = crate::solve::sample(
                     &task,
                     &mut resolver,
@@ -368,9 +368,7 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
                     &mut qdd,
                     &mut out,
                 );
-                for _ in 0..3 {
-                    let _ = crate::solve::stage_velocity(&task, &mut resolver, &mut data, &ins.q[i], &target, &mut qn);
-                }
+                let _ = crate::solve::stage(&task, &mut resolver, &mut data, &ins.q[i], &target, &mut qn, &mut qdd);
                 black_box((out[0], qn[0]));
             },
             opts,

@@ -46,7 +46,7 @@ pub enum Evaluation {
     /// [`crate::kane::inverse_dynamics_at_poses`]) and the smallest singular value for the
     /// report.
     Sample,
-    /// A Runge-Kutta stage between samples: only the bodies from the root to the controlled
+    /// An integration stage between samples: only the bodies from the root to the controlled
     /// frame are placed, and the singular value is found only when the damping needs it.
     Stage,
 }

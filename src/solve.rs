@@ -1,7 +1,9 @@
 //! `evasolve solve`: the task over time. At every output sample the redundancy resolver gives
 //! the joint velocities and their exact derivative, Kane's method the torques; between samples
-//! the joint velocities are integrated by the classical fourth-order Runge-Kutta method on
-//! `substeps` internal steps.
+//! the joint velocities are integrated on `substeps` internal steps by the fourth-order
+//! two-derivative Runge-Kutta method (Chan and Tsai, "On explicit two-derivative Runge-Kutta
+//! methods", Numer. Algorithms 53, 2010), which uses that exact derivative: two evaluations of
+//! velocity and acceleration per step, the first shared with the sample.
 
 use nalgebra::Vector3;
 
@@ -10,7 +12,7 @@ use crate::kane;
 use crate::kinematics::{self, Data};
 use crate::path::Target;
 use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};
-use crate::task::Task;
+use crate::task::{Acceleration, Task};
 
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
 #[derive(Debug, Clone)]
@@ -164,8 +166,8 @@ pub fn solve_observed(
     let mut qd = vec![0.0; n];
     let mut qdd = vec![0.0; n];
     let mut tau = vec![0.0; n];
-    let (mut k2, mut k3, mut k4, mut qt) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    let mut k1 = vec![0.0; n];
+    let (mut f0, mut g0, mut fy, mut gy, mut qt) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     for k in 0..samples {
         let t = k as f64 * dt;
         let target = task.path.at(t, &rot0);
@@ -216,24 +218,32 @@ pub fn solve_observed(
         if k + 1 == samples {
             break;
         }
-        // RK4 sub-steps to the next sample; the first stage reuses the sample's velocity.
-        k1.copy_from_slice(&qd);
+        // Sub-steps to the next sample by the two-derivative Runge-Kutta method of order four:
+        // with f = qd and g = qdd (the consistent acceleration, the exact time derivative of
+        // qd along the motion),
+        //   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
+        // two evaluations of (f, g) per step where RK4 needs four of f; the first reuses the
+        // sample's.
+        f0.copy_from_slice(&qd);
+        if task.acceleration == Acceleration::Consistent {
+            g0.copy_from_slice(&qdd);
+        } else {
+            // The output is the paper's acceleration; integration needs the exact one.
+            resolver.acceleration(model, &mut data, &q, &qd, &target, Acceleration::Consistent, &mut g0);
+        }
         for s in 0..task.substeps {
             let t0 = t + s as f64 * h;
             if s > 0 {
                 let tg = task.path.at(t0, &rot0);
-                eval(task, &mut resolver, &mut data, &q, &tg, &mut k1, t0)?;
+                eval(task, &mut resolver, &mut data, &q, &tg, &mut f0, &mut g0, t0)?;
             }
-            stage(&q, &k1, 0.5 * h, &mut qt);
-            let tg = task.path.at(t0 + 0.5 * h, &rot0);
-            eval(task, &mut resolver, &mut data, &qt, &tg, &mut k2, t0)?;
-            stage(&q, &k2, 0.5 * h, &mut qt);
-            eval(task, &mut resolver, &mut data, &qt, &tg, &mut k3, t0)?;
-            stage(&q, &k3, h, &mut qt);
-            let tg = task.path.at(t0 + h, &rot0);
-            eval(task, &mut resolver, &mut data, &qt, &tg, &mut k4, t0)?;
             for j in 0..n {
-                q[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                qt[j] = q[j] + 0.5 * h * f0[j] + h * h / 8.0 * g0[j];
+            }
+            let tg = task.path.at(t0 + 0.5 * h, &rot0);
+            eval(task, &mut resolver, &mut data, &qt, &tg, &mut fy, &mut gy, t0)?;
+            for j in 0..n {
+                q[j] += h * f0[j] + h * h / 6.0 * (g0[j] + 2.0 * gy[j]);
             }
         }
     }
@@ -261,34 +271,34 @@ pub fn sample(
     Ok(info)
 }
 
-/// The joint velocities at a Runge-Kutta stage between samples.
-pub fn stage_velocity(
+/// The joint velocities and their consistent acceleration at an integration stage between
+/// samples (only the controlled chain is placed).
+pub fn stage(
     task: &Task,
     resolver: &mut Resolver,
     data: &mut Data,
     q: &[f64],
     target: &Target,
     qd: &mut [f64],
+    qdd: &mut [f64],
 ) -> std::result::Result<StepInfo, Failure> {
-    resolver.velocity(&task.model, data, q, target, Evaluation::Stage, qd)
+    let info = resolver.velocity(&task.model, data, q, target, Evaluation::Stage, qd)?;
+    resolver.acceleration(&task.model, data, q, qd, target, Acceleration::Consistent, qdd);
+    Ok(info)
 }
 
-fn stage(q: &[f64], k: &[f64], h: f64, out: &mut [f64]) {
-    for j in 0..q.len() {
-        out[j] = q[j] + h * k[j];
-    }
-}
-
+#[allow(clippy::too_many_arguments)]
 fn eval(
     task: &Task,
     resolver: &mut Resolver,
     data: &mut Data,
     q: &[f64],
     target: &Target,
-    out: &mut [f64],
+    qd: &mut [f64],
+    qdd: &mut [f64],
     t: f64,
 ) -> Result<()> {
-    stage_velocity(task, resolver, data, q, target, out)
+    stage(task, resolver, data, q, target, qd, qdd)
         .map(|_| ())
         .map_err(|f| failure_error(task, t, f))
 }

@@ -77,7 +77,7 @@ fn a_solver_sample_allocates_nothing() {
             )
             .unwrap();
             resolver.acceleration(model, &mut data, &task.q0, &qd, &target, Acceleration::Paper, &mut qdd);
-            evasolve::solve::stage_velocity(&task, &mut resolver, &mut data, &task.q0, &target, &mut qd).unwrap();
+            evasolve::solve::stage(&task, &mut resolver, &mut data, &task.q0, &target, &mut qd, &mut qdd).unwrap();
         };
         step(0.0);
         let before = allocations();

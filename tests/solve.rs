@@ -860,7 +860,7 @@ fn feedback_corrects_the_drift_of_damped_least_squares() {
 
 #[test]
 fn feedback_on_an_exact_min_norm_circle() {
-    // With min-norm the velocity realises the task exactly and RK4 on 5 ms steps drifts by
+    // With min-norm the velocity realises the task exactly and the integrator on 5 ms steps drifts by
     // almost nothing open loop; closed loop the error stays far below the 1e-8 m tracking bound.
     let base = shipped("spartan_circle.yaml");
     let (tc, closed) = solved(&base, "closed");
@@ -869,6 +869,37 @@ fn feedback_on_an_exact_min_norm_circle() {
     let (ec, eo) = (max_of(&closed.position_error), max_of(&open.position_error));
     eprintln!("min-norm: max path error closed loop {ec:.3e} m, open loop {eo:.3e} m");
     assert!(ec < 1e-10 && eo < 1e-12, "closed {ec:e} m, open {eo:e} m");
+}
+
+/// The integrator is of order four: open loop (no feedback to hide its error), the joint angles
+/// at the samples converge to a fine reference 16 times faster per halving of the step, on the
+/// paper's circle (min-norm) and on the damped, weighted-goal payload transfer.
+#[test]
+fn joint_angles_converge_at_fourth_order_in_the_step() {
+    for (name, rate) in [("spartan_circle.yaml", "1"), ("payload_transfer.yaml", "2")] {
+        let base = with(&shipped(name), &[("feedback", "0"), ("rate", rate)]);
+        let at = |substeps: usize| {
+            let text = with(&base, &[("substeps", &substeps.to_string())]);
+            solved(&text, "order").1
+        };
+        let reference = at(512);
+        let errors: Vec<f64> = [2, 4, 8, 16]
+            .iter()
+            .map(|&s| {
+                let sol = at(s);
+                sol.q
+                    .iter()
+                    .zip(&reference.q)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let ratios: Vec<f64> = errors.windows(2).map(|w| w[0] / w[1]).collect();
+        eprintln!("{name}: errors {errors:?}, ratios {ratios:?}");
+        for r in &ratios[1..] {
+            assert!((12.0..20.0).contains(r), "{name}: errors {errors:?}, ratios {ratios:?}");
+        }
+    }
 }
 
 fn run(args: &[&str]) -> std::process::Output {
