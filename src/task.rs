@@ -418,6 +418,7 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     kinematics::positions(&model, &mut data, &q0);
     let pose0 = kinematics::frame_pose(&model, &data, frame);
     let path = build_path(&raw.path, pose0.pos, &pose0.rot, duration, text, file, dir, &bad)?;
+    check_path_finite(&path, &pose0.rot, duration, &bad)?;
 
     let red = &raw.redundancy;
     let method = match red.method.as_deref().unwrap_or("min-norm") {
@@ -547,6 +548,38 @@ fn vec3(a: &[Quantity; 3]) -> Vector3<f64> {
 }
 
 #[allow(clippy::too_many_arguments)]
+/// The target of `path` (position, orientation and their rates) is a finite number at its breaks
+/// and on a fine grid over the run: values so large that the interpolation overflows (a waypoint
+/// at 1e308 m) are refused here rather than met as NaN during the solve.
+fn check_path_finite(
+    path: &Path,
+    rot0: &Matrix3<f64>,
+    duration: f64,
+    bad: &dyn Fn(&str, String) -> Error,
+) -> Result<()> {
+    const GRID: usize = 256;
+    let grid = (0..=GRID).map(|k| duration * k as f64 / GRID as f64);
+    for t in path
+        .breaks()
+        .into_iter()
+        .filter(|t| (0.0..=duration).contains(t))
+        .chain(grid)
+    {
+        let g = path.at(t, rot0);
+        let finite = [g.pos, g.vel, g.acc, g.omega, g.alpha]
+            .iter()
+            .all(|v| v.iter().all(|x| x.is_finite()))
+            && g.rot.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(bad(
+                "path",
+                format!("the path's target at t = {t:.4} s is not a finite number (a value far too large?)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn build_path(
     p: &PathFile,
     start: Vector3<f64>,

@@ -133,6 +133,14 @@ fn zero_radius() {
 }
 
 #[test]
+fn waypoint_too_far_for_the_spline() {
+    let name = "task_waypoint_overflows.yaml";
+    let line = refused(name);
+    at(&line, name, "line 6, key 'path'");
+    assert!(line.contains("is not a finite number"), "{line}");
+}
+
+#[test]
 fn end_effector_on_the_root_link() {
     let name = "task_end_effector_on_root.yaml";
     let line = refused(name);
