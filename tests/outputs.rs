@@ -298,9 +298,10 @@ fn an_interrupted_solve_leaves_nothing_behind() {
             assert!(started.elapsed().as_secs() < 30, "the trajectory never appeared");
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
-        let killed = Command::new("kill")
-            .arg(signal)
-            .arg(child.id().to_string())
+        // The shell's own `kill`, so no separate program is needed.
+        let killed = Command::new("sh")
+            .arg("-c")
+            .arg(format!("kill {signal} {}", child.id()))
             .status()
             .unwrap();
         assert!(killed.success());
