@@ -72,8 +72,7 @@ pub fn inverse_dynamics_at_poses(
 
 /// Inertia force `m (a_c - g)` and moment `I alpha + w x I w + (c - o) x m (a_c - g)` about the
 /// body origin o, of a body turned by `rot` with centre of mass `rc = c - o` (world axes),
-/// angular velocity `w`, angular acceleration `alpha` and origin acceleration `acc`. Zero for
-/// a body without mass.
+/// angular velocity `w`, angular acceleration `alpha` and origin acceleration `acc`.
 #[inline(always)]
 fn inertia_wrench(
     inertia: &Inertia,
@@ -84,9 +83,6 @@ fn inertia_wrench(
     acc: &Vector3<f64>,
     gravity: &Vector3<f64>,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    if inertia.mass == 0.0 && inertia.tensor == Matrix3::zeros() {
-        return (Vector3::zeros(), Vector3::zeros());
-    }
     let a_c = acc + alpha.cross(rc) + w.cross(&w.cross(rc));
     let f = (a_c - gravity) * inertia.mass;
     // I alpha + w x I w in body axes, turned back to the world once.
@@ -102,6 +98,11 @@ fn inertia_wrench(
 fn backward(model: &Model, data: &mut Data, loads: &Loads, tau: &mut [f64]) {
     assert_eq!(tau.len(), model.nv(), "tau has the wrong length");
     for (i, b) in model.bodies.iter().enumerate() {
+        if data.massless[i] {
+            data.force[i] = Vector3::zeros();
+            data.moment[i] = Vector3::zeros();
+            continue;
+        }
         let rc = data.com[i] - data.pose[i].pos;
         let (f, n) = inertia_wrench(
             &b.inertia,

@@ -147,28 +147,19 @@ pub fn chain_to(model: &Model, f: usize) -> Vec<usize> {
 /// Velocities of every body on the poses already in `data` (from [`positions`] at the same
 /// `q`): the second half of [`velocities`] without recomputing the poses.
 pub fn velocities_at_poses(model: &Model, data: &mut Data, qd: &[f64]) {
-    rates::<1>(model, data, qd, &[]);
+    rates::<1>(model, data, qd, &[], 0..model.bodies.len());
 }
 
 /// Velocities of the bodies `chain` (as [`chain_to`] gives them) on the poses already in
 /// `data`: what the frame's J-dot needs.
 pub fn velocities_of_chain(model: &Model, data: &mut Data, qd: &[f64], chain: &[usize]) {
-    assert_eq!(qd.len(), model.nv(), "qd has the wrong length");
-    for &i in chain {
-        let b = &model.bodies[i];
-        let r = match b.parent {
-            Some(p) => data.pose[i].pos - data.pose[p].pos,
-            None => data.pose[i].pos,
-        };
-        let s = data.axis[i];
-        motion_of::<1>(b, i, data, &r, &s, qd, &[]);
-    }
+    rates::<1>(model, data, qd, &[], chain.iter().copied());
 }
 
 /// Velocities and accelerations of every body on the poses already in `data` (from
 /// [`positions`] at the same `q`); [`accelerations`] without recomputing the poses.
 pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64]) {
-    rates::<2>(model, data, qd, qdd);
+    rates::<2>(model, data, qd, qdd, 0..model.bodies.len());
 }
 
 /// World pose of body `b` from its parent's pose: its rotation and origin, its world joint axis
@@ -234,11 +225,19 @@ fn forward<const LEVEL: u8>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64
     }
 }
 
-/// [`forward`]'s velocities and accelerations on the poses in `data`.
+/// [`forward`]'s velocities and accelerations on the poses in `data`, for `bodies` (each after
+/// its parent).
 #[inline(always)]
-fn rates<const LEVEL: u8>(model: &Model, data: &mut Data, qd: &[f64], qdd: &[f64]) {
+fn rates<const LEVEL: u8>(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: &[f64],
+    bodies: impl Iterator<Item = usize>,
+) {
     assert_eq!(qd.len(), model.nv(), "qd has the wrong length");
-    for (i, b) in model.bodies.iter().enumerate() {
+    for i in bodies {
+        let b = &model.bodies[i];
         let r = match b.parent {
             Some(p) => data.pose[i].pos - data.pose[p].pos,
             None => data.pose[i].pos,

@@ -314,7 +314,6 @@ fn sample(values: &[f64], nv: usize, k: usize, j: usize) -> Option<f64> {
     values.get(k * nv + j).copied().filter(|v| v.is_finite())
 }
 
-#[allow(clippy::too_many_arguments)]
 fn time_panel(
     area: &Area<'_>,
     caption: Option<&str>,
@@ -568,7 +567,6 @@ fn replay_path_plot(root: &Area<'_>, task: &Task, sol: &Solution, replay: &Repla
 
 /// Traces on equal axes at the left; at the right the legend and a small plot of `error` (m)
 /// against time.
-#[allow(clippy::too_many_arguments)]
 fn trace_plot(
     root: &Area<'_>,
     title: &str,

@@ -222,8 +222,8 @@ pub struct TrajectoryWriter {
     /// Blocks the thread has written, sent back to be filled again: after the first few, no
     /// block is allocated.
     recycled: std::sync::mpsc::Receiver<Vec<f64>>,
-    /// Set by the thread when a write failed: the solve can stop early.
-    failed: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    /// A block could not be handed over: the thread stopped on a write error.
+    stopped: bool,
     thread: Option<std::thread::JoinHandle<crate::Result<crate::output::AtomicFile>>>,
 }
 
@@ -240,17 +240,12 @@ impl TrajectoryWriter {
         // Bounded (so preallocated) and never full: at most 16 queued blocks, one being written
         // and one being filled exist before one comes back.
         let (give_back, recycled) = std::sync::mpsc::sync_channel::<Vec<f64>>(32);
-        let failed = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-        let flag = failed.clone();
         let thread = std::thread::spawn(move || {
             let mut text = String::new();
             for mut block in receiver {
                 text.clear();
                 format_rows(&block, width, &mut text);
-                if let Err(e) = file.write(text.as_bytes()) {
-                    flag.store(true, std::sync::atomic::Ordering::Relaxed);
-                    return Err(e);
-                }
+                file.write(text.as_bytes())?;
                 block.clear();
                 // The writer may be gone already (finished or dropped): the block is then freed.
                 let _ = give_back.send(block);
@@ -262,7 +257,7 @@ impl TrajectoryWriter {
             block: Vec::with_capacity(BLOCK_ROWS * width),
             sender: Some(sender),
             recycled,
-            failed,
+            stopped: false,
             thread: Some(thread),
         })
     }
@@ -270,16 +265,17 @@ impl TrajectoryWriter {
     /// Queues samples `rows` of `sol`; `Break` once a write has failed (there is no point
     /// solving on: [`TrajectoryWriter::finish`] reports the error).
     pub fn push(&mut self, sol: &Solution, rows: std::ops::Range<usize>) -> std::ops::ControlFlow<()> {
-        if self.failed.load(std::sync::atomic::Ordering::Relaxed) {
-            return std::ops::ControlFlow::Break(());
-        }
         for k in rows {
             row_values(sol, k, &mut self.block);
             if self.block.len() >= BLOCK_ROWS * self.width {
                 self.send();
             }
         }
-        std::ops::ControlFlow::Continue(())
+        if self.stopped {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
     }
 
     fn send(&mut self) {
@@ -290,7 +286,7 @@ impl TrajectoryWriter {
         let block = std::mem::replace(&mut self.block, empty);
         if let Some(sender) = &self.sender {
             // A closed channel means the thread stopped on a write error, which finish() reports.
-            let _ = sender.send(block);
+            self.stopped |= sender.send(block).is_err();
         }
     }
 

@@ -57,15 +57,6 @@ pub struct Options {
 /// Solves the task file at `path` with `options`, writes every output file and says what
 /// happened.
 pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
-    if let Some(rate) = options.rate {
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(Error::input(
-                "",
-                "--rate",
-                format!("rate must be a positive number, not {rate}"),
-            ));
-        }
-    }
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
     match options.acceleration.as_deref() {
@@ -81,9 +72,9 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
         }
     }
     let verify = options.verify;
-    let dir = options.output.as_deref();
-    let dir = dir
-        .map(Path::to_path_buf)
+    let dir = options
+        .output
+        .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&task.name));
     // The trajectory is formatted and written under a temporary name while the solve runs; it
     // and every other file are put in place only when the whole run has succeeded. A failed

@@ -253,7 +253,6 @@ pub fn solve_observed(
 /// One output sample at `(q, target)`: the joint velocities (with the smallest singular value),
 /// their consistent derivative and Kane's torques, one forward pass of poses shared by all
 /// three. Leaves in `data` the kinematics of every body at the sample.
-#[allow(clippy::too_many_arguments)]
 pub fn sample(
     task: &Task,
     resolver: &mut Resolver,
@@ -287,7 +286,6 @@ pub fn stage(
     Ok(info)
 }
 
-#[allow(clippy::too_many_arguments)]
 fn eval(
     task: &Task,
     resolver: &mut Resolver,

@@ -547,7 +547,6 @@ fn vec3(a: &[Quantity; 3]) -> Vector3<f64> {
     Vector3::new(a[0].0, a[1].0, a[2].0)
 }
 
-#[allow(clippy::too_many_arguments)]
 /// The target of `path` (position, orientation and their rates) is a finite number at its breaks
 /// and on a fine grid over the run: values so large that the interpolation overflows (a waypoint
 /// at 1e308 m) are refused here rather than met as NaN during the solve.
