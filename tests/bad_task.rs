@@ -264,6 +264,119 @@ fn samples_file_that_does_not_start_at_the_hand() {
 }
 
 #[test]
+fn more_task_rows_than_joints_on_the_chain() {
+    let name = "task_more_rows_than_joints.yaml";
+    let line = refused(name);
+    at(&line, name, "line 11, key 'task_space'");
+    // Waist, shoulder pitch and roll, elbow, wrist; the finger copies the wrist.
+    assert!(
+        line.contains(
+            "the chain from the root 'pelvis' to the end-effector 'right_finger_link' has 5 joints for 6 task rows"
+        ),
+        "{line}"
+    );
+    assert!(!line.contains("singular") && !line.contains("method: damped"), "{line}");
+}
+
+#[test]
+fn initial_value_in_radians_meant_as_degrees() {
+    let name = "task_initial_outside_limits.yaml";
+    let line = refused(name);
+    at(&line, name, "line 6, key 'knee'");
+    assert!(
+        line.contains("'knee' is 2692.9 deg, outside its limits [0.0, 120.0] deg"),
+        "{line}"
+    );
+    assert!(line.contains("write `47 deg`"), "{line}");
+}
+
+#[test]
+fn initial_value_just_outside_the_limits() {
+    let name = "task_initial_just_outside_limits.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'hip'");
+    assert!(
+        line.contains("'hip' is 0.5 deg, outside its limits [-70.0, 0.0] deg"),
+        "{line}"
+    );
+    // A value given in degrees needs no advice about degrees.
+    assert!(!line.contains("write"), "{line}");
+}
+
+#[test]
+fn circle_in_a_plane_the_task_does_not_control() {
+    let name = "task_plane_outside_task_space.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'plane'");
+    // The circle of radius 0.075 m spans 0.15 m along its first axis, z.
+    assert!(
+        line.contains("moves the end-effector along z by up to 0.1500 m")
+            && line.contains("task_space [x, y] does not control 'z'"),
+        "{line}"
+    );
+}
+
+#[test]
+fn line_along_an_axis_the_task_does_not_control() {
+    let name = "task_line_along_uncontrolled_axis.yaml";
+    let line = refused(name);
+    at(&line, name, "line 9, key 'by'");
+    assert!(
+        line.contains("along z by up to 0.0500 m") && line.contains("does not control 'z'"),
+        "{line}"
+    );
+}
+
+#[test]
+fn orientation_target_without_a_rotational_row() {
+    let name = "task_orientation_without_rotational_row.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'rotate'");
+    assert!(
+        line.contains("turns the end-effector about z by up to 20.000 deg")
+            && line.contains("task_space [x, y, z] does not control 'rz'"),
+        "{line}"
+    );
+}
+
+#[test]
+fn duration_given_in_hertz() {
+    let name = "task_duration_in_hertz.yaml";
+    let line = refused(name);
+    at(&line, name, "line 4, key 'duration'");
+    assert!(
+        line.ends_with("'duration' is given with a rate; it takes a time (s, ms, min) or a plain number (seconds)"),
+        "{line}"
+    );
+}
+
+#[test]
+fn unknown_time_unit_lists_the_time_units() {
+    let name = "task_unknown_time_unit.yaml";
+    let line = refused(name);
+    at(&line, name, "line 7, column 46");
+    assert!(
+        line.ends_with("path.period: unknown unit 'sec' in '20 sec' ('period' takes a time (s, ms, min) or a plain number (seconds))"),
+        "{line}"
+    );
+    // Only the units of a time.
+    for other in ["deg", "mm", "Hz"] {
+        assert!(!line.contains(other), "{line}");
+    }
+}
+
+#[test]
+fn tab_in_the_indentation() {
+    let name = "task_tab_indentation.yaml";
+    let line = refused(name);
+    at(&line, name, "line 8, column 1");
+    assert!(
+        line.ends_with("YAML indentation cannot use tabs: indent with spaces"),
+        "{line}"
+    );
+}
+
+#[test]
 fn every_bad_task_file_is_exercised() {
     // A new file in tests/bad_inputs/ needs a test here.
     let src = std::fs::read_to_string(root().join("tests/bad_task.rs")).unwrap();

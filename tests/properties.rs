@@ -98,6 +98,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         substeps: 1,
         max_path_error: 1e-3,
         replay_window: 1.0,
+        warnings: Vec::new(),
     }
 }
 
@@ -261,8 +262,19 @@ proptest! {
         damped in any::<bool>(),
     ) {
         let model = model(seed, shape);
-        // The controlled link: the last one a joint moves.
-        let ee = model.frames.iter().rev().find(|f| f.body.is_some()).map(|f| f.name.clone());
+        // The controlled link: the last one that at least three degrees of freedom move (fewer
+        // cannot follow the three rows, and the task is refused).
+        let chain_dofs = |mut body: Option<usize>| {
+            let mut dofs = Vec::new();
+            while let Some(b) = body {
+                if !dofs.contains(&model.bodies[b].dof) {
+                    dofs.push(model.bodies[b].dof);
+                }
+                body = model.bodies[b].parent;
+            }
+            dofs.len()
+        };
+        let ee = model.frames.iter().rev().find(|f| chain_dofs(f.body) >= 3).map(|f| f.name.clone());
         prop_assume!(ee.is_some());
         let ee = ee.unwrap();
         let dir = tempfile::tempdir().expect("temporary folder");

@@ -752,7 +752,18 @@ fn units_of_the_wrong_kind_are_refused() {
             "'radius' is given with an angle",
         ),
         ("initial", "{ elbow: 12 mm }", "'elbow' is given with a length"),
-        ("duration", "20 mm", "'duration' is given with a unit"),
+        // A time takes s, ms or min; a length is refused.
+        (
+            "duration",
+            "20 mm",
+            "'duration' is given with a length; it takes a time (s, ms, min)",
+        ),
+        // A gain takes no unit at all.
+        (
+            "feedback",
+            "10 Hz",
+            "'feedback' is given with a unit; it takes a plain number",
+        ),
     ] {
         let text = with(&base, &[(key, value)]);
         let e = task::parse(&text, "units.yaml", &root().join("tasks"), "units")

@@ -1,0 +1,332 @@
+//! The checked [`Task`] from the file's mappings: one function per group of keys, in the order
+//! a reader of the file meets them. Every route to a task (a file, YAML text against a loaded
+//! model, a YAML document, the [`TaskBuilder`](super::TaskBuilder)) ends here.
+
+use std::path::PathBuf;
+
+use nalgebra::Vector3;
+
+use super::checks;
+use super::paths::{build_path, vec3, Start};
+use super::raw::{RedundancyFile, TaskFile};
+use super::reader::Reader;
+use super::{Acceleration, Method, Overrides, Task, ROW_NAMES};
+use crate::error::{Error, Result};
+use crate::kane::{Loads, Wrench};
+use crate::kinematics::{self, Data};
+use crate::tree::{did_you_mean, Model};
+
+/// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.
+pub(crate) fn build(
+    raw: TaskFile,
+    r: &Reader,
+    model: Option<Model>,
+    overrides: &Overrides,
+    stem: &str,
+) -> Result<Task> {
+    let (robot_file, model) = robot(&raw, r, model)?;
+    let frame = end_effector(&model, &raw.end_effector, r)?;
+    checks::check_units(&raw, &model, r)?;
+    let (duration, rate) = timing(&raw, overrides, r)?;
+    let q0 = initial(&raw, &model, r)?;
+    let rows = rows(&raw.task_space, r)?;
+    checks::check_rows_fit_chain(&model, frame, &rows, r)?;
+    let loads = loads(&raw, &model, r)?;
+
+    // The initial pose resolves the path's relative parts.
+    let mut data = Data::new(&model);
+    kinematics::positions(&model, &mut data, &q0);
+    let pose0 = kinematics::frame_pose(&model, &data, frame);
+    let start = Start {
+        pos: pose0.pos,
+        rot: pose0.rot,
+        duration,
+    };
+    let path = build_path(&raw.path, &start, r)?;
+    checks::check_path_finite(&path, &start, r)?;
+    checks::check_path_axes(&path, &raw.path, &start, &rows, r)?;
+    let warnings = checks::path_warnings(&raw.path, duration, r);
+
+    let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
+    let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
+    let options = options(&raw, duration, rate, r)?;
+    Ok(Task {
+        name: raw.name.unwrap_or_else(|| stem.to_string()),
+        file: r.file.to_string(),
+        robot_file,
+        model,
+        frame,
+        loads,
+        duration,
+        rate,
+        q0,
+        path,
+        rows,
+        method,
+        weights,
+        posture_gain,
+        limit_gain,
+        feedback: options.feedback,
+        acceleration: options.acceleration,
+        substeps: options.substeps,
+        max_path_error: options.max_path_error,
+        replay_window: options.replay_window,
+        warnings,
+    })
+}
+
+/// The robot: the model given, or the URDF named by `robot` (relative to the task's folder).
+fn robot(raw: &TaskFile, r: &Reader, model: Option<Model>) -> Result<(PathBuf, Model)> {
+    let robot_file = raw.robot.as_ref().map(|f| r.dir.join(f)).unwrap_or_default();
+    if let Some(model) = model {
+        return Ok((robot_file, model));
+    }
+    let Some(robot) = &raw.robot else {
+        return Err(Error::input(
+            r.file,
+            "",
+            "missing field `robot` (the URDF file, relative to the task file)",
+        ));
+    };
+    if !robot_file.exists() {
+        return Err(r.bad(
+            "robot",
+            format!(
+                "robot file '{}' does not exist (paths are relative to the task file)",
+                r.dir.join(robot).display()
+            ),
+        ));
+    }
+    Ok((robot_file.clone(), crate::urdf::load(&robot_file)?))
+}
+
+/// The controlled frame: a link that some joint moves.
+fn end_effector(model: &Model, name: &str, r: &Reader) -> Result<usize> {
+    let frame = model.frame(name).ok_or_else(|| {
+        let hint = did_you_mean(model.closest_frame(name));
+        r.bad(
+            "end_effector",
+            format!("robot '{}' has no link '{name}'{hint}", model.name),
+        )
+    })?;
+    if model.frames[frame].body.is_none() {
+        return Err(r.bad(
+            "end_effector",
+            format!("link '{name}' is fixed to the base: no joint moves it"),
+        ));
+    }
+    Ok(frame)
+}
+
+/// `duration` and `rate` (or `--rate`), with the number of samples evasolve writes.
+fn timing(raw: &TaskFile, overrides: &Overrides, r: &Reader) -> Result<(f64, f64)> {
+    let duration = raw.duration.0;
+    if duration <= 0.0 {
+        return Err(r.bad("duration", format!("duration must be positive, not {duration}")));
+    }
+    let rate = overrides.rate.unwrap_or(raw.rate.0);
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(r.bad_rate(format!("rate must be a positive number, not {rate}")));
+    }
+    if !(1.0 / rate).is_finite() {
+        return Err(r.bad_rate(format!("rate {rate:e} is too small: one sample period is not a number")));
+    }
+    if duration * rate > 5e7 {
+        return Err(r.bad_rate(format!(
+            "{} samples is more than evasolve writes (50 million)",
+            duration * rate
+        )));
+    }
+    Ok((duration, rate))
+}
+
+/// Joint values at t = 0 by joint name (others 0), each within its joint's limits.
+fn initial(raw: &TaskFile, model: &Model, r: &Reader) -> Result<Vec<f64>> {
+    let mut q0 = vec![0.0; model.nv()];
+    for (joint, value) in &raw.initial {
+        let Some(k) = model.dof(joint) else {
+            let hint = did_you_mean(model.closest_dof(joint));
+            return Err(r.bad(
+                joint,
+                format!(
+                    "'initial' names joint '{joint}', which is not a degree of freedom of '{}'{hint}",
+                    model.name
+                ),
+            ));
+        };
+        q0[k] = value.0;
+    }
+    checks::check_initial_limits(model, &raw.initial, r)?;
+    Ok(q0)
+}
+
+/// The task-space rows, indices into [`ROW_NAMES`], sorted.
+fn rows(names: &[String], r: &Reader) -> Result<Vec<usize>> {
+    let mut rows = Vec::new();
+    for name in names {
+        let Some(k) = ROW_NAMES.iter().position(|n| n == name) else {
+            return Err(r.bad(
+                "task_space",
+                format!("unknown task-space row '{name}' (use x, y, z, rx, ry, rz)"),
+            ));
+        };
+        if rows.contains(&k) {
+            return Err(r.bad("task_space", format!("row '{name}' is listed twice")));
+        }
+        rows.push(k);
+    }
+    if rows.is_empty() {
+        return Err(r.bad(
+            "task_space",
+            "task_space is empty: list at least one of x, y, z, rx, ry, rz",
+        ));
+    }
+    rows.sort_unstable();
+    Ok(rows)
+}
+
+/// Gravity and the constant external wrenches.
+fn loads(raw: &TaskFile, model: &Model, r: &Reader) -> Result<Loads> {
+    let gravity = raw.gravity.as_ref().map_or(Vector3::zeros(), vec3);
+    let mut loads = Loads::gravity(gravity);
+    for l in &raw.loads {
+        let frame = model.frame(&l.link).ok_or_else(|| {
+            let hint = did_you_mean(model.closest_frame(&l.link));
+            r.bad(
+                "link",
+                format!("'loads' names link '{}', which the robot does not have{hint}", l.link),
+            )
+        })?;
+        loads.external.push(Wrench {
+            frame,
+            force: l.force.as_ref().map_or(Vector3::zeros(), vec3),
+            moment: l.moment.as_ref().map_or(Vector3::zeros(), vec3),
+        });
+    }
+    Ok(loads)
+}
+
+/// `redundancy.method` with its parameters, and the per-joint weights.
+fn redundancy(red: &RedundancyFile, model: &Model, r: &Reader) -> Result<(Method, Vec<f64>)> {
+    let method = match red.method.as_deref().unwrap_or("min-norm") {
+        "min-norm" => {
+            if red.damping.is_some() || red.threshold.is_some() {
+                return Err(r.bad("damping", "'damping' and 'threshold' need method: damped"));
+            }
+            Method::MinNorm
+        }
+        "damped" => {
+            let max = red.damping.map_or(0.05, |q| q.0);
+            let threshold = red.threshold.map_or(0.05, |q| q.0);
+            if max < 0.0 || threshold <= 0.0 {
+                return Err(r.bad("damping", "damping must be >= 0 and threshold > 0"));
+            }
+            Method::Damped { max, threshold }
+        }
+        "weighted" => Method::Weighted,
+        other => {
+            return Err(r.bad(
+                "method",
+                format!("unknown redundancy method '{other}' (use min-norm, damped or weighted)"),
+            ))
+        }
+    };
+    let mut weights = vec![1.0; model.nv()];
+    if !red.weights.is_empty() && method != Method::Weighted {
+        return Err(r.bad("weights", "'weights' needs method: weighted"));
+    }
+    for (joint, w) in &red.weights {
+        let k = model.dof(joint).ok_or_else(|| {
+            let hint = did_you_mean(model.closest_dof(joint));
+            r.bad(
+                joint,
+                format!("'weights' names joint '{joint}', which is not a degree of freedom{hint}"),
+            )
+        })?;
+        if w.0 <= 0.0 {
+            return Err(r.bad(joint, format!("weight of '{joint}' must be positive, not {}", w.0)));
+        }
+        weights[k] = w.0;
+    }
+    Ok((method, weights))
+}
+
+/// `redundancy.posture` and `redundancy.joint_limits`, both >= 0.
+fn null_space_gains(red: &RedundancyFile, r: &Reader) -> Result<(f64, f64)> {
+    let posture_gain = red.posture.map_or(0.0, |q| q.0);
+    let limit_gain = red.joint_limits.map_or(0.0, |q| q.0);
+    if posture_gain < 0.0 || limit_gain < 0.0 {
+        return Err(r.bad("posture", "null-space gains must be >= 0"));
+    }
+    Ok((posture_gain, limit_gain))
+}
+
+/// The solver's and the replay's settings.
+struct Options {
+    feedback: f64,
+    acceleration: Acceleration,
+    substeps: usize,
+    max_path_error: f64,
+    replay_window: f64,
+}
+
+fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Options> {
+    let feedback = raw.feedback.map_or(10.0, |q| q.0);
+    if feedback < 0.0 {
+        return Err(r.bad("feedback", format!("feedback gain must be >= 0, not {feedback}")));
+    }
+    let acceleration = match raw.acceleration.as_deref().unwrap_or("consistent") {
+        "consistent" => Acceleration::Consistent,
+        "paper" => Acceleration::Paper,
+        other => {
+            return Err(r.bad(
+                "acceleration",
+                format!("unknown acceleration '{other}' (use consistent or paper)"),
+            ))
+        }
+    };
+    let substeps = substeps(raw.substeps, duration, rate, r)?;
+    let max_path_error = raw.max_path_error.map_or(1e-3, |q| q.0);
+    if max_path_error <= 0.0 {
+        return Err(r.bad(
+            "max_path_error",
+            format!("max_path_error must be positive, not {max_path_error}"),
+        ));
+    }
+    let replay_window = raw.replay_window.map_or(duration, |q| q.0);
+    if replay_window <= 0.0 {
+        return Err(r.bad(
+            "replay_window",
+            format!("replay_window must be positive, not {replay_window}"),
+        ));
+    }
+    Ok(Options {
+        feedback,
+        acceleration,
+        substeps,
+        max_path_error,
+        replay_window,
+    })
+}
+
+/// Integration steps per sample: `substeps`, or steps of at most 5 ms.
+fn substeps(given: Option<usize>, duration: f64, rate: f64, r: &Reader) -> Result<usize> {
+    let substeps = match given {
+        Some(0) => return Err(r.bad("substeps", "substeps must be at least 1")),
+        Some(s) => s,
+        None => ((1.0 / rate) / 0.005).ceil().max(1.0) as usize,
+    };
+    // A low rate over a long duration means as many 5 ms steps as the duration holds (a rate of
+    // 1e-9 over 1e10 s would integrate for ever); a large `substeps` that many per sample.
+    let steps = (duration * rate + 1e-9).floor() * substeps as f64;
+    if steps > 1e9 {
+        let msg =
+            format!("{steps:.3e} integration steps (duration x rate x substeps) is more than evasolve runs (1e9)");
+        return Err(if given.is_some() {
+            r.bad("substeps", msg)
+        } else {
+            r.bad_rate(msg)
+        });
+    }
+    Ok(substeps)
+}

@@ -1,0 +1,168 @@
+//! Task files (YAML): the robot, the controlled link, the path, the task-space rows and the
+//! redundancy resolution. Every key is documented in the README; unknown keys are refused with
+//! their name and line.
+//!
+//! A task comes from a file ([`load`]), from YAML text ([`parse`], or [`parse_with_model`]
+//! against a robot already loaded), from a YAML document ([`from_value`], for programs that set
+//! keys before building) or from values in memory ([`TaskBuilder`]). All four run the same
+//! checks, in [`build`].
+//!
+//! - [`units`]: numbers with units (`30 deg`, `20 s`, `1 kHz`);
+//! - `raw`: the file's mappings as serde reads them;
+//! - `reader`: the file name, text and folder behind every message;
+//! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
+//! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
+//! - [`builder`]: tasks in memory.
+
+use std::path::{Path as FsPath, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::kane::Loads;
+use crate::path::Path;
+use crate::tree::Model;
+
+mod build;
+pub mod builder;
+mod checks;
+mod paths;
+mod raw;
+mod reader;
+mod samples;
+pub mod units;
+
+pub use builder::TaskBuilder;
+pub use units::{parse_quantity, Dim, Quantity};
+
+use reader::Reader;
+
+/// How the joint velocities are chosen among all that realise the task velocity (Eq. 15).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Method {
+    /// `qd = J+ v`: the least joint velocity, the paper's choice.
+    MinNorm,
+    /// Damped least squares, damping `lambda^2 = max^2 (1 - (sigma/threshold)^2)` below the
+    /// threshold singular value, zero above it.
+    Damped { max: f64, threshold: f64 },
+    /// Least `qd^T W qd` for a positive diagonal W (a large weight makes a joint move less).
+    Weighted,
+}
+
+/// Which joint accelerations go to the torques.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Acceleration {
+    /// The exact time derivative of the solved joint velocities.
+    Consistent,
+    /// The paper's Eq. 16 with phi-dot from the null-space goals only:
+    /// `J+ (v-dot - J-dot qd) + (I - J+ J) z-dot`.
+    Paper,
+}
+
+/// A task ready to solve.
+#[derive(Debug, Clone)]
+pub struct Task {
+    /// Short name (the file stem unless `name` is given), used for the results folder.
+    pub name: String,
+    /// The task file, as given.
+    pub file: String,
+    pub robot_file: PathBuf,
+    pub model: Model,
+    /// The controlled frame.
+    pub frame: usize,
+    pub loads: Loads,
+    pub duration: f64,
+    pub rate: f64,
+    pub q0: Vec<f64>,
+    pub path: Path,
+    /// The task-space rows, indices into `[x, y, z, rx, ry, rz]`.
+    pub rows: Vec<usize>,
+    pub method: Method,
+    /// Per-joint weights (1 unless `weighted`).
+    pub weights: Vec<f64>,
+    pub posture_gain: f64,
+    pub limit_gain: f64,
+    /// Closed-loop gain on the task error (1/s); 0 for open loop.
+    pub feedback: f64,
+    pub acceleration: Acceleration,
+    /// Integration sub-steps per output sample.
+    pub substeps: usize,
+    /// Largest path error tolerated before the solve stops as unreachable (m).
+    pub max_path_error: f64,
+    /// Length of the dynamic replay's windows (s): each restarts from the solved state.
+    pub replay_window: f64,
+    /// Likely slips that did not stop the task (a period longer than the run...), one line
+    /// each, `FILE: PLACE: what`, for the command line to print on stderr.
+    pub warnings: Vec<String>,
+}
+
+/// Row names of the task space, in order.
+pub const ROW_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+/// What may replace a task file's own values (the command line's `--rate`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// Output samples per second in place of `rate`.
+    pub rate: Option<f64>,
+}
+
+/// Reads and checks the task file at `path`.
+pub fn load(path: &FsPath) -> Result<Task> {
+    load_with(path, &Overrides::default())
+}
+
+/// [`load`] with some of the file's values replaced; the replaced values are checked as the
+/// file's would be (and what depends on them, such as the default `substeps`, follows).
+pub fn load_with(path: &FsPath, overrides: &Overrides) -> Result<Task> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            _ => format!("cannot read the file ({e})"),
+        };
+        Error::input(&file, "", why)
+    })?;
+    let dir = path.parent().map(FsPath::to_path_buf).unwrap_or_default();
+    parse_with(&text, &file, &dir, &stem_of(path), overrides)
+}
+
+/// The file's stem, the task's default name.
+fn stem_of(path: &FsPath) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "task".into())
+}
+
+/// Parses task text; `file` names it in messages, `dir` resolves relative paths.
+pub fn parse(text: &str, file: &str, dir: &FsPath, stem: &str) -> Result<Task> {
+    parse_with(text, file, dir, stem, &Overrides::default())
+}
+
+/// [`parse`] with some of the file's values replaced.
+pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &Overrides) -> Result<Task> {
+    let raw = reader::parse_raw(text, file)?;
+    let r = Reader::new(file, text, dir, overrides.rate.is_some());
+    build::build(raw, &r, None, overrides, stem)
+}
+
+/// Parses task text against a robot already loaded (a sweep reads the URDF once): the text's
+/// `robot` key may be left out, and is not read when given.
+pub fn parse_with_model(text: &str, file: &str, dir: &FsPath, stem: &str, model: &Model) -> Result<Task> {
+    let raw = reader::parse_raw(text, file)?;
+    let r = Reader::new(file, text, dir, false);
+    build::build(raw, &r, Some(model.clone()), &Overrides::default(), stem)
+}
+
+/// Builds a task from a YAML document already parsed (for programs that set keys on it, see
+/// [`builder::set_key`]), against `model` when given, else the URDF its `robot` key names
+/// (relative to `dir`). `file` names the task in messages, and its stem is the default name;
+/// places are keys, since a document has no lines.
+pub fn from_value(doc: &serde_yaml::Value, file: &str, dir: &FsPath, model: Option<&Model>) -> Result<Task> {
+    let raw = reader::raw_from_value(doc, file)?;
+    let r = Reader::new(file, "", dir, false);
+    build::build(
+        raw,
+        &r,
+        model.cloned(),
+        &Overrides::default(),
+        &stem_of(FsPath::new(file)),
+    )
+}

@@ -1,0 +1,104 @@
+//! The task file as written: one struct per YAML mapping, every field optional where the file may
+//! leave it out, unknown keys refused by serde with their name and line. Values are checked and
+//! turned into a [`Task`](super::Task) by [`build`](super::build); a new key is a field here and
+//! a few lines there.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+use super::units::Quantity;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct TaskFile {
+    /// Required unless the model is given (a task parsed against a loaded model).
+    #[serde(default)]
+    pub robot: Option<String>,
+    pub end_effector: String,
+    pub name: Option<String>,
+    pub gravity: Option<[Quantity; 3]>,
+    pub duration: Quantity,
+    pub rate: Quantity,
+    #[serde(default)]
+    pub initial: BTreeMap<String, Quantity>,
+    pub path: PathFile,
+    pub task_space: Vec<String>,
+    #[serde(default)]
+    pub redundancy: RedundancyFile,
+    pub feedback: Option<Quantity>,
+    pub acceleration: Option<String>,
+    pub substeps: Option<usize>,
+    #[serde(default)]
+    pub loads: Vec<LoadFile>,
+    pub max_path_error: Option<Quantity>,
+    pub replay_window: Option<Quantity>,
+}
+
+/// `path`: one flat mapping for every kind, so that a key of another kind is refused by name
+/// ("'to' does not belong to a 'circle' path") rather than as unknown.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PathFile {
+    pub kind: String,
+    pub radius: Option<Quantity>,
+    pub period: Option<Quantity>,
+    pub plane: Option<serde_yaml::Value>,
+    pub direction: Option<String>,
+    pub to: Option<[Quantity; 3]>,
+    pub by: Option<[Quantity; 3]>,
+    pub orientation: Option<[Quantity; 3]>,
+    pub rotate: Option<[Quantity; 3]>,
+    pub points: Option<Vec<WaypointFile>>,
+    pub file: Option<String>,
+}
+
+impl PathFile {
+    /// The keys given, by name.
+    pub fn given(&self) -> [(&'static str, bool); 10] {
+        [
+            ("radius", self.radius.is_some()),
+            ("period", self.period.is_some()),
+            ("plane", self.plane.is_some()),
+            ("direction", self.direction.is_some()),
+            ("to", self.to.is_some()),
+            ("by", self.by.is_some()),
+            ("orientation", self.orientation.is_some()),
+            ("rotate", self.rotate.is_some()),
+            ("points", self.points.is_some()),
+            ("file", self.file.is_some()),
+        ]
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct WaypointFile {
+    pub time: Quantity,
+    pub to: Option<[Quantity; 3]>,
+    pub by: Option<[Quantity; 3]>,
+    pub orientation: Option<[Quantity; 3]>,
+    pub rotate: Option<[Quantity; 3]>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RedundancyFile {
+    pub method: Option<String>,
+    pub damping: Option<Quantity>,
+    pub threshold: Option<Quantity>,
+    #[serde(default)]
+    pub weights: BTreeMap<String, Quantity>,
+    pub posture: Option<Quantity>,
+    pub joint_limits: Option<Quantity>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LoadFile {
+    pub link: String,
+    #[serde(default)]
+    pub force: Option<[Quantity; 3]>,
+    #[serde(default)]
+    pub moment: Option<[Quantity; 3]>,
+}

@@ -1,0 +1,141 @@
+//! Where a task's values come from, for messages: the file's name, its text (for the line of a
+//! key) and its folder (for relative paths). Every message about a key goes through [`Reader`].
+
+use std::path::Path as FsPath;
+
+use super::raw::TaskFile;
+use super::units::hint_for_key;
+use crate::error::{Error, Result};
+
+/// The source of a task being read.
+#[derive(Debug, Clone)]
+pub(crate) struct Reader<'a> {
+    /// The file as the user named it (the task's name for one built in memory).
+    pub file: &'a str,
+    /// The file's text, for the line of a key; empty for a task built in memory.
+    pub text: &'a str,
+    /// Relative paths (robot, samples) are resolved here.
+    pub dir: &'a FsPath,
+    /// The rate was given on the command line: its messages name `--rate`, not the file.
+    pub rate_overridden: bool,
+    /// The line of `path:`, where keys inside the path are looked up from.
+    path_line: usize,
+}
+
+impl<'a> Reader<'a> {
+    pub fn new(file: &'a str, text: &'a str, dir: &'a FsPath, rate_overridden: bool) -> Self {
+        let path_line = line_of(text, "path", 1).unwrap_or(1);
+        Reader {
+            file,
+            text,
+            dir,
+            rate_overridden,
+            path_line,
+        }
+    }
+
+    /// The place of `key`: `line 4, key 'duration'`, or `key 'duration'` when the line is not
+    /// known.
+    fn place(&self, key: &str, from: usize) -> Option<String> {
+        line_of(self.text, key, from).map(|l| format!("line {l}, key '{key}'"))
+    }
+
+    /// Bad value at the first `key:` of the file.
+    pub fn bad(&self, key: &str, msg: impl Into<String>) -> Error {
+        let place = self.place(key, 1).unwrap_or_else(|| format!("key '{key}'"));
+        Error::input(self.file, place, msg)
+    }
+
+    /// Bad value at the first `key:` inside `path` (or anywhere, when it is not found there).
+    pub fn bad_in_path(&self, key: &str, msg: impl Into<String>) -> Error {
+        match self.place(key, self.path_line) {
+            Some(place) => Error::input(self.file, place, msg),
+            None => self.bad(key, msg),
+        }
+    }
+
+    /// Bad rate: blamed on `--rate` when the command line gave it.
+    pub fn bad_rate(&self, msg: impl Into<String>) -> Error {
+        if self.rate_overridden {
+            Error::input("", "--rate", msg)
+        } else {
+            self.bad("rate", msg)
+        }
+    }
+
+    /// A warning about a key inside `path`, formatted as an error would be.
+    pub fn warn_in_path(&self, key: &str, msg: impl Into<String>) -> String {
+        self.bad_in_path(key, msg).to_string()
+    }
+}
+
+/// The line of the first `key:` at or after line `from` (1-based), for messages about keys whose
+/// value parsed but is wrong.
+pub(crate) fn line_of(text: &str, key: &str, from: usize) -> Option<usize> {
+    let is_name = |c: char| c.is_alphanumeric() || c == '_' || c == '-' || c == '.';
+    text.lines()
+        .enumerate()
+        .skip(from.saturating_sub(1))
+        .find_map(|(i, line)| {
+            let code = line.split('#').next().unwrap_or("");
+            code.match_indices(key).find_map(|(at, _)| {
+                let before = code[..at].chars().next_back();
+                let after = code[at + key.len()..].trim_start();
+                let starts = before.is_none_or(|c| !is_name(c) && c != '\'' && c != '"');
+                (starts && after.starts_with(':')).then_some(i + 1)
+            })
+        })
+}
+
+/// Reads the task file's mappings from YAML text; a parse error names the line and column.
+pub(crate) fn parse_raw(text: &str, file: &str) -> Result<TaskFile> {
+    serde_yaml::from_str(text).map_err(|e| yaml_error(&e, Some(text), file))
+}
+
+/// Reads the task file's mappings from a YAML document already parsed. The document goes
+/// through its text, so that messages name the key path (`path.radius: ...`) as they do for a
+/// file; the lines of that text are not the user's, and are left out.
+pub(crate) fn raw_from_value(value: &serde_yaml::Value, file: &str) -> Result<TaskFile> {
+    let text = serde_yaml::to_string(value)
+        .map_err(|e| Error::input(file, "", format!("the task document cannot be written as YAML ({e})")))?;
+    serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, None, file))
+}
+
+/// serde_yaml's message as one of evasolve's: the line and column as the place, the unit hint
+/// for the key at hand, and a plain word for tabs in the indentation.
+/// `text` is the user's, whose lines the place names; `None` for a document.
+fn yaml_error(e: &serde_yaml::Error, text: Option<&str>, file: &str) -> Error {
+    if let Some((line, column)) = text.and_then(tab_in_indentation) {
+        return Error::input(
+            file,
+            format!("line {line}, column {column}"),
+            "YAML indentation cannot use tabs: indent with spaces",
+        );
+    }
+    let place = e
+        .location()
+        .filter(|_| text.is_some())
+        .map(|l| format!("line {}, column {}", l.line(), l.column()))
+        .unwrap_or_default();
+    let msg = e.to_string();
+    // serde_yaml appends " at line N column M": the place already says it.
+    let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+    let msg = match msg.split_once(": ") {
+        Some((path, rest)) if rest.contains("unknown unit") || rest.contains("is not a number (") => {
+            format!("{path}: {}", hint_for_key(path, rest))
+        }
+        _ => msg,
+    };
+    Error::input(file, place, msg)
+}
+
+/// The first line (and column, 1-based) whose indentation holds a tab.
+fn tab_in_indentation(text: &str) -> Option<(usize, usize)> {
+    text.lines().enumerate().find_map(|(i, line)| {
+        let indent = line.len() - line.trim_start().len();
+        if line.trim().is_empty() || line.trim_start().starts_with('#') {
+            return None;
+        }
+        line[..indent].find('\t').map(|c| (i + 1, c + 1))
+    })
+}

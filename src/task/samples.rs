@@ -1,0 +1,139 @@
+//! The CSV file of a `samples` path: header `time,x,y,z` or `time,x,y,z,roll,pitch,yaw`.
+
+use std::path::Path as FsPath;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::paths::turn_to;
+use crate::error::{Error, Result};
+use crate::spatial::rpy_matrix;
+
+pub(crate) type Samples = (Vec<f64>, Vec<Vector3<f64>>, Option<Vec<Vector3<f64>>>);
+
+/// Reads a samples CSV: header `time,x,y,z`, or `time,x,y,z,roll,pitch,yaw` for an orientation
+/// (URDF roll-pitch-yaw, rad), times increasing from 0. The first sample must be the initial
+/// pose (within 1 mm and 1 mrad) and is replaced by it exactly.
+pub(crate) fn read_samples(csv: &FsPath, start: Vector3<f64>, rot0: &Matrix3<f64>) -> Result<Samples> {
+    let file = csv.display().to_string();
+    let text = std::fs::read_to_string(csv)
+        .map_err(|e| Error::input(&file, "", format!("cannot read the samples file ({e})")))?;
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let header: Vec<String> = match lines.next() {
+        Some((_, h)) => h.split(',').map(|s| s.trim().to_string()).collect(),
+        None => {
+            return Err(Error::input(
+                &file,
+                "line 1",
+                "empty samples file: expected a header time,x,y,z",
+            ));
+        }
+    };
+    let oriented = oriented_header(&header, &file)?;
+    let (mut times, mut pts, mut turns) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, line) in lines {
+        let v = row(line, i + 1, &header, &file)?;
+        check_time(v[0], times.last().copied(), i + 1, &file)?;
+        times.push(v[0]);
+        pts.push(Vector3::new(v[1], v[2], v[3]));
+        if oriented {
+            let turn = turn_to(rpy_matrix([v[4], v[5], v[6]]), rot0)
+                .map_err(|m| Error::input(&file, format!("line {}", i + 1), m))?;
+            turns.push(turn);
+        }
+    }
+    if times.len() < 2 {
+        return Err(Error::input(&file, "", "a samples file needs at least two samples"));
+    }
+    start_at(&mut pts, oriented.then_some(&mut turns), start, &file)?;
+    Ok((times, pts, oriented.then_some(turns)))
+}
+
+/// Whether the header carries an orientation; any other header is refused.
+fn oriented_header(header: &[String], file: &str) -> Result<bool> {
+    match header.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["time", "x", "y", "z"] => Ok(false),
+        ["time", "x", "y", "z", "roll", "pitch", "yaw"] => Ok(true),
+        _ => Err(Error::input(
+            file,
+            "line 1",
+            format!(
+                "header is '{}', expected time,x,y,z or time,x,y,z,roll,pitch,yaw",
+                header.join(",")
+            ),
+        )),
+    }
+}
+
+/// The numbers of one row (line `line`), as many as the header has columns.
+fn row(text: &str, line: usize, header: &[String], file: &str) -> Result<[f64; 7]> {
+    let cells: Vec<&str> = text.split(',').map(str::trim).collect();
+    if cells.len() != header.len() {
+        return Err(Error::input(
+            file,
+            format!("line {line}"),
+            format!("{} cells, expected {}", cells.len(), header.len()),
+        ));
+    }
+    let mut v = [0.0; 7];
+    for (k, c) in cells.iter().enumerate() {
+        v[k] = c.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+            Error::input(
+                file,
+                format!("line {line}, column '{}'", header[k]),
+                format!("'{c}' is not a finite number"),
+            )
+        })?;
+    }
+    Ok(v)
+}
+
+/// Times start at 0 and increase.
+fn check_time(t: f64, last: Option<f64>, line: usize, file: &str) -> Result<()> {
+    match last {
+        Some(last) if t <= last => Err(Error::input(
+            file,
+            format!("line {line}"),
+            format!("time {t} is not after {last}"),
+        )),
+        None if t != 0.0 => Err(Error::input(
+            file,
+            format!("line {line}"),
+            "the first sample must be at time 0",
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The first sample is the initial pose (1 mm, 1 mrad) and becomes it exactly.
+fn start_at(
+    pts: &mut [Vector3<f64>],
+    turns: Option<&mut Vec<Vector3<f64>>>,
+    start: Vector3<f64>,
+    file: &str,
+) -> Result<()> {
+    if (pts[0] - start).norm() > 1e-3 {
+        return Err(Error::input(
+            file,
+            "line 2",
+            format!(
+                "the first sample [{:.4}, {:.4}, {:.4}] is not the initial end-effector position [{:.4}, {:.4}, {:.4}]",
+                pts[0].x, pts[0].y, pts[0].z, start.x, start.y, start.z
+            ),
+        ));
+    }
+    pts[0] = start;
+    if let Some(turns) = turns {
+        if turns[0].norm() > 1e-3 {
+            return Err(Error::input(
+                file,
+                "line 2",
+                format!(
+                    "the first sample's orientation is {:.4} rad from the initial one",
+                    turns[0].norm()
+                ),
+            ));
+        }
+        turns[0] = Vector3::zeros();
+    }
+    Ok(())
+}

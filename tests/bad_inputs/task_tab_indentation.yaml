@@ -1,0 +1,10 @@
+# The path is indented with a tab.
+robot: ../../robots/astronaut_emu.urdf
+end_effector: hand_com
+duration: 2
+rate: 100
+initial: { ankle: 21 deg, knee: 47 deg, hip: -52 deg, shoulder: 44 deg, elbow: 130 deg, wrist: -28 deg }
+path:
+	kind: circle
+	radius: 0.075
+task_space: [x, y]
