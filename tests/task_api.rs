@@ -235,3 +235,22 @@ fn dotted_keys_on_a_document() {
     let e = set_key(&mut doc, "duration.x", 1.into()).unwrap_err().to_string();
     assert!(e.contains("'duration' is not a mapping"), "{e}");
 }
+
+#[test]
+fn a_path_without_its_points_or_file_is_refused() {
+    for (path, msg) in [
+        ("path: { kind: waypoints }", "a waypoints path needs 'points'"),
+        (
+            "path: { kind: waypoints, points: [] }",
+            "waypoints need at least one point after time 0",
+        ),
+        ("path: { kind: samples }", "a samples path needs 'file'"),
+    ] {
+        let text = spartan_text();
+        let start = text.find("path:\n").unwrap();
+        let end = text.find("task_space:").unwrap();
+        let text = format!("{}{path}\n{}", &text[..start], &text[end..]);
+        let e = parse(&text).unwrap_err().to_string();
+        assert!(e.starts_with("t.yaml: line ") && e.ends_with(msg), "{e}");
+    }
+}

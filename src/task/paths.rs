@@ -40,7 +40,10 @@ pub(crate) fn build_path(p: &PathFile, start: &Start, r: &Reader) -> Result<Path
     match p.kind.as_str() {
         "circle" => circle(p, start, r),
         "line" => line(p, start, r),
-        "waypoints" => waypoints(p.points.as_deref().unwrap_or_default(), start, r),
+        "waypoints" => match &p.points {
+            Some(points) => waypoints(points, start, r),
+            None => Err(r.bad_in_path("kind", "a waypoints path needs 'points'")),
+        },
         _ => samples(p.file.as_deref(), start, r),
     }
 }
