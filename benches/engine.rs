@@ -21,10 +21,11 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{BenchmarkId, Criterion};
-use evasolve::dynamics::{forward_dynamics, mass_matrix};
+use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
-use evasolve::tree::Model;
+use evasolve::mass_matrix::mass_matrix;
+use evasolve::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Number of precomputed states each benchmark cycles through.

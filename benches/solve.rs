@@ -41,12 +41,12 @@ fn whole_solve(c: &mut Criterion) {
     });
     // The `solve` command's whole job as main runs it: read, solve with the trajectory streamed
     // to disk on a second thread, summary, the six plots.
-    let options = evasolve::run::Options {
+    let options = evasolve::cli::run::RunOptions {
         output: Some(std::env::temp_dir().join("evasolve-bench").join("out")),
         ..Default::default()
     };
     g.bench_function("spartan_circle_1khz_command", |b| {
-        b.iter(|| black_box(evasolve::run::solve(&path, &options).expect("run").solution.len()))
+        b.iter(|| black_box(evasolve::cli::run::solve(&path, &options).expect("run").solution.len()))
     });
     g.bench_function("spartan_circle_1khz_solve_only", |b| {
         let task = evasolve::task::load(&path).expect("task");

@@ -1,19 +1,63 @@
 //! Errors that reach the user: one line naming the file, the place and what is wrong.
 //!
-//! Every failure evasolve reports is one of two kinds, and the kind decides the exit code:
-//! bad input (exit 2) and a check that ran and failed (exit 1).
-
-use std::fmt;
+//! Bad input ([`Error::Input`]) and numerical failures of a solve ([`Error::Singular`],
+//! [`Error::OutOfReach`], [`Error::PathDeparture`], [`Error::Diverged`], [`Error::MassMatrix`])
+//! exit with code 2; a check that ran and failed ([`Error::Check`]) with code 1. The numerical
+//! variants carry their data (time, singular value, joints), so that a sweep can count them and
+//! a Python caller can catch them by kind; every variant prints as one line.
 
 /// An error with enough context to be printed on one line.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
-    /// The input is wrong: a file that cannot be read or parsed, an unknown name, a target out of
-    /// reach, a singular posture. `file` is the path as the user gave it, `place` the element,
-    /// key, line or time where the problem sits.
+    /// The input is wrong: a file that cannot be read or parsed, an unknown name, a value out of
+    /// range. `file` is the path as the user gave it, `place` the element, key, line or time
+    /// where the problem sits.
+    #[error("{}", located(file, place, msg))]
     Input { file: String, place: String, msg: String },
     /// A verification or a `--strict` limit check failed.
+    #[error("{}", one_line(.0))]
     Check(String),
+    /// A singular posture: the task rows cannot be moved independently at `time` (s), the
+    /// smallest singular value of the task Jacobian being `sigma` (NaN when not computed).
+    #[error("{}", timed(file, *time, msg))]
+    Singular {
+        file: String,
+        time: f64,
+        sigma: f64,
+        msg: String,
+    },
+    /// A commanded target farther from the chain's first joint (`distance`, m) than the chain
+    /// reaches (`reach`, m), found before solving.
+    #[error("{}", timed(file, *time, msg))]
+    OutOfReach {
+        file: String,
+        time: f64,
+        distance: f64,
+        reach: f64,
+        msg: String,
+    },
+    /// The end-effector left the path by more than `max_path_error`: `position` (m) and
+    /// `orientation` (rad) are the errors over the controlled rows at `time` (s).
+    #[error("{}", timed(file, *time, msg))]
+    PathDeparture {
+        file: String,
+        time: f64,
+        position: f64,
+        orientation: f64,
+        msg: String,
+    },
+    /// A joint value, velocity, acceleration or torque became non-finite at `time` (s).
+    #[error("{}", timed(file, *time, msg))]
+    Diverged { file: String, time: f64, msg: String },
+    /// The mass matrix of `model` is not positive definite, so forward dynamics cannot run;
+    /// `joints` lists the joints that move no mass (empty when no such joint explains it).
+    #[error("{}", located(model, "forward dynamics", msg))]
+    MassMatrix {
+        model: String,
+        joints: Vec<String>,
+        msg: String,
+    },
 }
 
 impl Error {
@@ -29,30 +73,45 @@ impl Error {
     /// The process exit code the command line uses for this error (README: "Exit codes").
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Input { .. } => 2,
             Error::Check(_) => 1,
+            _ => 2,
         }
     }
-}
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+    /// True for the failures of a solve or a replay that the numbers caused (singular posture,
+    /// out of reach, departure from the path, divergence, a mass matrix that is not positive
+    /// definite), as opposed to bad input or a failed check.
+    pub fn is_numerical(&self) -> bool {
+        !matches!(self, Error::Input { .. } | Error::Check(_))
+    }
+
+    /// The time (s) of a numerical failure during a solve, when it has one.
+    pub fn time(&self) -> Option<f64> {
         match self {
-            Error::Input { file, place, msg } => {
-                let msg = one_line(msg);
-                match (file.is_empty(), place.is_empty()) {
-                    (false, false) => write!(f, "{file}: {place}: {msg}"),
-                    (false, true) => write!(f, "{file}: {msg}"),
-                    (true, false) => write!(f, "{place}: {msg}"),
-                    (true, true) => write!(f, "{msg}"),
-                }
-            }
-            Error::Check(msg) => write!(f, "{}", one_line(msg)),
+            Error::Singular { time, .. }
+            | Error::OutOfReach { time, .. }
+            | Error::PathDeparture { time, .. }
+            | Error::Diverged { time, .. } => Some(*time),
+            _ => None,
         }
     }
 }
 
-impl std::error::Error for Error {}
+/// `file: place: msg`, leaving out the empty parts.
+fn located(file: &str, place: &str, msg: &str) -> String {
+    let msg = one_line(msg);
+    match (file.is_empty(), place.is_empty()) {
+        (false, false) => format!("{file}: {place}: {msg}"),
+        (false, true) => format!("{file}: {msg}"),
+        (true, false) => format!("{place}: {msg}"),
+        (true, true) => msg,
+    }
+}
+
+/// `file: t = 1.2345 s: msg`.
+fn timed(file: &str, time: f64, msg: &str) -> String {
+    located(file, &format!("t = {time:.4} s"), msg)
+}
 
 /// Folds a message onto one line, so that every error stays one line however it was built.
 fn one_line(msg: &str) -> String {
@@ -61,3 +120,31 @@ fn one_line(msg: &str) -> String {
 
 /// Result with evasolve's error.
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_prints_on_one_line_with_its_place() {
+        let e = Error::input("task.yaml", "line 3, key 'rate'", "rate must be\n  positive");
+        assert_eq!(e.to_string(), "task.yaml: line 3, key 'rate': rate must be positive");
+        assert_eq!(e.exit_code(), 2);
+        assert!(!e.is_numerical());
+        let s = Error::Singular {
+            file: "t.yaml".into(),
+            time: 1.5,
+            sigma: 0.0,
+            msg: "singular posture".into(),
+        };
+        assert_eq!(s.to_string(), "t.yaml: t = 1.5000 s: singular posture");
+        assert!(s.is_numerical() && s.exit_code() == 2 && s.time() == Some(1.5));
+        let m = Error::MassMatrix {
+            model: "arm".into(),
+            joints: vec!["j".into()],
+            msg: "singular".into(),
+        };
+        assert_eq!(m.to_string(), "arm: forward dynamics: singular");
+        assert_eq!(Error::Check("a\nb".into()).exit_code(), 1);
+    }
+}

@@ -10,7 +10,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::kinematics::{self, Data};
-use crate::tree::{Inertia, Model};
+use crate::model::{Inertia, Model};
 
 /// A force and moment applied to a frame (a push on the payload, say): world axes, the moment
 /// about the frame origin.
@@ -98,7 +98,7 @@ fn inertia_wrench(
 fn backward(model: &Model, data: &mut Data, loads: &Loads, tau: &mut [f64]) {
     assert_eq!(tau.len(), model.nv(), "tau has the wrong length");
     for (i, b) in model.bodies.iter().enumerate() {
-        if data.massless[i] {
+        if model.massless[i] {
             data.force[i] = Vector3::zeros();
             data.moment[i] = Vector3::zeros();
             continue;

@@ -12,93 +12,12 @@
 //! with `s` the world axis and `r` the parent-to-child origin offset. The accelerations are
 //! classical (of material points), so with `qdd = 0` they give `J-dot qd`.
 
-use nalgebra::{DMatrix, Matrix3, Matrix6xX, Vector3};
+use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
+pub use crate::data::Data;
+
+use crate::model::Model;
 use crate::spatial::Pose;
-use crate::tree::Model;
-
-/// Per-sample scratch for one model, allocated once ([`Data::new`]) and reused: the hot loops
-/// allocate nothing.
-#[derive(Debug, Clone)]
-pub struct Data {
-    /// Body frames in the world.
-    pub pose: Vec<Pose>,
-    /// World joint axes.
-    pub axis: Vec<Vector3<f64>>,
-    /// Angular velocity of each body.
-    pub omega: Vec<Vector3<f64>>,
-    /// Velocity of each body origin.
-    pub vel: Vec<Vector3<f64>>,
-    /// Angular acceleration of each body.
-    pub alpha: Vec<Vector3<f64>>,
-    /// Acceleration of each body origin.
-    pub acc: Vec<Vector3<f64>>,
-    /// World centre of mass of each body.
-    pub com: Vec<Vector3<f64>>,
-    /// Kane: total force and moment (about the body origin) of each subtree.
-    pub(crate) force: Vec<Vector3<f64>>,
-    pub(crate) moment: Vec<Vector3<f64>>,
-    /// Composite rigid-body inertias about the world origin: mass, first moment, rotational.
-    pub(crate) ic_mass: Vec<f64>,
-    pub(crate) ic_first: Vec<Vector3<f64>>,
-    pub(crate) ic_rot: Vec<crate::dynamics::Sym3>,
-    /// Unit motion of each joint at the world origin: (angular, linear velocity).
-    pub(crate) motion: Vec<(Vector3<f64>, Vector3<f64>)>,
-    /// Parent of each body, `usize::MAX` for the base.
-    pub(crate) parent: Vec<usize>,
-    /// Bodies with neither mass nor rotational inertia.
-    pub(crate) massless: Vec<bool>,
-    /// The pattern of the model's mass matrix.
-    pub(crate) structure: crate::dynamics::Structure,
-    /// Working memory of the factorisation of large mass matrices.
-    pub(crate) solve_scratch: Vec<std::mem::MaybeUninit<u8>>,
-    /// Joint-space mass matrix (filled by [`crate::dynamics::mass_matrix`]).
-    pub mass: DMatrix<f64>,
-    /// Generalised-force scratch of length nv.
-    pub(crate) tau_tmp: Vec<f64>,
-    pub(crate) zeros: Vec<f64>,
-    /// Sine and cosine of each body's joint value (the value itself for prismatic joints).
-    trig: Vec<(f64, f64)>,
-}
-
-impl Data {
-    /// Scratch sized for `model`.
-    pub fn new(model: &Model) -> Data {
-        let n = model.bodies.len();
-        let v3 = vec![Vector3::zeros(); n];
-        Data {
-            pose: vec![Pose::IDENTITY; n],
-            axis: v3.clone(),
-            omega: v3.clone(),
-            vel: v3.clone(),
-            alpha: v3.clone(),
-            acc: v3.clone(),
-            com: v3.clone(),
-            force: v3.clone(),
-            moment: v3.clone(),
-            ic_mass: vec![0.0; n],
-            ic_first: v3,
-            ic_rot: vec![crate::dynamics::Sym3::default(); n],
-            motion: vec![(Vector3::zeros(), Vector3::zeros()); n],
-            parent: model
-                .bodies
-                .iter()
-                .map(|b| b.parent.unwrap_or(crate::dynamics::ROOT))
-                .collect(),
-            massless: model
-                .bodies
-                .iter()
-                .map(|b| b.inertia.mass == 0.0 && b.inertia.tensor == Matrix3::zeros())
-                .collect(),
-            structure: crate::dynamics::Structure::of(model),
-            solve_scratch: vec![std::mem::MaybeUninit::uninit(); crate::dynamics::blocked_scratch_bytes(model.nv())],
-            mass: DMatrix::zeros(model.nv(), model.nv()),
-            tau_tmp: vec![0.0; model.nv()],
-            zeros: vec![0.0; model.nv()],
-            trig: vec![(0.0, 0.0); n],
-        }
-    }
-}
 
 /// Poses of every body for coordinates `q`.
 pub fn positions(model: &Model, data: &mut Data, q: &[f64]) {
@@ -170,7 +89,7 @@ pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &
 /// of its columns, with the third, the world joint axis, left as it is.
 #[inline(always)]
 fn body_pose(
-    b: &crate::tree::Body,
+    b: &crate::model::Body,
     parent: Option<&Pose>,
     trig: (f64, f64),
 ) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
@@ -195,7 +114,7 @@ fn body_pose(
 
 /// `(sin, cos)` of body `b`'s joint value for a rotational joint, `(value, 0)` for a prismatic one.
 #[inline(always)]
-fn joint_trig(b: &crate::tree::Body, q: &[f64]) -> (f64, f64) {
+fn joint_trig(b: &crate::model::Body, q: &[f64]) -> (f64, f64) {
     let value = b.scale * q[b.dof] + b.offset;
     if b.kind.is_rotational() {
         sin_cos(value)
@@ -251,7 +170,7 @@ fn rates<const LEVEL: u8>(
 /// parent-to-child origin offset and `s` the world joint axis.
 #[inline(always)]
 fn motion_of<const LEVEL: u8>(
-    b: &crate::tree::Body,
+    b: &crate::model::Body,
     i: usize,
     data: &mut Data,
     r: &Vector3<f64>,

@@ -30,25 +30,32 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-pub mod bench;
-pub mod cholesky;
-pub mod dynamics;
+pub mod data;
 pub mod error;
-pub mod inspect;
+pub mod forward_dynamics;
 pub mod kane;
 pub mod kinematics;
-pub mod motion;
+pub mod mass_matrix;
+pub mod model;
 pub mod output;
 pub mod path;
-pub mod plot;
 pub mod redundancy;
 pub mod report;
-pub mod run;
+pub mod sampling;
 pub mod solve;
 pub mod spatial;
 pub mod task;
-pub mod tree;
+mod task_cholesky;
+mod tree_cholesky;
 pub mod urdf;
 pub mod verify;
 
+#[doc(hidden)]
+pub mod cli;
+
+pub use data::Data;
 pub use error::{Error, Result};
+pub use model::Model;
+pub use solve::Solution;
+pub use task::Task;
+pub use verify::Replay as Verification;

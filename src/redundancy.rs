@@ -20,17 +20,17 @@
 //! which keeps the null-space term `(I - J+ J) J'^T y` that Eq. 16 drops with phi-dot = 0. The
 //! paper's own choice, `J+ (v' - J' qd) + (I - J+ J) z'`, is kept as an option to compare.
 //! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
-//! size ([`crate::cholesky`]), so nothing is allocated per sample.
+//! size ([`crate::task_cholesky`]), so nothing is allocated per sample.
 
 use nalgebra::{Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
 
-use crate::cholesky::Factor;
+use crate::task_cholesky::Factor;
 
 use crate::kinematics::{self, Data};
+use crate::model::Model;
 use crate::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log};
 use crate::task::{Acceleration, Method, Task};
-use crate::tree::Model;
 
 /// Why a velocity could not be computed.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -5,9 +5,9 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+use crate::model::{Dof, JointKind};
 use crate::solve::Solution;
 use crate::task::{Acceleration, Method, Task};
-use crate::tree::{Dof, JointKind};
 
 /// Extremes of one joint quantity over the run.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -69,7 +69,7 @@ fn reach(task: &Task, data: &Data) -> (Vector3<f64>, f64) {
     let mut next = frame.body;
     while let Some(i) = next {
         let b = &model.bodies[i];
-        if b.kind == crate::tree::JointKind::Prismatic {
+        if b.kind == crate::model::JointKind::Prismatic {
             let d = &model.dofs[b.dof];
             total += (b.scale * d.lower + b.offset)
                 .abs()
@@ -91,13 +91,14 @@ fn failure_error(task: &Task, t: f64, f: Failure) -> Error {
     } else {
         String::new()
     };
-    Error::input(
-        &task.file,
-        format!("t = {t:.4} s"),
-        format!(
+    Error::Singular {
+        file: task.file.clone(),
+        time: t,
+        sigma,
+        msg: format!(
             "singular posture{s}: the task rows cannot be moved independently; min-norm cannot pass it, use redundancy: {{method: damped}}"
         ),
-    )
+    }
 }
 
 /// Solves `task` over its whole duration.
@@ -136,14 +137,16 @@ pub fn solve_observed(
             d2 += (p[r] - anchor[r]) * (p[r] - anchor[r]);
         }
         if d2.sqrt() > radius * (1.0 + 1e-9) {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                format!(
+            return Err(Error::OutOfReach {
+                file: task.file.clone(),
+                time: t,
+                distance: d2.sqrt(),
+                reach: radius,
+                msg: format!(
                     "target [{:.4}, {:.4}, {:.4}] m is out of reach: {:.4} m from the chain's first joint, which reaches {:.4} m at most",
                     p.x, p.y, p.z, d2.sqrt(), radius
                 ),
-            ));
+            });
         }
     }
 
@@ -176,21 +179,23 @@ pub fn solve_observed(
         let ee = kinematics::frame_position(model, &data, task.frame);
         let finite = q.iter().chain(&qd).chain(&qdd).chain(&tau).all(|x| x.is_finite());
         if !finite {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                "the solve diverged (a joint value, velocity, acceleration or torque is not finite); try redundancy: {method: damped}",
-            ));
+            return Err(Error::Diverged {
+                file: task.file.clone(),
+                time: t,
+                msg: "the solve diverged (a joint value, velocity, acceleration or torque is not finite); try redundancy: {method: damped}".into(),
+            });
         }
         if info.position_error > task.max_path_error || info.orientation_error > 10.0 * task.max_path_error {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                format!(
+            return Err(Error::PathDeparture {
+                file: task.file.clone(),
+                time: t,
+                position: info.position_error,
+                orientation: info.orientation_error,
+                msg: format!(
                     "the end-effector is {:.3e} m ({:.3e} rad) from the target, more than max_path_error {:.1e}: the target is out of reach or the posture is singular (smallest singular value {:.2e}); try redundancy: {{method: damped}}",
                     info.position_error, info.orientation_error, task.max_path_error, info.sigma_min
                 ),
-            ));
+            });
         }
         if info.sigma_min < sol.sigma_min {
             sol.sigma_min = info.sigma_min;

@@ -1,5 +1,6 @@
 //! Small 3-D geometry the engines share: rigid poses, URDF roll-pitch-yaw, rotations about an
-//! axis, and the rotation logarithm used for orientation errors.
+//! axis, the rotation logarithm used for orientation errors, and symmetric 3 x 3 matrices for
+//! rotational inertias.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -151,6 +152,64 @@ pub fn inv_left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
         1.0 / (angle * angle) - (1.0 + angle.cos()) / (2.0 * angle * angle.sin())
     };
     Matrix3::identity() - k * 0.5 + k * k * c
+}
+
+/// A symmetric 3 x 3 matrix by its six distinct entries (rotational inertias): half the
+/// arithmetic of a full matrix where only symmetric products are formed.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Sym3 {
+    pub xx: f64,
+    pub yy: f64,
+    pub zz: f64,
+    pub xy: f64,
+    pub xz: f64,
+    pub yz: f64,
+}
+
+impl Sym3 {
+    /// `r t r^T` for the symmetric `t`, computing only the six distinct entries.
+    #[inline(always)]
+    pub fn rotated(r: &Matrix3<f64>, t: &Matrix3<f64>) -> Sym3 {
+        let (txx, tyy, tzz, txy, txz, tyz) = (t.m11, t.m22, t.m33, t.m12, t.m13, t.m23);
+        // Rows of a = r t.
+        let row = |r1: f64, r2: f64, r3: f64| {
+            (
+                r1 * txx + r2 * txy + r3 * txz,
+                r1 * txy + r2 * tyy + r3 * tyz,
+                r1 * txz + r2 * tyz + r3 * tzz,
+            )
+        };
+        let a1 = row(r.m11, r.m12, r.m13);
+        let a2 = row(r.m21, r.m22, r.m23);
+        let a3 = row(r.m31, r.m32, r.m33);
+        Sym3 {
+            xx: a1.0 * r.m11 + a1.1 * r.m12 + a1.2 * r.m13,
+            yy: a2.0 * r.m21 + a2.1 * r.m22 + a2.2 * r.m23,
+            zz: a3.0 * r.m31 + a3.1 * r.m32 + a3.2 * r.m33,
+            xy: a1.0 * r.m21 + a1.1 * r.m22 + a1.2 * r.m23,
+            xz: a1.0 * r.m31 + a1.1 * r.m32 + a1.2 * r.m33,
+            yz: a2.0 * r.m31 + a2.1 * r.m32 + a2.2 * r.m33,
+        }
+    }
+
+    #[inline(always)]
+    pub fn add(&mut self, o: &Sym3) {
+        self.xx += o.xx;
+        self.yy += o.yy;
+        self.zz += o.zz;
+        self.xy += o.xy;
+        self.xz += o.xz;
+        self.yz += o.yz;
+    }
+
+    #[inline(always)]
+    pub fn mul(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            self.xx * v.x + self.xy * v.y + self.xz * v.z,
+            self.xy * v.x + self.yy * v.y + self.yz * v.z,
+            self.xz * v.x + self.yz * v.y + self.zz * v.z,
+        )
+    }
 }
 
 #[cfg(test)]

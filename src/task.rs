@@ -12,9 +12,9 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::kane::{Loads, Wrench};
 use crate::kinematics::{self, Data};
+use crate::model::Model;
 use crate::path::{Path, Spline};
 use crate::spatial::rpy_matrix;
-use crate::tree::Model;
 
 /// A number that may carry a unit: `0.5`, `30 deg`, `0.5 rad`, `12 mm`... Angles are stored in
 /// radians, lengths in metres; the unit's kind is kept so that a length given in degrees (or a
@@ -318,7 +318,7 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     }
     let model = crate::urdf::load(&robot_file)?;
     let frame = model.frame(&raw.end_effector).ok_or_else(|| {
-        let hint = crate::tree::did_you_mean(model.closest_frame(&raw.end_effector));
+        let hint = crate::model::did_you_mean(model.closest_frame(&raw.end_effector));
         bad(
             "end_effector",
             format!("robot '{}' has no link '{}'{hint}", model.name, raw.end_effector),
@@ -362,7 +362,7 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     let mut q0 = vec![0.0; n];
     for (joint, value) in &raw.initial {
         let Some(k) = model.dof(joint) else {
-            let hint = crate::tree::did_you_mean(model.closest_dof(joint));
+            let hint = crate::model::did_you_mean(model.closest_dof(joint));
             return Err(bad(
                 joint,
                 format!(
@@ -399,7 +399,7 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     let mut loads = Loads::gravity(gravity);
     for l in &raw.loads {
         let f = model.frame(&l.link).ok_or_else(|| {
-            let hint = crate::tree::did_you_mean(model.closest_frame(&l.link));
+            let hint = crate::model::did_you_mean(model.closest_frame(&l.link));
             bad(
                 "link",
                 format!("'loads' names link '{}', which the robot does not have{hint}", l.link),
@@ -445,7 +445,7 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
     }
     for (joint, w) in &red.weights {
         let k = model.dof(joint).ok_or_else(|| {
-            let hint = crate::tree::did_you_mean(model.closest_dof(joint));
+            let hint = crate::model::did_you_mean(model.closest_dof(joint));
             bad(
                 joint,
                 format!("'weights' names joint '{joint}', which is not a degree of freedom{hint}"),
@@ -967,7 +967,7 @@ fn check_units(raw: &TaskFile, model: &Model, bad: &dyn Fn(&str, String) -> Erro
     each3("gravity", &raw.gravity, Dim::Plain)?;
     for (joint, q) in &raw.initial {
         let want = match model.dof(joint).map(|k| model.dofs[k].kind) {
-            Some(crate::tree::JointKind::Prismatic) => Dim::Length,
+            Some(crate::model::JointKind::Prismatic) => Dim::Length,
             _ => Dim::Angle,
         };
         expect(joint, q, want)?;

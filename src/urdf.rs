@@ -12,8 +12,8 @@ use std::path::Path;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::{Error, Result};
+use crate::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, Model};
 use crate::spatial::Pose;
-use crate::tree::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, Model};
 
 /// Reads and checks the URDF file at `path`.
 pub fn load(path: &Path) -> Result<Model> {
@@ -235,7 +235,7 @@ fn check_element(doc: &roxmltree::Document, node: roxmltree::Node, place: &str, 
         match node.attribute("type") {
             None => return Err(Error::input(file, place, "<joint> has no type attribute")),
             Some(t) if !JOINT_TYPES.contains(&t) => {
-                let hint = crate::tree::closest(t, JOINT_TYPES.iter().copied())
+                let hint = crate::model::closest(t, JOINT_TYPES.iter().copied())
                     .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                 return Err(Error::input(
                     file,
@@ -761,7 +761,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
                 ));
             }
             let target = *joint_index.get(m.joint.as_str()).ok_or_else(|| {
-                let hint = crate::tree::closest(&m.joint, robot.joints.iter().map(|j| j.name.as_str()))
+                let hint = crate::model::closest(&m.joint, robot.joints.iter().map(|j| j.name.as_str()))
                     .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                 Error::input(
                     file,
@@ -887,13 +887,13 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
             offset: link_offset[l],
         })
         .collect();
-    Ok(Model {
-        name: robot.name.clone(),
-        root: robot.links[root].name.clone(),
+    Ok(Model::new(
+        robot.name.clone(),
+        robot.links[root].name.clone(),
         bodies,
         dofs,
         frames,
-        joints: joints_info,
+        joints_info,
         base_inertia,
-    })
+    ))
 }

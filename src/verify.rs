@@ -12,7 +12,6 @@
 
 use nalgebra::Vector3;
 
-use crate::dynamics;
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
 use crate::solve::Solution;
@@ -251,7 +250,7 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     let mut rhs = |t: f64, x: &[f64], dx: &mut [f64], data: &mut Data| -> Result<()> {
         torque(t, &mut tau);
         dx[..n].copy_from_slice(&x[n..]);
-        dynamics::forward_dynamics(model, data, &x[..n], &x[n..], &tau, &task.loads, &mut dx[n..])
+        crate::forward_dynamics::forward_dynamics(model, data, &x[..n], &x[n..], &tau, &task.loads, &mut dx[n..])
             .map_err(|e| Error::input(&task.file, format!("replay at t = {t:.4} s"), e.to_string()))
     };
     let mut step = dt.min(1e-3);
@@ -283,8 +282,8 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
         let q = sol.q_at(k);
         let qd = &sol.qd[k * n..(k + 1) * n];
         let qdd = &sol.qdd[k * n..(k + 1) * n];
-        dynamics::bias_forces(model, &mut data, q, qd, &task.loads, &mut h);
-        dynamics::mass_matrix(model, &mut data, q);
+        crate::mass_matrix::bias_forces(model, &mut data, q, qd, &task.loads, &mut h);
+        crate::mass_matrix::mass_matrix(model, &mut data, q);
         for i in 0..n {
             let mut s = h[i];
             for j in 0..n {

@@ -9,7 +9,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use evasolve::tree::{JointKind, JointRole, Model};
+use evasolve::model::{JointKind, JointRole, Model};
 
 fn bad_input(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -265,7 +265,7 @@ fn revolute(name: &str, parent: &str, child: &str, extra: &str) -> String {
     )
 }
 
-fn body_of<'m>(model: &'m Model, joint: &str) -> &'m evasolve::tree::Body {
+fn body_of<'m>(model: &'m Model, joint: &str) -> &'m evasolve::model::Body {
     model
         .bodies
         .iter()

@@ -5,10 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use evasolve::dynamics::mass_matrix;
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::Data;
-use evasolve::tree::Model;
+use evasolve::mass_matrix::mass_matrix;
+use evasolve::model::Model;
 use nalgebra::Vector3;
 
 const ARM7: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/arm7.urdf");

@@ -5,11 +5,12 @@
 mod common;
 
 use common::{random_model, random_q, repo_robots, shared_robots, Rng, Shape};
-use evasolve::dynamics::{bias_forces, forward_dynamics, mass_matrix};
+use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, kinetic_energy, potential_energy, Loads, Wrench};
 use evasolve::kinematics::{self, Data};
+use evasolve::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::model::Model;
 use evasolve::spatial::rotation_log;
-use evasolve::tree::Model;
 use nalgebra::{DVector, Matrix3xX, Matrix6xX, Vector3};
 
 fn shapes() -> Vec<(u64, Shape)> {

@@ -145,10 +145,10 @@ fn overflowing_motions_are_refused() {
         ("crash_torques_overflow.csv", "is not finite: the row's positions, velocities or accelerations are too large"),
     ] {
         let text = std::fs::read_to_string(dir.join(name)).unwrap();
-        let motion = evasolve::motion::Motion::parse(&text, name).unwrap();
+        let motion = evasolve::cli::dynamics::Motion::parse(&text, name).unwrap();
         let loads = evasolve::kane::Loads::gravity(nalgebra::Vector3::new(0.0, 0.0, -9.81));
-        let e = evasolve::motion::Trajectory::new(&model, &motion, name)
-            .and_then(|t| evasolve::motion::torques(&model, &motion, &t, &loads, name))
+        let e = evasolve::cli::dynamics::Trajectory::new(&model, &motion, name)
+            .and_then(|t| evasolve::cli::dynamics::torques(&model, &motion, &t, &loads, name))
             .err()
             .unwrap_or_else(|| panic!("{name}: accepted"))
             .to_string();
@@ -166,8 +166,8 @@ fn motion_seeds_reach_the_torques() {
             continue;
         }
         let text = std::fs::read_to_string(&f).unwrap();
-        let motion = evasolve::motion::Motion::parse(&text, &name).unwrap_or_else(|e| panic!("{e}"));
-        evasolve::motion::Trajectory::new(&model, &motion, &name).unwrap_or_else(|e| panic!("{e}"));
+        let motion = evasolve::cli::dynamics::Motion::parse(&text, &name).unwrap_or_else(|e| panic!("{e}"));
+        evasolve::cli::dynamics::Trajectory::new(&model, &motion, &name).unwrap_or_else(|e| panic!("{e}"));
     }
 }
 

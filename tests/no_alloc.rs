@@ -6,10 +6,11 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::PathBuf;
 
-use evasolve::dynamics::{forward_dynamics, mass_matrix};
+use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads, Wrench};
 use evasolve::kinematics::{self, Data};
-use evasolve::tree::Model;
+use evasolve::mass_matrix::mass_matrix;
+use evasolve::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// The system allocator, counting the allocations of the thread that makes them.

@@ -8,14 +8,14 @@
 mod common;
 
 use common::{random_q, random_urdf, Rng, Shape};
-use evasolve::dynamics::forward_dynamics;
+use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
+use evasolve::model::{JointKind, Model};
 use evasolve::path::{Path, Target};
 use evasolve::redundancy::{Evaluation, Resolver};
 use evasolve::spatial::{axis_angle, rotation_log, Pose};
 use evasolve::task::{Acceleration, Method, Task};
-use evasolve::tree::{JointKind, Model};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 use proptest::prelude::*;
 
@@ -24,8 +24,10 @@ const CASES: u32 = 64;
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: CASES,
-        // A failure prints the shrunk seed and shape; no regression file is written.
+        // A failure prints the shrunk seed and shape; no regression file is written. The seed is
+        // fixed so that every run (and CI) draws the same robots; change it to explore others.
         failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0e7a_501e),
         ..ProptestConfig::default()
     }
 }

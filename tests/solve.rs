@@ -6,9 +6,9 @@
 use std::path::{Path as FsPath, PathBuf};
 use std::process::Command;
 
-use evasolve::dynamics::{bias_forces, mass_matrix};
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
+use evasolve::mass_matrix::{bias_forces, mass_matrix};
 use evasolve::solve::{solve, Solution};
 use evasolve::spatial::rotation_log;
 use evasolve::task::{self, parse_quantity, Acceleration, Method, Task};

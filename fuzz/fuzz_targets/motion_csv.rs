@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use evasolve::tree::Model;
+use evasolve::model::Model;
 use libfuzzer_sys::fuzz_target;
 
 fn arm7() -> &'static Model {

@@ -13,10 +13,10 @@
 
 use std::path::Path;
 
+use evasolve::cli::dynamics::{self as motion, Motion, Trajectory};
 use evasolve::kane::{self, Loads};
 use evasolve::kinematics::{self, Data};
-use evasolve::motion::{self, Motion, Trajectory};
-use evasolve::tree::Model;
+use evasolve::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Magnitude below which no product the engines form can overflow (products of a few such
@@ -47,7 +47,7 @@ fn v3(v: &Vector3<f64>) -> [f64; 3] {
 /// Every number a model holds, for the finiteness and magnitude checks.
 fn model_numbers(model: &Model) -> Vec<f64> {
     let mut v = Vec::new();
-    let inertia = |i: &evasolve::tree::Inertia, v: &mut Vec<f64>| {
+    let inertia = |i: &evasolve::model::Inertia, v: &mut Vec<f64>| {
         v.push(i.mass);
         v.extend(v3(&i.com));
         v.extend(i.tensor.iter().copied());

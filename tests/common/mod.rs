@@ -5,10 +5,10 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use evasolve::tree::Model;
+use evasolve::model::Model;
 
 /// The library's seeded generator (SplitMix64).
-pub use evasolve::bench::Rng;
+pub use evasolve::sampling::Rng;
 
 /// What a random robot may contain.
 #[derive(Clone, Copy)]

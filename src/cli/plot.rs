@@ -23,10 +23,10 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
+use crate::model::Model;
 use crate::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::{Task, ROW_NAMES};
-use crate::tree::Model;
 use crate::verify::Replay;
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;

@@ -11,65 +11,15 @@ use std::time::Instant;
 use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
 use serde_json::{json, Value};
 
-use crate::dynamics;
 use crate::error::{Error, Result};
 use crate::kane::{self, Loads};
 use crate::kinematics::{self, Data};
+use crate::model::Model;
 use crate::path::Path;
 use crate::redundancy::Resolver;
+use crate::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
 use crate::task::{Acceleration, Method, Task};
-use crate::tree::Model;
-
-/// SplitMix64: a small seeded generator for reproducible benchmark inputs.
-#[derive(Debug, Clone)]
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0xD1B5_4A32_D192_ED03)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in 0..n.
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-
-    /// `n` values uniform in [lo, hi).
-    pub fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(lo, hi)).collect()
-    }
-
-    /// Random joint values within the limits, or in [-pi, pi] where there are none.
-    pub fn joint_values(&mut self, model: &Model) -> Vec<f64> {
-        model
-            .dofs
-            .iter()
-            .map(|d| {
-                if d.has_position_limits() && d.lower < d.upper {
-                    self.uniform(d.lower, d.upper)
-                } else {
-                    self.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                }
-            })
-            .collect()
-    }
-}
 
 /// One algorithm's timing.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,7 +31,7 @@ pub struct Timing {
 
 /// Settings of a benchmark run.
 #[derive(Debug, Clone)]
-pub struct Options {
+pub struct BenchOptions {
     /// Task rows of the Jacobian for `ikid_step` and `solve_step`, indices into x y z rx ry rz.
     pub rows: Vec<usize>,
     pub repetitions: usize,
@@ -156,7 +106,7 @@ fn inputs(model: &Model, frame: usize, loads: &Loads) -> Inputs {
 
 /// Times `body(slot)`: calibrated to about `target_ms` per repetition; returns per-call ns of
 /// each repetition.
-fn time(body: &mut dyn FnMut(usize), opts: &Options) -> Vec<f64> {
+fn time(body: &mut dyn FnMut(usize), opts: &BenchOptions) -> Vec<f64> {
     let mut iters = 64usize;
     loop {
         let t0 = Instant::now();
@@ -221,7 +171,7 @@ fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &L
 }
 
 /// Runs every benchmark on `model` for frame `frame`.
-pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
+pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timing>> {
     if model.nv() == 0 {
         return Err(Error::input(
             &model.name,
@@ -235,7 +185,7 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
     let mut data = Data::new(model);
     let mut out = vec![0.0; n];
     // Forward dynamics must work on this robot before it is timed.
-    dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
+    crate::forward_dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
     let mut jac = Matrix6xX::zeros(n);
     let mut qn = vec![0.0; n];
     let rows = opts.rows.clone();
@@ -268,8 +218,15 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
         "fd",
         time(
             &mut |i| {
-                let r =
-                    dynamics::forward_dynamics(model, &mut data, &ins.q[i], &ins.v[i], &ins.tau[i], &loads, &mut out);
+                let r = crate::forward_dynamics::forward_dynamics(
+                    model,
+                    &mut data,
+                    &ins.q[i],
+                    &ins.v[i],
+                    &ins.tau[i],
+                    &loads,
+                    &mut out,
+                );
                 black_box((r.is_ok(), out[0]));
             },
             opts,
@@ -279,7 +236,7 @@ pub fn run(model: &Model, frame: usize, opts: &Options) -> Result<Vec<Timing>> {
         "mass",
         time(
             &mut |i| {
-                dynamics::mass_matrix(model, &mut data, &ins.q[i]);
+                crate::mass_matrix::mass_matrix(model, &mut data, &ins.q[i]);
                 black_box(data.mass[(0, n - 1)]);
             },
             opts,

@@ -22,7 +22,7 @@ use nalgebra::Vector3;
 use crate::error::{Error, Result};
 use crate::kane::{self, Loads};
 use crate::kinematics::Data;
-use crate::tree::{self, JointRole, Model};
+use crate::model::{self, JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.
 #[derive(Debug, Clone, PartialEq)]
@@ -249,7 +249,7 @@ impl Layout {
                 },
                 None => {
                     let valid = valid_columns(model);
-                    let hint = tree::closest(name, valid.iter().map(String::as_str))
+                    let hint = model::closest(name, valid.iter().map(String::as_str))
                         .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                     return Err(Error::input(
                         file,

@@ -1,5 +1,5 @@
-//! The kinematic tree the engines walk: moving bodies in topological order, the degrees of
-//! freedom, and every URDF link as a named frame.
+//! The `Model`: the kinematic tree the engines walk (moving bodies in topological order), the
+//! degrees of freedom, every URDF link as a named frame, and the constants derived from them.
 //!
 //! Links joined by fixed joints are lumped into the moving body they hang from (combined mass,
 //! centre of mass, inertia by the parallel-axis theorem); each keeps its name as a frame with a
@@ -175,8 +175,25 @@ pub struct JointInfo {
     pub upper: f64,
 }
 
-/// The constant part of a robot: tree, inertias, limits, frames. Per-sample scratch lives in
-/// [`crate::kinematics::Data`].
+/// How the bodies map onto the degrees of freedom, which decides the pattern of the mass matrix
+/// M(q) and how [`crate::tree_cholesky`] factorises it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Structure {
+    /// Body i is degree of freedom i and the tree is one chain: M is dense, and the bodies on
+    /// the path of body i to the base are 0..=i.
+    Chain,
+    /// Body i is degree of freedom i in a branching tree: M[i][j] is zero unless one of i, j
+    /// lies on the other's path to the base, and the factors of M keep that pattern.
+    Tree,
+    /// Mimic joints: several bodies share a degree of freedom, M has no pattern to use.
+    Mimic,
+}
+
+/// Marks "no parent" (the fixed base) in [`Model::parents`].
+pub const NO_PARENT: usize = usize::MAX;
+
+/// The constant part of a robot: tree, inertias, limits, frames, and the constants the engines
+/// derive from them once. Per-computation scratch lives in [`crate::data::Data`].
 #[derive(Debug, Clone)]
 pub struct Model {
     /// The `<robot name>`.
@@ -192,9 +209,46 @@ pub struct Model {
     pub joints: Vec<JointInfo>,
     /// Mass fixed to the base (it never moves).
     pub base_inertia: Inertia,
+    /// Parent of each body as a flat index ([`NO_PARENT`] for the base), for the inner loops.
+    pub parents: Vec<usize>,
+    /// Bodies with neither mass nor rotational inertia (the engines skip their terms).
+    pub massless: Vec<bool>,
+    /// The pattern of the mass matrix.
+    pub structure: Structure,
 }
 
 impl Model {
+    /// A model from its tree, with the derived constants ([`Model::parents`],
+    /// [`Model::massless`], [`Model::structure`]) computed here once.
+    pub fn new(
+        name: String,
+        root: String,
+        bodies: Vec<Body>,
+        dofs: Vec<Dof>,
+        frames: Vec<Frame>,
+        joints: Vec<JointInfo>,
+        base_inertia: Inertia,
+    ) -> Model {
+        let parents = bodies.iter().map(|b| b.parent.unwrap_or(NO_PARENT)).collect();
+        let massless = bodies
+            .iter()
+            .map(|b| b.inertia.mass == 0.0 && b.inertia.tensor == Matrix3::zeros())
+            .collect();
+        let structure = Structure::of(&bodies, dofs.len());
+        Model {
+            name,
+            root,
+            bodies,
+            dofs,
+            frames,
+            joints,
+            base_inertia,
+            parents,
+            massless,
+            structure,
+        }
+    }
+
     /// Number of degrees of freedom.
     pub fn nv(&self) -> usize {
         self.dofs.len()
@@ -236,6 +290,28 @@ impl Model {
     /// A joint name closest in spelling to `name`, for "did you mean".
     pub fn closest_dof(&self, name: &str) -> Option<&str> {
         closest(name, self.dofs.iter().map(|d| d.name.as_str()))
+    }
+}
+
+impl Structure {
+    /// The pattern of the mass matrix of `bodies` (in depth-first order) over `nv` degrees of
+    /// freedom.
+    fn of(bodies: &[Body], nv: usize) -> Structure {
+        if bodies.len() != nv {
+            return Structure::Mimic;
+        }
+        let mut chain = true;
+        for (i, b) in bodies.iter().enumerate() {
+            if b.dof != i {
+                return Structure::Mimic;
+            }
+            chain &= b.parent == i.checked_sub(1);
+        }
+        if chain {
+            Structure::Chain
+        } else {
+            Structure::Tree
+        }
     }
 }
 

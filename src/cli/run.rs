@@ -43,7 +43,7 @@ impl Outcome {
 
 /// What the command line may change of a task, and what to do besides solving.
 #[derive(Debug, Clone, Default)]
-pub struct Options {
+pub struct RunOptions {
     /// Output folder; default `results/<task name>`.
     pub output: Option<PathBuf>,
     /// Acceleration mode in place of the task's: `consistent` or `paper`.
@@ -56,7 +56,7 @@ pub struct Options {
 
 /// Solves the task file at `path` with `options`, writes every output file and says what
 /// happened.
-pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
+pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
     match options.acceleration.as_deref() {
@@ -94,14 +94,14 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
     if let Some(r) = &replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
         files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
         let csv = verify::replay_csv(&task, &solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
-        files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+        files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
     }

@@ -1,0 +1,95 @@
+//! The command line's arguments (clap): one variant per command, the options `solve` and
+//! `verify` share in one flattened struct.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "evasolve",
+    version,
+    about = "Redundant inverse kinematics and Kane inverse dynamics from URDF"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// What `solve` and `verify` both take.
+#[derive(Args, Debug, Clone)]
+pub struct TaskArgs {
+    /// The task file (YAML).
+    pub task: PathBuf,
+    /// Output folder; default results/<task name>.
+    #[arg(short = 'o', long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Override the task's acceleration: consistent or paper.
+    #[arg(long, value_name = "MODE")]
+    pub acceleration: Option<String>,
+    /// Override the task's rate (output samples per second).
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Print the kinematic tree, lumped masses and degrees of freedom of a URDF.
+    Inspect {
+        /// The URDF file.
+        robot: PathBuf,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Solve a task: joint angles, velocities, accelerations and torques over time.
+    Solve {
+        #[command(flatten)]
+        args: TaskArgs,
+        /// Exit with code 1 when any joint limit is broken.
+        #[arg(long)]
+        strict: bool,
+        /// Also verify the solution (as `evasolve verify`).
+        #[arg(long)]
+        verify: bool,
+    },
+    /// Solve a task, then replay it kinematically and under forward dynamics and compare.
+    Verify {
+        #[command(flatten)]
+        args: TaskArgs,
+    },
+    /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
+    Bench {
+        /// The URDF file.
+        robot: PathBuf,
+        /// The frame (URDF link) for the Jacobian and the solver step.
+        #[arg(long, value_name = "LINK")]
+        frame: String,
+        /// Task rows for ikid_step and solve_step, e.g. vx,vy,wz; default all six.
+        #[arg(long, value_name = "ROWS", default_value = "vx,vy,vz,wx,wy,wz")]
+        rows: String,
+        /// Repetitions (the median is over these).
+        #[arg(long, default_value_t = 11)]
+        reps: usize,
+        /// Milliseconds per repetition.
+        #[arg(long, default_value_t = 15.0)]
+        target_ms: f64,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Inverse dynamics of a motion: joint torques for every row of a CSV of q, qd, qdd.
+    Dynamics {
+        /// The URDF file.
+        robot: PathBuf,
+        /// CSV with a header: q.<joint> per degree of freedom, qd.<joint> and qdd.<joint> (or a
+        /// time column to differentiate q), in any order.
+        motion: PathBuf,
+        /// Gravity in world axes (m/s^2), e.g. 0,0,-9.81; default 0,0,0 (microgravity).
+        #[arg(long, value_name = "GX,GY,GZ", allow_hyphen_values = true)]
+        gravity: Option<String>,
+        /// Write the table to this file (atomically) instead of standard output.
+        #[arg(short = 'o', long, value_name = "OUT.csv")]
+        output: Option<PathBuf>,
+    },
+}

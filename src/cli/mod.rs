@@ -1,0 +1,128 @@
+//! The `evasolve` command line: argument structs, one function per command, the whole
+//! `solve`/`verify` job with its files and plots, and the human-facing text.
+//!
+//! This is the binary's side of the crate, not part of the library's API: it may change from
+//! one release to the next. Programs use the types at the crate root instead.
+
+pub mod args;
+pub mod bench;
+pub mod dynamics;
+pub mod inspect;
+pub mod plot;
+pub mod run;
+
+use std::path::{Path, PathBuf};
+
+pub use args::{Cli, Command, TaskArgs};
+
+use crate::error::{Error, Result};
+
+/// Runs one parsed command line; what it prints goes to standard output, the error (if any) is
+/// for `main` to print.
+pub fn execute(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Inspect { robot, json } => inspect_command(&robot, json),
+        Command::Solve { args, strict, verify } => solve_command(args, verify, strict),
+        Command::Verify { args } => solve_command(args, true, false),
+        Command::Bench {
+            robot,
+            frame,
+            rows,
+            reps,
+            target_ms,
+            json,
+        } => bench_command(&robot, &frame, &rows, reps, target_ms, json),
+        Command::Dynamics {
+            robot,
+            motion,
+            gravity,
+            output,
+        } => dynamics_command(&robot, &motion, gravity.as_deref(), output),
+    }
+}
+
+fn inspect_command(robot: &Path, json: bool) -> Result<()> {
+    let model = crate::urdf::load(robot)?;
+    if json {
+        println!("{}", pretty(&inspect::json(&model)));
+    } else {
+        print!("{}", inspect::text(&model));
+    }
+    Ok(())
+}
+
+/// `solve` (with `verify` also the replays) and `verify`.
+fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
+    let options = run::RunOptions {
+        output: args.output,
+        acceleration: args.acceleration,
+        rate: args.rate,
+        verify,
+    };
+    let outcome = run::solve(&args.task, &options)?;
+    print!("{}", outcome.text);
+    if let Some(failed) = outcome.failed_checks() {
+        return Err(Error::Check(failed));
+    }
+    let broken = outcome.violations();
+    if strict && broken > 0 {
+        return Err(Error::Check(format!("{broken} joint limit violation(s) (--strict)")));
+    }
+    Ok(())
+}
+
+fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: f64, json: bool) -> Result<()> {
+    let model = crate::urdf::load(robot)?;
+    let f = model.frame(frame).ok_or_else(|| {
+        let hint = crate::model::did_you_mean(model.closest_frame(frame));
+        Error::input(
+            robot.display().to_string(),
+            "--frame",
+            format!("no link '{frame}'{hint}"),
+        )
+    })?;
+    if reps == 0 || target_ms.is_nan() || target_ms <= 0.0 {
+        return Err(Error::input("", "--reps/--target-ms", "must be positive"));
+    }
+    let opts = bench::BenchOptions {
+        rows: bench::parse_rows(rows)?,
+        repetitions: reps,
+        target_ms,
+    };
+    let timings = bench::run(&model, f, &opts)?;
+    if json {
+        println!("{}", pretty(&bench::json(&model, &timings)));
+    } else {
+        print!("{}", bench::text(&model, &timings));
+    }
+    Ok(())
+}
+
+fn dynamics_command(robot: &Path, motion: &Path, gravity: Option<&str>, output: Option<PathBuf>) -> Result<()> {
+    let gravity = gravity
+        .map(dynamics::parse_gravity)
+        .transpose()?
+        .unwrap_or_else(nalgebra::Vector3::zeros);
+    let csv = dynamics::run(robot, motion, gravity)?.to_csv();
+    match output {
+        Some(path) => crate::output::write_atomic(&path, csv.as_bytes()),
+        None => print_all(csv.as_bytes()),
+    }
+}
+
+/// Writes to standard output; a closed pipe (`| head`) is not an error.
+fn print_all(bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Error::input("", "standard output", format!("cannot write ({e})")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Pretty JSON of plain values.
+fn pretty(v: &serde_json::Value) -> String {
+    serde_json::to_string_pretty(v).expect("JSON of plain values")
+}
