@@ -26,6 +26,7 @@ use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
 use evasolve::mass_matrix::mass_matrix;
 use evasolve::model::Model;
+use evasolve::sampling::Rng;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Number of precomputed states each benchmark cycles through.
@@ -33,23 +34,6 @@ const STATES: usize = 128;
 
 /// Chain lengths of the generated robots.
 const CHAINS: [usize; 5] = [6, 12, 24, 48, 96];
-
-/// SplitMix64, seeded: the same states on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 /// One joint-space state, and the torques that give its accelerations under gravity.
 struct State {
@@ -77,24 +61,14 @@ impl Case {
             .frame(frame)
             .unwrap_or_else(|| panic!("{name}: no frame called {frame}"));
         let n = model.nv();
-        let mut rng = Rng(0x5EED ^ n as u64);
+        let mut rng = Rng::new(0x5EED ^ n as u64);
         let mut data = Data::new(&model);
         let loads = gravity();
         let states = (0..STATES)
             .map(|_| {
-                let q: Vec<f64> = model
-                    .dofs
-                    .iter()
-                    .map(|d| {
-                        if d.has_position_limits() && d.lower < d.upper {
-                            rng.uniform(d.lower, d.upper)
-                        } else {
-                            rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                        }
-                    })
-                    .collect();
-                let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
-                let qdd: Vec<f64> = (0..n).map(|_| rng.uniform(-1.0, 1.0)).collect();
+                let q = rng.joint_values(&model);
+                let qd = rng.vec(n, -1.0, 1.0);
+                let qdd = rng.vec(n, -1.0, 1.0);
                 let mut tau = vec![0.0; n];
                 inverse_dynamics(&model, &mut data, &q, &qd, &qdd, &loads, &mut tau);
                 State { q, qd, qdd, tau }

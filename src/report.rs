@@ -50,7 +50,57 @@ impl Extremes {
     }
 }
 
-/// One joint's extremes, limits and the violations found.
+/// Which limit a violation crosses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Limited {
+    /// The joint value above its upper position limit.
+    Upper,
+    /// The joint value below its lower position limit.
+    Lower,
+    /// The joint velocity's magnitude above the velocity limit.
+    Velocity,
+    /// The torque's magnitude above the effort limit.
+    Effort,
+}
+
+impl Limited {
+    fn name(self) -> &'static str {
+        match self {
+            Limited::Upper => "upper",
+            Limited::Lower => "lower",
+            Limited::Velocity => "velocity",
+            Limited::Effort => "effort",
+        }
+    }
+}
+
+/// One broken limit of one joint over the run: where it was first crossed, how far and when it
+/// was worst, and how long the joint stayed beyond it (crossings interpolated linearly between
+/// samples).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    pub limited: Limited,
+    /// The limit (rad or m; rad/s or m/s; N m or N).
+    pub limit: f64,
+    /// The value at its worst (signed for the position limits, a magnitude otherwise).
+    pub worst: f64,
+    pub worst_time: f64,
+    /// When the limit was first crossed (s).
+    pub first_time: f64,
+    /// Total time beyond the limit (s).
+    pub time_outside: f64,
+    /// The sentence for people (degrees for rotational joints).
+    pub message: String,
+}
+
+/// A limit that could not be checked, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unchecked {
+    pub limited: Limited,
+    pub reason: &'static str,
+}
+
+/// One joint's extremes, limits, the violations found and the limits it has none of.
 #[derive(Debug, Clone)]
 pub struct JointSummary {
     pub name: String,
@@ -59,7 +109,8 @@ pub struct JointSummary {
     pub qd: Extremes,
     pub qdd: Extremes,
     pub tau: Extremes,
-    pub violations: Vec<String>,
+    pub violations: Vec<Violation>,
+    pub unchecked: Vec<Unchecked>,
 }
 
 /// Limits are broken when exceeded by more than this (rad, m, N m or N, relative to 1).
@@ -72,11 +123,41 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
         .iter()
         .enumerate()
         .map(|(j, d)| {
+            let column = |values: &[f64]| -> Vec<f64> { (0..sol.len()).map(|k| values[k * sol.nv + j]).collect() };
             let q = Extremes::of(&sol.q, sol.nv, j, &sol.time);
             let qd = Extremes::of(&sol.qd, sol.nv, j, &sol.time);
             let qdd = Extremes::of(&sol.qdd, sol.nv, j, &sol.time);
             let tau = Extremes::of(&sol.tau, sol.nv, j, &sol.time);
-            let violations = violations(d, &q, &qd, &tau);
+            let mut violations = Vec::new();
+            let mut unchecked = Vec::new();
+            if d.has_position_limits() {
+                let qs = column(&sol.q);
+                violations.extend(crossing(d, Limited::Upper, d.upper, &qs, &sol.time));
+                violations.extend(crossing(d, Limited::Lower, d.lower, &qs, &sol.time));
+            } else {
+                let reason = match d.kind {
+                    JointKind::Continuous => "a continuous joint has no position limits",
+                    _ => "the URDF gives no finite position limits",
+                };
+                unchecked.push(Unchecked {
+                    limited: Limited::Upper,
+                    reason,
+                });
+            }
+            match d.velocity {
+                Some(limit) => violations.extend(crossing(d, Limited::Velocity, limit, &column(&sol.qd), &sol.time)),
+                None => unchecked.push(Unchecked {
+                    limited: Limited::Velocity,
+                    reason: "the URDF gives no velocity limit (velocity 0 or none)",
+                }),
+            }
+            match d.effort {
+                Some(limit) => violations.extend(crossing(d, Limited::Effort, limit, &column(&sol.tau), &sol.time)),
+                None => unchecked.push(Unchecked {
+                    limited: Limited::Effort,
+                    reason: "the URDF gives no effort limit (effort 0 or none)",
+                }),
+            }
             JointSummary {
                 name: d.name.clone(),
                 kind: d.kind,
@@ -85,65 +166,106 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
                 qdd,
                 tau,
                 violations,
+                unchecked,
             }
         })
         .collect()
 }
 
-fn show(kind: JointKind, v: f64) -> String {
-    match kind {
-        JointKind::Prismatic => format!("{v:.4} m"),
-        _ => format!("{:.2} deg", v.to_degrees()),
-    }
+/// A value with three significant digits and its unit (degrees for a rotational joint's angle).
+fn show(kind: JointKind, limited: Limited, v: f64) -> String {
+    let (v, unit) = match (limited, kind.is_rotational()) {
+        (Limited::Upper | Limited::Lower, true) => (v.to_degrees(), "deg"),
+        (Limited::Upper | Limited::Lower, false) => (v, "m"),
+        (Limited::Velocity, true) => (v, "rad/s"),
+        (Limited::Velocity, false) => (v, "m/s"),
+        (Limited::Effort, true) => (v, "N m"),
+        (Limited::Effort, false) => (v, "N"),
+    };
+    format!("{} {unit}", significant(v))
 }
 
-fn violations(d: &Dof, q: &Extremes, qd: &Extremes, tau: &Extremes) -> Vec<String> {
-    let mut v = Vec::new();
-    if d.has_position_limits() {
-        if q.max > d.upper + LIMIT_SLACK {
-            v.push(format!(
-                "above its upper limit {} by {} at t = {:.3} s",
-                show(d.kind, d.upper),
-                show(d.kind, q.max - d.upper),
-                q.max_time
-            ));
-        }
-        if q.min < d.lower - LIMIT_SLACK {
-            v.push(format!(
-                "below its lower limit {} by {} at t = {:.3} s",
-                show(d.kind, d.lower),
-                show(d.kind, d.lower - q.min),
-                q.min_time
-            ));
-        }
+/// `v` with at least three significant digits (and two decimals), scientific when tiny.
+pub fn significant(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a < 1e-3 {
+        return format!("{v:.2e}");
     }
-    if let Some(limit) = d.velocity {
-        if qd.peak() > limit * (1.0 + LIMIT_SLACK) {
-            let t = if qd.max.abs() >= qd.min.abs() {
-                qd.max_time
-            } else {
-                qd.min_time
-            };
-            v.push(format!(
-                "velocity {:.4} exceeds its limit {limit} at t = {t:.3} s",
-                qd.peak()
-            ));
-        }
+    let decimals = if a == 0.0 {
+        2
+    } else {
+        (2 - a.log10().floor() as i32).clamp(2, 6) as usize
+    };
+    format!("{v:.decimals$}")
+}
+
+/// The violation of `limit` by the samples `values` over `time`, if any: for [`Limited::Upper`]
+/// the values above it, [`Limited::Lower`] below it, otherwise magnitudes above it.
+fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64]) -> Option<Violation> {
+    // How far each sample is beyond the limit (positive outside).
+    let beyond = |v: f64| match limited {
+        Limited::Upper => v - limit,
+        Limited::Lower => limit - v,
+        Limited::Velocity | Limited::Effort => v.abs() - limit,
+    };
+    let slack = match limited {
+        Limited::Upper | Limited::Lower => LIMIT_SLACK,
+        _ => LIMIT_SLACK * limit.abs().max(1.0),
+    };
+    let worst_k = (0..values.len()).max_by(|&a, &b| beyond(values[a]).total_cmp(&beyond(values[b])))?;
+    if beyond(values[worst_k]) <= slack {
+        return None;
     }
-    if let Some(limit) = d.effort {
-        if tau.peak() > limit * (1.0 + LIMIT_SLACK) {
-            let t = if tau.max.abs() >= tau.min.abs() {
-                tau.max_time
-            } else {
-                tau.min_time
-            };
-            v.push(format!(
-                "effort {:.3} exceeds its limit {limit} at t = {t:.3} s",
-                tau.peak()
-            ));
+    let (mut first, mut outside) = (None, 0.0);
+    for k in 0..values.len() {
+        let b1 = beyond(values[k]);
+        if k == 0 {
+            if b1 > 0.0 {
+                first = Some(time[0]);
+            }
+            continue;
         }
+        let (b0, t0, t1) = (beyond(values[k - 1]), time[k - 1], time[k]);
+        // The part of [t0, t1] beyond the limit, with the value linear in between.
+        let (enter, share) = match (b0 > 0.0, b1 > 0.0) {
+            (true, true) => (t0, t1 - t0),
+            (false, true) => {
+                let at = t0 + (t1 - t0) * (-b0) / (b1 - b0);
+                (at, t1 - at)
+            }
+            (true, false) => (t0, (t1 - t0) * b0 / (b0 - b1)),
+            (false, false) => continue,
+        };
+        first.get_or_insert(enter);
+        outside += share;
     }
-    v
+    let first_time = first.unwrap_or(time[worst_k]);
+    let worst = match limited {
+        Limited::Upper | Limited::Lower => values[worst_k],
+        _ => values[worst_k].abs(),
+    };
+    let what = match limited {
+        Limited::Upper => format!("above its upper limit {}", show(d.kind, limited, limit)),
+        Limited::Lower => format!("below its lower limit {}", show(d.kind, limited, limit)),
+        Limited::Velocity => format!("velocity beyond its limit {}", show(d.kind, limited, limit)),
+        Limited::Effort => format!("effort beyond its limit {}", show(d.kind, limited, limit)),
+    };
+    let message = format!(
+        "{what} by {} at worst ({} at t = {:.3} s); first at t = {first_time:.3} s, {:.3} s beyond it in all",
+        show(d.kind, limited, beyond(values[worst_k])),
+        show(d.kind, limited, worst),
+        time[worst_k],
+        outside
+    );
+    Some(Violation {
+        limited,
+        limit,
+        worst,
+        worst_time: time[worst_k],
+        first_time,
+        time_outside: outside,
+        message,
+    })
 }
 
 /// The trajectory as CSV: time, q, qd, qdd, tau per joint, achieved end-effector position, path
@@ -311,6 +433,25 @@ impl Drop for TrajectoryWriter {
     }
 }
 
+/// The check column: `LIMIT` when a limit is broken, `ok` when every limit holds, and which
+/// limits a joint has none of (so nothing was checked there).
+fn check_word(j: &JointSummary) -> String {
+    if !j.violations.is_empty() {
+        return "LIMIT".into();
+    }
+    let missing: Vec<&str> = j
+        .unchecked
+        .iter()
+        .filter(|u| u.limited != Limited::Upper)
+        .map(|u| u.limited.name())
+        .collect();
+    if missing.is_empty() {
+        "ok".into()
+    } else {
+        format!("ok; no {} limit", missing.join(" or "))
+    }
+}
+
 fn method_name(m: &Method) -> &'static str {
     match m {
         Method::MinNorm => "min-norm",
@@ -328,9 +469,31 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         .zip(&task.model.dofs)
         .map(|(j, d)| {
             let lim = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
+            let violations: Vec<Value> = j
+                .violations
+                .iter()
+                .map(|v| {
+                    json!({
+                        "limit": v.limited.name(), "limit_value": v.limit, "worst": v.worst,
+                        "worst_time": v.worst_time, "first_time": v.first_time,
+                        "time_outside": v.time_outside, "message": v.message,
+                    })
+                })
+                .collect();
+            let unchecked: Vec<Value> = j
+                .unchecked
+                .iter()
+                .map(|u| json!({"limit": u.limited.name(), "check": "no limit", "reason": u.reason}))
+                .collect();
+            let (q, qd, qdd, tau) = if d.kind.is_rotational() {
+                ("rad", "rad/s", "rad/s^2", "N m")
+            } else {
+                ("m", "m/s", "m/s^2", "N")
+            };
             json!({
                 "name": j.name,
                 "type": j.kind.urdf_name(),
+                "units": {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "time": "s"},
                 "q": j.q.json(), "qd": j.qd.json(), "qdd": j.qdd.json(), "tau": j.tau.json(),
                 "limits": {"lower": lim(d.lower), "upper": lim(d.upper), "effort": d.effort, "velocity": d.velocity},
                 "margins": {
@@ -339,7 +502,8 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
                     "effort": d.effort.map(|e| e - j.tau.peak()),
                     "velocity": d.velocity.map(|v| v - j.qd.peak()),
                 },
-                "violations": j.violations,
+                "violations": violations,
+                "unchecked": unchecked,
             })
         })
         .collect();
@@ -363,6 +527,12 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         "max_damping": sol.max_damping,
         "violations": joints.iter().map(|j| j.violations.len()).sum::<usize>(),
         "joints": list,
+        "units": {
+            "duration": "s", "rate": "1/s", "feedback": "1/s", "max_path_error": "m",
+            "max_orientation_error": "rad", "sigma_min": "m/rad (position rows) or 1 (rotation rows), per unit joint rate",
+            "sigma_min_time": "s", "max_damping": "same as sigma_min, squared",
+            "joints": "per joint, in joints[].units",
+        },
     })
 }
 
@@ -420,17 +590,36 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
             lim(d.upper),
             j.tau.min,
             j.tau.max,
-            d.effort.map_or("-".into(), |e| format!("{e:.1}")),
-            if j.violations.is_empty() {
-                "ok".to_string()
-            } else {
-                "LIMIT".to_string()
-            }
+            d.effort.map_or("no limit".into(), |e| format!("{e:.1}")),
+            check_word(j)
         );
     }
     for j in joints {
         for v in &j.violations {
-            let _ = writeln!(s, "  ! {} {v}", j.name);
+            let _ = writeln!(s, "  ! {} {}", j.name, v.message);
+        }
+    }
+    for limited in [Limited::Effort, Limited::Velocity] {
+        let without: Vec<&str> = joints
+            .iter()
+            .filter(|j| j.unchecked.iter().any(|u| u.limited == limited))
+            .map(|j| j.name.as_str())
+            .collect();
+        if let (Some(first), false) = (
+            joints.iter().find(|j| without.contains(&j.name.as_str())),
+            without.is_empty(),
+        ) {
+            let reason = first
+                .unchecked
+                .iter()
+                .find(|u| u.limited == limited)
+                .map_or("", |u| u.reason);
+            let _ = writeln!(
+                s,
+                "  no {} limit, not checked: {} ({reason})",
+                limited.name(),
+                without.join(", ")
+            );
         }
     }
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
@@ -443,4 +632,20 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         sol.sigma_min_time
     );
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    #[test]
+    fn small_amounts_keep_their_size() {
+        // A violation of a thousandth of a degree must not print as 0.00.
+        assert_eq!(significant(0.000_431), "4.31e-4");
+        assert_eq!(significant(0.00431), "0.00431");
+        assert_eq!(significant(0.643), "0.643");
+        assert_eq!(significant(130.64), "130.64");
+        assert_eq!(significant(0.0), "0.00");
+        assert_eq!(significant(-2.5), "-2.50");
+    }
 }

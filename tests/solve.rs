@@ -1041,10 +1041,35 @@ fn cli_writes_the_trajectory_and_the_summary() {
                 assert!((t.q0[j] - d.upper).abs() < 1e-9, "elbow starts at {}", t.q0[j]);
                 assert!(upper < -1e-3, "elbow margin {upper}");
                 assert_eq!(violations.len(), 1, "{violations:?}");
-                let v = violations[0].as_str().unwrap();
-                assert!(v.starts_with("above its upper limit 130.00 deg by"), "{v}");
-                assert!(v.contains(&format!("{:.2} deg", -upper.to_degrees())), "{v}");
-                assert!(v.ends_with(&format!("at t = {:.3} s", rows[kmax][0])), "{v}");
+                let v = &violations[0];
+                let message = v["message"].as_str().unwrap();
+                assert!(message.starts_with("above its upper limit 130.00 deg by"), "{message}");
+                assert!(
+                    message.contains(&format!("{:.3} deg at worst", -upper.to_degrees())),
+                    "{message}"
+                );
+                assert!(
+                    message.contains(&format!("at t = {:.3} s)", rows[kmax][0])),
+                    "{message}"
+                );
+                assert_eq!(v["worst"].as_f64(), Some(col[kmax]));
+                assert_eq!(v["worst_time"].as_f64(), Some(rows[kmax][0]));
+                // Time beyond the limit and first crossing, from the samples by linear
+                // interpolation, recomputed here.
+                let (mut first, mut outside) = (None, 0.0);
+                for k in 1..col.len() {
+                    let (b0, b1) = (col[k - 1] - d.upper, col[k] - d.upper);
+                    let (t0, t1) = (rows[k - 1][0], rows[k][0]);
+                    if b0 > 0.0 || b1 > 0.0 {
+                        let enter = if b0 > 0.0 { t0 } else { t0 + (t1 - t0) * -b0 / (b1 - b0) };
+                        let leave = if b1 > 0.0 { t1 } else { t0 + (t1 - t0) * b0 / (b0 - b1) };
+                        first.get_or_insert(enter);
+                        outside += leave - enter;
+                    }
+                }
+                assert!((v["first_time"].as_f64().unwrap() - first.unwrap()).abs() < 1e-9, "{v}");
+                assert!((v["time_outside"].as_f64().unwrap() - outside).abs() < 1e-9, "{v}");
+                assert!(outside > 0.0 && outside < t.duration);
             }
             "wrist" => assert!(lower < 0.0 && violations.len() == 1, "{violations:?}"),
             _ => assert!(
@@ -1076,6 +1101,26 @@ fn cli_writes_the_trajectory_and_the_summary() {
     assert!(elbow.contains(" 130.00 ") && elbow.ends_with("LIMIT"), "{elbow}");
     assert!(line("knee").ends_with("ok"));
     assert!(stdout.contains("! elbow above its upper limit 130.00 deg"), "{stdout}");
+    // The hip and ankle have no effort limit: said, never `ok` alone.
+    for name in ["hip", "ankle"] {
+        let l = line(name);
+        assert!(l.contains(" no limit ") && l.ends_with("ok; no effort limit"), "{l}");
+        let js = summary["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|j| j["name"] == name)
+            .unwrap();
+        let unchecked = js["unchecked"].as_array().unwrap();
+        assert!(
+            unchecked
+                .iter()
+                .any(|u| u["limit"] == "effort" && u["check"] == "no limit" && u["reason"].as_str().is_some()),
+            "{js}"
+        );
+        assert_eq!(js["units"]["tau"], "N m");
+    }
+    assert!(stdout.contains("no effort limit, not checked: ankle, hip"), "{stdout}");
 
     // --strict: the same run, exit 1 for the limit violations.
     let strict_out = dir.path().join("strict");

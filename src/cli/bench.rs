@@ -170,6 +170,16 @@ fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &L
     }
 }
 
+/// Sorted per-call samples as a timing.
+fn timing(name: &'static str, mut samples: Vec<f64>) -> Timing {
+    samples.sort_by(f64::total_cmp);
+    Timing {
+        name,
+        median_ns: samples[samples.len() / 2],
+        min_ns: samples[0],
+    }
+}
+
 /// Runs every benchmark on `model` for frame `frame`.
 pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timing>> {
     if model.nv() == 0 {
@@ -179,159 +189,147 @@ pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timin
             "the robot has no degrees of freedom to time",
         ));
     }
-    let n = model.nv();
     let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
     let ins = inputs(model, frame, &loads);
     let mut data = Data::new(model);
-    let mut out = vec![0.0; n];
+    let mut out = vec![0.0; model.nv()];
     // Forward dynamics must work on this robot before it is timed.
     crate::forward_dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
-    let mut jac = Matrix6xX::zeros(n);
-    let mut qn = vec![0.0; n];
-    let rows = opts.rows.clone();
-    let task = bench_task(model, frame, &rows, &ins.q[0], &loads);
-    let mut resolver = Resolver::new(&task);
-    let mut qd = vec![0.0; n];
-    let mut qdd = vec![0.0; n];
-    let mut results = Vec::new();
-    let mut record = |name: &'static str, samples: Vec<f64>| {
-        let mut s = samples;
-        s.sort_by(f64::total_cmp);
-        results.push(Timing {
-            name,
-            median_ns: s[s.len() / 2],
-            min_ns: s[0],
-        });
-    };
-
-    record(
-        "id",
-        time(
-            &mut |i| {
-                kane::inverse_dynamics(model, &mut data, &ins.q[i], &ins.v[i], &ins.a[i], &loads, &mut out);
-                black_box(out[0]);
-            },
-            opts,
-        ),
-    );
-    record(
-        "fd",
-        time(
-            &mut |i| {
-                let r = crate::forward_dynamics::forward_dynamics(
-                    model,
-                    &mut data,
-                    &ins.q[i],
-                    &ins.v[i],
-                    &ins.tau[i],
-                    &loads,
-                    &mut out,
-                );
-                black_box((r.is_ok(), out[0]));
-            },
-            opts,
-        ),
-    );
-    record(
-        "mass",
-        time(
-            &mut |i| {
-                crate::mass_matrix::mass_matrix(model, &mut data, &ins.q[i]);
-                black_box(data.mass[(0, n - 1)]);
-            },
-            opts,
-        ),
-    );
-    record(
-        "fk2",
-        time(
-            &mut |i| {
-                kinematics::accelerations(model, &mut data, &ins.q[i], &ins.v[i], &ins.a[i]);
-                black_box(data.acc[model.bodies.len() - 1].x);
-            },
-            opts,
-        ),
-    );
-    // The Jacobian needs the poses of the frame's chain only (as Pinocchio's jac_frame).
+    let mut results = engines(model, &ins, &loads, opts);
     let chain = kinematics::chain_to(model, frame);
-    record(
-        "jac",
-        time(
-            &mut |i| {
-                kinematics::positions_of_chain(model, &mut data, &ins.q[i], &chain);
-                kinematics::frame_jacobian(model, &data, frame, &mut jac);
-                black_box(jac[(0, 0)]);
-            },
-            opts,
-        ),
-    );
-    let m = rows.len();
-    record(
+    results.push(timing("jac", time(&mut jacobian(model, frame, &chain, &ins), opts)));
+    results.push(timing(
         "ikid_step",
-        time(
-            &mut |i| {
-                let t = (i * 7 + 3) % SLOTS;
-                kinematics::positions_of_chain(model, &mut data, &ins.q[i], &chain);
-                kinematics::frame_jacobian(model, &data, frame, &mut jac);
-                let pose = kinematics::frame_pose(model, &data, frame);
-                let dp = ins.target[t].pos - pose.pos;
-                let dr = if m == 6 {
-                    rotation_log(&(ins.target[t].rot * pose.rot.transpose()))
-                } else {
-                    Vector3::zeros()
-                };
-                let full = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
-                let mut a = Matrix6::identity();
-                let mut e = Vector6::zeros();
-                for (r, &ra) in rows.iter().enumerate() {
-                    e[r] = full[ra];
-                    for (c, &rb) in rows.iter().enumerate() {
-                        let mut s = 0.0;
-                        for k in 0..n {
-                            s += jac[(ra, k)] * jac[(rb, k)];
-                        }
-                        a[(r, c)] = s + if r == c { 1e-6 } else { 0.0 };
-                    }
-                }
-                let y = nalgebra::Cholesky::new(a).map(|c| c.solve(&e)).unwrap_or_default();
-                for k in 0..n {
-                    let mut s = 0.0;
-                    for (r, &ra) in rows.iter().enumerate() {
-                        s += jac[(ra, k)] * y[r];
-                    }
-                    qn[k] = ins.q[i][k] + s;
-                }
-                kane::inverse_dynamics(model, &mut data, &qn, &ins.v[i], &ins.a[i], &loads, &mut out);
-                black_box(out[0]);
-            },
-            opts,
-        ),
-    );
-    record(
+        time(&mut ikid_step(model, frame, &chain, &opts.rows, &ins, &loads), opts),
+    ));
+    results.push(timing(
         "solve_step",
-        time(
-            &mut |i| {
-                let t = (i as f64 / SLOTS as f64) * 0.9;
-                let target = task.path.at(t, &ins.target[0].rot);
-                // One output sample at one sub-step: velocity with the singular value,
-                // consistent acceleration, torques, and the further integration stage.
-                let _ = crate::solve::sample(
-                    &task,
-                    &mut resolver,
-                    &mut data,
-                    &ins.q[i],
-                    &target,
-                    &mut qd,
-                    &mut qdd,
-                    &mut out,
-                );
-                let _ = crate::solve::stage(&task, &mut resolver, &mut data, &ins.q[i], &target, &mut qn, &mut qdd);
-                black_box((out[0], qn[0]));
-            },
-            opts,
-        ),
-    );
+        time(&mut solve_step(model, frame, &opts.rows, &ins, &loads), opts),
+    ));
     Ok(results)
+}
+
+/// `id`, `fd`, `mass` and `fk2`: the engines over every body.
+fn engines(model: &Model, ins: &Inputs, loads: &Loads, opts: &BenchOptions) -> Vec<Timing> {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    let mut out = vec![0.0; n];
+    let id = time(
+        &mut |i| {
+            kane::inverse_dynamics(model, &mut data, &ins.q[i], &ins.v[i], &ins.a[i], loads, &mut out);
+            black_box(out[0]);
+        },
+        opts,
+    );
+    let fd = time(
+        &mut |i| {
+            let (q, v, tau) = (&ins.q[i], &ins.v[i], &ins.tau[i]);
+            let r = crate::forward_dynamics::forward_dynamics(model, &mut data, q, v, tau, loads, &mut out);
+            black_box((r.is_ok(), out[0]));
+        },
+        opts,
+    );
+    let mass = time(
+        &mut |i| {
+            crate::mass_matrix::mass_matrix(model, &mut data, &ins.q[i]);
+            black_box(data.mass[(0, n - 1)]);
+        },
+        opts,
+    );
+    let fk2 = time(
+        &mut |i| {
+            kinematics::accelerations(model, &mut data, &ins.q[i], &ins.v[i], &ins.a[i]);
+            black_box(data.acc[model.bodies.len() - 1].x);
+        },
+        opts,
+    );
+    vec![
+        timing("id", id),
+        timing("fd", fd),
+        timing("mass", mass),
+        timing("fk2", fk2),
+    ]
+}
+
+/// `jac`: the frame Jacobian, placing the frame's chain only (as Pinocchio's jac_frame).
+fn jacobian<'a>(model: &'a Model, frame: usize, chain: &'a [usize], ins: &'a Inputs) -> impl FnMut(usize) + 'a {
+    let mut data = Data::new(model);
+    let mut jac = Matrix6xX::zeros(model.nv());
+    move |i| {
+        kinematics::positions_of_chain(model, &mut data, &ins.q[i], chain);
+        kinematics::frame_jacobian(model, &data, frame, &mut jac);
+        black_box(jac[(0, 0)]);
+    }
+}
+
+/// `ikid_step`, as the Pinocchio anchor defines it: the chain's poses and frame Jacobian, the
+/// pose error to a random target, one damped pseudo-inverse step `J^T (J J^T + 1e-6 I)^-1 e`
+/// by Cholesky, and the inverse dynamics at the new posture.
+fn ikid_step<'a>(
+    model: &'a Model,
+    frame: usize,
+    chain: &'a [usize],
+    rows: &'a [usize],
+    ins: &'a Inputs,
+    loads: &'a Loads,
+) -> impl FnMut(usize) + 'a {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    let mut jac = Matrix6xX::zeros(n);
+    let (mut qn, mut out) = (vec![0.0; n], vec![0.0; n]);
+    move |i| {
+        let t = (i * 7 + 3) % SLOTS;
+        kinematics::positions_of_chain(model, &mut data, &ins.q[i], chain);
+        kinematics::frame_jacobian(model, &data, frame, &mut jac);
+        let pose = kinematics::frame_pose(model, &data, frame);
+        let dp = ins.target[t].pos - pose.pos;
+        let dr = if rows.len() == 6 {
+            rotation_log(&(ins.target[t].rot * pose.rot.transpose()))
+        } else {
+            Vector3::zeros()
+        };
+        let full = Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
+        let mut a = Matrix6::identity();
+        let mut e = Vector6::zeros();
+        for (r, &ra) in rows.iter().enumerate() {
+            e[r] = full[ra];
+            for (c, &rb) in rows.iter().enumerate() {
+                let s: f64 = (0..n).map(|k| jac[(ra, k)] * jac[(rb, k)]).sum();
+                a[(r, c)] = s + if r == c { 1e-6 } else { 0.0 };
+            }
+        }
+        let y = nalgebra::Cholesky::new(a).map(|c| c.solve(&e)).unwrap_or_default();
+        for k in 0..n {
+            let s: f64 = rows.iter().enumerate().map(|(r, &ra)| jac[(ra, k)] * y[r]).sum();
+            qn[k] = ins.q[i][k] + s;
+        }
+        kane::inverse_dynamics(model, &mut data, &qn, &ins.v[i], &ins.a[i], loads, &mut out);
+        black_box(out[0]);
+    }
+}
+
+/// `solve_step`: one output sample of `solve` at one sub-step: velocity with the singular
+/// value, consistent acceleration, torques, and the further integration stage.
+fn solve_step<'a>(
+    model: &'a Model,
+    frame: usize,
+    rows: &[usize],
+    ins: &'a Inputs,
+    loads: &Loads,
+) -> impl FnMut(usize) + 'a {
+    let n = model.nv();
+    let task = bench_task(model, frame, rows, &ins.q[0], loads);
+    let mut resolver = Resolver::new(&task);
+    let mut data = Data::new(model);
+    let (mut qd, mut qdd, mut qn, mut out) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    move |i| {
+        let t = (i as f64 / SLOTS as f64) * 0.9;
+        let target = task.path.at(t, &ins.target[0].rot);
+        let q = &ins.q[i];
+        let _ = crate::solve::sample(&task, &mut resolver, &mut data, q, &target, &mut qd, &mut qdd, &mut out);
+        let _ = crate::solve::stage(&task, &mut resolver, &mut data, q, &target, &mut qn, &mut qdd);
+        black_box((out[0], qn[0]));
+    }
 }
 
 /// One line per algorithm.
