@@ -731,15 +731,105 @@ pub fn parse_gravity(text: &str) -> Result<Vector3<f64>> {
     Ok(g)
 }
 
+/// Columns of evasolve's own `trajectory.csv` that the `dynamics` command does not use (the
+/// end-effector trace, path errors, and the loads and efforts a solve adds): ignored, with a note.
+fn is_solve_output(name: &str) -> bool {
+    ["ee.", "suit.", "effort.", "base.", "load.", "grip."]
+        .iter()
+        .any(|p| name.starts_with(p))
+        || name == "path_error"
+        || name == "orientation_error"
+}
+
+/// What the `dynamics` command read besides the motion: the given `tau.<joint>` columns (to
+/// compare with the recomputed torques) and the columns it ignored.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Given {
+    /// `(degree of freedom, values per row)` of each `tau.<joint>` column.
+    pub tau: Vec<(usize, Vec<f64>)>,
+    /// Names of the columns left out.
+    pub ignored: Vec<String>,
+}
+
+/// Takes out of `motion` the columns a solve writes that are not motion: `tau.<joint>` of a
+/// degree of freedom (kept in [`Given`] for comparison) and [`is_solve_output`] columns.
+pub fn split_solve_outputs(model: &Model, motion: &mut Motion) -> Given {
+    let mut given = Given::default();
+    let mut keep = Vec::with_capacity(motion.columns.len());
+    for (k, name) in motion.columns.iter().enumerate() {
+        let dof = name.strip_prefix("tau.").and_then(|j| model.dof(j));
+        match dof {
+            Some(d) => given.tau.push((d, motion.rows.iter().map(|r| r[k]).collect())),
+            None if is_solve_output(name) => given.ignored.push(name.clone()),
+            None => keep.push(k),
+        }
+    }
+    if keep.len() < motion.columns.len() {
+        motion.columns = keep.iter().map(|&k| motion.columns[k].clone()).collect();
+        for row in &mut motion.rows {
+            *row = keep.iter().map(|&k| row[k]).collect();
+        }
+    }
+    given
+}
+
+/// One line comparing the given torques with the recomputed ones: the largest difference, where.
+pub fn compare_torques(model: &Model, motion: &Motion, table: &Table, given: &Given) -> Option<String> {
+    let mut worst: Option<(f64, usize, usize)> = None;
+    for (d, values) in &given.tau {
+        let c = table
+            .column(&format!("tau.{}", model.dofs[*d].name))
+            .expect("every dof has a torque");
+        for (i, v) in values.iter().enumerate() {
+            let diff = (table.row(i)[c] - v).abs();
+            if worst.is_none_or(|(w, _, _)| diff > w) {
+                worst = Some((diff, *d, i));
+            }
+        }
+    }
+    let (diff, d, i) = worst?;
+    let unit = if model.dofs[d].kind.is_rotational() { "N m" } else { "N" };
+    let scale = given
+        .tau
+        .iter()
+        .flat_map(|(_, v)| v)
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    let hint = if diff > 1e-6 * scale.max(1.0) {
+        "; were they solved under another gravity or other loads? (give the task's with --gravity)"
+    } else {
+        ""
+    };
+    Some(format!(
+        "note: the given tau.* columns ({} of {}) differ from the recomputed torques by {diff:.3e} {unit} at most \
+         (tau.{} on line {}){hint}",
+        given.tau.len(),
+        model.nv(),
+        model.dofs[d].name,
+        motion.lines[i]
+    ))
+}
+
 /// The whole `dynamics` command on files: reads the robot and the motion, computes the torques
-/// under `gravity`, and returns the output table. Nothing is written here, so an error leaves
-/// every file as it was.
-pub fn run(robot: &Path, motion_path: &Path, gravity: Vector3<f64>) -> Result<Table> {
+/// under `gravity`, and returns the output table with the notes to print (columns ignored, the
+/// comparison with given torques). Nothing is written here, so an error leaves every file as it
+/// was.
+pub fn run(robot: &Path, motion_path: &Path, gravity: Vector3<f64>) -> Result<(Table, Vec<String>)> {
     let model = crate::urdf::load(robot)?;
     let file = motion_path.display().to_string();
-    let motion = Motion::read(motion_path)?;
+    let mut motion = Motion::read(motion_path)?;
+    let given = split_solve_outputs(&model, &mut motion);
     let trajectory = Trajectory::new(&model, &motion, &file)?;
-    torques(&model, &motion, &trajectory, &Loads::gravity(gravity), &file)
+    let table = torques(&model, &motion, &trajectory, &Loads::gravity(gravity), &file)?;
+    let mut notes = Vec::new();
+    if !given.ignored.is_empty() {
+        notes.push(format!(
+            "note: {file}: {} column(s) not used by dynamics, ignored: {}",
+            given.ignored.len(),
+            given.ignored.join(", ")
+        ));
+    }
+    notes.extend(compare_torques(&model, &motion, &table, &given));
+    Ok((table, notes))
 }
 
 #[cfg(test)]

@@ -103,7 +103,11 @@ fn dynamics_command(robot: &Path, motion: &Path, gravity: Option<&str>, output: 
         .map(dynamics::parse_gravity)
         .transpose()?
         .unwrap_or_else(nalgebra::Vector3::zeros);
-    let csv = dynamics::run(robot, motion, gravity)?.to_csv();
+    let (table, notes) = dynamics::run(robot, motion, gravity)?;
+    for note in notes {
+        eprintln!("{note}");
+    }
+    let csv = table.to_csv();
     match output {
         Some(path) => crate::output::write_atomic(&path, csv.as_bytes()),
         None => print_all(csv.as_bytes()),
