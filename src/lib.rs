@@ -1,14 +1,39 @@
 //! evasolve: redundant inverse kinematics and Kane inverse dynamics for kinematic chains and
 //! trees read from URDF.
 //!
-//! The pipeline, one module a step: [`urdf`] reads and checks a robot into a [`tree::Model`];
-//! [`kinematics`] gives poses, Jacobians and their derivatives; [`kane`] the inverse dynamics;
-//! [`dynamics`] the mass matrix and forward dynamics; [`task`], [`redundancy`] and [`solve`] the
-//! redundant inverse kinematics over time; [`verify`] the replays.
+//! The pipeline, one module a step: [`urdf`] reads and checks a robot into a [`Model`] (its
+//! constants); [`Data`] is the scratch one computation writes into; [`kinematics`] gives poses,
+//! Jacobians and their derivatives; [`kane`] the inverse dynamics; [`mass_matrix`] and
+//! [`forward_dynamics`] the equations of motion; [`task`], [`redundancy`] and [`solve`] the
+//! redundant inverse kinematics over time into a [`Solution`]; [`verify`] the replays into a
+//! [`Verification`]; [`report`] the trajectory columns and the summary. Every failure is an
+//! [`Error`], its numerical kinds typed.
+//!
+//! Load a robot, solve a task and verify it:
+//!
+//! ```
+//! use std::path::Path;
+//!
+//! let model = evasolve::urdf::load(Path::new("robots/astronaut_emu.urdf"))?;
+//! assert_eq!(model.nv(), 6);
+//! // The paper's circle at 20 samples per second (the file gives 100).
+//! let text = std::fs::read_to_string("tasks/spartan_circle.yaml").unwrap().replace("rate: 100", "rate: 20");
+//! let task = evasolve::task::parse(&text, "spartan_circle.yaml", Path::new("tasks"), "spartan_circle")?;
+//! let solution = evasolve::solve::solve(&task)?;
+//! assert_eq!(solution.len(), 401);
+//! // The hand stays on the circle...
+//! assert!(solution.position_error.iter().all(|e| *e < 1e-9));
+//! // ...and the replays agree with the solution.
+//! let verification: evasolve::Verification = evasolve::verify::verify(&task, &solution)?;
+//! assert!(verification.passed());
+//! # Ok::<(), evasolve::Error>(())
+//! ```
+//!
+//! The engines one call at a time:
 //!
 //! ```
 //! use evasolve::kane::{inverse_dynamics, Loads};
-//! use evasolve::kinematics::Data;
+//! use evasolve::Data;
 //! use nalgebra::Vector3;
 //!
 //! // A point mass of 2 kg on a 0.5 m massless arm, turning about z, under gravity along -y.
@@ -59,3 +84,8 @@ pub use model::Model;
 pub use solve::Solution;
 pub use task::Task;
 pub use verify::Replay as Verification;
+
+/// The README's Rust examples, compiled and run as doctests so that they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

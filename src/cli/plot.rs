@@ -88,7 +88,7 @@ const END_EFFECTOR: RGBColor = RGBColor(200, 30, 30);
 ///
 /// The six plots are drawn on two threads, three each.
 pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
-    let time_plots = |quantities: &[Quantity], files: &mut Vec<AtomicFile>| -> Result<()> {
+    let time_plots = |quantities: &[Series], files: &mut Vec<AtomicFile>| -> Result<()> {
         for &q in quantities {
             let path = dir.join(q.file());
             files.push(render(&path, time_plot_size(&task.model), |root| {
@@ -101,7 +101,7 @@ pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<Atomic
     std::thread::scope(|scope| {
         let other = scope.spawn(|| -> Result<Vec<AtomicFile>> {
             let mut files = Vec::new();
-            time_plots(&[Quantity::Position, Quantity::Velocity], &mut files)?;
+            time_plots(&[Series::Position, Series::Velocity], &mut files)?;
             files.push(render(&dir.join("path.svg"), (WIDTH, HEIGHT), |root| {
                 path_plot(root, task, sol)
             })?);
@@ -109,7 +109,7 @@ pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<Atomic
         });
         let here = (|| -> Result<Vec<AtomicFile>> {
             let mut files = Vec::new();
-            time_plots(&[Quantity::Acceleration, Quantity::Effort], &mut files)?;
+            time_plots(&[Series::Acceleration, Series::Effort], &mut files)?;
             files.push(render(&dir.join("posture.svg"), (WIDTH, HEIGHT), |root| {
                 posture_plot(root, task, sol)
             })?);
@@ -127,25 +127,25 @@ pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<Atomic
 /// temporary name (as [`solve_plots`]).
 pub fn verify_plots(dir: &Path, task: &Task, sol: &Solution, replay: &Replay) -> Result<Vec<AtomicFile>> {
     let mut files = Vec::new();
-    for q in Quantity::ALL {
+    for q in Series::ALL {
         let path = dir.join(format!("replay_{}", q.file()));
         let other = match q {
-            Quantity::Position => &replay.q,
-            Quantity::Velocity => &replay.qd,
-            Quantity::Acceleration => &replay.qdd,
-            Quantity::Effort => &replay.tau_mass_matrix,
+            Series::Position => &replay.q,
+            Series::Velocity => &replay.qd,
+            Series::Acceleration => &replay.qdd,
+            Series::Effort => &replay.tau_mass_matrix,
         };
         let compare = Compare {
             values: other,
-            solved_label: if q == Quantity::Effort { "Kane" } else { "solved" },
-            other_label: if q == Quantity::Effort {
+            solved_label: if q == Series::Effort { "Kane" } else { "solved" },
+            other_label: if q == Series::Effort {
                 "M(q) qdd + h"
             } else {
                 "dynamic replay"
             },
         };
         files.push(render(&path, time_plot_size(&task.model), |root| {
-            let title = if q == Quantity::Effort {
+            let title = if q == Series::Effort {
                 format!("Joint torques: Kane vs mass matrix — {}", task.name)
             } else {
                 format!("{}: solved vs dynamic replay — {}", q.title(), task.name)
@@ -195,45 +195,40 @@ fn z(v: i32) -> i32 {
 
 /// Which joint history a time plot shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Quantity {
+enum Series {
     Position,
     Velocity,
     Acceleration,
     Effort,
 }
 
-impl Quantity {
-    const ALL: [Quantity; 4] = [
-        Quantity::Position,
-        Quantity::Velocity,
-        Quantity::Acceleration,
-        Quantity::Effort,
-    ];
+impl Series {
+    const ALL: [Series; 4] = [Series::Position, Series::Velocity, Series::Acceleration, Series::Effort];
 
     fn file(self) -> &'static str {
         match self {
-            Quantity::Position => "angles.svg",
-            Quantity::Velocity => "velocities.svg",
-            Quantity::Acceleration => "accelerations.svg",
-            Quantity::Effort => "torques.svg",
+            Series::Position => "angles.svg",
+            Series::Velocity => "velocities.svg",
+            Series::Acceleration => "accelerations.svg",
+            Series::Effort => "torques.svg",
         }
     }
 
     fn title(self) -> &'static str {
         match self {
-            Quantity::Position => "Joint angles",
-            Quantity::Velocity => "Joint velocities",
-            Quantity::Acceleration => "Joint accelerations",
-            Quantity::Effort => "Joint torques",
+            Series::Position => "Joint angles",
+            Series::Velocity => "Joint velocities",
+            Series::Acceleration => "Joint accelerations",
+            Series::Effort => "Joint torques",
         }
     }
 
     fn solved(self, sol: &Solution) -> &[f64] {
         match self {
-            Quantity::Position => &sol.q,
-            Quantity::Velocity => &sol.qd,
-            Quantity::Acceleration => &sol.qdd,
-            Quantity::Effort => &sol.tau,
+            Series::Position => &sol.q,
+            Series::Velocity => &sol.qd,
+            Series::Acceleration => &sol.qdd,
+            Series::Effort => &sol.tau,
         }
     }
 
@@ -241,14 +236,14 @@ impl Quantity {
     fn axis(self, rotational: bool) -> (&'static str, f64, &'static str) {
         let deg = 180.0 / std::f64::consts::PI;
         match (self, rotational) {
-            (Quantity::Position, true) => ("joint angle (deg)", deg, "deg"),
-            (Quantity::Velocity, true) => ("joint velocity (deg/s)", deg, "deg/s"),
-            (Quantity::Acceleration, true) => ("joint acceleration (deg/s²)", deg, "deg/s²"),
-            (Quantity::Effort, true) => ("joint torque (N m)", 1.0, "N m"),
-            (Quantity::Position, false) => ("joint position (mm)", 1000.0, "mm"),
-            (Quantity::Velocity, false) => ("joint velocity (mm/s)", 1000.0, "mm/s"),
-            (Quantity::Acceleration, false) => ("joint acceleration (mm/s²)", 1000.0, "mm/s²"),
-            (Quantity::Effort, false) => ("joint force (N)", 1.0, "N"),
+            (Series::Position, true) => ("joint angle (deg)", deg, "deg"),
+            (Series::Velocity, true) => ("joint velocity (deg/s)", deg, "deg/s"),
+            (Series::Acceleration, true) => ("joint acceleration (deg/s²)", deg, "deg/s²"),
+            (Series::Effort, true) => ("joint torque (N m)", 1.0, "N m"),
+            (Series::Position, false) => ("joint position (mm)", 1000.0, "mm"),
+            (Series::Velocity, false) => ("joint velocity (mm/s)", 1000.0, "mm/s"),
+            (Series::Acceleration, false) => ("joint acceleration (mm/s²)", 1000.0, "mm/s²"),
+            (Series::Effort, false) => ("joint force (N)", 1.0, "N"),
         }
     }
 }
@@ -282,7 +277,7 @@ fn time_plot(
     title: &str,
     task: &Task,
     sol: &Solution,
-    q: Quantity,
+    q: Series,
     values: &[f64],
     compare: Option<&Compare<'_>>,
 ) -> DrawResult {
@@ -319,7 +314,7 @@ fn time_panel(
     caption: Option<&str>,
     task: &Task,
     sol: &Solution,
-    q: Quantity,
+    q: Series,
     rotational: bool,
     joints: &[usize],
     values: &[f64],
@@ -493,73 +488,69 @@ struct Trace {
     markers: Option<usize>,
 }
 
-fn path_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
+/// One of the two traces of a path plot: points (m), style, label and marker stride.
+type PathTrace<'a> = (&'a [Vector3<f64>], Swatch, String, Option<usize>);
+
+/// Two end-effector traces on the task's plane, with `error` (m) against time beside them.
+fn path_comparison(
+    root: &Area<'_>,
+    task: &Task,
+    sol: &Solution,
+    title: &str,
+    pair: [PathTrace<'_>; 2],
+    error: &[f64],
+    names: (&str, &str),
+) -> DrawResult {
     let axes = path_axes(task, sol);
-    let e = extents(sol.target.iter().chain(sol.ee.iter()));
+    let e = extents(pair[0].0.iter().chain(pair[1].0.iter()));
     let (unit, scale) = length_unit(e[axes[0]].max(e[axes[1]]));
-    let frame = &task.model.frames[task.frame].name;
-    let traces = [
-        Trace {
-            points: sol.target.iter().map(|p| project(p, axes, scale)).collect(),
-            swatch: Swatch::Band(COMMANDED),
-            label: "commanded path".into(),
-            markers: None,
-        },
-        Trace {
-            points: sol.ee.iter().map(|p| project(p, axes, scale)).collect(),
-            swatch: Swatch::Line(ACHIEVED, 2),
-            label: format!("achieved ({frame})"),
-            markers: None,
-        },
-    ];
+    let traces = pair.map(|(points, swatch, label, markers)| Trace {
+        points: points.iter().map(|p| project(p, axes, scale)).collect(),
+        swatch,
+        label,
+        markers,
+    });
     let title = format!(
-        "End-effector path in the {}-{} plane — {}",
+        "{title} ({}-{} plane) — {}",
         ROW_NAMES[axes[0]], ROW_NAMES[axes[1]], task.name
     );
-    let error: Vec<f64> = sol.position_error.clone();
-    trace_plot(
-        root,
-        &title,
-        axes,
-        unit,
-        &traces,
-        &sol.time,
-        &error,
-        ("path error", "error"),
-    )
+    trace_plot(root, &title, axes, unit, &traces, &sol.time, error, names)
+}
+
+fn path_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
+    let frame = &task.model.frames[task.frame].name;
+    let pair = [
+        (&sol.target[..], Swatch::Band(COMMANDED), "commanded path".into(), None),
+        (
+            &sol.ee[..],
+            Swatch::Line(ACHIEVED, 2),
+            format!("achieved ({frame})"),
+            None,
+        ),
+    ];
+    let names = ("path error", "error");
+    path_comparison(root, task, sol, "End-effector path", pair, &sol.position_error, names)
 }
 
 fn replay_path_plot(root: &Area<'_>, task: &Task, sol: &Solution, replay: &Replay) -> DrawResult {
-    let axes = path_axes(task, sol);
-    let e = extents(sol.ee.iter().chain(replay.ee.iter()));
-    let (unit, scale) = length_unit(e[axes[0]].max(e[axes[1]]));
     let stride = (replay.ee.len() / MARKERS).max(1);
-    let traces = [
-        Trace {
-            points: sol.ee.iter().map(|p| project(p, axes, scale)).collect(),
-            swatch: Swatch::Band(SOLVED_BAND),
-            label: "solved".into(),
-            markers: None,
-        },
-        Trace {
-            points: replay.ee.iter().map(|p| project(p, axes, scale)).collect(),
-            swatch: Swatch::LineCross(REPLAYED),
-            label: "dynamic replay".into(),
-            markers: Some(stride),
-        },
+    let pair = [
+        (&sol.ee[..], Swatch::Band(SOLVED_BAND), "solved".into(), None),
+        (
+            &replay.ee[..],
+            Swatch::LineCross(REPLAYED),
+            "dynamic replay".into(),
+            Some(stride),
+        ),
     ];
-    let title = format!(
-        "End-effector path, solved vs dynamic replay ({}-{} plane) — {}",
-        ROW_NAMES[axes[0]], ROW_NAMES[axes[1]], task.name
-    );
     let deviation: Vec<f64> = sol.ee.iter().zip(&replay.ee).map(|(a, b)| (a - b).norm()).collect();
-    trace_plot(
+    let title = "End-effector path, solved vs dynamic replay";
+    path_comparison(
         root,
-        &title,
-        axes,
-        unit,
-        &traces,
-        &sol.time,
+        task,
+        sol,
+        title,
+        pair,
         &deviation,
         ("replay deviation", "deviation"),
     )
@@ -754,27 +745,8 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
         .into_iter()
         .map(|k| figure(model, &mut data, sol.q_at(k), sol.time[k], task.frame))
         .collect();
-
-    // The plane of the two largest extents of the joint origins (for a planar robot, its plane).
-    let mut origins: Vec<Vector3<f64>> = figures.iter().flat_map(|f| f.joints.iter().copied()).collect();
-    origins.extend(figures.iter().flat_map(|f| f.frame_links.iter().map(|l| l.1)));
-    let e = extents(origins.iter());
-    let mut order = [0usize, 1, 2];
-    order.sort_by(|&a, &b| e[b].total_cmp(&e[a]));
-    let mut axes = [order[0], order[1]];
-    axes.sort_unstable();
-
+    let (axes, x, y) = posture_view(&figures, sol);
     let pr = |p: &Vector3<f64>| project(p, axes, 1.0);
-    let mut all: Vec<(f64, f64)> = origins.iter().filter_map(pr).collect();
-    all.extend(figures.iter().flat_map(|f| f.payloads.iter().flatten()).filter_map(pr));
-    all.extend(sol.target.iter().filter_map(pr));
-    let x = all
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-    let y = all
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-
     let title = format!(
         "Posture at {} instants, {}-{} plane — {}",
         figures.len(),
@@ -795,43 +767,11 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
         (xr.end - xr.start, 8),
         (yr.end - yr.start, 8),
     )?;
-
     draw_curve(&mut chart, sol.target.iter().map(|p| p2(pr(p))), COMMANDED, 2, false)?;
     let n = figures.len();
     let mut has_payload = false;
     for (i, f) in figures.iter().enumerate() {
-        let c = shade(i, n);
-        for corners in &f.payloads {
-            let pts: Vec<(f64, f64)> = corners.iter().filter_map(pr).collect();
-            if pts.len() == 4 {
-                has_payload = true;
-                if i + 1 == n {
-                    chart.draw_series(std::iter::once(Polygon::new(pts.clone(), c.mix(0.06).filled())))?;
-                }
-                let mut outline = pts;
-                outline.push(outline[0]);
-                chart.draw_series(std::iter::once(PathElement::new(outline, c.stroke_width(z(2) as u32))))?;
-            }
-        }
-        for ((a, b), width) in f
-            .links
-            .iter()
-            .map(|l| (l, 3))
-            .chain(f.frame_links.iter().map(|l| (l, 2)))
-        {
-            if let (Some(a), Some(b)) = (pr(a), pr(b)) {
-                let style = c.stroke_width(z(width) as u32);
-                chart.draw_series(std::iter::once(PathElement::new(vec![a, b], style)))?;
-            }
-        }
-        chart.draw_series(f.joints.iter().filter_map(pr).map(|p| Circle::new(p, z(4), c.filled())))?;
-        if let Some(p) = pr(&f.end_effector) {
-            chart.draw_series(std::iter::once(Circle::new(
-                p,
-                z(6),
-                END_EFFECTOR.stroke_width(z(2) as u32),
-            )))?;
-        }
+        has_payload |= draw_figure(&mut chart, f, shade(i, n), i + 1 == n, &pr)?;
     }
     let base = model
         .frame(&model.root)
@@ -843,7 +783,90 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
     if let Some(p) = pr(&base) {
         chart.draw_series(std::iter::once(TriangleMarker::new(p, z(8), BLACK.filled())))?;
     }
+    posture_legend(&legend_area, task, &figures, has_payload)
+}
 
+/// The plane of the two largest extents of the joint origins (for a planar robot, its plane),
+/// and the ranges on it that hold the figures, their payloads and the commanded path.
+fn posture_view(figures: &[Figure], sol: &Solution) -> ([usize; 2], (f64, f64), (f64, f64)) {
+    let mut origins: Vec<Vector3<f64>> = figures.iter().flat_map(|f| f.joints.iter().copied()).collect();
+    origins.extend(figures.iter().flat_map(|f| f.frame_links.iter().map(|l| l.1)));
+    let e = extents(origins.iter());
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| e[b].total_cmp(&e[a]));
+    let mut axes = [order[0], order[1]];
+    axes.sort_unstable();
+    let pr = |p: &Vector3<f64>| project(p, axes, 1.0);
+    let mut all: Vec<(f64, f64)> = origins.iter().filter_map(pr).collect();
+    all.extend(figures.iter().flat_map(|f| f.payloads.iter().flatten()).filter_map(pr));
+    all.extend(sol.target.iter().filter_map(pr));
+    let range = |c: fn(&(f64, f64)) -> f64| {
+        all.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(c(p)), a.1.max(c(p)))
+        })
+    };
+    (axes, range(|p| p.0), range(|p| p.1))
+}
+
+/// World point to plot coordinates (`None` when not finite).
+type Projection<'a> = dyn Fn(&Vector3<f64>) -> Option<(f64, f64)> + 'a;
+
+/// One instant's figure: payload boxes (filled on the `last`), links, joints and the
+/// end-effector, in `colour`. True when a payload box was drawn.
+fn draw_figure(
+    chart: &mut Chart<'_, '_>,
+    f: &Figure,
+    colour: RGBColor,
+    last: bool,
+    pr: &Projection<'_>,
+) -> DrawResult<bool> {
+    let mut has_payload = false;
+    for corners in &f.payloads {
+        let pts: Vec<(f64, f64)> = corners.iter().filter_map(pr).collect();
+        if pts.len() == 4 {
+            has_payload = true;
+            if last {
+                chart.draw_series(std::iter::once(Polygon::new(pts.clone(), colour.mix(0.06).filled())))?;
+            }
+            let mut outline = pts;
+            outline.push(outline[0]);
+            chart.draw_series(std::iter::once(PathElement::new(
+                outline,
+                colour.stroke_width(z(2) as u32),
+            )))?;
+        }
+    }
+    for ((a, b), width) in f
+        .links
+        .iter()
+        .map(|l| (l, 3))
+        .chain(f.frame_links.iter().map(|l| (l, 2)))
+    {
+        if let (Some(a), Some(b)) = (pr(a), pr(b)) {
+            let style = colour.stroke_width(z(width) as u32);
+            chart.draw_series(std::iter::once(PathElement::new(vec![a, b], style)))?;
+        }
+    }
+    chart.draw_series(
+        f.joints
+            .iter()
+            .filter_map(pr)
+            .map(|p| Circle::new(p, z(4), colour.filled())),
+    )?;
+    if let Some(p) = pr(&f.end_effector) {
+        chart.draw_series(std::iter::once(Circle::new(
+            p,
+            z(6),
+            END_EFFECTOR.stroke_width(z(2) as u32),
+        )))?;
+    }
+    Ok(has_payload)
+}
+
+/// The posture plot's legend: the instants, the markers, the payload box and the base.
+fn posture_legend(area: &Area<'_>, task: &Task, figures: &[Figure], has_payload: bool) -> DrawResult {
+    let n = figures.len();
+    let last = shade(n.saturating_sub(1), n);
     let mut entries: Vec<Entry> = figures
         .iter()
         .enumerate()
@@ -852,38 +875,24 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
             swatch: Swatch::Line(shade(i, n), 3),
         })
         .collect();
-    entries.push(Entry {
-        label: String::new(),
-        swatch: Swatch::Gap,
-    });
-    entries.push(Entry {
-        label: "joint".into(),
-        swatch: Swatch::Dot(shade(n.saturating_sub(1), n)),
-    });
-    entries.push(Entry {
-        label: model.frames[task.frame].name.clone(),
-        swatch: Swatch::Ring(END_EFFECTOR),
-    });
-    entries.push(Entry {
-        label: "commanded path".into(),
-        swatch: Swatch::Line(COMMANDED, 2),
-    });
+    let entry = |label: String, swatch: Swatch| Entry { label, swatch };
+    entries.push(entry(String::new(), Swatch::Gap));
+    entries.push(entry("joint".into(), Swatch::Dot(last)));
+    entries.push(entry(
+        task.model.frames[task.frame].name.clone(),
+        Swatch::Ring(END_EFFECTOR),
+    ));
+    entries.push(entry("commanded path".into(), Swatch::Line(COMMANDED, 2)));
     if has_payload {
-        entries.push(Entry {
-            label: "payload box".into(),
-            swatch: Swatch::Rect(shade(n.saturating_sub(1), n)),
-        });
+        entries.push(entry("payload box".into(), Swatch::Rect(last)));
     }
-    entries.push(Entry {
-        label: format!("base ({})", model.root),
-        swatch: Swatch::Triangle(BLACK),
-    });
+    entries.push(entry(format!("base ({})", task.model.root), Swatch::Triangle(BLACK)));
     let notes: Vec<String> = if has_payload {
         vec![format!("payload box {} m x {} m", PAYLOAD_BOX.0, PAYLOAD_BOX.1)]
     } else {
         Vec::new()
     };
-    legend(&legend_area, 12, &entries, &notes)
+    legend(area, 12, &entries, &notes)
 }
 
 // ------------------------------------------------------------------------------------------------
