@@ -110,7 +110,7 @@ fn a_period_longer_than_the_run_is_a_warning() {
 }
 
 /// The paper's task, value by value, in memory.
-fn spartan_builder(model: &evasolve::tree::Model) -> TaskBuilder {
+fn spartan_builder(model: &evasolve::model::Model) -> TaskBuilder {
     let mut b = TaskBuilder::new(model, "hand_com");
     b.name("spartan_circle").duration(20.0).rate(100.0).gravity([0.0; 3]);
     for (joint, deg) in [

@@ -14,7 +14,7 @@ use super::{Acceleration, Method, Overrides, Task, ROW_NAMES};
 use crate::error::{Error, Result};
 use crate::kane::{Loads, Wrench};
 use crate::kinematics::{self, Data};
-use crate::tree::{did_you_mean, Model};
+use crate::model::{did_you_mean, Model};
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.
 pub(crate) fn build(

@@ -18,8 +18,8 @@ use std::path::{Path as FsPath, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::kane::Loads;
+use crate::model::Model;
 use crate::path::Path;
-use crate::tree::Model;
 
 mod build;
 pub mod builder;
