@@ -254,3 +254,22 @@ fn a_path_without_its_points_or_file_is_refused() {
         assert!(e.starts_with("t.yaml: line ") && e.ends_with(msg), "{e}");
     }
 }
+
+#[test]
+fn a_prismatic_initial_value_outside_its_limits() {
+    let model = evasolve::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
+    let mut b = TaskBuilder::new(&model, "tool");
+    b.duration(1.0)
+        .rate(100.0)
+        .initial("forearm_slide", 0.2501)
+        .line_by([0.01, 0.0, 0.0], None)
+        .task_space(&["x", "y", "z"]);
+    let e = b.build().unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "task: key 'forearm_slide': initial value of 'forearm_slide' is 0.2501 m, outside its limits [0.0000, 0.2500] m"
+    );
+    // On the limit is inside.
+    b.initial("forearm_slide", 0.25);
+    assert!(b.build().is_ok());
+}

@@ -139,7 +139,7 @@ pub(crate) fn check_initial_limits(model: &Model, initial: &BTreeMap<String, Qua
         }
         let msg = if d.kind.is_rotational() {
             let deg = [q.0, d.lower, d.upper].map(f64::to_degrees);
-            let digits = digits_to_tell(deg[0], &deg[1..]);
+            let digits = digits_to_tell(deg[0], &deg[1..], 1);
             let mut msg = format!(
                 "initial value of '{joint}' is {:.digits$} deg, outside its limits [{:.digits$}, {:.digits$}] deg",
                 deg[0], deg[1], deg[2]
@@ -149,7 +149,7 @@ pub(crate) fn check_initial_limits(model: &Model, initial: &BTreeMap<String, Qua
             }
             msg
         } else {
-            let digits = digits_to_tell(q.0, &[d.lower, d.upper]);
+            let digits = digits_to_tell(q.0, &[d.lower, d.upper], 3);
             format!(
                 "initial value of '{joint}' is {:.digits$} m, outside its limits [{:.digits$}, {:.digits$}] m",
                 q.0, d.lower, d.upper
@@ -160,9 +160,9 @@ pub(crate) fn check_initial_limits(model: &Model, initial: &BTreeMap<String, Qua
     Ok(())
 }
 
-/// Decimals (1 to 9) enough for `value` to print differently from each of `others`.
-pub(crate) fn digits_to_tell(value: f64, others: &[f64]) -> usize {
-    (1..=9)
+/// Decimals (`least` to 9) enough for `value` to print differently from each of `others`.
+pub(crate) fn digits_to_tell(value: f64, others: &[f64], least: usize) -> usize {
+    (least..=9)
         .find(|&d| others.iter().all(|o| format!("{value:.d$}") != format!("{o:.d$}")))
         .unwrap_or(9)
 }
