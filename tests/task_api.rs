@@ -273,3 +273,14 @@ fn a_prismatic_initial_value_outside_its_limits() {
     b.initial("forearm_slide", 0.25);
     assert!(b.build().is_ok());
 }
+
+#[test]
+fn rows_by_index_or_by_name() {
+    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let mut b = spartan_builder(&model);
+    let by_name = b.build().unwrap();
+    let by_index = b.rows(&[1, 0]).build().unwrap();
+    assert_eq!(solved_fields(&by_name), solved_fields(&by_index));
+    let e = b.rows(&[0, 7]).build().unwrap_err().to_string();
+    assert!(e.contains("unknown task-space row 'row 7'"), "{e}");
+}

@@ -137,6 +137,22 @@ impl TaskBuilder {
         self.put(&["task_space"], Value::Sequence(rows))
     }
 
+    /// The controlled rows by index into [`ROW_NAMES`](super::ROW_NAMES) (0-2 position, 3-5
+    /// orientation); an index beyond 5 is refused when the task is built.
+    pub fn rows(&mut self, rows: &[usize]) -> &mut Self {
+        let rows = rows
+            .iter()
+            .map(|&k| {
+                Value::from(
+                    super::ROW_NAMES
+                        .get(k)
+                        .map_or_else(|| format!("row {k}"), |n| n.to_string()),
+                )
+            })
+            .collect();
+        self.put(&["task_space"], Value::Sequence(rows))
+    }
+
     /// The path, as the mapping a task file's `path` holds (`kind: circle`, ...).
     pub fn path(&mut self, path: Value) -> &mut Self {
         self.put(&["path"], path)
