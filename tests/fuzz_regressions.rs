@@ -8,12 +8,12 @@
 #[allow(dead_code)]
 mod checks;
 
+mod common;
+
+use common::root;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// The files of `dir` (sorted), those whose name ends with `suffix`.
 fn files(dir: &Path, suffix: &str) -> Vec<PathBuf> {

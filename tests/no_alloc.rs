@@ -2,9 +2,7 @@
 //! velocities, accelerations, frame_jacobian, frame_jacobian_dot, inverse_dynamics, mass_matrix
 //! and forward_dynamics is counted by a global allocator that wraps the system one.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::path::PathBuf;
+mod common;
 
 use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads, Wrench};
@@ -12,49 +10,12 @@ use evasolve::kinematics::{self, Data};
 use evasolve::mass_matrix::mass_matrix;
 use evasolve::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
+use std::path::PathBuf;
 
-/// The system allocator, counting the allocations of the thread that makes them.
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count() {
-    // `try_with` fails only while the thread is being torn down; nothing is measured then.
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc_zeroed(layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use common::alloc::allocations_in as allocations;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn allocations(f: impl FnOnce()) -> u64 {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 fn robot(file: &str) -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots").join(file);

@@ -6,34 +6,19 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
+use common::{evasolve, files_under, root};
+
 use evasolve::report::trajectory_csv;
 use evasolve::solve::{solve, solve_observed};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Every path (files and folders, hidden ones included) under `dir`.
-fn everything_under(dir: &Path) -> Vec<PathBuf> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            v.extend(everything_under(&p));
-        }
-        v.push(p);
-    }
-    v.sort();
-    v
-}
-
 fn solve_cli(task: &Path, out: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_evasolve"))
+    evasolve()
         .args(["solve"])
         .arg(task)
         .arg("-o")
         .arg(out)
-        .current_dir(root())
         .output()
         .expect("runs evasolve")
 }
@@ -123,7 +108,7 @@ fn a_solve_failing_part_way_leaves_no_file_and_no_folder() {
     // Heavy damping and no feedback: the hand falls behind the line until, after several
     // hundred samples have gone to the writing thread, the path error passes its bound.
     let task = drifting_task(tmp.path());
-    let before = everything_under(tmp.path());
+    let before = files_under(tmp.path());
     let o = solve_cli(&task, &tmp.path().join("new/nested/out"));
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
@@ -134,7 +119,7 @@ fn a_solve_failing_part_way_leaves_no_file_and_no_folder() {
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("no time in {stderr}"));
     assert!(t > 0.3, "fails at t = {t} s, before the first block was streamed");
-    assert_eq!(everything_under(tmp.path()), before, "{stderr}");
+    assert_eq!(files_under(tmp.path()), before, "{stderr}");
 }
 
 #[test]
@@ -148,7 +133,7 @@ fn a_second_run_replaces_the_first_and_leaves_nothing_aside() {
         let written = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         assert_eq!(written.lines().count(), 20 * rate as usize + 2, "rate {rate}");
     }
-    let hidden: Vec<PathBuf> = everything_under(&out)
+    let hidden: Vec<PathBuf> = files_under(&out)
         .into_iter()
         .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
         .collect();
@@ -159,10 +144,9 @@ fn a_second_run_replaces_the_first_and_leaves_nothing_aside() {
 fn rate_on_the_command_line_replaces_the_task_rate() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+    let o = evasolve()
         .args(["solve", "tasks/spartan_circle.yaml", "--rate", "1000", "-o"])
         .arg(&out)
-        .current_dir(root())
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
@@ -175,11 +159,10 @@ fn rate_on_the_command_line_replaces_the_task_rate() {
     // Numbers that are not a rate get evasolve's one-line error; what is not a number at all
     // gets the argument parser's (with its hint to try --help).
     for (bad, one_line) in [("0", true), ("-5", true), ("nan", true), ("inf", true), ("fast", false)] {
-        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        let o = evasolve()
             .args(["solve", "tasks/spartan_circle.yaml", "-o"])
             .arg(tmp.path().join("bad"))
             .arg(format!("--rate={bad}"))
-            .current_dir(root())
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
@@ -215,12 +198,12 @@ fn a_failing_run_removes_only_the_folders_it_made_even_through_dot_dot() {
     let tmp = tempfile::tempdir().unwrap();
     let task = drifting_task(tmp.path());
     std::fs::create_dir(tmp.path().join("existing")).unwrap();
-    let before = everything_under(tmp.path());
+    let before = files_under(tmp.path());
     // `new` is made on the way and must go; `existing` was there and must stay.
     let out = tmp.path().join("new/../existing/sub");
     let o = solve_cli(&task, &out);
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(everything_under(tmp.path()), before);
+    assert_eq!(files_under(tmp.path()), before);
 }
 
 #[test]
@@ -236,7 +219,7 @@ fn a_run_failing_after_the_solve_puts_no_file_in_place() {
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.contains("plots"), "{stderr}");
-    assert_eq!(everything_under(&out), vec![out.join("plots")]);
+    assert_eq!(files_under(&out), vec![out.join("plots")]);
 
     // A folder where trajectory.csv should be: renaming it into place fails; nothing else lands.
     std::fs::remove_file(out.join("plots")).unwrap();
@@ -244,7 +227,7 @@ fn a_run_failing_after_the_solve_puts_no_file_in_place() {
     let o = solve_cli(&root().join("tasks/spartan_circle.yaml"), &out);
     assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(
-        everything_under(&out),
+        files_under(&out),
         vec![out.join("trajectory.csv"), out.join("trajectory.csv/inside")]
     );
 }
@@ -253,11 +236,10 @@ fn a_run_failing_after_the_solve_puts_no_file_in_place() {
 fn rates_too_small_to_have_a_period_are_refused() {
     for (args, place) in [(vec!["--rate=1e-310"], "--rate"), (vec!["--rate=1e7"], "--rate")] {
         let tmp = tempfile::tempdir().unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        let o = evasolve()
             .args(["solve", "tasks/spartan_circle.yaml", "-o"])
             .arg(tmp.path().join("out"))
             .args(&args)
-            .current_dir(root())
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
@@ -276,10 +258,9 @@ fn an_interrupted_solve_leaves_nothing_behind() {
     for signal in ["-INT", "-TERM"] {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("new/out");
-        let child = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        let child = evasolve()
             .args(["solve", "tasks/spartan_circle.yaml", "--rate", "100000", "-o"])
             .arg(&out)
-            .current_dir(root())
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -313,9 +294,9 @@ fn an_interrupted_solve_leaves_nothing_behind() {
             String::from_utf8_lossy(&o.stderr)
         );
         assert!(
-            everything_under(tmp.path()).is_empty(),
+            files_under(tmp.path()).is_empty(),
             "{signal}: {:?}",
-            everything_under(tmp.path())
+            files_under(tmp.path())
         );
     }
 }
@@ -330,9 +311,5 @@ fn a_folder_that_cannot_be_made_takes_away_those_made_before_it() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("cannot create the folder"), "{stderr}");
-    assert!(
-        everything_under(tmp.path()).is_empty(),
-        "{:?}",
-        everything_under(tmp.path())
-    );
+    assert!(files_under(tmp.path()).is_empty(), "{:?}", files_under(tmp.path()));
 }

@@ -3,8 +3,11 @@
 //! shipped task, torques against independent inverse dynamics and M qdd + h, units,
 //! determinism, closed-loop feedback, and the files `evasolve solve` writes.
 
+mod common;
+
+use common::root;
+
 use std::path::{Path as FsPath, PathBuf};
-use std::process::Command;
 
 use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
@@ -13,10 +16,6 @@ use evasolve::solve::{solve, Solution};
 use evasolve::spatial::rotation_log;
 use evasolve::task::{self, parse_quantity, Acceleration, Method, Task};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn shipped(name: &str) -> String {
     let p = root().join("tasks").join(name);
@@ -903,11 +902,7 @@ fn joint_angles_converge_at_fourth_order_in_the_step() {
 }
 
 fn run(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_evasolve"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("runs evasolve")
+    common::evasolve().args(args).output().expect("runs evasolve")
 }
 
 fn read_csv(path: &FsPath) -> (Vec<String>, Vec<Vec<f64>>) {

@@ -2,8 +2,11 @@
 //! so that the parser, the lumping and the engines are all exercised on inputs no one tuned.
 #![allow(dead_code)]
 
+pub mod alloc;
+
 use std::fmt::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use evasolve::model::Model;
 
@@ -136,4 +139,30 @@ pub fn random_q(model: &Model, r: &mut Rng) -> Vec<f64> {
             r.uniform(lo, hi)
         })
         .collect()
+}
+
+/// The repository root (tests run with it as the working directory of the binary).
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The `evasolve` binary, started in the repository root.
+pub fn evasolve() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_evasolve"));
+    c.current_dir(root());
+    c
+}
+
+/// Every path (files and folders, hidden ones included) under `dir`, sorted.
+pub fn files_under(dir: &Path) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            v.extend(files_under(&p));
+        }
+        v.push(p);
+    }
+    v.sort();
+    v
 }
