@@ -7,7 +7,7 @@
 //!
 //! 1. [`Motion::parse`] reads the table and checks its shape and numbers;
 //! 2. [`Trajectory::new`] finds each joint's columns and, when velocities or accelerations are
-//!    not given, differentiates `q` over `time` with a not-a-knot cubic spline ([`Spline`]);
+//!    not given, differentiates `q` over `time` with a not-a-knot cubic spline ([`NotAKnotSpline`]);
 //! 3. [`inverse_dynamics`] runs Kane's inverse dynamics on every row and returns the input
 //!    columns followed by one `tau.<joint>` column per degree of freedom ([`Table`]).
 //!
@@ -318,7 +318,7 @@ pub struct Trajectory {
 impl Trajectory {
     /// Gathers `q`, `qd`, `qdd` from `motion`. Missing velocities are the time derivative of
     /// `q`; missing accelerations the derivative of the given `qd`, or the second derivative of
-    /// `q`, each by a not-a-knot cubic spline through the samples ([`Spline`]). A `time` column
+    /// `q`, each by a not-a-knot cubic spline through the samples ([`NotAKnotSpline`]). A `time` column
     /// must increase strictly; differentiating needs one and at least 3 rows.
     pub fn new(model: &Model, motion: &Motion, file: &str) -> Result<Trajectory> {
         let layout = Layout::new(model, motion, file)?;
@@ -390,7 +390,7 @@ impl Trajectory {
                 ),
             ));
         }
-        let spline = Spline::new(&time);
+        let spline = NotAKnotSpline::new(&time);
         let mut qd = given_qd.unwrap_or_else(|| vec![0.0; n * nv]);
         let mut qdd = given_qdd.unwrap_or_else(|| vec![0.0; n * nv]);
         let (mut y, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -489,10 +489,10 @@ impl Trajectory {
 /// them (three-point differences).
 ///
 /// The slopes at the knots solve one tridiagonal system whose matrix depends on the grid only:
-/// it is factored once in [`Spline::new`] and each column costs O(n) in
-/// [`Spline::derivatives`].
+/// it is factored once in [`NotAKnotSpline::new`] and each column costs O(n) in
+/// [`NotAKnotSpline::derivatives`].
 #[derive(Debug, Clone)]
-pub struct Spline {
+pub struct NotAKnotSpline {
     /// Steps `t[i+1] - t[i]`.
     h: Vec<f64>,
     /// Forward-elimination multipliers (row i uses `mult[i]`, `mult[0]` unused).
@@ -503,12 +503,12 @@ pub struct Spline {
     upper: Vec<f64>,
 }
 
-impl Spline {
+impl NotAKnotSpline {
     /// Factors the system for the grid `t`.
     ///
     /// # Panics
     /// If `t` has fewer than 3 points or does not increase strictly.
-    pub fn new(t: &[f64]) -> Spline {
+    pub fn new(t: &[f64]) -> NotAKnotSpline {
         let n = t.len();
         assert!(n >= 3, "a spline needs at least 3 points");
         let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
@@ -534,7 +534,7 @@ impl Spline {
                 pivot[i] = diag[i] - mult[i] * upper[i - 1];
             }
         }
-        Spline { h, mult, pivot, upper }
+        NotAKnotSpline { h, mult, pivot, upper }
     }
 
     /// Number of grid points.
@@ -860,7 +860,7 @@ mod tests {
     fn derivatives(t: &[f64], f: impl Fn(f64) -> f64) -> (Vec<f64>, Vec<f64>) {
         let y: Vec<f64> = t.iter().map(|&x| f(x)).collect();
         let (mut d1, mut d2) = (vec![0.0; t.len()], vec![0.0; t.len()]);
-        Spline::new(t).derivatives(&y, &mut d1, &mut d2);
+        NotAKnotSpline::new(t).derivatives(&y, &mut d1, &mut d2);
         (d1, d2)
     }
 
