@@ -58,6 +58,7 @@
 pub mod data;
 pub mod error;
 pub mod forward_dynamics;
+pub mod interface_loads;
 pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;

@@ -145,6 +145,9 @@ pub struct Frame {
     pub body: Option<usize>,
     /// The frame in the body's coordinates.
     pub offset: Pose,
+    /// The link's own inertia (its `<inertial>`), in the link's frame; [`Inertia::ZERO`]
+    /// without one. The body's lumped inertia is the sum of its frames' inertias.
+    pub inertia: Inertia,
 }
 
 /// What a URDF joint is, for display (`inspect`).

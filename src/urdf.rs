@@ -804,6 +804,9 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
     let mut link_offset: Vec<Pose> = vec![Pose::IDENTITY; robot.links.len()];
     let mut bodies: Vec<Body> = Vec::new();
     let mut base_inertia = link_inertia(&robot.links[root], src, file)?;
+    // Each link's own inertia, in its own frame, kept on its frame.
+    let mut own_inertia: Vec<Inertia> = vec![Inertia::ZERO; robot.links.len()];
+    own_inertia[root] = base_inertia;
     let mut joints_info = Vec::with_capacity(order.len());
     for &ji in &order {
         let j = &robot.joints[ji];
@@ -813,6 +816,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
         let axis = Vector3::from(j.axis.xyz.0);
         let axis = if axis.norm() > 0.0 { axis.normalize() } else { axis };
         let inertia = link_inertia(&robot.links[child], src, file)?;
+        own_inertia[child] = inertia;
         let role;
         match kinds[ji] {
             None => {
@@ -885,6 +889,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
             name: link.name.clone(),
             body: link_body[l],
             offset: link_offset[l],
+            inertia: own_inertia[l],
         })
         .collect();
     Ok(Model::new(
