@@ -55,6 +55,7 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
+pub mod capacity;
 pub mod data;
 pub mod error;
 pub mod forward_dynamics;

@@ -1,0 +1,351 @@
+//! Capacity: the astronaut's strength per joint, the torque the muscles can give in each
+//! direction, possibly depending on the joint angle; and the optional limits of the base (the
+//! foot restraint) on force and moment.
+//!
+//! A capacity file (or a task's `capacity:` key) maps URDF joint names to `[lower, upper]` in
+//! N m (N for prismatic joints), in the joint's own sign convention, lower then upper:
+//!
+//! ```yaml
+//! knee: [-41.5, 65.1]
+//! elbow: { angle: [0 deg, 60 deg, 120 deg], lower: [-40, -48.1, -45], upper: [40, 45.6, 42] }
+//! base: { force: 800, moment: 300 }
+//! ```
+//!
+//! An angle table is interpolated linearly and held constant beyond its ends. A joint without an
+//! entry falls back on its URDF `effort` limit, `[-effort, effort]`; a joint with neither has
+//! no limit.
+
+use serde_yaml::Value;
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+
+/// A torque bound as a function of the joint value: constant, or linear between table points.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Bound {
+    Constant(f64),
+    /// Joint values (rad or m, strictly increasing) and the bound at each.
+    Table {
+        angle: Vec<f64>,
+        value: Vec<f64>,
+    },
+}
+
+impl Bound {
+    /// The bound at joint value `q`: interpolated, held beyond the ends.
+    pub fn at(&self, q: f64) -> f64 {
+        match self {
+            Bound::Constant(v) => *v,
+            Bound::Table { angle, value } => {
+                let n = angle.len();
+                if q <= angle[0] {
+                    return value[0];
+                }
+                if q >= angle[n - 1] {
+                    return value[n - 1];
+                }
+                let k = angle.partition_point(|&a| a <= q) - 1;
+                let s = (q - angle[k]) / (angle[k + 1] - angle[k]);
+                value[k] + s * (value[k + 1] - value[k])
+            }
+        }
+    }
+}
+
+/// One joint's capacity: the most negative and the most positive torque it can give.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointCapacity {
+    pub lower: Bound,
+    pub upper: Bound,
+    /// Where it comes from: `capacity` (the task or crew file) or `effort` (the URDF).
+    pub source: &'static str,
+}
+
+/// The capacity of every degree of freedom (`None`: no limit), and the base's limits.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Capacity {
+    pub joints: Vec<Option<JointCapacity>>,
+    /// Largest force magnitude the base (foot restraint) takes (N).
+    pub base_force: Option<f64>,
+    /// Largest moment magnitude the base takes (N m), about the root link's origin.
+    pub base_moment: Option<f64>,
+}
+
+impl Capacity {
+    /// The URDF's effort limits alone, symmetric.
+    pub fn from_efforts(model: &Model) -> Capacity {
+        Capacity {
+            joints: model
+                .dofs
+                .iter()
+                .map(|d| {
+                    d.effort.map(|e| JointCapacity {
+                        lower: Bound::Constant(-e),
+                        upper: Bound::Constant(e),
+                        source: "effort",
+                    })
+                })
+                .collect(),
+            base_force: None,
+            base_moment: None,
+        }
+    }
+
+    /// A capacity mapping (a task's `capacity:` value or a crew file's content), over the
+    /// URDF efforts. `file` and `text` name the place in messages (the line of the joint's key
+    /// is looked up in `text`).
+    pub fn parse(model: &Model, value: &Value, file: &str, text: &str) -> Result<Capacity> {
+        let mut capacity = Capacity::from_efforts(model);
+        let Value::Mapping(map) = value else {
+            return Err(Error::input(
+                file,
+                "capacity",
+                "expected a mapping of joint names to [lower, upper]",
+            ));
+        };
+        for (key, entry) in map {
+            let name = key.as_str().unwrap_or_default();
+            let place = place_of(text, name);
+            let bad = |msg: String| Error::input(file, place.clone(), msg);
+            if name == "base" {
+                parse_base(entry, &mut capacity).map_err(bad)?;
+                continue;
+            }
+            let Some(d) = model.dof(name) else {
+                let hint = crate::model::did_you_mean(model.closest_dof(name));
+                return Err(bad(format!(
+                    "capacity for '{name}', which is not a degree of freedom of '{}'{hint}",
+                    model.name
+                )));
+            };
+            let rotational = model.dofs[d].kind.is_rotational();
+            let joint = parse_joint(entry, rotational).map_err(|m| bad(format!("joint '{name}': {m}")))?;
+            capacity.joints[d] = Some(joint);
+        }
+        Ok(capacity)
+    }
+
+    /// Reads a crew capacity file (YAML) for `model`.
+    pub fn load(model: &Model, path: &std::path::Path) -> Result<Capacity> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::input(&file, "", format!("cannot read the capacity file ({e})")))?;
+        let value: Value = serde_yaml::from_str(&text).map_err(|e| {
+            let place = e.location().map(|l| format!("line {}", l.line())).unwrap_or_default();
+            Error::input(&file, place, e.to_string())
+        })?;
+        Capacity::parse(model, &value, &file, &text)
+    }
+
+    /// `(lower, upper)` of degree of freedom `d` at joint value `q`, if it has a capacity.
+    pub fn at(&self, d: usize, q: f64) -> Option<(f64, f64)> {
+        self.joints[d].as_ref().map(|c| (c.lower.at(q), c.upper.at(q)))
+    }
+}
+
+/// `line N, key 'name'` when the key is found in `text`, else `key 'name'`.
+fn place_of(text: &str, name: &str) -> String {
+    let line = text.lines().position(|l| {
+        let code = l.split('#').next().unwrap_or("").trim_start();
+        code.strip_prefix(name)
+            .is_some_and(|rest| rest.trim_start().starts_with(':'))
+    });
+    match line {
+        Some(l) => format!("line {}, key '{name}'", l + 1),
+        None => format!("key '{name}'"),
+    }
+}
+
+/// A number, or a number with a unit (`30 deg`), finite.
+fn number(v: &Value, what: &str) -> std::result::Result<f64, String> {
+    let x = match v {
+        Value::Number(n) => n.as_f64().ok_or_else(|| format!("{what} is not a number"))?,
+        Value::String(s) => crate::task::parse_quantity(s).map(|(x, _)| x)?,
+        _ => return Err(format!("{what} must be a number")),
+    };
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("{what} is not finite"))
+    }
+}
+
+fn numbers(v: &Value, what: &str) -> std::result::Result<Vec<f64>, String> {
+    match v {
+        Value::Sequence(s) => s.iter().map(|x| number(x, what)).collect(),
+        _ => Err(format!("{what} must be a list of numbers")),
+    }
+}
+
+/// `[lower, upper]` or `{angle, lower, upper}`.
+fn parse_joint(entry: &Value, rotational: bool) -> std::result::Result<JointCapacity, String> {
+    let unit = if rotational { "N m" } else { "N" };
+    let (lower, upper) = match entry {
+        Value::Sequence(_) => {
+            let v = numbers(entry, "a bound")?;
+            if v.len() != 2 {
+                return Err(format!("expected [lower, upper] in {unit}, got {} numbers", v.len()));
+            }
+            (Bound::Constant(v[0]), Bound::Constant(v[1]))
+        }
+        Value::Mapping(m) => {
+            for k in m.keys() {
+                let k = k.as_str().unwrap_or_default();
+                if !["angle", "lower", "upper"].contains(&k) {
+                    return Err(format!("unknown key '{k}' (use angle, lower, upper)"));
+                }
+            }
+            let get = |k: &str| m.get(k).ok_or_else(|| format!("an angle table needs '{k}'"));
+            let angle = numbers(get("angle")?, "an angle")?;
+            let lower = numbers(get("lower")?, "a lower bound")?;
+            let upper = numbers(get("upper")?, "an upper bound")?;
+            if angle.is_empty() || lower.len() != angle.len() || upper.len() != angle.len() {
+                return Err(format!(
+                    "angle, lower and upper must have the same length ({}, {}, {})",
+                    angle.len(),
+                    lower.len(),
+                    upper.len()
+                ));
+            }
+            if let Some(k) = (1..angle.len()).find(|&k| angle[k] <= angle[k - 1]) {
+                return Err(format!("angles must increase: entry {} is not above entry {k}", k + 1));
+            }
+            (
+                Bound::Table {
+                    angle: angle.clone(),
+                    value: lower,
+                },
+                Bound::Table { angle, value: upper },
+            )
+        }
+        _ => return Err(format!("expected [lower, upper] in {unit} or {{angle, lower, upper}}")),
+    };
+    let points = match (&lower, &upper) {
+        (Bound::Table { value: l, .. }, Bound::Table { value: u, .. }) => {
+            l.iter().zip(u).map(|(a, b)| (*a, *b)).collect()
+        }
+        _ => vec![(lower.at(0.0), upper.at(0.0))],
+    };
+    if let Some((l, u)) = points.iter().find(|(l, u)| l > u) {
+        return Err(format!("lower bound {l} {unit} is above the upper bound {u} {unit}"));
+    }
+    Ok(JointCapacity {
+        lower,
+        upper,
+        source: "capacity",
+    })
+}
+
+/// `base: { force: N, moment: N m }`.
+fn parse_base(entry: &Value, capacity: &mut Capacity) -> std::result::Result<(), String> {
+    let Value::Mapping(m) = entry else {
+        return Err("base: expected { force: N, moment: N m }".into());
+    };
+    for (k, v) in m {
+        let k = k.as_str().unwrap_or_default();
+        let x = number(v, &format!("base {k}"))?;
+        if x <= 0.0 {
+            return Err(format!("base {k} limit must be positive, not {x}"));
+        }
+        match k {
+            "force" => capacity.base_force = Some(x),
+            "moment" => capacity.base_moment = Some(x),
+            _ => return Err(format!("base: unknown key '{k}' (use force, moment)")),
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> Model {
+        crate::urdf::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/robots/astronaut_emu.urdf"
+        )))
+        .unwrap()
+    }
+
+    fn parse(text: &str) -> Result<Capacity> {
+        let value: Value = serde_yaml::from_str(text).unwrap();
+        Capacity::parse(&model(), &value, "crew.yaml", text)
+    }
+
+    #[test]
+    fn bounds_interpolate_and_hold_beyond_the_ends() {
+        let c = parse("knee: [-41.5, 65.1]\nelbow: { angle: [0 deg, 60 deg, 120 deg], lower: [-40, -48, -44], upper: [40, 46, 42] }\n").unwrap();
+        let m = model();
+        let (knee, elbow, hip) = (m.dof("knee").unwrap(), m.dof("elbow").unwrap(), m.dof("hip").unwrap());
+        assert_eq!(c.at(knee, 1.0), Some((-41.5, 65.1)));
+        let (l, u) = c.at(elbow, 30f64.to_radians()).unwrap();
+        assert!((l + 44.0).abs() < 1e-12 && (u - 43.0).abs() < 1e-12, "{l} {u}");
+        assert_eq!(c.at(elbow, -1.0), Some((-40.0, 40.0)));
+        assert_eq!(c.at(elbow, 3.0), Some((-44.0, 42.0)));
+        // The hip has no entry and no URDF effort: no limit; the shoulder falls back on its effort.
+        assert_eq!(c.at(hip, 0.0), None);
+        let shoulder = m.dof("shoulder").unwrap();
+        let e = m.dofs[shoulder].effort.unwrap();
+        assert_eq!(c.at(shoulder, 0.0), Some((-e, e)));
+        assert_eq!(c.joints[shoulder].as_ref().unwrap().source, "effort");
+    }
+
+    #[test]
+    fn the_bundled_crew_file_holds_table_3() {
+        let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/robots/astronaut_emu.crew.yaml"));
+        let m = model();
+        let c = Capacity::load(&m, path).unwrap();
+        for (joint, lower, upper) in [
+            ("wrist", -17.2, 13.1),
+            ("elbow", -48.1, 45.6),
+            ("shoulder", -66.4, 71.2),
+            ("knee", -41.5, 65.1),
+        ] {
+            assert_eq!(c.at(m.dof(joint).unwrap(), 0.3), Some((lower, upper)), "{joint}");
+        }
+        // Anderson et al. 2007 at m g h = 73 kg x 9.81 x 1.741 m.
+        let mgh = 73.0 * 9.81 * 1.741;
+        let (l, u) = c.at(m.dof("hip").unwrap(), 0.0).unwrap();
+        assert!(
+            (l + 0.113 * mgh).abs() < 0.1 && (u - 0.161 * mgh).abs() < 0.1,
+            "{l} {u}"
+        );
+        let (l, u) = c.at(m.dof("ankle").unwrap(), 0.0).unwrap();
+        assert!(
+            (l + 0.095 * mgh).abs() < 0.1 && (u - 0.033 * mgh).abs() < 0.1,
+            "{l} {u}"
+        );
+    }
+
+    #[test]
+    fn bad_entries_name_the_file_line_and_joint() {
+        let cases = [
+            (
+                "knee: [-41.5, 65.1]\nkneee: [1, 2]\n",
+                "crew.yaml: line 2, key 'kneee': capacity for 'kneee'",
+            ),
+            (
+                "knee: [65.1, -41.5]\n",
+                "line 1, key 'knee': joint 'knee': lower bound 65.1 N m is above",
+            ),
+            (
+                "elbow: { angle: [0, 1, 1], lower: [-1, -1, -1], upper: [1, 1, 1] }\n",
+                "angles must increase",
+            ),
+            (
+                "elbow: { angle: [0, 1], lower: [-1, -1, -1], upper: [1, 1] }\n",
+                "same length",
+            ),
+            ("knee: [-1, .nan]\n", "not finite"),
+            ("knee: [-1, 2, 3]\n", "got 3 numbers"),
+            ("base: { force: -5 }\n", "must be positive"),
+        ];
+        for (text, want) in cases {
+            let e = parse(text).unwrap_err().to_string();
+            assert!(e.contains(want), "{text}: {e}");
+        }
+        let c = parse("base: { force: 800, moment: 300 }\n").unwrap();
+        assert_eq!((c.base_force, c.base_moment), (Some(800.0), Some(300.0)));
+    }
+}
