@@ -144,7 +144,7 @@ impl Capacity {
 }
 
 /// `line N, key 'name'` when the key is found in `text`, else `key 'name'`.
-fn place_of(text: &str, name: &str) -> String {
+pub(crate) fn place_of(text: &str, name: &str) -> String {
     let line = text.lines().position(|l| {
         let code = l.split('#').next().unwrap_or("").trim_start();
         code.strip_prefix(name)
@@ -157,7 +157,7 @@ fn place_of(text: &str, name: &str) -> String {
 }
 
 /// A number, or a number with a unit (`30 deg`), finite.
-fn number(v: &Value, what: &str) -> std::result::Result<f64, String> {
+pub(crate) fn number(v: &Value, what: &str) -> std::result::Result<f64, String> {
     let x = match v {
         Value::Number(n) => n.as_f64().ok_or_else(|| format!("{what} is not a number"))?,
         Value::String(s) => crate::task::parse_quantity(s).map(|(x, _)| x)?,
@@ -170,7 +170,7 @@ fn number(v: &Value, what: &str) -> std::result::Result<f64, String> {
     }
 }
 
-fn numbers(v: &Value, what: &str) -> std::result::Result<Vec<f64>, String> {
+pub(crate) fn numbers(v: &Value, what: &str) -> std::result::Result<Vec<f64>, String> {
     match v {
         Value::Sequence(s) => s.iter().map(|x| number(x, what)).collect(),
         _ => Err(format!("{what} must be a list of numbers")),

@@ -71,6 +71,7 @@ pub mod report;
 pub mod sampling;
 pub mod solve;
 pub mod spatial;
+pub mod suit;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;
