@@ -284,3 +284,17 @@ fn rows_by_index_or_by_name() {
     let e = b.rows(&[0, 7]).build().unwrap_err().to_string();
     assert!(e.contains("unknown task-space row 'row 7'"), "{e}");
 }
+
+#[test]
+fn shipped_tasks_load_without_warnings() {
+    let mut n = 0;
+    for e in std::fs::read_dir(root().join("tasks")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "yaml") {
+            let t = task::load(&p).unwrap_or_else(|e| panic!("{e}"));
+            assert!(t.warnings.is_empty(), "{}: {:?}", p.display(), t.warnings);
+            n += 1;
+        }
+    }
+    assert!(n >= 6, "{n} tasks");
+}
