@@ -58,6 +58,7 @@
 pub mod capacity;
 pub mod data;
 pub mod error;
+pub mod feasibility;
 pub mod forward_dynamics;
 pub mod interface_loads;
 pub mod kane;

@@ -212,34 +212,9 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
         Limited::Upper | Limited::Lower => LIMIT_SLACK,
         _ => LIMIT_SLACK * limit.abs().max(1.0),
     };
-    let worst_k = (0..values.len()).max_by(|&a, &b| beyond(values[a]).total_cmp(&beyond(values[b])))?;
-    if beyond(values[worst_k]) <= slack {
-        return None;
-    }
-    let (mut first, mut outside) = (None, 0.0);
-    for k in 0..values.len() {
-        let b1 = beyond(values[k]);
-        if k == 0 {
-            if b1 > 0.0 {
-                first = Some(time[0]);
-            }
-            continue;
-        }
-        let (b0, t0, t1) = (beyond(values[k - 1]), time[k - 1], time[k]);
-        // The part of [t0, t1] beyond the limit, with the value linear in between.
-        let (enter, share) = match (b0 > 0.0, b1 > 0.0) {
-            (true, true) => (t0, t1 - t0),
-            (false, true) => {
-                let at = t0 + (t1 - t0) * (-b0) / (b1 - b0);
-                (at, t1 - at)
-            }
-            (true, false) => (t0, (t1 - t0) * b0 / (b0 - b1)),
-            (false, false) => continue,
-        };
-        first.get_or_insert(enter);
-        outside += share;
-    }
-    let first_time = first.unwrap_or(time[worst_k]);
+    let series: Vec<f64> = values.iter().map(|&v| beyond(v)).collect();
+    let x = crate::feasibility::excursion(&series, time, slack)?;
+    let (worst_k, first_time, outside) = (x.worst, x.first_time, x.time_outside);
     let worst = match limited {
         Limited::Upper | Limited::Lower => values[worst_k],
         _ => values[worst_k].abs(),

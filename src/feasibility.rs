@@ -1,0 +1,305 @@
+//! The feasibility verdict: can this astronaut, in this suit, do this motion, and with how much
+//! margin at each joint?
+//!
+//! The muscles must supply `effort = tau + suit` ([`crate::suit`]); each joint's effort is
+//! checked against its capacity on the side it is used ([`crate::capacity`]), its angle against
+//! its range and its rate against its velocity limit, and the base reaction against the foot
+//! restraint's limits. Margins, at the worst instant:
+//!
+//! - effort: `100 (1 - |effort| / |capacity|)` % with the capacity of the side used (negative:
+//!   exceeded);
+//! - angle: the distance to the nearer limit (negative: outside the range);
+//! - velocity: `limit - |qd|` (negative: too fast);
+//! - base: `100 (1 - |f| / F)` % for the force and likewise the moment.
+//!
+//! Each item that fails is reported with its first crossing and the total time it stays
+//! beyond (interpolated linearly between samples).
+
+use crate::capacity::Capacity;
+use crate::interface_loads::Wrench;
+use crate::model::Model;
+use crate::solve::Solution;
+use crate::suit::Suit;
+
+/// Where a series `beyond[k]` (positive: outside) is outside: the first crossing time, the
+/// total time outside and the worst sample, with the series linear between samples. `None`
+/// when it never goes above `slack`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Excursion {
+    pub first_time: f64,
+    pub time_outside: f64,
+    pub worst: usize,
+}
+
+/// The [`Excursion`] of `beyond` over `time`.
+pub fn excursion(beyond: &[f64], time: &[f64], slack: f64) -> Option<Excursion> {
+    let worst = (0..beyond.len()).max_by(|&a, &b| beyond[a].total_cmp(&beyond[b]))?;
+    if beyond[worst] <= slack {
+        return None;
+    }
+    let (mut first, mut outside) = (None, 0.0);
+    if beyond[0] > 0.0 {
+        first = Some(time[0]);
+    }
+    for k in 1..beyond.len() {
+        let (b0, b1, t0, t1) = (beyond[k - 1], beyond[k], time[k - 1], time[k]);
+        let (enter, share) = match (b0 > 0.0, b1 > 0.0) {
+            (true, true) => (t0, t1 - t0),
+            (false, true) => {
+                let at = t0 + (t1 - t0) * (-b0) / (b1 - b0);
+                (at, t1 - at)
+            }
+            (true, false) => (t0, (t1 - t0) * b0 / (b0 - b1)),
+            (false, false) => continue,
+        };
+        first.get_or_insert(enter);
+        outside += share;
+    }
+    Some(Excursion {
+        first_time: first.unwrap_or(time[worst]),
+        time_outside: outside,
+        worst,
+    })
+}
+
+/// The suit's torques and the efforts `tau + suit` of every sample (flat, samples x nv).
+pub fn efforts(sol: &Solution, suit: &Suit) -> (Vec<f64>, Vec<f64>) {
+    let n = sol.nv;
+    let mut suit_tau = vec![0.0; sol.tau.len()];
+    for k in 0..sol.len() {
+        for d in 0..n {
+            let i = k * n + d;
+            suit_tau[i] = suit.torque(d, sol.q[i], sol.qd[i]);
+        }
+    }
+    let effort = sol.tau.iter().zip(&suit_tau).map(|(t, s)| t + s).collect();
+    (suit_tau, effort)
+}
+
+/// One joint's margins (`None`: nothing to check against).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointMargins {
+    pub name: String,
+    /// Effort margin (%) at the worst instant, and that instant's effort, capacity and time.
+    pub effort_pct: Option<f64>,
+    pub effort_worst: f64,
+    pub capacity_worst: f64,
+    pub effort_time: f64,
+    /// Distance to the nearer position limit at the worst instant (rad or m).
+    pub angle: Option<f64>,
+    pub angle_time: f64,
+    /// Velocity limit minus the largest |qd| (rad/s or m/s).
+    pub velocity: Option<f64>,
+}
+
+/// An item that fails, with when and for how long.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limiting {
+    /// The joint's name, or `base`.
+    pub item: String,
+    /// `effort`, `angle`, `velocity`, `base force` or `base moment`.
+    pub quantity: &'static str,
+    /// The margin at the worst instant (% for effort and base; rad or m for angle; rad/s or m/s
+    /// for velocity), negative.
+    pub margin: f64,
+    pub first_time: f64,
+    pub duration: f64,
+    /// The sentence for people (degrees for angles).
+    pub message: String,
+}
+
+/// The verdict over a whole solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    pub feasible: bool,
+    pub joints: Vec<JointMargins>,
+    /// Failing items, worst margin first within each quantity.
+    pub limiting: Vec<Limiting>,
+    /// The smallest effort margin (%) over the joints that have a capacity.
+    pub min_effort_margin_pct: Option<f64>,
+}
+
+/// Assesses `sol` with the `effort` from [`efforts`], the capacity, and the base reaction per
+/// sample when computed.
+pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity, base: Option<&[Wrench]>) -> Verdict {
+    let n = sol.nv;
+    let mut joints = Vec::with_capacity(n);
+    let mut limiting = Vec::new();
+    let column = |v: &[f64], d: usize| -> Vec<f64> { (0..sol.len()).map(|k| v[k * n + d]).collect() };
+    for (d, dof) in model.dofs.iter().enumerate() {
+        let q = column(&sol.q, d);
+        let e = column(effort, d);
+        let mut m = JointMargins {
+            name: dof.name.clone(),
+            effort_pct: None,
+            effort_worst: 0.0,
+            capacity_worst: 0.0,
+            effort_time: 0.0,
+            angle: None,
+            angle_time: 0.0,
+            velocity: None,
+        };
+        let unit = if dof.kind.is_rotational() { "N m" } else { "N" };
+        if capacity.joints[d].is_some() {
+            // Margin per sample, from the capacity on the side used.
+            let (pct, cap): (Vec<f64>, Vec<f64>) = (0..sol.len())
+                .map(|k| {
+                    let (lo, hi) = capacity.at(d, q[k]).expect("checked");
+                    let c = if e[k] >= 0.0 { hi } else { lo };
+                    let margin = if c * e[k] >= 0.0 && c != 0.0 {
+                        100.0 * (1.0 - e[k].abs() / c.abs())
+                    } else if e[k] == 0.0 {
+                        100.0
+                    } else {
+                        // The capacity cannot act in this direction at all.
+                        -100.0 * (1.0 + e[k].abs())
+                    };
+                    (margin, c)
+                })
+                .unzip();
+            let k = (0..pct.len()).min_by(|&a, &b| pct[a].total_cmp(&pct[b])).unwrap_or(0);
+            (m.effort_pct, m.effort_worst, m.capacity_worst, m.effort_time) = (Some(pct[k]), e[k], cap[k], sol.time[k]);
+            let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
+            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
+                let w = x.worst;
+                limiting.push(Limiting {
+                    item: dof.name.clone(),
+                    quantity: "effort",
+                    margin: pct[w],
+                    first_time: x.first_time,
+                    duration: x.time_outside,
+                    message: format!(
+                        "{} effort {:.1} {unit} is {:.0} % of its capacity {:.1} {unit} from t = {:.2} s for {:.2} s",
+                        dof.name,
+                        e[w],
+                        100.0 - pct[w],
+                        cap[w],
+                        x.first_time,
+                        x.time_outside
+                    ),
+                });
+            }
+        }
+        if dof.has_position_limits() {
+            let dist: Vec<f64> = q.iter().map(|v| (v - dof.lower).min(dof.upper - v)).collect();
+            let k = (0..dist.len())
+                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+                .unwrap_or(0);
+            (m.angle, m.angle_time) = (Some(dist[k]), sol.time[k]);
+            let beyond: Vec<f64> = dist.iter().map(|x| -x).collect();
+            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
+                let (value, unit) = if dof.kind.is_rotational() {
+                    (dist[x.worst].to_degrees(), "deg")
+                } else {
+                    (dist[x.worst], "m")
+                };
+                limiting.push(Limiting {
+                    item: dof.name.clone(),
+                    quantity: "angle",
+                    margin: dist[x.worst],
+                    first_time: x.first_time,
+                    duration: x.time_outside,
+                    message: format!(
+                        "{} is {} {unit} outside its range from t = {:.2} s for {:.2} s",
+                        dof.name,
+                        crate::report::significant(-value),
+                        x.first_time,
+                        x.time_outside
+                    ),
+                });
+            }
+        }
+        if let Some(limit) = dof.velocity {
+            let qd = column(&sol.qd, d);
+            let over: Vec<f64> = qd.iter().map(|v| v.abs() - limit).collect();
+            m.velocity = Some(-over.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
+            if let Some(x) = excursion(&over, &sol.time, 1e-9 * limit.max(1.0)) {
+                limiting.push(Limiting {
+                    item: dof.name.clone(),
+                    quantity: "velocity",
+                    margin: -over[x.worst],
+                    first_time: x.first_time,
+                    duration: x.time_outside,
+                    message: format!(
+                        "{} velocity {:.3} is above its limit {limit} from t = {:.2} s for {:.2} s",
+                        dof.name,
+                        qd[x.worst].abs(),
+                        x.first_time,
+                        x.time_outside
+                    ),
+                });
+            }
+        }
+        joints.push(m);
+    }
+    if let Some(base) = base {
+        for (quantity, limit, pick) in [
+            (
+                "base force",
+                capacity.base_force,
+                (|w: &Wrench| w.force.norm()) as fn(&Wrench) -> f64,
+            ),
+            ("base moment", capacity.base_moment, |w: &Wrench| w.moment.norm()),
+        ] {
+            let Some(limit) = limit else { continue };
+            let pct: Vec<f64> = base.iter().map(|w| 100.0 * (1.0 - pick(w) / limit)).collect();
+            let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
+            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
+                let unit = if quantity == "base force" { "N" } else { "N m" };
+                limiting.push(Limiting {
+                    item: "base".into(),
+                    quantity,
+                    margin: pct[x.worst],
+                    first_time: x.first_time,
+                    duration: x.time_outside,
+                    message: format!(
+                        "{quantity} {:.1} {unit} is {:.0} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
+                        pick(&base[x.worst]),
+                        100.0 - pct[x.worst],
+                        x.first_time,
+                        x.time_outside
+                    ),
+                });
+            }
+        }
+    }
+    let min_effort_margin_pct = joints.iter().filter_map(|j| j.effort_pct).reduce(f64::min);
+    Verdict {
+        feasible: limiting.is_empty(),
+        joints,
+        limiting,
+        min_effort_margin_pct,
+    }
+}
+
+impl Verdict {
+    /// The first line of the printed table: `FEASIBLE`, or `NOT FEASIBLE:` and the limiting
+    /// items.
+    pub fn headline(&self) -> String {
+        if self.feasible {
+            return "FEASIBLE".into();
+        }
+        let items: Vec<&str> = self.limiting.iter().map(|l| l.message.as_str()).collect();
+        format!("NOT FEASIBLE: {}", items.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn excursions_interpolate_their_crossings() {
+        // Crosses zero at t = 0.5 going out and at t = 2.25 coming back.
+        let time = [0.0, 1.0, 2.0, 3.0];
+        let beyond = [-1.0, 1.0, 0.5, -1.5];
+        let x = excursion(&beyond, &time, 0.0).unwrap();
+        assert_eq!(x.worst, 1);
+        assert!((x.first_time - 0.5).abs() < 1e-15);
+        assert!((x.time_outside - (0.5 + 1.0 + 0.25)).abs() < 1e-15);
+        assert!(excursion(&[-1.0, -0.5], &[0.0, 1.0], 0.0).is_none());
+        // Outside from the start.
+        let x = excursion(&[0.2, -0.2], &[0.0, 1.0], 0.0).unwrap();
+        assert_eq!((x.first_time, x.time_outside), (0.0, 0.5));
+    }
+}
