@@ -131,9 +131,11 @@ pub struct Dof {
 }
 
 impl Dof {
-    /// True when the joint has finite position limits.
+    /// True when the joint has finite position limits with a range: `lower = upper` (files
+    /// that leave `<limit lower="0" upper="0">` on a moving joint) gives no range to keep, so it
+    /// counts as no position limits, as an effort or velocity of 0 counts as no limit.
     pub fn has_position_limits(&self) -> bool {
-        self.lower.is_finite() && self.upper.is_finite()
+        self.lower.is_finite() && self.upper.is_finite() && self.lower < self.upper
     }
 }
 

@@ -44,7 +44,7 @@ impl Rng {
             .dofs
             .iter()
             .map(|d| {
-                if d.has_position_limits() && d.lower < d.upper {
+                if d.has_position_limits() {
                     self.uniform(d.lower, d.upper)
                 } else {
                     self.uniform(-std::f64::consts::PI, std::f64::consts::PI)

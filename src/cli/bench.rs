@@ -15,11 +15,11 @@ use crate::error::{Error, Result};
 use crate::kane::{self, Loads};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
-use crate::path::Path;
 use crate::redundancy::Resolver;
 use crate::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
-use crate::task::{Acceleration, Method, Task};
+use crate::task::builder::TaskBuilder;
+use crate::task::{Method, Task};
 
 /// One algorithm's timing.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,44 +131,28 @@ fn time(body: &mut dyn FnMut(usize), opts: &BenchOptions) -> Vec<f64> {
         .collect()
 }
 
-/// A task for `solve_step`: the frame moves along a line from its pose at the first input,
-/// damped least squares (damping up to 0.05 below a singular value of 1e-3), consistent
-/// accelerations, one sub-step per sample.
-fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &Loads) -> Task {
-    let mut data = Data::new(model);
-    kinematics::positions(model, &mut data, q0);
-    let start = kinematics::frame_pose(model, &data, frame).pos;
-    Task {
-        name: "bench".into(),
-        file: "bench".into(),
-        robot_file: Default::default(),
-        model: model.clone(),
-        frame,
-        loads: loads.clone(),
-        duration: 1.0,
-        rate: 1000.0,
-        q0: q0.to_vec(),
-        path: Path::Line {
-            start,
-            end: start + Vector3::new(0.05, 0.03, 0.02),
-            duration: 1.0,
-            turn: Vector3::zeros(),
-        },
-        rows: rows.to_vec(),
-        method: Method::Damped {
-            max: 0.05,
-            threshold: 1e-3,
-        },
-        weights: vec![1.0; model.nv()],
-        posture_gain: 0.0,
-        limit_gain: 0.0,
-        feedback: 10.0,
-        acceleration: Acceleration::Consistent,
-        substeps: 1,
-        max_path_error: f64::INFINITY,
-        replay_window: 1.0,
-        warnings: Vec::new(),
+/// A task for `solve_step`: the frame moves along a line (on the controlled position rows) from
+/// its pose at the first input, damped least squares (damping up to 0.05 below a singular value
+/// of 1e-3), consistent accelerations, one sub-step per sample.
+fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &Loads) -> Result<Task> {
+    let mut b = TaskBuilder::new(model, &model.frames[frame].name);
+    b.name("bench").duration(1.0).rate(1000.0).rows(rows);
+    let mut by = [0.05, 0.03, 0.02];
+    for (r, x) in by.iter_mut().enumerate() {
+        if !rows.contains(&r) {
+            *x = 0.0;
+        }
     }
+    b.line_by(by, Some(1.0)).method(&Method::Damped {
+        max: 0.05,
+        threshold: 1e-3,
+    });
+    b.feedback(10.0).substeps(1).max_path_error(1e9);
+    for (d, &q) in model.dofs.iter().zip(q0) {
+        b.initial(&d.name, q);
+    }
+    b.gravity(loads.gravity.into());
+    b.build()
 }
 
 /// Sorted per-call samples as a timing.
@@ -203,10 +187,8 @@ pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timin
         "ikid_step",
         time(&mut ikid_step(model, frame, &chain, &opts.rows, &ins, &loads), opts),
     ));
-    results.push(timing(
-        "solve_step",
-        time(&mut solve_step(model, frame, &opts.rows, &ins, &loads), opts),
-    ));
+    let mut step = solve_step(model, frame, &opts.rows, &ins, &loads)?;
+    results.push(timing("solve_step", time(&mut step, opts)));
     Ok(results)
 }
 
@@ -317,20 +299,20 @@ fn solve_step<'a>(
     rows: &[usize],
     ins: &'a Inputs,
     loads: &Loads,
-) -> impl FnMut(usize) + 'a {
+) -> Result<impl FnMut(usize) + 'a> {
     let n = model.nv();
-    let task = bench_task(model, frame, rows, &ins.q[0], loads);
+    let task = bench_task(model, frame, rows, &ins.q[0], loads)?;
     let mut resolver = Resolver::new(&task);
     let mut data = Data::new(model);
     let (mut qd, mut qdd, mut qn, mut out) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    move |i| {
+    Ok(move |i: usize| {
         let t = (i as f64 / SLOTS as f64) * 0.9;
         let target = task.path.at(t, &ins.target[0].rot);
         let q = &ins.q[i];
         let _ = crate::solve::sample(&task, &mut resolver, &mut data, q, &target, &mut qd, &mut qdd, &mut out);
         let _ = crate::solve::stage(&task, &mut resolver, &mut data, q, &target, &mut qn, &mut qdd);
         black_box((out[0], qn[0]));
-    }
+    })
 }
 
 /// One line per algorithm.

@@ -59,6 +59,9 @@ pub struct RunOptions {
 pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
+    for w in &task.warnings {
+        eprintln!("warning: {w}");
+    }
     match options.acceleration.as_deref() {
         None => {}
         Some("consistent") => task.acceleration = Acceleration::Consistent,
