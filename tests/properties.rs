@@ -100,6 +100,9 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         substeps: 1,
         max_path_error: 1e-3,
         replay_window: 1.0,
+        capacity: evasolve::capacity::Capacity::from_efforts(model),
+        suit: evasolve::suit::Suit::none(model),
+        interfaces: evasolve::interface_loads::Interfaces::new(model, &[]).unwrap(),
         warnings: Vec::new(),
     }
 }

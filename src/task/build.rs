@@ -50,6 +50,7 @@ pub(crate) fn build(
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let options = options(&raw, duration, rate, r)?;
+    let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),
@@ -71,6 +72,9 @@ pub(crate) fn build(
         substeps: options.substeps,
         max_path_error: options.max_path_error,
         replay_window: options.replay_window,
+        capacity,
+        suit,
+        interfaces,
         warnings,
     })
 }

@@ -28,6 +28,7 @@ mod paths;
 mod raw;
 mod reader;
 mod samples;
+mod strength;
 pub mod units;
 
 pub use builder::TaskBuilder;
@@ -89,6 +90,13 @@ pub struct Task {
     pub max_path_error: f64,
     /// Length of the dynamic replay's windows (s): each restarts from the solved state.
     pub replay_window: f64,
+    /// The astronaut's strength per joint and the base's limits (the URDF efforts where the
+    /// task gives none).
+    pub capacity: crate::capacity::Capacity,
+    /// The suit's resistance per joint (none unless the task gives `suit`).
+    pub suit: crate::suit::Suit,
+    /// The base and the joints whose wrenches the trajectory reports.
+    pub interfaces: crate::interface_loads::Interfaces,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,

@@ -33,6 +33,13 @@ pub(crate) struct TaskFile {
     pub loads: Vec<LoadFile>,
     pub max_path_error: Option<Quantity>,
     pub replay_window: Option<Quantity>,
+    /// Joint strength: a mapping, or a crew file's path (relative to the task).
+    pub capacity: Option<serde_yaml::Value>,
+    /// Suit resistance: a mapping, or a suit file's path (relative to the task).
+    pub suit: Option<serde_yaml::Value>,
+    /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
+    #[serde(default)]
+    pub interface_loads: Vec<String>,
 }
 
 /// `path`: one flat mapping for every kind, so that a key of another kind is refused by name
