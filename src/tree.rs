@@ -192,6 +192,56 @@ pub struct Model {
     pub joints: Vec<JointInfo>,
     /// Mass fixed to the base (it never moves).
     pub base_inertia: Inertia,
+    /// What the robot file holds that evasolve accepts but a person should know about
+    /// (non-physical inertia, limits that look like degrees, joints held fixed, mimics of
+    /// nothing), in file order.
+    pub warnings: Vec<ModelWarning>,
+}
+
+/// A problem in the robot file that does not stop the model, with the element and line it is on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelWarning {
+    pub kind: WarningKind,
+    /// `link` or `joint`.
+    pub element: &'static str,
+    /// The URDF name of the link or joint.
+    pub name: String,
+    /// The line of the file where the element opens.
+    pub line: u32,
+    /// What is wrong, with the numbers.
+    pub message: String,
+}
+
+/// What a [`ModelWarning`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum WarningKind {
+    /// An inertia tensor that is not positive semi-definite or breaks the triangle inequality.
+    NonPhysicalInertia,
+    /// A revolute joint limit above 2 pi in magnitude: degrees written where radians belong.
+    LimitLooksLikeDegrees,
+    /// A floating or planar joint, which a fixed-base engine holds at its origin.
+    JointHeldFixed,
+    /// A `<mimic>` of a joint that does not exist or is fixed: the joint moves on its own.
+    MimicIgnored,
+}
+
+impl ModelWarning {
+    /// `link 'name' (line N)`: where the warning sits.
+    pub fn place(&self) -> String {
+        format!("{} '{}' (line {})", self.element, self.name, self.line)
+    }
+
+    /// The warning as the bad-input error `--strict` makes of it.
+    pub fn to_error(&self, file: &str) -> crate::error::Error {
+        crate::error::Error::input(file, self.place(), &self.message)
+    }
+}
+
+impl std::fmt::Display for ModelWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.place(), self.message)
+    }
 }
 
 impl Model {

@@ -1,0 +1,390 @@
+//! The first reading of a URDF file: the XML with roxmltree, the checks urdf-rs leaves out, and
+//! the elements that matter to dynamics handed to urdf-rs.
+//!
+//! Only `<link>` (its name and `<inertial>`) and `<joint>` (`<origin>`, `<parent>`, `<child>`,
+//! `<axis>`, `<limit>`, `<mimic>`) reach urdf-rs, one element at a time, so that geometry,
+//! materials, textures, `<gazebo>`, `<transmission>` and extension elements never stop a model,
+//! and every error urdf-rs still makes is put on its element's line.
+
+use std::collections::HashMap;
+
+use roxmltree::{Document, Node};
+
+use super::text::{first_line, number_problem};
+use super::unclosed::unclosed_element;
+use crate::error::{Error, Result};
+
+/// What the raw XML says that urdf-rs forgets: where each element is, and which children exist;
+/// and the links and joints as urdf-rs reads them.
+pub(super) struct Source {
+    pub(super) links: HashMap<String, ElementInfo>,
+    pub(super) joints: HashMap<String, ElementInfo>,
+    pub(super) robot: urdf_rs::Robot,
+}
+
+#[derive(Default)]
+pub(super) struct ElementInfo {
+    pub(super) line: u32,
+    pub(super) has_limit: bool,
+    pub(super) has_inertial: bool,
+    /// Which of `lower`, `upper`, `effort`, `velocity` the `<limit>` gives.
+    pub(super) limit_given: [bool; 4],
+}
+
+/// The children of a `<joint>` that evasolve uses; every other child is ignored.
+const JOINT_CHILDREN: [&str; 6] = ["origin", "parent", "child", "axis", "limit", "mimic"];
+
+/// The attributes read as numbers, by element, with how many numbers each holds.
+const NUMBERS: &[(&str, &[(&str, usize)])] = &[
+    ("origin", &[("xyz", 3), ("rpy", 3)]),
+    ("axis", &[("xyz", 3)]),
+    ("mass", &[("value", 1)]),
+    (
+        "inertia",
+        &[("ixx", 1), ("ixy", 1), ("ixz", 1), ("iyy", 1), ("iyz", 1), ("izz", 1)],
+    ),
+    (
+        "limit",
+        &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)],
+    ),
+    ("mimic", &[("multiplier", 1), ("offset", 1)]),
+];
+
+/// Attributes that cannot be done without, by element.
+const REQUIRED: &[(&str, &[&str])] = &[
+    ("parent", &["link"]),
+    ("child", &["link"]),
+    ("mass", &["value"]),
+    ("inertia", &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]),
+    ("mimic", &["joint"]),
+];
+
+pub(super) const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+/// Parses the XML, with a one-line error naming the line (and the element left open).
+fn document<'t>(text: &'t str, file: &str) -> Result<Document<'t>> {
+    let options = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..roxmltree::ParsingOptions::default()
+    };
+    Document::parse_with_options(text, options).map_err(|e| {
+        let (place, why) = xml_error(&e, text);
+        Error::input(file, place, why)
+    })
+}
+
+/// Line and column of a roxmltree error, and a message without the position roxmltree appends;
+/// an element left open is named with the line it opens on.
+fn xml_error(e: &roxmltree::Error, text: &str) -> (String, String) {
+    let pos = e.pos();
+    let at = format!("line {}, column {}", pos.row, pos.col);
+    match e {
+        roxmltree::Error::UnexpectedCloseTag(expected, actual, _) => {
+            let why = match unclosed_element(text) {
+                Some(u) => format!(
+                    "malformed XML: {} opened on line {} is never closed (</{actual}> found here)",
+                    u.tag, u.line
+                ),
+                None => format!("malformed XML: </{actual}> found while <{expected}> is still open (a <{expected}> is not closed)"),
+            };
+            (at, why)
+        }
+        roxmltree::Error::UnclosedRootNode => {
+            let why = match unclosed_element(text) {
+                Some(u) => format!("malformed XML: {} opened on line {} is never closed", u.tag, u.line),
+                None => "malformed XML: the top element is never closed".to_string(),
+            };
+            (format!("line {} (end of file)", text.lines().count().max(1)), why)
+        }
+        roxmltree::Error::NoRootNode => (
+            "line 1".to_string(),
+            "malformed XML: the file has no element (is it empty?)".to_string(),
+        ),
+        _ => {
+            let why = e.to_string();
+            let suffix = format!(" at {}:{}", pos.row, pos.col);
+            let why = why.strip_suffix(&suffix).unwrap_or(&why);
+            (at, format!("malformed XML: {why}"))
+        }
+    }
+}
+
+/// True when the `<robot version>` is 1.2 or later (urdf-rs then fills omitted limits with
+/// infinity). Like urdf-rs, a missing or malformed version means 1.0.
+fn version_at_least_1_2(root: Node) -> bool {
+    let Some(v) = root.attribute("version") else {
+        return false;
+    };
+    let mut parts = v.trim().split('.');
+    let major = parts.next().and_then(|p| p.parse::<u32>().ok());
+    let minor = parts.next().and_then(|p| p.parse::<u32>().ok());
+    match (major, minor, parts.next()) {
+        (Some(major), Some(minor), None) => (major, minor) >= (1, 2),
+        _ => false,
+    }
+}
+
+/// The children of a link or joint that evasolve reads: for a link its first `<inertial>`, for a
+/// joint the first of each of [`JOINT_CHILDREN`]. Elements in a namespace (extensions) never are.
+fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
+    let wanted: &[&str] = if node.has_tag_name("link") {
+        &["inertial"]
+    } else {
+        &JOINT_CHILDREN
+    };
+    let mut kept: Vec<Node> = Vec::new();
+    for c in node.children().filter(|c| c.is_element() && c.tag_name().namespace().is_none()) {
+        let tag = c.tag_name().name();
+        if wanted.contains(&tag) && !kept.iter().any(|k| k.tag_name().name() == tag) {
+            kept.push(c);
+        }
+    }
+    kept
+}
+
+/// Writes `node` (its attributes) and, when `deep`, its element children, as XML text.
+fn write_element(out: &mut String, node: Node, children: &[Node], deep: bool) {
+    let tag = node.tag_name().name();
+    out.push('<');
+    out.push_str(tag);
+    for a in node.attributes().filter(|a| a.namespace().is_none()) {
+        out.push_str(&format!(" {}=\"{}\"", a.name(), escape(a.value())));
+    }
+    out.push('>');
+    for &c in children {
+        let grandchildren: Vec<Node> = if deep {
+            c.children().filter(|g| g.is_element() && g.tag_name().namespace().is_none()).collect()
+        } else {
+            Vec::new()
+        };
+        write_element(out, c, &grandchildren, deep);
+    }
+    out.push_str(&format!("</{tag}>"));
+}
+
+fn escape(v: &str) -> String {
+    v.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Checks that the used parts of a `<link>` or `<joint>` hold what urdf-rs needs, so that its
+/// errors (which name no element) are not the ones a person sees.
+fn check_element(doc: &Document, node: Node, used: &[Node], place: &str, file: &str) -> Result<()> {
+    let line_of = |n: Node| doc.text_pos_at(n.range().start).row;
+    if node.has_tag_name("joint") {
+        check_joint_shape(node, used, place, file)?;
+    }
+    for inertial in used.iter().filter(|c| c.has_tag_name("inertial")) {
+        for needed in ["mass", "inertia"] {
+            if !inertial.children().any(|c| c.has_tag_name(needed)) {
+                return Err(Error::input(
+                    file,
+                    place,
+                    format!("<inertial> on line {} has no <{needed}> element", line_of(*inertial)),
+                ));
+            }
+        }
+    }
+    for n in used.iter().flat_map(|u| u.descendants()).filter(|n| n.is_element()) {
+        let name = n.tag_name().name();
+        if let Some((_, attrs)) = REQUIRED.iter().find(|(t, _)| *t == name) {
+            if let Some(missing) = attrs.iter().find(|a| n.attribute(**a).is_none()) {
+                return Err(Error::input(
+                    file,
+                    place,
+                    format!("<{name}> on line {} has no {missing} attribute", line_of(n)),
+                ));
+            }
+        }
+        let Some((_, attrs)) = NUMBERS.iter().find(|(t, _)| *t == name) else {
+            continue;
+        };
+        for &(attr, count) in *attrs {
+            let Some(value) = n.attribute(attr) else { continue };
+            if let Some(why) = number_problem(value, count) {
+                return Err(Error::input(
+                    file,
+                    place,
+                    format!("<{name}> {attr}=\"{value}\" on line {} {why}", line_of(n)),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A `<joint>` needs a known type, a `<parent>` and a `<child>`.
+fn check_joint_shape(node: Node, used: &[Node], place: &str, file: &str) -> Result<()> {
+    match node.attribute("type") {
+        None => return Err(Error::input(file, place, "<joint> has no type attribute")),
+        Some(t) if !JOINT_TYPES.contains(&t) => {
+            let hint = crate::tree::did_you_mean(crate::tree::closest(t, JOINT_TYPES.iter().copied()));
+            return Err(Error::input(
+                file,
+                place,
+                format!(
+                    "unknown joint type '{t}'{hint}; URDF joint types are {}",
+                    JOINT_TYPES.join(", ")
+                ),
+            ));
+        }
+        Some(_) => {}
+    }
+    for needed in ["parent", "child"] {
+        if !used.iter().any(|c| c.has_tag_name(needed)) {
+            return Err(Error::input(file, place, format!("<joint> has no <{needed}> element")));
+        }
+    }
+    Ok(())
+}
+
+/// The `<robot ...>` start tag urdf-rs gets around each element: the name and version only.
+fn robot_tag(root: Node) -> String {
+    let mut tag = String::from("<robot");
+    for attr in ["name", "version"] {
+        if let Some(v) = root.attribute(attr) {
+            tag.push_str(&format!(" {attr}=\"{}\"", escape(v)));
+        }
+    }
+    tag.push('>');
+    tag
+}
+
+impl Source {
+    /// Reads and checks the XML of a URDF; `file` names it in error messages.
+    pub(super) fn scan(text: &str, file: &str) -> Result<Source> {
+        let doc = document(text, file)?;
+        let root = doc.root_element();
+        let root_line = doc.text_pos_at(root.range().start).row;
+        if root.tag_name().name() != "robot" {
+            return Err(Error::input(
+                file,
+                format!("line {root_line}"),
+                format!("the top element is <{}>, a URDF needs <robot>", root.tag_name().name()),
+            ));
+        }
+        let robot_place = match root.attribute("name") {
+            Some(name) => format!("robot '{name}' (line {root_line})"),
+            None => return Err(Error::input(file, format!("line {root_line}"), "<robot> has no name attribute")),
+        };
+        let mut source = Source {
+            links: HashMap::new(),
+            joints: HashMap::new(),
+            robot: urdf_rs::Robot {
+                name: root.attribute("name").unwrap_or_default().to_string(),
+                version: root.attribute("version").map(str::to_string),
+                links: Vec::new(),
+                joints: Vec::new(),
+                materials: Vec::new(),
+            },
+        };
+        let wrapper = robot_tag(root);
+        let v1_2 = version_at_least_1_2(root);
+        for node in root.children().filter(|n| n.has_tag_name("link") || n.has_tag_name("joint")) {
+            source.read_element(&doc, node, &wrapper, v1_2, file)?;
+        }
+        if source.links.is_empty() {
+            return Err(Error::input(file, robot_place, "empty robot: no <link> elements"));
+        }
+        Ok(source)
+    }
+
+    /// Checks one top-level `<link>` or `<joint>`, records where it is, and reads it by urdf-rs.
+    fn read_element(&mut self, doc: &Document, node: Node, wrapper: &str, v1_2: bool, file: &str) -> Result<()> {
+        let tag = node.tag_name().name();
+        let line = doc.text_pos_at(node.range().start).row;
+        let Some(name) = node.attribute("name") else {
+            return Err(Error::input(
+                file,
+                format!("line {line}"),
+                format!("<{tag}> has no name attribute"),
+            ));
+        };
+        let place = format!("{tag} '{name}' (line {line})");
+        let used = used_children(node);
+        check_element(doc, node, &used, &place, file)?;
+        let limit = used.iter().find(|c| c.has_tag_name("limit"));
+        if let Some(limit) = limit {
+            if !v1_2 && limit.attribute("velocity").is_none() {
+                return Err(Error::input(
+                    file,
+                    &place,
+                    format!(
+                        "<limit> on line {} has no velocity attribute (URDF requires effort and velocity)",
+                        doc.text_pos_at(limit.range().start).row
+                    ),
+                ));
+            }
+        }
+        let given = |attr: &str| limit.is_some_and(|l| l.attribute(attr).is_some());
+        let info = ElementInfo {
+            line,
+            has_limit: limit.is_some(),
+            has_inertial: used.iter().any(|c| c.has_tag_name("inertial")),
+            limit_given: [given("lower"), given("upper"), given("effort"), given("velocity")],
+        };
+        let map = if tag == "link" { &mut self.links } else { &mut self.joints };
+        if let Some(first) = map.get(name) {
+            return Err(Error::input(
+                file,
+                &place,
+                format!("duplicate {tag} name: '{name}' is already defined on line {}", first.line),
+            ));
+        }
+        map.insert(name.to_string(), info);
+        let mut text = wrapper.to_string();
+        write_element(&mut text, node, &used, true);
+        text.push_str("</robot>");
+        let one = urdf_rs::read_from_string(&text).map_err(|e| {
+            let why = e.to_string();
+            let why = first_line(&why);
+            Error::input(file, &place, format!("not a valid URDF: {}", why.strip_prefix("custom: ").unwrap_or(why)))
+        })?;
+        self.robot.links.extend(one.links);
+        self.robot.joints.extend(one.joints);
+        Ok(())
+    }
+
+    pub(super) fn link_place(&self, name: &str) -> String {
+        match self.links.get(name) {
+            Some(i) => format!("link '{name}' (line {})", i.line),
+            None => format!("link '{name}'"),
+        }
+    }
+
+    pub(super) fn joint_place(&self, name: &str) -> String {
+        match self.joints.get(name) {
+            Some(i) => format!("joint '{name}' (line {})", i.line),
+            None => format!("joint '{name}'"),
+        }
+    }
+
+    /// The line a link or joint opens on (0 when unknown).
+    pub(super) fn line(&self, element: &str, name: &str) -> u32 {
+        let map = if element == "link" { &self.links } else { &self.joints };
+        map.get(name).map_or(0, |i| i.line)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::urdf::text::line_at;
+
+    #[test]
+    fn line_at_counts_newlines() {
+        assert_eq!(line_at("a\nb\nc", 0), 1);
+        assert_eq!(line_at("a\nb\nc", 2), 2);
+        assert_eq!(line_at("a\nb\nc", 100), 3);
+    }
+}
