@@ -95,7 +95,13 @@ macro_rules! bad_urdf {
 
 bad_urdf! {
     malformed_xml_unclosed_tag: "malformed_xml_unclosed_tag.urdf"
-        => ["line 16", "malformed XML", "<link> is not closed"];
+        => ["line 16", "malformed XML", "<link name=\"arm\"> opened on line 5 is never closed", "</robot> found here"];
+    unclosed_limit_in_joint: "unclosed_limit_in_joint.urdf"
+        => ["line 12", "<limit> opened on line 11 is never closed", "</joint> found here"];
+    spherical_joint: "spherical_joint.urdf"
+        => ["joint 'ball' (line 7)", "'spherical' is not supported", "floating and planar are held fixed"];
+    robot_without_name: "robot_without_name.urdf"
+        => ["line 3", "<robot> has no name attribute"];
     joint_parent_link_missing: "joint_parent_link_missing.urdf"
         => ["joint 'shoulder' (line 6)", "parent link 'torso' does not exist"];
     joint_child_link_missing: "joint_child_link_missing.urdf"
@@ -114,10 +120,6 @@ bad_urdf! {
         => ["joint 'shoulder' (line 13)", "duplicate joint name", "already defined on line 7"];
     negative_mass: "negative_mass.urdf"
         => ["link 'arm' (line 5)", "negative mass -2.5 kg"];
-    inertia_not_positive_semidefinite: "inertia_not_positive_semidefinite.urdf"
-        => ["link 'arm' (line 6)", "not positive semi-definite", "-1, 1 and 3"];
-    inertia_triangle_inequality: "inertia_triangle_inequality.urdf"
-        => ["link 'arm' (line 5)", "triangle inequality", "principal moment 3"];
     nan_in_origin: "nan_in_origin.urdf"
         => ["joint 'shoulder' (line 6)", "<origin>", "NaN"];
     infinite_mass: "infinite_mass.urdf"
@@ -132,14 +134,6 @@ bad_urdf! {
         => ["joint 'shoulder' (line 7)", "revolute joint has no <limit>"];
     prismatic_without_limit: "prismatic_without_limit.urdf"
         => ["joint 'slide' (line 6)", "prismatic joint has no <limit>"];
-    unsupported_floating_joint: "unsupported_floating_joint.urdf"
-        => ["joint 'free_flyer' (line 6)", "'floating'", "not supported yet"];
-    unsupported_planar_joint: "unsupported_planar_joint.urdf"
-        => ["joint 'table' (line 6)", "'planar'", "not supported yet"];
-    mimic_of_unknown_joint: "mimic_of_unknown_joint.urdf"
-        => ["joint 'finger' (line 13)", "<mimic>", "'gripper'", "does not exist", "did you mean 'grip'"];
-    mimic_chain_to_unknown_joint: "mimic_chain_to_unknown_joint.urdf"
-        => ["joint 'right_finger' (line 22)", "<mimic> names joint 'right_grip'", "does not exist"];
     empty_robot: "empty_robot.urdf"
         => ["robot 'nothing_here' (line 3)", "empty robot", "no <link>"];
     top_element_not_robot: "top_element_not_robot.urdf"
@@ -162,8 +156,6 @@ bad_urdf! {
         => ["joint 'spin' (line 7)", "joins link 'arm' to itself"];
     mimic_cycle: "mimic_cycle.urdf"
         => ["joint 'a' (line 7)", "<mimic> joints form a cycle", "a mimics b mimics a"];
-    mimic_of_fixed_joint: "mimic_of_fixed_joint.urdf"
-        => ["joint 'finger' (line 11)", "<mimic> names joint 'mount'", "fixed"];
     negative_effort: "negative_effort.urdf"
         => ["joint 'shoulder' (line 6)", "effort -5 is negative"];
     link_without_name: "link_without_name.urdf"
@@ -240,7 +232,22 @@ fn top_element_never_closed() {
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("truncated.urdf");
     std::fs::write(&path, "<robot name=\"r\">\n  <link name=\"base\"/>\n").expect("write");
-    assert_refused(&path, &["line 2 (end of file)", "malformed XML", "never closed"]);
+    assert_refused(&path, &["line 2 (end of file)", "malformed XML", "<robot name=\"r\"> opened on line 1 is never closed"]);
+}
+
+#[test]
+fn file_ending_inside_a_link() {
+    // Cut off inside <link name="trunk">: the innermost open element is named with its line,
+    // not only the end of the file where the parser noticed.
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let path = dir.path().join("cut.urdf");
+    let mut text = String::from("<robot name=\"r\">\n  <link name=\"base\"/>\n");
+    for i in 0..5 {
+        text.push_str(&format!("  <!-- comment {i} with <link> inside -->\n"));
+    }
+    text.push_str("  <link name=\"trunk\">\n    <inertial>\n      <mass value=\"1\"/>\n    </inertial>\n");
+    std::fs::write(&path, text).expect("write");
+    assert_refused(&path, &["(end of file)", "<link name=\"trunk\"> opened on line 8 is never closed"]);
 }
 
 // ---------------------------------------------------------------------------------------------

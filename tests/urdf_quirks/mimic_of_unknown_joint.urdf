@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Mistake: joint 'finger' mimics 'gripper', but the joint is called 'grip'. -->
+<!-- Warning: joint 'finger' mimics 'gripper', but the joint is called 'grip'. -->
 <robot name="bad">
   <link name="base"/>
   <link name="palm"/>

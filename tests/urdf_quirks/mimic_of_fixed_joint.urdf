@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Mistake: 'finger' mimics 'mount', a fixed joint, which has no value to follow. -->
+<!-- Warning: 'finger' mimics 'mount', a fixed joint: the mimic is ignored, finger moves alone. -->
 <robot name="bad">
   <link name="base"/>
   <link name="palm"/>

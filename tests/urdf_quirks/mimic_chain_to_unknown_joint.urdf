@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
-<!-- Mistake: 'left_finger' mimics 'right_finger', which mimics 'right_grip', a joint that does
-     not exist (the joint is called 'right_wrist'). The error is in 'right_finger'. -->
+<!-- Warning: 'left_finger' mimics 'right_finger', which mimics 'right_grip', a joint that does
+     not exist (the joint is called 'right_wrist'). The warning is on 'right_finger'. -->
 <robot name="bad">
   <link name="base"/>
   <link name="left"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Mistake (for evasolve): joint 'table' is planar, which evasolve does not model. -->
+<!-- Quirk: joint 'table' is planar: held fixed at its origin, with a warning. -->
 <robot name="bad">
   <link name="base"/>
   <link name="puck"/>

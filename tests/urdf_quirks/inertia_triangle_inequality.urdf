@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Mistake: izz = 3 exceeds ixx + iyy = 2, which no rigid body can have. -->
+<!-- Warning: izz = 3 exceeds ixx + iyy = 2, which no rigid body can have. -->
 <robot name="bad">
   <link name="base"/>
   <link name="arm">

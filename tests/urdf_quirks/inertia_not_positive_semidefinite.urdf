@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Mistake: the inertia tensor of 'arm' has a product of inertia larger than its moments:
+<!-- Warning: the inertia tensor of 'arm' has a product of inertia larger than its moments:
      its principal moments are -1, 1 and 3. -->
 <robot name="bad">
   <link name="base"/>
