@@ -232,7 +232,14 @@ fn top_element_never_closed() {
     let dir = tempfile::tempdir().expect("temporary directory");
     let path = dir.path().join("truncated.urdf");
     std::fs::write(&path, "<robot name=\"r\">\n  <link name=\"base\"/>\n").expect("write");
-    assert_refused(&path, &["line 2 (end of file)", "malformed XML", "<robot name=\"r\"> opened on line 1 is never closed"]);
+    assert_refused(
+        &path,
+        &[
+            "line 2 (end of file)",
+            "malformed XML",
+            "<robot name=\"r\"> opened on line 1 is never closed",
+        ],
+    );
 }
 
 #[test]
@@ -247,7 +254,13 @@ fn file_ending_inside_a_link() {
     }
     text.push_str("  <link name=\"trunk\">\n    <inertial>\n      <mass value=\"1\"/>\n    </inertial>\n");
     std::fs::write(&path, text).expect("write");
-    assert_refused(&path, &["(end of file)", "<link name=\"trunk\"> opened on line 8 is never closed"]);
+    assert_refused(
+        &path,
+        &[
+            "(end of file)",
+            "<link name=\"trunk\"> opened on line 8 is never closed",
+        ],
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

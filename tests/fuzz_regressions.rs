@@ -64,19 +64,15 @@ fn urdf_corpus_parses_or_is_refused_without_panic() {
 /// which then reads `<m/>` as an empty robot, while roxmltree (the pre-scan) sees a `<robot>`
 /// with a link. `build` was handed a robot with no links, found no root and called
 /// `cycle_from(0)`, which indexed an empty vector ("index out of bounds: the len is 0 but the
-/// index is 0", src/urdf.rs). Now refused with a message.
+/// index is 0", src/urdf.rs). Now urdf-rs is handed each link and joint on its own, written out
+/// from roxmltree's reading, so both readers see the same document: the robot of roxmltree.
 #[test]
-fn a_urdf_that_urdf_rs_reads_without_links_is_refused() {
-    for text in [
-        "<?x ?]><m/>?><robot name=\"r\"><link name=\"a\"/></robot>",
-        "<?i?/><y/>?><robot><link name=\"\"/></robot>",
-    ] {
-        let result = catch_unwind(|| evasolve::urdf::parse(text, "pi.urdf").map(|_| ()));
-        let Ok(Err(e)) = result else {
-            panic!("{text}: {result:?}");
-        };
-        assert!(e.to_string().contains("no <link>"), "{text}: {e}");
-    }
+fn a_processing_instruction_urdf_rs_misreads_no_longer_hides_the_links() {
+    let read = |text: &'static str| catch_unwind(|| evasolve::urdf::parse(text, "pi.urdf")).expect("no panic");
+    let model = read("<?x ?]><m/>?><robot name=\"r\"><link name=\"a\"/></robot>").expect("robot 'r' loads");
+    assert_eq!((model.name.as_str(), model.root.as_str(), model.nv()), ("r", "a", 0));
+    let e = read("<?i?/><y/>?><robot><link name=\"\"/></robot>").expect_err("no robot name");
+    assert!(e.to_string().contains("<robot> has no name attribute"), "{e}");
 }
 
 #[test]

@@ -16,7 +16,9 @@ use evasolve::tree::{JointKind, JointRole, Model, ModelWarning, WarningKind};
 use nalgebra::Vector3;
 
 fn quirk(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/urdf_quirks").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/urdf_quirks")
+        .join(name)
 }
 
 fn load(name: &str) -> Model {
@@ -28,9 +30,18 @@ fn load(name: &str) -> Model {
 fn assert_same_model(a: &Model, b: &Model, what: &str) {
     assert_eq!(a.bodies.len(), b.bodies.len(), "{what}: bodies");
     for (x, y) in a.bodies.iter().zip(&b.bodies) {
-        assert_eq!((&x.link, &x.joint, x.parent, x.kind), (&y.link, &y.joint, y.parent, y.kind), "{what}");
+        assert_eq!(
+            (&x.link, &x.joint, x.parent, x.kind),
+            (&y.link, &y.joint, y.parent, y.kind),
+            "{what}"
+        );
         assert_eq!(x.inertia, y.inertia, "{what}: inertia of '{}'", x.link);
-        assert_eq!((x.origin.pos, x.origin.rot, x.axis), (y.origin.pos, y.origin.rot, y.axis), "{what}: '{}'", x.joint);
+        assert_eq!(
+            (x.origin.pos, x.origin.rot, x.axis),
+            (y.origin.pos, y.origin.rot, y.axis),
+            "{what}: '{}'",
+            x.joint
+        );
     }
     assert_eq!(a.dofs.len(), b.dofs.len(), "{what}: dofs");
     for (x, y) in a.dofs.iter().zip(&b.dofs) {
@@ -38,7 +49,10 @@ fn assert_same_model(a: &Model, b: &Model, what: &str) {
         assert_eq!(limits(x), limits(y), "{what}");
     }
     let frames = |m: &Model| -> Vec<(String, Option<usize>, Vector3<f64>)> {
-        m.frames.iter().map(|f| (f.name.clone(), f.body, f.offset.pos)).collect()
+        m.frames
+            .iter()
+            .map(|f| (f.name.clone(), f.body, f.offset.pos))
+            .collect()
     };
     let (fa, fb) = (frames(a), frames(b));
     for f in &fb {
@@ -94,6 +108,17 @@ fn simulator_and_controller_elements_are_ignored() {
 }
 
 #[test]
+fn a_default_xml_namespace_on_robot_is_still_urdf() {
+    let text = std::fs::read_to_string(quirk("clean_arm.urdf")).expect("read");
+    let text = text.replace(
+        "<robot name=\"arm\">",
+        "<robot xmlns=\"http://www.ros.org/urdf\" name=\"arm\">",
+    );
+    let model = evasolve::urdf::parse(&text, "ns.urdf").expect("loads");
+    assert_same_model(&model, &load("clean_arm.urdf"), "default namespace");
+}
+
+#[test]
 fn broken_geometry_is_ignored() {
     let model = load("broken_geometry.urdf");
     assert_same_model(&model, &load("clean_arm.urdf"), "geometry");
@@ -105,11 +130,26 @@ fn floating_root_joint_is_held_fixed_with_a_warning() {
     assert_eq!(model.root, "world");
     assert_same_model(&model, &load("clean_arm.urdf"), "floating root");
     let w = only_warning(&model, "floating_root_on_arm.urdf");
-    assert_eq!((w.kind, w.element, w.name.as_str(), w.line), (WarningKind::JointHeldFixed, "joint", "root_joint", 6));
-    assert!(w.message.contains("floating joint held fixed") && w.message.contains("'world' is the root link"), "{}", w.message);
-    let info = model.joints.iter().find(|j| j.name == "root_joint").expect("joint listed");
+    assert_eq!(
+        (w.kind, w.element, w.name.as_str(), w.line),
+        (WarningKind::JointHeldFixed, "joint", "root_joint", 6)
+    );
+    assert!(
+        w.message.contains("floating joint held fixed") && w.message.contains("'world' is the root link"),
+        "{}",
+        w.message
+    );
+    let info = model
+        .joints
+        .iter()
+        .find(|j| j.name == "root_joint")
+        .expect("joint listed");
     assert_eq!((info.urdf_type, &info.role), ("fixed", &JointRole::Fixed));
-    assert_strict_refuses(&model, "f.urdf", &["joint 'root_joint' (line 6)", "floating joint held fixed"]);
+    assert_strict_refuses(
+        &model,
+        "f.urdf",
+        &["joint 'root_joint' (line 6)", "floating joint held fixed"],
+    );
 }
 
 #[test]
@@ -117,9 +157,15 @@ fn planar_joint_is_held_fixed_with_a_warning() {
     let model = load("planar_joint.urdf");
     assert_eq!(model.nv(), 0);
     let puck = model.frame("puck").expect("puck is a frame");
-    assert_eq!(model.frames[puck].body, None, "held fixed: the puck is part of the base");
+    assert_eq!(
+        model.frames[puck].body, None,
+        "held fixed: the puck is part of the base"
+    );
     let w = only_warning(&model, "planar_joint.urdf");
-    assert_eq!((w.kind, w.name.as_str(), w.line), (WarningKind::JointHeldFixed, "table", 6));
+    assert_eq!(
+        (w.kind, w.name.as_str(), w.line),
+        (WarningKind::JointHeldFixed, "table", 6)
+    );
     assert!(w.message.starts_with("planar joint held fixed"), "{}", w.message);
 }
 
@@ -127,7 +173,10 @@ fn planar_joint_is_held_fixed_with_a_warning() {
 fn degree_like_revolute_limits_warn_naming_the_joint() {
     let model = load("degree_limits.urdf");
     let w = only_warning(&model, "degree_limits.urdf");
-    assert_eq!((w.kind, w.element, w.name.as_str(), w.line), (WarningKind::LimitLooksLikeDegrees, "joint", "knee", 14));
+    assert_eq!(
+        (w.kind, w.element, w.name.as_str(), w.line),
+        (WarningKind::LimitLooksLikeDegrees, "joint", "knee", 14)
+    );
     for phrase in ["-90 .. 120 rad", "look like degrees", "-1.5708 .. 2.0944 rad"] {
         assert!(w.message.contains(phrase), "{:?} should contain {phrase:?}", w.message);
     }
@@ -142,13 +191,31 @@ fn non_physical_inertia_warns_once_per_link_and_computes() {
     let model = load("dummy_root_inertia.urdf");
     assert_eq!(model.warnings.len(), 2, "{:?}", model.warnings);
     let (root, antenna) = (&model.warnings[0], &model.warnings[1]);
-    assert_eq!((root.kind, root.element, root.name.as_str(), root.line), (WarningKind::NonPhysicalInertia, "link", "base", 6));
-    for phrase in ["triangle inequality", "principal moment 3.00000e-6 kg m^2", "by 3.00000e-6 kg m^2 (100 % of the largest)"] {
-        assert!(root.message.contains(phrase), "{:?} should contain {phrase:?}", root.message);
+    assert_eq!(
+        (root.kind, root.element, root.name.as_str(), root.line),
+        (WarningKind::NonPhysicalInertia, "link", "base", 6)
+    );
+    for phrase in [
+        "triangle inequality",
+        "principal moment 3.00000e-6 kg m^2",
+        "by 3.00000e-6 kg m^2 (100 % of the largest)",
+    ] {
+        assert!(
+            root.message.contains(phrase),
+            "{:?} should contain {phrase:?}",
+            root.message
+        );
     }
     assert_eq!((antenna.name.as_str(), antenna.line), ("antenna", 15));
-    for phrase in ["principal moment 0.005 kg m^2", "(0.001 + 0.001) by 0.003 kg m^2 (60 % of the largest)"] {
-        assert!(antenna.message.contains(phrase), "{:?} should contain {phrase:?}", antenna.message);
+    for phrase in [
+        "principal moment 0.005 kg m^2",
+        "(0.001 + 0.001) by 0.003 kg m^2 (60 % of the largest)",
+    ] {
+        assert!(
+            antenna.message.contains(phrase),
+            "{:?} should contain {phrase:?}",
+            antenna.message
+        );
     }
     assert_eq!(root.to_string(), format!("link 'base' (line 6): {}", root.message));
 
@@ -167,46 +234,103 @@ fn non_physical_inertia_warns_once_per_link_and_computes() {
 fn non_physical_inertia_under_strict_is_the_error_of_before() {
     let psd = load("inertia_not_positive_semidefinite.urdf");
     let w = only_warning(&psd, "psd");
-    assert_eq!((w.kind, w.name.as_str(), w.line), (WarningKind::NonPhysicalInertia, "arm", 6));
+    assert_eq!(
+        (w.kind, w.name.as_str(), w.line),
+        (WarningKind::NonPhysicalInertia, "arm", 6)
+    );
     assert_strict_refuses(
         &psd,
         "psd.urdf",
-        &["link 'arm' (line 6)", "not positive semi-definite", "-1, 1 and 3", "below 0 by 1 kg m^2 (33.3333 % of the largest)"],
+        &[
+            "link 'arm' (line 6)",
+            "not positive semi-definite",
+            "-1, 1 and 3",
+            "below 0 by 1 kg m^2 (33.3333 % of the largest)",
+        ],
     );
     let tri = load("inertia_triangle_inequality.urdf");
     assert_strict_refuses(
         &tri,
         "tri.urdf",
-        &["link 'arm' (line 5)", "triangle inequality", "principal moment 3", "(1 + 1) by 1 kg m^2"],
+        &[
+            "link 'arm' (line 5)",
+            "triangle inequality",
+            "principal moment 3",
+            "(1 + 1) by 1 kg m^2",
+        ],
     );
     // The tensor is used as written: about z, tau = izz qdd = 3 qdd.
     let mut data = Data::new(&tri);
     let mut tau = [0.0];
-    inverse_dynamics(&tri, &mut data, &[0.1], &[0.5], &[1.5], &Loads::gravity(Vector3::zeros()), &mut tau);
+    inverse_dynamics(
+        &tri,
+        &mut data,
+        &[0.1],
+        &[0.5],
+        &[1.5],
+        &Loads::gravity(Vector3::zeros()),
+        &mut tau,
+    );
     assert!((tau[0] - 4.5).abs() < 1e-14, "{}", tau[0]);
 }
 
 #[test]
 fn mimic_of_nothing_is_ignored_with_a_warning() {
     for (file, joint, line, target, why) in [
-        ("mimic_of_unknown_joint.urdf", "finger", 13, "gripper", "does not exist (did you mean 'grip'?)"),
+        (
+            "mimic_of_unknown_joint.urdf",
+            "finger",
+            13,
+            "gripper",
+            "does not exist (did you mean 'grip'?)",
+        ),
         ("mimic_of_fixed_joint.urdf", "finger", 11, "mount", "which is fixed"),
-        ("mimic_chain_to_unknown_joint.urdf", "right_finger", 22, "right_grip", "does not exist"),
+        (
+            "mimic_chain_to_unknown_joint.urdf",
+            "right_finger",
+            22,
+            "right_grip",
+            "does not exist",
+        ),
     ] {
         let model = load(file);
         let w = only_warning(&model, file);
-        assert_eq!((w.kind, w.name.as_str(), w.line), (WarningKind::MimicIgnored, joint, line), "{file}");
-        assert!(w.message.contains(&format!("<mimic> names joint '{target}', which")), "{file}: {}", w.message);
-        assert!(w.message.contains(why) && w.message.contains("moves on its own"), "{file}: {}", w.message);
-        let d = model.dof(joint).unwrap_or_else(|| panic!("{file}: '{joint}' is a degree of freedom"));
+        assert_eq!(
+            (w.kind, w.name.as_str(), w.line),
+            (WarningKind::MimicIgnored, joint, line),
+            "{file}"
+        );
+        assert!(
+            w.message.contains(&format!("<mimic> names joint '{target}', which")),
+            "{file}: {}",
+            w.message
+        );
+        assert!(
+            w.message.contains(why) && w.message.contains("moves on its own"),
+            "{file}: {}",
+            w.message
+        );
+        let d = model
+            .dof(joint)
+            .unwrap_or_else(|| panic!("{file}: '{joint}' is a degree of freedom"));
         assert_eq!(model.dofs[d].name, joint);
-        assert_strict_refuses(&model, file, &[&format!("joint '{joint}' (line {line})"), &format!("<mimic> names joint '{target}'")]);
+        assert_strict_refuses(
+            &model,
+            file,
+            &[
+                &format!("joint '{joint}' (line {line})"),
+                &format!("<mimic> names joint '{target}'"),
+            ],
+        );
     }
     // A mimic of the ignored mimic still follows it: left_finger = right_finger.
     let model = load("mimic_chain_to_unknown_joint.urdf");
     assert_eq!(model.nv(), 2, "right_wrist and right_finger");
     let left = model.bodies.iter().find(|b| b.joint == "left_finger").expect("body");
-    assert_eq!((left.dof, left.scale, left.offset), (model.dof("right_finger").unwrap(), 1.0, 0.0));
+    assert_eq!(
+        (left.dof, left.scale, left.offset),
+        (model.dof("right_finger").unwrap(), 1.0, 0.0)
+    );
 }
 
 #[test]

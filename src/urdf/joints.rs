@@ -32,17 +32,22 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         urdf_rs::JointType::Continuous => JointKind::Continuous,
         urdf_rs::JointType::Prismatic => JointKind::Prismatic,
         urdf_rs::JointType::Floating | urdf_rs::JointType::Planar => {
-            let ty = if j.joint_type == urdf_rs::JointType::Floating { "floating" } else { "planar" };
+            let ty = if j.joint_type == urdf_rs::JointType::Floating {
+                "floating"
+            } else {
+                "planar"
+            };
             let root = if is_root_link(r, &j.parent.link) {
-                format!("; '{}' is the root link, so the robot stands fixed in the world", j.parent.link)
+                format!(
+                    "; '{}' is the root link, so the robot stands fixed in the world",
+                    j.parent.link
+                )
             } else {
                 String::new()
             };
             warnings.push(warn(
                 WarningKind::JointHeldFixed,
-                format!(
-                    "{ty} joint held fixed at its <origin>: evasolve models a fixed base and 1-dof joints{root}"
-                ),
+                format!("{ty} joint held fixed at its <origin>: evasolve models a fixed base and 1-dof joints{root}"),
             ));
             return Ok(None);
         }
@@ -90,11 +95,18 @@ fn check_axis(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> {
         return Err(Error::input(
             r.file,
             place,
-            format!("<axis> xyz=\"{}\" has a NaN or infinite number", vec_text(&j.axis.xyz.0)),
+            format!(
+                "<axis> xyz=\"{}\" has a NaN or infinite number",
+                vec_text(&j.axis.xyz.0)
+            ),
         ));
     }
     if Vector3::from(j.axis.xyz.0).norm() < 1e-12 {
-        return Err(Error::input(r.file, place, "zero <axis>: a moving joint needs a direction"));
+        return Err(Error::input(
+            r.file,
+            place,
+            "zero <axis>: a moving joint needs a direction",
+        ));
     }
     Ok(())
 }

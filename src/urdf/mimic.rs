@@ -86,7 +86,12 @@ pub(super) fn dofs(
 
 /// The degree of freedom joint `start` follows, with `scale` and `offset` such that its value is
 /// `scale * q[dof] + offset`.
-pub(super) fn resolve(r: &Reader, mimics: &Mimics, dof_of_joint: &[Option<usize>], start: usize) -> Result<(usize, f64, f64)> {
+pub(super) fn resolve(
+    r: &Reader,
+    mimics: &Mimics,
+    dof_of_joint: &[Option<usize>],
+    start: usize,
+) -> Result<(usize, f64, f64)> {
     let (mut scale, mut offset) = (1.0, 0.0);
     let mut chain = vec![start];
     let mut ji = start;

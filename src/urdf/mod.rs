@@ -87,8 +87,18 @@ fn build(src: &Source, file: &str) -> Result<Model> {
         robot,
         src,
         file,
-        link_index: robot.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect(),
-        joint_index: robot.joints.iter().enumerate().map(|(i, j)| (j.name.as_str(), i)).collect(),
+        link_index: robot
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (l.name.as_str(), i))
+            .collect(),
+        joint_index: robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.name.as_str(), i))
+            .collect(),
     };
     let tree = topology::link_tree(&r)?;
     let order = topology::depth_first(&r, &tree)?;

@@ -43,10 +43,7 @@ const NUMBERS: &[(&str, &[(&str, usize)])] = &[
         "inertia",
         &[("ixx", 1), ("ixy", 1), ("ixz", 1), ("iyy", 1), ("iyz", 1), ("izz", 1)],
     ),
-    (
-        "limit",
-        &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)],
-    ),
+    ("limit", &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)]),
     ("mimic", &[("multiplier", 1), ("offset", 1)]),
 ];
 
@@ -93,7 +90,9 @@ fn xml_error(e: &roxmltree::Error, text: &str) -> (String, String) {
                     "malformed XML: {} opened on line {} is never closed (</{actual}> found here)",
                     u.tag, u.line
                 ),
-                None => format!("malformed XML: </{actual}> found while <{expected}> is still open (a <{expected}> is not closed)"),
+                None => format!(
+                    "malformed XML: </{actual}> found while <{expected}> is still open (a <{expected}> is not closed)"
+                ),
             };
             (at, why)
         }
@@ -132,8 +131,14 @@ fn version_at_least_1_2(root: Node) -> bool {
     }
 }
 
+/// True for an element in the same XML namespace as `of` (URDF, not an extension in another
+/// namespace such as `xacro:` or `sensor:`).
+fn same_namespace(n: &Node, of: &Node) -> bool {
+    n.is_element() && n.tag_name().namespace() == of.tag_name().namespace()
+}
+
 /// The children of a link or joint that evasolve reads: for a link its first `<inertial>`, for a
-/// joint the first of each of [`JOINT_CHILDREN`]. Elements in a namespace (extensions) never are.
+/// joint the first of each of [`JOINT_CHILDREN`]. Elements in another namespace never are.
 fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
     let wanted: &[&str] = if node.has_tag_name("link") {
         &["inertial"]
@@ -141,7 +146,7 @@ fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
         &JOINT_CHILDREN
     };
     let mut kept: Vec<Node> = Vec::new();
-    for c in node.children().filter(|c| c.is_element() && c.tag_name().namespace().is_none()) {
+    for c in node.children().filter(|c| same_namespace(c, &node)) {
         let tag = c.tag_name().name();
         if wanted.contains(&tag) && !kept.iter().any(|k| k.tag_name().name() == tag) {
             kept.push(c);
@@ -161,7 +166,7 @@ fn write_element(out: &mut String, node: Node, children: &[Node], deep: bool) {
     out.push('>');
     for &c in children {
         let grandchildren: Vec<Node> = if deep {
-            c.children().filter(|g| g.is_element() && g.tag_name().namespace().is_none()).collect()
+            c.children().filter(|g| same_namespace(g, &c)).collect()
         } else {
             Vec::new()
         };
@@ -275,7 +280,13 @@ impl Source {
         }
         let robot_place = match root.attribute("name") {
             Some(name) => format!("robot '{name}' (line {root_line})"),
-            None => return Err(Error::input(file, format!("line {root_line}"), "<robot> has no name attribute")),
+            None => {
+                return Err(Error::input(
+                    file,
+                    format!("line {root_line}"),
+                    "<robot> has no name attribute",
+                ))
+            }
         };
         let mut source = Source {
             links: HashMap::new(),
@@ -290,7 +301,8 @@ impl Source {
         };
         let wrapper = robot_tag(root);
         let v1_2 = version_at_least_1_2(root);
-        for node in root.children().filter(|n| n.has_tag_name("link") || n.has_tag_name("joint")) {
+        let urdf = |n: &Node| same_namespace(n, &root) && (n.has_tag_name("link") || n.has_tag_name("joint"));
+        for node in root.children().filter(urdf) {
             source.read_element(&doc, node, &wrapper, v1_2, file)?;
         }
         if source.links.is_empty() {
@@ -333,12 +345,19 @@ impl Source {
             has_inertial: used.iter().any(|c| c.has_tag_name("inertial")),
             limit_given: [given("lower"), given("upper"), given("effort"), given("velocity")],
         };
-        let map = if tag == "link" { &mut self.links } else { &mut self.joints };
+        let map = if tag == "link" {
+            &mut self.links
+        } else {
+            &mut self.joints
+        };
         if let Some(first) = map.get(name) {
             return Err(Error::input(
                 file,
                 &place,
-                format!("duplicate {tag} name: '{name}' is already defined on line {}", first.line),
+                format!(
+                    "duplicate {tag} name: '{name}' is already defined on line {}",
+                    first.line
+                ),
             ));
         }
         map.insert(name.to_string(), info);
@@ -348,7 +367,11 @@ impl Source {
         let one = urdf_rs::read_from_string(&text).map_err(|e| {
             let why = e.to_string();
             let why = first_line(&why);
-            Error::input(file, &place, format!("not a valid URDF: {}", why.strip_prefix("custom: ").unwrap_or(why)))
+            Error::input(
+                file,
+                &place,
+                format!("not a valid URDF: {}", why.strip_prefix("custom: ").unwrap_or(why)),
+            )
         })?;
         self.robot.links.extend(one.links);
         self.robot.joints.extend(one.joints);
@@ -373,18 +396,5 @@ impl Source {
     pub(super) fn line(&self, element: &str, name: &str) -> u32 {
         let map = if element == "link" { &self.links } else { &self.joints };
         map.get(name).map_or(0, |i| i.line)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::urdf::text::line_at;
-
-    #[test]
-    fn line_at_counts_newlines() {
-        assert_eq!(line_at("a\nb\nc", 0), 1);
-        assert_eq!(line_at("a\nb\nc", 2), 2);
-        assert_eq!(line_at("a\nb\nc", 100), 3);
     }
 }

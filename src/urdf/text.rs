@@ -79,3 +79,22 @@ pub(super) fn line_at(text: &str, pos: usize) -> u32 {
     let end = pos.min(text.len());
     1 + text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() as u32
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_at_counts_newlines() {
+        assert_eq!(line_at("a\nb\nc", 0), 1);
+        assert_eq!(line_at("a\nb\nc", 2), 2);
+        assert_eq!(line_at("a\nb\nc", 100), 3);
+    }
+
+    #[test]
+    fn numbers_read_short() {
+        assert_eq!(num(0.1 + 0.2), "0.3");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(3e-6), "3.00000e-6");
+    }
+}
