@@ -226,6 +226,19 @@ pub enum WarningKind {
     MimicIgnored,
 }
 
+impl WarningKind {
+    /// A stable name for JSON: `non_physical_inertia`, `limit_looks_like_degrees`,
+    /// `joint_held_fixed`, `mimic_ignored`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WarningKind::NonPhysicalInertia => "non_physical_inertia",
+            WarningKind::LimitLooksLikeDegrees => "limit_looks_like_degrees",
+            WarningKind::JointHeldFixed => "joint_held_fixed",
+            WarningKind::MimicIgnored => "mimic_ignored",
+        }
+    }
+}
+
 impl ModelWarning {
     /// `link 'name' (line N)`: where the warning sits.
     pub fn place(&self) -> String {

@@ -119,6 +119,24 @@ fn a_default_xml_namespace_on_robot_is_still_urdf() {
 }
 
 #[test]
+fn undeclared_namespace_prefixes_are_extensions() {
+    let model = load("undeclared_prefix.urdf");
+    assert_same_model(&model, &load("clean_arm.urdf"), "undeclared prefix");
+    // Declaring the prefixes keeps every line where it was: an error still names its line.
+    let text = std::fs::read_to_string(quirk("undeclared_prefix.urdf")).expect("read");
+    let text = text.replace(
+        "</robot>",
+        "  <joint name=\"stray\" type=\"fixed\"><parent link=\"tool\"/><child link=\"nowhere\"/></joint>\n</robot>",
+    );
+    let e = evasolve::urdf::parse(&text, "p.urdf").expect_err("unknown child link");
+    assert!(
+        e.to_string()
+            .contains("joint 'stray' (line 30): child link 'nowhere' does not exist"),
+        "{e}"
+    );
+}
+
+#[test]
 fn broken_geometry_is_ignored() {
     let model = load("broken_geometry.urdf");
     assert_same_model(&model, &load("clean_arm.urdf"), "geometry");

@@ -66,16 +66,58 @@ pub(super) const JOINT_TYPES: [&str; 7] = [
     "spherical",
 ];
 
-/// Parses the XML, with a one-line error naming the line (and the element left open).
-fn document<'t>(text: &'t str, file: &str) -> Result<Document<'t>> {
+fn parse_xml(text: &str) -> std::result::Result<Document<'_>, roxmltree::Error> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: true,
         ..roxmltree::ParsingOptions::default()
     };
-    Document::parse_with_options(text, options).map_err(|e| {
+    Document::parse_with_options(text, options)
+}
+
+/// Parses the XML, with a one-line error naming the line (and the element left open).
+fn document<'t>(text: &'t str, file: &str) -> Result<Document<'t>> {
+    parse_xml(text).map_err(|e| {
         let (place, why) = xml_error(&e, text);
         Error::input(file, place, why)
     })
+}
+
+/// The text with every namespace prefix it uses without declaring (`<xacro:property>` in a
+/// file without `xmlns:xacro`, which urdfdom reads) declared on the top element, on its own
+/// line, so that line numbers stay as they are. Elements in those namespaces are extensions
+/// and are not read.
+fn with_prefixes_declared(text: &str) -> std::borrow::Cow<'_, str> {
+    // A byte-order mark says nothing roxmltree needs, and quick-xml's offsets skip it.
+    let mut text = std::borrow::Cow::Borrowed(text.strip_prefix('\u{feff}').unwrap_or(text));
+    for _ in 0..64 {
+        let prefix = match parse_xml(&text) {
+            Err(roxmltree::Error::UnknownNamespace(prefix, _)) => prefix,
+            _ => break,
+        };
+        let Some(at) = top_element_name_end(&text) else { break };
+        let declaration = format!(" xmlns:{prefix}=\"urn:undeclared:{prefix}\"");
+        text.to_mut().insert_str(at, &declaration);
+    }
+    text
+}
+
+/// The byte offset just after the name of the top element's start tag.
+fn top_element_name_end(text: &str) -> Option<usize> {
+    let mut reader = quick_xml::Reader::from_str(text);
+    loop {
+        let start = reader.buffer_position() as usize;
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e)) => {
+                let end = start + 1 + e.name().as_ref().len();
+                let found = text
+                    .get(start..end)
+                    .is_some_and(|t| t.as_bytes()[1..] == *e.name().as_ref());
+                return found.then_some(end);
+            }
+            Ok(quick_xml::events::Event::Eof) | Err(_) => return None,
+            Ok(_) => {}
+        }
+    }
 }
 
 /// Line and column of a roxmltree error, and a message without the position roxmltree appends;
@@ -268,7 +310,8 @@ fn robot_tag(root: Node) -> String {
 impl Source {
     /// Reads and checks the XML of a URDF; `file` names it in error messages.
     pub(super) fn scan(text: &str, file: &str) -> Result<Source> {
-        let doc = document(text, file)?;
+        let text = with_prefixes_declared(text);
+        let doc = document(&text, file)?;
         let root = doc.root_element();
         let root_line = doc.text_pos_at(root.range().start).row;
         if root.tag_name().name() != "robot" {
