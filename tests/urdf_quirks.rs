@@ -134,6 +134,9 @@ fn undeclared_namespace_prefixes_are_extensions() {
             .contains("joint 'stray' (line 30): child link 'nowhere' does not exist"),
         "{e}"
     );
+    // The same with a byte-order mark in front (files saved by some editors).
+    let e = evasolve::urdf::parse(&format!("\u{feff}{text}"), "p.urdf").expect_err("unknown child link");
+    assert!(e.to_string().contains("joint 'stray' (line 30)"), "{e}");
 }
 
 #[test]
