@@ -196,7 +196,7 @@ fn degree_like_revolute_limits_warn_naming_the_joint() {
     let w = only_warning(&model, "degree_limits.urdf");
     assert_eq!(
         (w.kind, w.element, w.name.as_str(), w.line),
-        (WarningKind::LimitLooksLikeDegrees, "joint", "knee", 14)
+        (WarningKind::LimitLooksLikeDegrees, "joint", "knee", 16)
     );
     for phrase in ["-90 .. 120 rad", "look like degrees", "-1.5708 .. 2.0944 rad"] {
         assert!(w.message.contains(phrase), "{:?} should contain {phrase:?}", w.message);
@@ -204,7 +204,7 @@ fn degree_like_revolute_limits_warn_naming_the_joint() {
     // The limits are kept as written: the warning informs, it does not convert.
     let knee = &model.dofs[model.dof("knee").expect("knee")];
     assert_eq!((knee.lower, knee.upper), (-90.0, 120.0));
-    assert_strict_refuses(&model, "leg.urdf", &["joint 'knee' (line 14)", "look like degrees"]);
+    assert_strict_refuses(&model, "leg.urdf", &["joint 'knee' (line 16)", "look like degrees"]);
 }
 
 #[test]

@@ -66,11 +66,11 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
     check_rate_limits(r, j, &place)?;
     if kind == JointKind::Revolute {
         let (lo, hi) = (j.limit.lower, j.limit.upper);
-        if lo.abs() > std::f64::consts::TAU || hi.abs() > std::f64::consts::TAU {
+        if looks_like_degrees(lo, hi) {
             warnings.push(warn(
                 WarningKind::LimitLooksLikeDegrees,
                 format!(
-                    "revolute limits {} .. {} rad are beyond one turn (2 pi = 6.28319 rad): they look like degrees, and URDF limits are radians ({} .. {} deg would be {} .. {} rad)",
+                    "revolute limits {} .. {} rad reach beyond one turn (2 pi = 6.28319 rad): they look like degrees, and URDF limits are radians ({} .. {} deg would be {} .. {} rad)",
                     num(lo),
                     num(hi),
                     num(lo),
@@ -82,6 +82,15 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         }
     }
     Ok(Some(kind))
+}
+
+/// Revolute limits beyond one turn, as degrees written where radians belong would be. Two
+/// kinds of value are let through: 2 pi written rounded up (`6.28318530718`, 4e-13 above it),
+/// and values above 360, which no limit in degrees within a turn has (files write `1e16` for
+/// "no limit"). Radians beyond a turn (multi-turn joints) still warn: the limit cannot tell.
+fn looks_like_degrees(lo: f64, hi: f64) -> bool {
+    let beyond = |v: f64| v.abs() > std::f64::consts::TAU + 1e-6 && v.abs() <= 360.0;
+    beyond(lo) || beyond(hi)
 }
 
 /// True when no joint has `link` as its child.
