@@ -218,7 +218,7 @@ fn non_physical_inertia_warns_once_per_link_and_computes() {
     );
     for phrase in [
         "triangle inequality",
-        "principal moment 3.00000e-6 kg m^2",
+        "principal moment 3.00000e-6 kg m^2 exceeds the sum of the other two (0 + 0)",
         "by 3.00000e-6 kg m^2 (100 % of the largest)",
     ] {
         assert!(

@@ -82,6 +82,8 @@ pub fn check_inertia_tensor(t: &Matrix3<f64>) -> std::result::Result<(), String>
     let mut eig: Vec<f64> = SymmetricEigen::new(*t).eigenvalues.iter().copied().collect();
     eig.sort_by(f64::total_cmp);
     let (a, b, c) = (eig[0], eig[1], eig[2]);
+    // Round-off below the tolerance is shown as the 0 it stands for.
+    let moment = |x: f64| num(if x.abs() <= tol { 0.0 } else { x });
     let share = |by: f64| {
         if c > 0.0 {
             format!(" ({} % of the largest)", num(100.0 * by / c))
@@ -92,9 +94,9 @@ pub fn check_inertia_tensor(t: &Matrix3<f64>) -> std::result::Result<(), String>
     if a < -tol {
         return Err(format!(
             "inertia tensor is not positive semi-definite: its principal moments are {}, {} and {} kg m^2, and none may be negative; the smallest is below 0 by {} kg m^2{}",
-            num(a),
-            num(b),
-            num(c),
+            moment(a),
+            moment(b),
+            moment(c),
             num(-a),
             share(-a)
         ));
@@ -104,9 +106,9 @@ pub fn check_inertia_tensor(t: &Matrix3<f64>) -> std::result::Result<(), String>
         let by = c - (a + b);
         return Err(format!(
             "inertia tensor breaks the triangle inequality: principal moment {} kg m^2 exceeds the sum of the other two ({} + {}) by {} kg m^2{}, which no rigid body can have",
-            num(c),
-            num(a),
-            num(b),
+            moment(c),
+            moment(a),
+            moment(b),
             num(by),
             share(by)
         ));
