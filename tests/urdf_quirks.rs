@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::Data;
-use evasolve::tree::{JointKind, JointRole, Model, ModelWarning, WarningKind};
+use evasolve::model::{JointKind, JointRole, Model, ModelWarning, WarningKind};
+use evasolve::Data;
 use nalgebra::Vector3;
 
 fn quirk(name: &str) -> PathBuf {
@@ -45,7 +45,7 @@ fn assert_same_model(a: &Model, b: &Model, what: &str) {
     }
     assert_eq!(a.dofs.len(), b.dofs.len(), "{what}: dofs");
     for (x, y) in a.dofs.iter().zip(&b.dofs) {
-        let limits = |d: &evasolve::tree::Dof| (d.name.clone(), d.lower, d.upper, d.effort, d.velocity);
+        let limits = |d: &evasolve::model::Dof| (d.name.clone(), d.lower, d.upper, d.effort, d.velocity);
         assert_eq!(limits(x), limits(y), "{what}");
     }
     let frames = |m: &Model| -> Vec<(String, Option<usize>, Vector3<f64>)> {

@@ -8,8 +8,8 @@ use super::inertia::link_inertia;
 use super::mimic;
 use super::Reader;
 use crate::error::Result;
+use crate::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning};
 use crate::spatial::Pose;
-use crate::tree::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning};
 
 /// What the lumping builds.
 pub(super) struct Lumped {
@@ -23,6 +23,8 @@ pub(super) struct Lumped {
 struct Walk {
     link_body: Vec<Option<usize>>,
     link_offset: Vec<Pose>,
+    /// Each link's own inertia, in its own frame, kept on its frame.
+    own_inertia: Vec<Inertia>,
     bodies: Vec<Body>,
     base_inertia: Inertia,
 }
@@ -38,12 +40,15 @@ pub(super) fn lump(
     warnings: &mut Vec<ModelWarning>,
 ) -> Result<Lumped> {
     let n = r.robot.links.len();
+    let base_inertia = link_inertia(&r.robot.links[root], r.src, r.file, warnings)?;
     let mut walk = Walk {
         link_body: vec![None; n],
         link_offset: vec![Pose::IDENTITY; n],
+        own_inertia: vec![Inertia::ZERO; n],
         bodies: Vec::new(),
-        base_inertia: link_inertia(&r.robot.links[root], r.src, r.file, warnings)?,
+        base_inertia,
     };
+    walk.own_inertia[root] = base_inertia;
     let mut joints = Vec::with_capacity(order.len());
     for &ji in order {
         let j = &r.robot.joints[ji];
@@ -53,6 +58,7 @@ pub(super) fn lump(
         let axis = Vector3::from(j.axis.xyz.0);
         let axis = if axis.norm() > 0.0 { axis.normalize() } else { axis };
         let inertia = link_inertia(&r.robot.links[child], r.src, r.file, warnings)?;
+        walk.own_inertia[child] = inertia;
         let role = match kinds[ji] {
             None => {
                 walk.fix(parent, child, origin, &inertia);
@@ -136,6 +142,7 @@ impl Walk {
                 name: link.name.clone(),
                 body: self.link_body[l],
                 offset: self.link_offset[l],
+                inertia: self.own_inertia[l],
             })
             .collect();
         Lumped {

@@ -31,7 +31,7 @@ use std::path::Path;
 pub use inertia::check_inertia_tensor;
 
 use crate::error::{Error, Result};
-use crate::tree::Model;
+use crate::model::Model;
 use source::Source;
 
 /// Reads and checks the URDF file at `path`.
@@ -109,14 +109,15 @@ fn build(src: &Source, file: &str) -> Result<Model> {
     let phases = (kinds.as_slice(), &mimics, dof_of_joint.as_slice());
     let lumped = lump::lump(&r, tree.root, &order, phases, &mut dofs, &mut warnings)?;
     warnings.sort_by_key(|w| w.line);
-    Ok(Model {
-        name: robot.name.clone(),
-        root: robot.links[tree.root].name.clone(),
-        bodies: lumped.bodies,
+    let mut model = Model::new(
+        robot.name.clone(),
+        robot.links[tree.root].name.clone(),
+        lumped.bodies,
         dofs,
-        frames: lumped.frames,
-        joints: lumped.joints,
-        base_inertia: lumped.base_inertia,
-        warnings,
-    })
+        lumped.frames,
+        lumped.joints,
+        lumped.base_inertia,
+    );
+    model.warnings = warnings;
+    Ok(model)
 }
