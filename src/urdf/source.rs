@@ -197,8 +197,9 @@ fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
     kept
 }
 
-/// Writes `node` (its attributes) and, when `deep`, its element children, as XML text.
-fn write_element(out: &mut String, node: Node, children: &[Node], deep: bool) {
+/// Writes `node` with its attributes, the given `children`, and below them every element in
+/// their own namespace, as XML text.
+fn write_element(out: &mut String, node: Node, children: &[Node]) {
     let tag = node.tag_name().name();
     out.push('<');
     out.push_str(tag);
@@ -207,12 +208,8 @@ fn write_element(out: &mut String, node: Node, children: &[Node], deep: bool) {
     }
     out.push('>');
     for &c in children {
-        let grandchildren: Vec<Node> = if deep {
-            c.children().filter(|g| same_namespace(g, &c)).collect()
-        } else {
-            Vec::new()
-        };
-        write_element(out, c, &grandchildren, deep);
+        let grandchildren: Vec<Node> = c.children().filter(|g| same_namespace(g, &c)).collect();
+        write_element(out, c, &grandchildren);
     }
     out.push_str(&format!("</{tag}>"));
 }
@@ -405,7 +402,7 @@ impl Source {
         }
         map.insert(name.to_string(), info);
         let mut text = wrapper.to_string();
-        write_element(&mut text, node, &used, true);
+        write_element(&mut text, node, &used);
         text.push_str("</robot>");
         let one = urdf_rs::read_from_string(&text).map_err(|e| {
             let why = e.to_string();
