@@ -58,6 +58,7 @@
 pub mod capacity;
 pub mod data;
 pub mod error;
+pub mod feasibility;
 pub mod forward_dynamics;
 pub mod interface_loads;
 pub mod kane;
@@ -71,6 +72,7 @@ pub mod report;
 pub mod sampling;
 pub mod solve;
 pub mod spatial;
+pub mod suit;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;
