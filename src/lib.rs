@@ -30,6 +30,7 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
+pub mod animation;
 pub mod bench;
 pub mod cholesky;
 pub mod dynamics;
@@ -38,6 +39,7 @@ pub mod inspect;
 pub mod kane;
 pub mod kinematics;
 pub mod motion;
+pub mod opensim;
 pub mod output;
 pub mod path;
 pub mod plot;

@@ -47,6 +47,9 @@ enum Command {
         /// Override the task's rate (output samples per second).
         #[arg(long, value_name = "HZ")]
         rate: Option<f64>,
+        /// Do not write animation.html.
+        #[arg(long)]
+        no_animation: bool,
     },
     /// Solve a task, then replay it kinematically and under forward dynamics and compare.
     Verify {
@@ -61,6 +64,9 @@ enum Command {
         /// Override the task's rate (output samples per second).
         #[arg(long, value_name = "HZ")]
         rate: Option<f64>,
+        /// Do not write animation.html.
+        #[arg(long)]
+        no_animation: bool,
     },
     /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
     Bench {
@@ -118,12 +124,14 @@ fn run(cli: Cli) -> Result<(), Error> {
             verify,
             acceleration,
             rate,
+            no_animation,
         } => {
             let options = evasolve::run::Options {
                 output,
                 acceleration,
                 rate,
                 verify,
+                no_animation,
             };
             let outcome = evasolve::run::solve(&task, &options)?;
             print!("{}", outcome.text);
@@ -140,12 +148,14 @@ fn run(cli: Cli) -> Result<(), Error> {
             output,
             acceleration,
             rate,
+            no_animation,
         } => {
             let options = evasolve::run::Options {
                 output,
                 acceleration,
                 rate,
                 verify: true,
+                no_animation,
             };
             let outcome = evasolve::run::solve(&task, &options)?;
             print!("{}", outcome.text);

@@ -11,6 +11,9 @@
 //! 3. [`inverse_dynamics`] runs Kane's inverse dynamics on every row and returns the input
 //!    columns followed by one `tau.<joint>` column per degree of freedom ([`Table`]).
 //!
+//! A `.mot` or `.sto` file (OpenSim Storage, [`crate::opensim::read_motion`]) is read instead
+//! when the motion's name ends so: its columns are `time` and one per joint.
+//!
 //! Every problem is an [`Error::input`] naming the file, the line and the column, so that a bad
 //! cell in a ten-thousand-row recording is found without searching.
 
@@ -40,18 +43,7 @@ pub struct Motion {
 impl Motion {
     /// Reads and parses the motion file at `path` ([`Motion::parse`]).
     pub fn read(path: &Path) -> Result<Motion> {
-        let file = path.display().to_string();
-        let bytes =
-            std::fs::read(path).map_err(|e| Error::input(&file, "", format!("cannot read the motion file ({e})")))?;
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
-                let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
-                return Err(Error::input(file, format!("line {line}"), "the file is not UTF-8 text"));
-            }
-        };
-        Motion::parse(&text, &file)
+        Motion::parse(&read_text(path)?, &path.display().to_string())
     }
 
     /// Parses CSV `text` (`file` names it in errors): a header of distinct, non-empty column
@@ -161,6 +153,18 @@ impl Motion {
     pub fn column(&self, k: usize) -> Vec<f64> {
         self.rows.iter().map(|r| r[k]).collect()
     }
+}
+
+/// The text of the motion file at `path`, which must be UTF-8.
+pub fn read_text(path: &Path) -> Result<String> {
+    let file = path.display().to_string();
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::input(&file, "", format!("cannot read the motion file ({e})")))?;
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
+        Error::input(file, format!("line {line}"), "the file is not UTF-8 text")
+    })
 }
 
 /// File lines of record positions, counted incrementally over the text: the csv crate's own
@@ -737,7 +741,11 @@ pub fn parse_gravity(text: &str) -> Result<Vector3<f64>> {
 pub fn run(robot: &Path, motion_path: &Path, gravity: Vector3<f64>) -> Result<Table> {
     let model = crate::urdf::load(robot)?;
     let file = motion_path.display().to_string();
-    let motion = Motion::read(motion_path)?;
+    let motion = if crate::opensim::is_storage(motion_path) {
+        crate::opensim::read_motion(&read_text(motion_path)?, &file, &model)?
+    } else {
+        Motion::read(motion_path)?
+    };
     let trajectory = Trajectory::new(&model, &motion, &file)?;
     torques(&model, &motion, &trajectory, &Loads::gravity(gravity), &file)
 }

@@ -52,6 +52,8 @@ pub struct Options {
     pub rate: Option<f64>,
     /// Verify the solution (kinematic and dynamic replay, torques by a second algorithm).
     pub verify: bool,
+    /// Leave out `animation.html`.
+    pub no_animation: bool,
 }
 
 /// Solves the task file at `path` with `options`, writes every output file and says what
@@ -95,6 +97,7 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::opensim::prepare(&dir, &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
     if let Some(r) = &replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
@@ -104,6 +107,10 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
         files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
+    }
+    if !options.no_animation {
+        let page = crate::animation::prepare(&dir.join("animation.html"), &task, &solution, replay.as_ref())?;
+        files.push(page);
     }
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));

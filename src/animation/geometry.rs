@@ -1,0 +1,176 @@
+//! What the animation draws besides the stick figure: the payload's box and the view (the plane of
+//! a planar robot, the world's up for an orbit view).
+
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+use super::data::{BoxData, PoseData, ViewData};
+use crate::kinematics::{self, Data};
+use crate::spatial::Pose;
+use crate::task::Task;
+
+/// Joint axes closer to parallel than this (sine of the angle) count as parallel.
+const PARALLEL: f64 = 1e-9;
+
+/// The box of every payload link (a link whose name contains `payload`): its first
+/// `<collision>` box, else its first `<visual>` box, else the uniform box with the link's own
+/// mass and inertia ([`inertia_box`]). Links the model lumped away keep their frame, so every
+/// payload link has one. A URDF that cannot be read again gives no boxes (it was read once
+/// already, so this does not happen short of the file changing under the run).
+pub fn payload_boxes(task: &Task) -> Vec<BoxData> {
+    let Ok(robot) = urdf_rs::read_file(&task.robot_file) else {
+        return Vec::new();
+    };
+    let mut boxes = Vec::new();
+    for link in &robot.links {
+        if !link.name.to_lowercase().contains("payload") {
+            continue;
+        }
+        let Some(frame) = task.model.frame(&link.name) else {
+            continue;
+        };
+        let pose = |o: &urdf_rs::Pose| Pose::from_xyz_rpy(o.xyz.0, o.rpy.0);
+        let from_geometry = link
+            .collision
+            .iter()
+            .find_map(|c| box_size(&c.geometry).map(|s| (s, pose(&c.origin), "collision")))
+            .or_else(|| {
+                link.visual
+                    .iter()
+                    .find_map(|v| box_size(&v.geometry).map(|s| (s, pose(&v.origin), "visual")))
+            });
+        let found = from_geometry.or_else(|| {
+            let i = &link.inertial;
+            let t = Matrix3::new(
+                i.inertia.ixx,
+                i.inertia.ixy,
+                i.inertia.ixz,
+                i.inertia.ixy,
+                i.inertia.iyy,
+                i.inertia.iyz,
+                i.inertia.ixz,
+                i.inertia.iyz,
+                i.inertia.izz,
+            );
+            let (size, axes) = inertia_box(i.mass.value, &t)?;
+            let origin = pose(&i.origin);
+            let local = Pose {
+                rot: origin.rot * axes,
+                pos: origin.pos,
+            };
+            Some((size, local, "inertia"))
+        });
+        if let Some((size, local, source)) = found {
+            boxes.push(BoxData {
+                link: link.name.clone(),
+                frame,
+                size,
+                pose: PoseData::from(&local),
+                source: source.into(),
+            });
+        }
+    }
+    boxes
+}
+
+fn box_size(g: &urdf_rs::Geometry) -> Option<[f64; 3]> {
+    match g {
+        urdf_rs::Geometry::Box { size } if size.0.iter().all(|s| s.is_finite() && *s > 0.0) => Some(size.0),
+        _ => None,
+    }
+}
+
+/// The uniform box with mass `mass` and inertia tensor `tensor` (about its centre): edges
+/// `a_i = sqrt(6 (I_j + I_k - I_i) / m)` along the principal axes (the columns of the returned
+/// rotation). `None` for a massless link or a tensor of no volume.
+pub fn inertia_box(mass: f64, tensor: &Matrix3<f64>) -> Option<([f64; 3], Matrix3<f64>)> {
+    if !(mass > 0.0) || !tensor.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let eig = SymmetricEigen::new(*tensor);
+    let i = eig.eigenvalues;
+    let sum = i.sum();
+    let size: [f64; 3] = std::array::from_fn(|k| (6.0 * (sum - 2.0 * i[k]) / mass).max(0.0).sqrt());
+    if size.iter().all(|&s| s <= 0.0) {
+        return None;
+    }
+    let mut axes = eig.eigenvectors;
+    if axes.determinant() < 0.0 {
+        axes.column_mut(2).neg_mut();
+    }
+    Some((size, axes))
+}
+
+/// The view of `task`: planar when every joint axis is parallel at the initial posture (they
+/// stay parallel: each rotation is about that same direction), with the plane's up against
+/// gravity when gravity lies in the plane, else the world axis closest to the plane's up.
+pub fn view(task: &Task) -> ViewData {
+    let model = &task.model;
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, &task.q0);
+    let g = task.loads.gravity;
+    let world_up = if g.norm() > 0.0 { -g / g.norm() } else { Vector3::z() };
+    let axes: Vec<Vector3<f64>> = (0..model.bodies.len())
+        .filter(|&i| model.bodies[i].kind.is_rotational())
+        .map(|i| data.axis[i].normalize())
+        .collect();
+    let first = axes.first().copied().unwrap_or_else(Vector3::z);
+    let planar = !axes.is_empty()
+        && axes.iter().all(|a| a.cross(&first).norm() < PARALLEL)
+        && model.bodies.iter().all(|b| b.kind.is_rotational());
+    // The normal points along the axis's largest component, positive.
+    let k = first.iamax();
+    let normal = if first[k] < 0.0 { -first } else { first };
+    let in_plane = |v: Vector3<f64>| v - normal * normal.dot(&v);
+    let mut up = in_plane(world_up);
+    if up.norm() < 1e-6 {
+        // Gravity along the normal, or none in the plane: the world axis most in the plane,
+        // preferring y then z then x.
+        up = [Vector3::y(), Vector3::z(), Vector3::x()]
+            .into_iter()
+            .map(in_plane)
+            .find(|v| v.norm() > 0.5)
+            .expect("two of three axes lie well within any plane");
+    }
+    let up = up.normalize();
+    let right = up.cross(&normal);
+    let arr = |v: Vector3<f64>| [v.x, v.y, v.z];
+    ViewData {
+        planar,
+        normal: arr(normal),
+        right: arr(right),
+        up: arr(up),
+        world_up: arr(world_up),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_box_of_equal_inertia_has_the_box_edges() {
+        let (m, a, b, c) = (1201.4, 1.344, 1.241, 1.309);
+        let t = Matrix3::from_diagonal(&Vector3::new(
+            m * (b * b + c * c) / 12.0,
+            m * (a * a + c * c) / 12.0,
+            m * (a * a + b * b) / 12.0,
+        ));
+        let (size, axes) = inertia_box(m, &t).unwrap();
+        let mut got: Vec<f64> = size.to_vec();
+        got.sort_by(f64::total_cmp);
+        let mut want = vec![a, b, c];
+        want.sort_by(f64::total_cmp);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() < 1e-12, "{got:?} vs {want:?}");
+        }
+        assert!((axes.determinant() - 1.0).abs() < 1e-12);
+        // The edge along each principal axis gives back that axis's moment.
+        for k in 0..3 {
+            let axis = axes.column(k);
+            let moment = (axis.transpose() * t * axis)[0];
+            let (p, q) = (size[(k + 1) % 3], size[(k + 2) % 3]);
+            assert!((moment - m * (p * p + q * q) / 12.0).abs() < 1e-9 * moment);
+        }
+        assert!(inertia_box(0.0, &t).is_none());
+    }
+}

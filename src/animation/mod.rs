@@ -1,0 +1,158 @@
+//! `DIR/animation.html`: one self-contained page that plays the solved motion in a browser.
+//!
+//! The page is plain HTML, CSS and JavaScript drawing on canvases (no library, no network); its
+//! three parts are the asset files beside this module, embedded at build time. The motion goes
+//! into a `<script type="application/json" id="evasolve-data">` block ([`data::AnimationData`]):
+//! the model (bodies, frames, limits), every sample of the joint values, torques, end-effector
+//! trace and commanded path, and optional series the page draws when present. The page computes
+//! the poses from the joint values itself, so the file holds the motion once.
+
+pub mod data;
+pub mod geometry;
+
+use std::path::Path;
+
+use crate::error::Result;
+use crate::output::AtomicFile;
+use crate::solve::Solution;
+use crate::task::Task;
+use crate::verify::Replay;
+use data::{
+    AnimationData, BodyData, DofData, FrameData, ModelData, OptionalData, PoseData, Series, SeriesData, TaskData,
+};
+
+const TEMPLATE: &str = include_str!("page.html");
+const STYLE: &str = include_str!("page.css");
+const SCRIPT: &str = include_str!("page.js");
+
+/// The id of the data block in the page.
+pub const DATA_ID: &str = "evasolve-data";
+
+/// The data block of a solved task (and of its verification, when there is one).
+pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
+    let model = &task.model;
+    let n = sol.len();
+    let nv = sol.nv;
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let bodies = model
+        .bodies
+        .iter()
+        .map(|b| BodyData {
+            link: b.link.clone(),
+            joint: b.joint.clone(),
+            parent: b.parent,
+            origin: PoseData::from(&b.origin),
+            axis: [b.axis.x, b.axis.y, b.axis.z],
+            kind: b.kind.urdf_name().into(),
+            dof: b.dof,
+            scale: b.scale,
+            offset: b.offset,
+            com: [b.inertia.com.x, b.inertia.com.y, b.inertia.com.z],
+            mass: b.inertia.mass,
+        })
+        .collect();
+    let frames = model
+        .frames
+        .iter()
+        .map(|f| FrameData {
+            name: f.name.clone(),
+            body: f.body,
+            offset: PoseData::from(&f.offset),
+        })
+        .collect();
+    let dofs = model
+        .dofs
+        .iter()
+        .map(|d| DofData {
+            name: d.name.clone(),
+            kind: d.kind.urdf_name().into(),
+            lower: finite(d.lower),
+            upper: finite(d.upper),
+            effort: d.effort,
+        })
+        .collect();
+    let g = task.loads.gravity;
+    AnimationData {
+        format: "evasolve-animation".into(),
+        version: 1,
+        task: TaskData {
+            name: task.name.clone(),
+            robot: model.name.clone(),
+            end_effector: model.frames[task.frame].name.clone(),
+            duration: task.duration,
+            rate: task.rate,
+            samples: n,
+            gravity: [g.x, g.y, g.z],
+        },
+        view: geometry::view(task),
+        model: ModelData {
+            bodies,
+            frames,
+            dofs,
+            end_effector: task.frame,
+        },
+        boxes: geometry::payload_boxes(task),
+        series: SeriesData {
+            time: Series::new(vec![n], sol.time.iter().copied()),
+            q: Series::new(vec![n, nv], sol.q.iter().copied()),
+            tau: Series::new(vec![n, nv], sol.tau.iter().copied()),
+            ee: Series::points(&sol.ee),
+            target: Series::points(&sol.target),
+        },
+        optional: OptionalData {
+            replayed_ee: replay.map(|r| Series::points(&r.ee)),
+            ..OptionalData::default()
+        },
+    }
+}
+
+/// The page for `data`: the template with the style, the script and the data block put in.
+pub fn page(data: &AnimationData) -> String {
+    let json = serde_json::to_string(data).expect("JSON of plain values");
+    // Inside <script>, "</" could end the element early: every '<' is written as its JSON escape.
+    let json = json.replace('<', "\\u003c");
+    let title = html_escape(&format!("{} — evasolve animation", data.task.name));
+    fill(
+        TEMPLATE,
+        &[
+            ("{{TITLE}}", &title),
+            ("{{STYLE}}", STYLE),
+            ("{{DATA_ID}}", DATA_ID),
+            ("{{DATA}}", &json),
+            ("{{SCRIPT}}", SCRIPT),
+        ],
+    )
+}
+
+/// `template` with each placeholder replaced once, in one pass over the template, so that text
+/// put in (a task name, say) is never searched for the placeholders that follow.
+fn fill(template: &str, parts: &[(&str, &str)]) -> String {
+    let mut out = String::with_capacity(template.len() + parts.iter().map(|p| p.1.len()).sum::<usize>());
+    let mut rest = template;
+    for (key, value) in parts {
+        let at = rest.find(key).expect("the template holds every placeholder, in order");
+        out.push_str(&rest[..at]);
+        out.push_str(value);
+        rest = &rest[at + key.len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// The JSON text of the data block of `page`, if it has one.
+pub fn data_block(page: &str) -> Option<&str> {
+    let open = format!("<script type=\"application/json\" id=\"{DATA_ID}\">");
+    let start = page.find(&open)? + open.len();
+    let len = page[start..].find("</script>")?;
+    Some(&page[start..start + len])
+}
+
+/// Writes `path` (the page of `task`'s solution) under a temporary name, to be committed with the
+/// run's other files ([`crate::output::Batch`]).
+pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>) -> Result<AtomicFile> {
+    crate::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
+}
