@@ -1,0 +1,156 @@
+//! `animation.html`: the page written by `solve` and `verify` embeds the full solved motion (every
+//! sample of q, torques, the traced and the commanded path), the model the page poses from it,
+//! the payload box and the view, and it loads nothing from anywhere else. The page in a real
+//! browser is checked by tests/browser/check.sh.
+
+use std::path::{Path, PathBuf};
+
+use evasolve::animation::data::{AnimationData, Series};
+use evasolve::run::{self, Options, Outcome};
+
+fn task(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks").join(name)
+}
+
+fn solve(name: &str, verify: bool, no_animation: bool) -> (tempfile::TempDir, Outcome) {
+    let dir = tempfile::tempdir().unwrap();
+    let options = Options {
+        output: Some(dir.path().join("out")),
+        verify,
+        no_animation,
+        ..Options::default()
+    };
+    let outcome = run::solve(&task(name), &options).expect("the task solves");
+    (dir, outcome)
+}
+
+fn read_data(outcome: &Outcome) -> (String, AnimationData) {
+    let page = std::fs::read_to_string(outcome.dir.join("animation.html")).expect("animation.html written");
+    let block = evasolve::animation::data_block(&page).expect("the page has a data block");
+    let data: AnimationData = serde_json::from_str(block).expect("the data block is JSON of the documented layout");
+    (page, data)
+}
+
+/// The series' values are the solution's rounded to f32, bit for bit, in the solution's order.
+fn assert_series(series: &Series, shape: &[usize], want: impl Iterator<Item = f64>, what: &str) {
+    assert_eq!(series.shape, shape, "{what}: shape");
+    let got = series.values().unwrap_or_else(|| panic!("{what}: not valid f32 base64"));
+    let want: Vec<f64> = want.collect();
+    assert_eq!(got.len(), want.len(), "{what}: length");
+    for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert_eq!(g.to_bits(), (*w as f32).to_bits(), "{what}[{k}]: {g} vs {w}");
+    }
+}
+
+fn assert_full_motion(outcome: &Outcome, data: &AnimationData) {
+    let sol = &outcome.solution;
+    let (n, nv) = (sol.len(), sol.nv);
+    assert_eq!(data.task.samples, n);
+    assert_series(&data.series.time, &[n], sol.time.iter().copied(), "time");
+    assert_series(&data.series.q, &[n, nv], sol.q.iter().copied(), "q");
+    assert_series(&data.series.tau, &[n, nv], sol.tau.iter().copied(), "tau");
+    let xyz = |p: &[nalgebra::Vector3<f64>]| p.iter().flat_map(|v| [v.x, v.y, v.z]).collect::<Vec<f64>>();
+    assert_series(&data.series.ee, &[n, 3], xyz(&sol.ee).into_iter(), "ee");
+    assert_series(&data.series.target, &[n, 3], xyz(&sol.target).into_iter(), "target");
+    // The model the page poses the motion with is the task's.
+    let model = &outcome.task.model;
+    assert_eq!(data.model.bodies.len(), model.bodies.len());
+    assert_eq!(data.model.end_effector, outcome.task.frame);
+    for (d, m) in data.model.dofs.iter().zip(&model.dofs) {
+        assert_eq!(d.name, m.name);
+        assert_eq!(d.effort, m.effort);
+        assert_eq!(d.lower, m.lower.is_finite().then_some(m.lower));
+    }
+}
+
+#[test]
+fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
+    let (_dir, outcome) = solve("spartan_circle.yaml", false, false);
+    let (page, data) = read_data(&outcome);
+    assert_full_motion(&outcome, &data);
+    assert_eq!((data.format.as_str(), data.version), ("evasolve-animation", 1));
+    assert_eq!(data.task.samples, 2001);
+    // Every axis along +-z: drawn in the x-y plane, x to the right, y up (no gravity to say up).
+    assert!(data.view.planar);
+    assert_eq!(data.view.normal, [0.0, 0.0, 1.0]);
+    assert_eq!(data.view.right, [1.0, 0.0, 0.0]);
+    assert_eq!(data.view.up, [0.0, 1.0, 0.0]);
+    // The payload has no <collision> or <visual>: its box is the one of equal inertia, which
+    // gives back the paper's 1.344 x 1.241 m face (Izz) and 1.309 m depth to the URDF's rounding.
+    assert_eq!(data.boxes.len(), 1);
+    let b = &data.boxes[0];
+    assert_eq!((b.link.as_str(), b.source.as_str()), ("payload", "inertia"));
+    let mut size = b.size;
+    size.sort_by(f64::total_cmp);
+    for (got, want) in size.iter().zip([1.241, 1.309, 1.344]) {
+        assert!((got - want).abs() < 2e-3, "payload box {size:?}");
+    }
+    assert!(data.optional.replayed_ee.is_none() && data.optional.base_force.is_none());
+    // The optional series the page knows are absent from the block, not null.
+    assert!(!evasolve::animation::data_block(&page).unwrap().contains("base_force"));
+}
+
+#[test]
+fn the_tree_page_gets_an_orbit_view_and_the_replayed_path() {
+    let (_dir, outcome) = solve("twin_arm_reach.yaml", true, false);
+    let (_, data) = read_data(&outcome);
+    assert_full_motion(&outcome, &data);
+    assert!(!data.view.planar);
+    assert_eq!(data.view.world_up, [0.0, 0.0, 1.0], "against gravity");
+    assert!(data.boxes.is_empty());
+    let replay = outcome.replay.as_ref().unwrap();
+    let replayed = data.optional.replayed_ee.as_ref().expect("verify adds the replayed path");
+    let values = replayed.values().unwrap();
+    assert_eq!(replayed.shape, [replay.ee.len(), 3]);
+    assert_eq!(values[3 * 500 + 2], replay.ee[500].z as f32);
+}
+
+#[test]
+fn the_page_is_self_contained() {
+    let (_dir, outcome) = solve("twin_arm_reach.yaml", false, false);
+    let (page, _) = read_data(&outcome);
+    for external in ["http://", "https://", "src=", "<link", "@import", "url(", "fetch(", "XMLHttpRequest", "<img"] {
+        assert!(!page.contains(external), "the page refers outside itself: '{external}'");
+    }
+    assert!(page.starts_with("<!DOCTYPE html>"));
+    // Every placeholder of the template was filled.
+    assert!(!page.contains("{{"), "an unfilled placeholder");
+}
+
+#[test]
+fn no_animation_leaves_the_page_out() {
+    let (_dir, outcome) = solve("spartan_circle.yaml", false, true);
+    assert!(!outcome.dir.join("animation.html").exists());
+    assert!(outcome.dir.join("trajectory.csv").exists());
+}
+
+#[test]
+fn names_that_look_like_markup_cannot_break_out_of_the_data_block() {
+    let (_dir, outcome) = solve("spartan_circle.yaml", false, true);
+    let mut data = evasolve::animation::data(&outcome.task, &outcome.solution, None);
+    data.task.name = "a</script><script>alert(1)</script>{{DATA}}".into();
+    data.model.dofs[0].name = "<!-- x -->".into();
+    let page = evasolve::animation::page(&data);
+    let back: AnimationData = serde_json::from_str(evasolve::animation::data_block(&page).unwrap()).unwrap();
+    assert_eq!(back, data);
+    assert_eq!(page.matches("</script>").count(), 3, "the error hook, the data block and the script");
+    assert!(page.contains("<title>a&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;{{DATA}} — evasolve animation</title>"));
+}
+
+#[test]
+fn a_failed_run_leaves_no_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(task("spartan_circle.yaml"))
+        .unwrap()
+        .replace("radius: 0.075", "radius: 5.0")
+        .replace("../robots/", &format!("{}/robots/", env!("CARGO_MANIFEST_DIR")));
+    let file = dir.path().join("far.yaml");
+    std::fs::write(&file, text).unwrap();
+    let options = Options {
+        output: Some(dir.path().join("out")),
+        ..Options::default()
+    };
+    let e = run::solve(&file, &options).unwrap_err().to_string();
+    assert!(e.contains("out of reach"), "{e}");
+    assert!(!dir.path().join("out").exists(), "nothing written");
+}
