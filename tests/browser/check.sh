@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Opens the animation page of tasks in headless Chromium and checks it: screenshots at t = 0 and
+# at half time that are not blank and differ, no script or console error on the page, the page's
+# own kinematics matching the solved end-effector trace, and the page at the time asked for.
+#
+#   tests/browser/check.sh [TASK.yaml ...]    (default: tasks/spartan_circle.yaml and
+#                                              tasks/twin_arm_reach.yaml)
+#
+# Screenshots go to $EVASOLVE_SCREENSHOTS (default target/browser-check/). Chromium is Debian's
+# `chromium` package; when it is missing the script installs it with apt-get if it can, and
+# otherwise says that it skipped and exits 0. Exit 1 when a check fails.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+here=tests/browser
+out=${EVASOLVE_SCREENSHOTS:-target/browser-check}
+mkdir -p "$out"
+
+skip() { echo "browser check SKIPPED: $*"; exit 0; }
+
+find_browser() {
+  for b in chromium chromium-browser google-chrome; do
+    if command -v "$b" >/dev/null 2>&1; then echo "$b"; return 0; fi
+  done
+  return 1
+}
+browser=$(find_browser || true)
+if [ -z "$browser" ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "installing Debian's chromium package"
+    { timeout 120 apt-get update -qq && DEBIAN_FRONTEND=noninteractive timeout 400 apt-get install -y -qq chromium; } \
+      >"$out/apt.log" 2>&1 || true
+  fi
+  browser=$(find_browser || true)
+  [ -n "$browser" ] || skip "no Chromium, and it could not be installed (see $out/apt.log)"
+fi
+command -v python3 >/dev/null 2>&1 || skip "python3 is needed to compare the screenshots"
+
+cargo build --release --quiet
+bin=target/release/evasolve
+profile=$(mktemp -d)
+trap 'rm -rf "$profile"' EXIT
+
+# Chromium, headless, at a fixed size, given time for the page's scripts to run.
+run_browser() {
+  timeout 120 "$browser" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+    --user-data-dir="$profile" --window-size=1400,860 --virtual-time-budget=4000 "$@" 2>>"$out/chromium.log"
+}
+
+if [ $# -eq 0 ]; then set -- tasks/spartan_circle.yaml tasks/twin_arm_reach.yaml; fi
+failed=0
+passed=0
+for task in "$@"; do
+  name=$(basename "$task" .yaml)
+  dir="$out/$name"
+  "$bin" solve "$task" -o "$dir" >/dev/null
+  half=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['duration'] / 2)" "$dir/summary.json")
+  page="file://$(cd "$dir" && pwd)/animation.html"
+  problems=()
+  for t in 0 "$half"; do
+    run_browser --screenshot="$out/$name-t$t.png" "$page#t=$t" >/dev/null
+    run_browser --dump-dom "$page#t=$t" >"$out/$name-t$t.html"
+    # What the page says about itself: ready, at time t, no errors, kinematics as solved.
+    verdict=$(python3 - "$out/$name-t$t.html" "$t" <<'PY'
+import html, json, re, sys
+dom = open(sys.argv[1], encoding='utf-8').read()
+errors = re.search(r'<pre id="evasolve-errors"[^>]*>(.*?)</pre>', dom, re.S)
+status = re.search(r'<pre id="evasolve-status"[^>]*>(.*?)</pre>', dom, re.S)
+bad = []
+if errors is None or status is None:
+    bad.append('the page did not load (no status block)')
+else:
+    if errors.group(1).strip():
+        bad.append('page errors: ' + html.unescape(errors.group(1)).strip().replace('\n', ' | '))
+    try:
+        s = json.loads(html.unescape(status.group(1)))
+    except ValueError:
+        s = None
+    if not s or not s.get('ready'):
+        bad.append('the page never finished drawing')
+    else:
+        if abs(s['time'] - float(sys.argv[2])) > 1e-6 + 0.51 / max(1, s['samples']):
+            bad.append('the page shows t = %s, not %s' % (s['time'], sys.argv[2]))
+        if not s['fk_max_error'] < 1e-4:
+            bad.append('the page poses the end-effector %.3g m from the solved trace' % s['fk_max_error'])
+        if s['errors']:
+            bad.append('%d errors logged' % s['errors'])
+print('; '.join(bad))
+PY
+)
+    [ -z "$verdict" ] || problems+=("t = $t: $verdict")
+  done
+  if ! images=$(python3 "$here/png_stats.py" "$out/$name-t0.png" "$out/$name-t$half.png" 2>&1); then
+    problems+=("screenshots: $images")
+  fi
+  if [ ${#problems[@]} -eq 0 ]; then
+    echo "ok   $name: t = 0 and t = $half s ($images)"
+    passed=$((passed + 1))
+  else
+    printf 'FAIL %s: %s\n' "$name" "${problems[*]}"
+    failed=$((failed + 1))
+  fi
+done
+echo "screenshots and page dumps in $out"
+echo "browser: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
