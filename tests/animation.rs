@@ -34,7 +34,9 @@ fn read_data(outcome: &Outcome) -> (String, AnimationData) {
 /// The series' values are the solution's rounded to f32, bit for bit, in the solution's order.
 fn assert_series(series: &Series, shape: &[usize], want: impl Iterator<Item = f64>, what: &str) {
     assert_eq!(series.shape, shape, "{what}: shape");
-    let got = series.values().unwrap_or_else(|| panic!("{what}: not valid f32 base64"));
+    let got = series
+        .values()
+        .unwrap_or_else(|| panic!("{what}: not valid f32 base64"));
     let want: Vec<f64> = want.collect();
     assert_eq!(got.len(), want.len(), "{what}: length");
     for (k, (g, w)) in got.iter().zip(&want).enumerate() {
@@ -99,7 +101,11 @@ fn the_tree_page_gets_an_orbit_view_and_the_replayed_path() {
     assert_eq!(data.view.world_up, [0.0, 0.0, 1.0], "against gravity");
     assert!(data.boxes.is_empty());
     let replay = outcome.replay.as_ref().unwrap();
-    let replayed = data.optional.replayed_ee.as_ref().expect("verify adds the replayed path");
+    let replayed = data
+        .optional
+        .replayed_ee
+        .as_ref()
+        .expect("verify adds the replayed path");
     let values = replayed.values().unwrap();
     assert_eq!(replayed.shape, [replay.ee.len(), 3]);
     assert_eq!(values[3 * 500 + 2], replay.ee[500].z as f32);
@@ -109,7 +115,17 @@ fn the_tree_page_gets_an_orbit_view_and_the_replayed_path() {
 fn the_page_is_self_contained() {
     let (_dir, outcome) = solve("twin_arm_reach.yaml", false, false);
     let (page, _) = read_data(&outcome);
-    for external in ["http://", "https://", "src=", "<link", "@import", "url(", "fetch(", "XMLHttpRequest", "<img"] {
+    for external in [
+        "http://",
+        "https://",
+        "src=",
+        "<link",
+        "@import",
+        "url(",
+        "fetch(",
+        "XMLHttpRequest",
+        "<img",
+    ] {
         assert!(!page.contains(external), "the page refers outside itself: '{external}'");
     }
     assert!(page.starts_with("<!DOCTYPE html>"));
@@ -133,8 +149,13 @@ fn names_that_look_like_markup_cannot_break_out_of_the_data_block() {
     let page = evasolve::animation::page(&data);
     let back: AnimationData = serde_json::from_str(evasolve::animation::data_block(&page).unwrap()).unwrap();
     assert_eq!(back, data);
-    assert_eq!(page.matches("</script>").count(), 3, "the error hook, the data block and the script");
-    assert!(page.contains("<title>a&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;{{DATA}} — evasolve animation</title>"));
+    assert_eq!(
+        page.matches("</script>").count(),
+        3,
+        "the error hook, the data block and the script"
+    );
+    assert!(page
+        .contains("<title>a&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;{{DATA}} — evasolve animation</title>"));
 }
 
 #[test]

@@ -32,7 +32,11 @@ fn evasolve(args: &[&str]) -> Output {
 fn read_storage(path: &Path) -> (Vec<String>, Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
-    let header: Vec<String> = lines.by_ref().take_while(|l| *l != "endheader").map(String::from).collect();
+    let header: Vec<String> = lines
+        .by_ref()
+        .take_while(|l| *l != "endheader")
+        .map(String::from)
+        .collect();
     let labels: Vec<String> = lines.next().unwrap().split('\t').map(String::from).collect();
     let rows = lines
         .map(|l| l.split('\t').map(|c| c.parse::<f64>().unwrap()).collect())
@@ -118,9 +122,7 @@ fn a_mot_motion_gives_back_the_solved_torques() {
     std::fs::write(&q_csv, q_only).unwrap();
     let from_csv = evasolve::motion::run(robot, &q_csv, gravity).unwrap();
     let peak = sol.tau.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
-    let csv_values: Vec<f64> = (0..n)
-        .flat_map(|k| from_csv.row(k)[1 + nv..].to_vec())
-        .collect();
+    let csv_values: Vec<f64> = (0..n).flat_map(|k| from_csv.row(k)[1 + nv..].to_vec()).collect();
     let same = tau_difference(&from_mot, &csv_values, nv, 0..n);
     assert!(same < 1e-7 * peak, ".mot and CSV routes differ by {same} N m");
 
@@ -154,15 +156,39 @@ fn bad_storage_files_exit_2_naming_line_and_column() {
     let table = String::from_utf8(out.stdout).unwrap();
     assert!(table.starts_with("time,q.ankle,"), "{table}");
     // 21 degrees read as radians.
-    assert!(table.lines().nth(1).unwrap().contains(&format!(",{},", 21f64.to_radians())));
+    assert!(table
+        .lines()
+        .nth(1)
+        .unwrap()
+        .contains(&format!(",{},", 21f64.to_radians())));
 
     let cases = [
-        ("nRows=3", "nRows=4", "line 3, column 7: nRows=4 but the file has 3 data rows"),
-        ("nColumns=7", "nColumns=8", "line 4, column 10: nColumns=8 but line 7 has 7 column labels"),
+        (
+            "nRows=3",
+            "nRows=4",
+            "line 3, column 7: nRows=4 but the file has 3 data rows",
+        ),
+        (
+            "nColumns=7",
+            "nColumns=8",
+            "line 4, column 10: nColumns=8 but line 7 has 7 column labels",
+        ),
         ("endheader\n", "", "column 1: no 'endheader' line"),
-        ("inDegrees=yes", "inDegrees=maybe", "line 5, column 11: inDegrees must be yes or no, found 'maybe'"),
-        ("\thip\t", "\tpelvis\t", "line 7, column 'pelvis': unknown column: 'pelvis' is no joint of robot 'astronaut_emu'"),
-        ("\t130\t-28\n0.02", "\t130\t-28x\n0.02", "line 9, column 'wrist': '-28x' is not a finite number"),
+        (
+            "inDegrees=yes",
+            "inDegrees=maybe",
+            "line 5, column 11: inDegrees must be yes or no, found 'maybe'",
+        ),
+        (
+            "\thip\t",
+            "\tpelvis\t",
+            "line 7, column 'pelvis': unknown column: 'pelvis' is no joint of robot 'astronaut_emu'",
+        ),
+        (
+            "\t130\t-28\n0.02",
+            "\t130\t-28x\n0.02",
+            "line 9, column 'wrist': '-28x' is not a finite number",
+        ),
     ];
     for (from, to, want) in cases {
         assert!(good.contains(from), "{from}");

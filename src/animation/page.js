@@ -3,6 +3,7 @@
 (function () {
   'use strict';
 
+  var started = performance.now();
   var D = JSON.parse(document.getElementById('evasolve-data').textContent);
   if (D.format !== 'evasolve-animation' || D.version !== 1) {
     throw new Error('unknown data block ' + D.format + ' version ' + D.version);
@@ -623,7 +624,9 @@
     request();
   }
 
+  var renderMs = null;
   function render() {
+    var begun = performance.now();
     pending = false;
     drawView();
     drawEffortCursor();
@@ -632,6 +635,7 @@
     slider.value = String(current);
     clock.textContent = 't = ' + time[current].toFixed(3) + ' s / ' + fmt(t1, 2) + ' s';
     playButton.textContent = playing ? 'Pause' : 'Play';
+    renderMs = Math.round(10 * (performance.now() - begun)) / 10;
     status();
   }
 
@@ -723,9 +727,12 @@
   function status() {
     document.getElementById('evasolve-status').textContent = JSON.stringify({
       ready: true, samples: N, sample: current, time: time[current], planar: planar,
-      fk_max_error: fkError, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
+      fk_max_error: fkError, first_draw_ms: firstDrawMs, render_ms: renderMs, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
     });
   }
 
+  var firstDrawMs = null;
   if (!fromHash()) { render(); togglePlay(); } else render();
+  firstDrawMs = Math.round(performance.now() - started);
+  status();
 })();

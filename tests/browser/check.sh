@@ -46,21 +46,10 @@ run_browser() {
     --user-data-dir="$profile" --window-size=1400,860 --virtual-time-budget=4000 "$@" 2>>"$out/chromium.log"
 }
 
-if [ $# -eq 0 ]; then set -- tasks/spartan_circle.yaml tasks/twin_arm_reach.yaml; fi
-failed=0
-passed=0
-for task in "$@"; do
-  name=$(basename "$task" .yaml)
-  dir="$out/$name"
-  "$bin" solve "$task" -o "$dir" >/dev/null
-  half=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['duration'] / 2)" "$dir/summary.json")
-  page="file://$(cd "$dir" && pwd)/animation.html"
-  problems=()
-  for t in 0 "$half"; do
-    run_browser --screenshot="$out/$name-t$t.png" "$page#t=$t" >/dev/null
-    run_browser --dump-dom "$page#t=$t" >"$out/$name-t$t.html"
-    # What the page says about itself: ready, at time t, no errors, kinematics as solved.
-    verdict=$(python3 - "$out/$name-t$t.html" "$t" <<'PY'
+# What the page says about itself in the DOM file $1 at time $2: ready, at that time, no errors,
+# its kinematics as solved. Prints the problems, nothing when there are none.
+page_verdict() {
+  python3 - "$1" "$2" <<'PY'
 import html, json, re, sys
 dom = open(sys.argv[1], encoding='utf-8').read()
 errors = re.search(r'<pre id="evasolve-errors"[^>]*>(.*?)</pre>', dom, re.S)
@@ -86,20 +75,62 @@ else:
             bad.append('%d errors logged' % s['errors'])
 print('; '.join(bad))
 PY
-)
-    [ -z "$verdict" ] || problems+=("t = $t: $verdict")
-  done
-  if ! images=$(python3 "$here/png_stats.py" "$out/$name-t0.png" "$out/$name-t$half.png" 2>&1); then
+}
+
+# Screenshot and DOM of page $1 at time $2, saved as $out/$3.png and .html; problems appended to
+# the array `problems`.
+shoot() {
+  run_browser --screenshot="$out/$3.png" "$1#t=$2" >/dev/null
+  run_browser --dump-dom "$1#t=$2" >"$out/$3.html"
+  local verdict
+  verdict=$(page_verdict "$out/$3.html" "$2")
+  [ -z "$verdict" ] || problems+=("$3: $verdict")
+}
+
+# Two screenshots that must both be drawn and must differ; their statistics go into `images`.
+compare() {
+  if ! images=$(python3 "$here/png_stats.py" "$out/$1.png" "$out/$2.png" 2>&1); then
     problems+=("screenshots: $images")
   fi
+}
+
+report() {
   if [ ${#problems[@]} -eq 0 ]; then
-    echo "ok   $name: t = 0 and t = $half s ($images)"
+    echo "ok   $1 ($2)"
     passed=$((passed + 1))
   else
-    printf 'FAIL %s: %s\n' "$name" "${problems[*]}"
+    printf 'FAIL %s: %s\n' "$1" "${problems[*]}"
     failed=$((failed + 1))
   fi
+}
+
+if [ $# -eq 0 ]; then set -- tasks/spartan_circle.yaml tasks/twin_arm_reach.yaml; fi
+failed=0
+passed=0
+first=
+for task in "$@"; do
+  name=$(basename "$task" .yaml)
+  dir="$out/$name"
+  "$bin" solve "$task" -o "$dir" >/dev/null
+  half=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['duration'] / 2)" "$dir/summary.json")
+  page="file://$(cd "$dir" && pwd)/animation.html"
+  problems=()
+  shoot "$page" 0 "$name-t0"
+  shoot "$page" "$half" "$name-t$half"
+  compare "$name-t0" "$name-t$half"
+  report "$name: t = 0 and t = $half s" "$images"
+  [ -n "$first" ] || first="$name $half"
 done
+
+# The optional series a page draws when present (a base force, asymmetric capacities), added to
+# the first task's page: drawn without error, and a different picture from the plain page.
+set -- $first
+problems=()
+python3 "$here/add_optional.py" "$out/$1/animation.html" "$out/$1/optional.html"
+shoot "file://$(cd "$out/$1" && pwd)/optional.html" "$2" "$1-optional-t$2"
+compare "$1-t$2" "$1-optional-t$2"
+report "$1 with a base force and capacities" "$images"
+
 echo "screenshots and page dumps in $out"
 echo "browser: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
