@@ -6,14 +6,15 @@
 //! tab-separated column labels and one tab-separated row of numbers per sample:
 //!
 //! ```text
+//! (tabs between the cells)
 //! spartan_circle
 //! version=1
 //! nRows=2001
 //! nColumns=7
 //! inDegrees=yes
 //! endheader
-//! time	ankle	knee	hip	shoulder	elbow	wrist
-//! 0	21	47	-52	44	130	-28
+//! time  ankle  knee  hip  shoulder  elbow  wrist
+//! 0     21     47    -52  44        130    -28
 //! ```
 //!
 //! `nColumns` counts the `time` column. With `inDegrees=yes` rotational coordinates are in
@@ -109,109 +110,84 @@ pub fn is_storage(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("mot") || e.eq_ignore_ascii_case("sto"))
 }
 
-/// A header value and where it sits, for messages.
-struct Entry {
-    value: String,
+/// A header count (`nRows`, `nColumns`) and where its value sits, for messages.
+#[derive(Debug, Clone, Copy)]
+struct Count {
+    value: usize,
     line: u64,
-    /// 1-based column of the value in its line.
+    /// 1-based character column of the value in its line.
     column: usize,
 }
 
-/// Reads the Storage `text` (`file` names it in errors) as a motion of `model`: a `time` column
-/// and one column per degree of freedom, named by its URDF joint. The result has the columns
-/// `time` and `q.<joint>` in radians (metres), ready for [`crate::motion::Trajectory::new`],
-/// which differentiates the coordinates over time as for a CSV without `qd`/`qdd` columns.
-///
-/// The header must end with `endheader`; `nRows` and `nColumns` (when given) must match the
-/// table, `inDegrees` must be `yes` or `no` (default `no`, as in OpenSim).
-pub fn read_motion(text: &str, file: &str, model: &Model) -> Result<Motion> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i as u64 + 1, l.trim_end_matches('\r')));
-    let (mut rows_entry, mut columns_entry, mut degrees_entry) = (None, None, None);
-    let mut ended = false;
+/// What the header of a Storage file says.
+#[derive(Debug, Default)]
+struct Header {
+    rows: Option<Count>,
+    columns: Option<Count>,
+    in_degrees: bool,
+}
+
+type Lines<'a> = std::iter::Map<std::iter::Enumerate<std::str::Lines<'a>>, fn((usize, &'a str)) -> (u64, &'a str)>;
+
+fn numbered(text: &str) -> Lines<'_> {
+    fn number((i, l): (usize, &str)) -> (u64, &str) {
+        (i as u64 + 1, l.trim_end_matches('\r'))
+    }
+    text.lines().enumerate().map(number as fn((usize, &str)) -> (u64, &str))
+}
+
+/// Reads the header up to and including `endheader`: `nRows` (or the older `datarows`),
+/// `nColumns` (`datacolumns`) and `inDegrees`; other keys and the name line are skipped.
+fn read_header(lines: &mut Lines<'_>, last: u64, file: &str) -> Result<Header> {
+    let mut header = Header::default();
     for (no, line) in lines.by_ref() {
         let trimmed = line.trim();
         if trimmed == "endheader" {
-            ended = true;
-            break;
+            return Ok(header);
         }
-        if let Some((key, value)) = trimmed.split_once('=') {
-            let column = line.find('=').map_or(1, |at| at + 2);
-            let entry = Entry {
-                value: value.trim().to_string(),
+        let Some((key, value)) = trimmed.split_once('=') else {
+            continue;
+        };
+        let (value, column) = (value.trim(), line.find('=').map_or(1, |at| at + 2));
+        let place = || format!("line {no}, column {column}");
+        let count = |key: &str| -> Result<Option<Count>> {
+            let n = value
+                .parse::<usize>()
+                .map_err(|_| Error::input(file, place(), format!("{key} must be a whole number, found '{value}'")))?;
+            Ok(Some(Count {
+                value: n,
                 line: no,
                 column,
-            };
-            match key.trim() {
-                "nRows" | "datarows" => rows_entry = Some(entry),
-                "nColumns" | "datacolumns" => columns_entry = Some(entry),
-                "inDegrees" => degrees_entry = Some(entry),
-                _ => {}
+            }))
+        };
+        match key.trim() {
+            "nRows" | "datarows" => header.rows = count("nRows")?,
+            "nColumns" | "datacolumns" => header.columns = count("nColumns")?,
+            "inDegrees" => {
+                header.in_degrees = match value {
+                    "yes" | "Yes" | "YES" => true,
+                    "no" | "No" | "NO" => false,
+                    other => {
+                        return Err(Error::input(
+                            file,
+                            place(),
+                            format!("inDegrees must be yes or no, found '{other}'"),
+                        ))
+                    }
+                }
             }
+            _ => {}
         }
     }
-    let last = text.lines().count().max(1) as u64;
-    if !ended {
-        return Err(Error::input(
-            file,
-            format!("line {last}, column 1"),
-            "no 'endheader' line: an OpenSim Storage file ends its header with a line reading endheader",
-        ));
-    }
-    let in_degrees = match &degrees_entry {
-        None => false,
-        Some(e) => match e.value.as_str() {
-            "yes" | "Yes" | "YES" => true,
-            "no" | "No" | "NO" => false,
-            other => {
-                return Err(Error::input(
-                    file,
-                    format!("line {}, column {}", e.line, e.column),
-                    format!("inDegrees must be yes or no, found '{other}'"),
-                ))
-            }
-        },
-    };
-    let header_count = |e: &Option<Entry>, key: &str| -> Result<Option<(usize, u64, usize)>> {
-        let Some(e) = e else { return Ok(None) };
-        let n = e.value.parse::<usize>().map_err(|_| {
-            Error::input(
-                file,
-                format!("line {}, column {}", e.line, e.column),
-                format!("{key} must be a whole number, found '{}'", e.value),
-            )
-        })?;
-        Ok(Some((n, e.line, e.column)))
-    };
-    let n_rows = header_count(&rows_entry, "nRows")?;
-    let n_columns = header_count(&columns_entry, "nColumns")?;
+    Err(Error::input(
+        file,
+        format!("line {last}, column 1"),
+        "no 'endheader' line: an OpenSim Storage file ends its header with a line reading endheader",
+    ))
+}
 
-    // The column labels: the first non-blank line after endheader.
-    let Some((label_line, labels)) = lines.by_ref().find(|(_, l)| !l.trim().is_empty()) else {
-        return Err(Error::input(
-            file,
-            format!("line {last}, column 1"),
-            "no column labels after endheader (expected time and one column per joint)",
-        ));
-    };
-    let labels = split(labels);
-    if let Some((n, line, column)) = n_columns {
-        if n != labels.len() {
-            return Err(Error::input(
-                file,
-                format!("line {line}, column {column}"),
-                format!(
-                    "nColumns={n} but line {label_line} has {} column labels (nColumns counts the time column)",
-                    labels.len()
-                ),
-            ));
-        }
-    }
-    let columns = column_names(model, &labels, label_line, file)?;
-
+/// The data rows after the labels: one finite number per label each; blank lines skipped.
+fn read_rows(lines: Lines<'_>, labels: &[&str], file: &str) -> Result<(Vec<Vec<f64>>, Vec<u64>)> {
     let mut rows = Vec::new();
     let mut row_lines = Vec::new();
     for (no, line) in lines {
@@ -232,7 +208,7 @@ pub fn read_motion(text: &str, file: &str, model: &Model) -> Result<Motion> {
             ));
         }
         let mut row = Vec::with_capacity(cells.len());
-        for (cell, label) in cells.iter().zip(&labels) {
+        for (cell, label) in cells.iter().zip(labels) {
             let v: f64 = cell.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
                 Error::input(
                     file,
@@ -245,14 +221,49 @@ pub fn read_motion(text: &str, file: &str, model: &Model) -> Result<Motion> {
         rows.push(row);
         row_lines.push(no);
     }
-    if let Some((n, line, column)) = n_rows {
-        if n != rows.len() {
-            return Err(Error::input(
-                file,
-                format!("line {line}, column {column}"),
-                format!("nRows={n} but the file has {} data rows", rows.len()),
-            ));
-        }
+    Ok((rows, row_lines))
+}
+
+/// Reads the Storage `text` (`file` names it in errors) as a motion of `model`: a `time` column
+/// and one column per degree of freedom, named by its URDF joint. The result has the columns
+/// `time` and `q.<joint>` in radians (metres), ready for [`crate::motion::Trajectory::new`],
+/// which differentiates the coordinates over time as for a CSV without `qd`/`qdd` columns.
+///
+/// The header must end with `endheader`; `nRows` and `nColumns` (when given) must match the
+/// table, `inDegrees` must be `yes` or `no` (default `no`, as in OpenSim).
+pub fn read_motion(text: &str, file: &str, model: &Model) -> Result<Motion> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let last = text.lines().count().max(1) as u64;
+    let mut lines = numbered(text);
+    let header = read_header(&mut lines, last, file)?;
+    // The column labels: the first non-blank line after endheader.
+    let Some((label_line, labels)) = lines.by_ref().find(|(_, l)| !l.trim().is_empty()) else {
+        return Err(Error::input(
+            file,
+            format!("line {last}, column 1"),
+            "no column labels after endheader (expected time and one column per joint)",
+        ));
+    };
+    let labels = split(labels);
+    if let Some(c) = header.columns.filter(|c| c.value != labels.len()) {
+        return Err(Error::input(
+            file,
+            format!("line {}, column {}", c.line, c.column),
+            format!(
+                "nColumns={} but line {label_line} has {} column labels (nColumns counts the time column)",
+                c.value,
+                labels.len()
+            ),
+        ));
+    }
+    let columns = column_names(model, &labels, label_line, file)?;
+    let (mut rows, row_lines) = read_rows(lines, &labels, file)?;
+    if let Some(c) = header.rows.filter(|c| c.value != rows.len()) {
+        return Err(Error::input(
+            file,
+            format!("line {}, column {}", c.line, c.column),
+            format!("nRows={} but the file has {} data rows", c.value, rows.len()),
+        ));
     }
     if rows.is_empty() {
         return Err(Error::input(
@@ -261,16 +272,18 @@ pub fn read_motion(text: &str, file: &str, model: &Model) -> Result<Motion> {
             "no data rows after the column labels",
         ));
     }
-    if in_degrees {
-        for row in &mut rows {
-            for (v, name) in row.iter_mut().zip(&columns) {
-                let rotational = name
-                    .strip_prefix("q.")
+    if header.in_degrees {
+        let rotational: Vec<bool> = columns
+            .iter()
+            .map(|name| {
+                name.strip_prefix("q.")
                     .and_then(|j| model.dof(j))
-                    .is_some_and(|d| model.dofs[d].kind.is_rotational());
-                if rotational {
-                    *v = v.to_radians();
-                }
+                    .is_some_and(|d| model.dofs[d].kind.is_rotational())
+            })
+            .collect();
+        for row in &mut rows {
+            for (v, _) in row.iter_mut().zip(&rotational).filter(|(_, &r)| r) {
+                *v = v.to_radians();
             }
         }
     }

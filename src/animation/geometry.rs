@@ -83,7 +83,7 @@ fn box_size(g: &urdf_rs::Geometry) -> Option<[f64; 3]> {
 /// `a_i = sqrt(6 (I_j + I_k - I_i) / m)` along the principal axes (the columns of the returned
 /// rotation). `None` for a massless link or a tensor of no volume.
 pub fn inertia_box(mass: f64, tensor: &Matrix3<f64>) -> Option<([f64; 3], Matrix3<f64>)> {
-    if !(mass > 0.0) || !tensor.iter().all(|v| v.is_finite()) {
+    if mass.is_nan() || mass <= 0.0 || !tensor.iter().all(|v| v.is_finite()) {
         return None;
     }
     let eig = SymmetricEigen::new(*tensor);
