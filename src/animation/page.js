@@ -276,6 +276,19 @@
       ctx.stroke();
     }
 
+    var g = { ctx: ctx, w: w, h: h, px: px, line: line, path: path };
+    drawGround(g);
+    drawPaths(g);
+    var P = pose(current);
+    drawBoxes(g, P);
+    drawFigure(g, P);
+    drawBaseForce(g);
+    drawJoints(g, P);
+  }
+
+  /** The ground grid (in the plane of a planar task) and the world axes. */
+  function drawGround(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Ground grid and axes.
     var step = niceStep(2 * radius, 10);
     ctx.lineWidth = 1;
@@ -305,7 +318,11 @@
     });
     ctx.fillStyle = '#777';
     ctx.fillText('grid ' + fmt(step, step < 0.1 ? 3 : 2) + ' m', 10, h - 10);
+  }
 
+  /** Paths: the commanded one whole, the traced and the replayed ones up to now. */
+  function drawPaths(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Paths: commanded (whole), traced and replayed (up to now).
     ctx.lineCap = 'round'; ctx.lineJoin = 'round';
     ctx.strokeStyle = 'rgba(235,120,120,0.55)'; ctx.lineWidth = 6;
@@ -317,9 +334,11 @@
     }
     ctx.strokeStyle = '#1946aa'; ctx.lineWidth = 2;
     path(EE, current);
+  }
 
-    var P = pose(current);
-
+  /** Payload boxes: the outline of the projected corners, filled, then the edges. */
+  function drawBoxes(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Payload boxes: the outline of the projected corners, filled, then the edges.
     D.boxes.forEach(function (b) {
       var corners = boxCorners(b, P.frames).map(px);
@@ -333,7 +352,11 @@
       BOX_EDGES.forEach(function (e) { ctx.moveTo(corners[e[0]][0], corners[e[0]][1]); ctx.lineTo(corners[e[1]][0], corners[e[1]][1]); });
       ctx.stroke();
     });
+  }
 
+  /** Links between joint origins, to the frames fixed in each body, and the base. */
+  function drawFigure(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Links between joint origins, and from each body to the frames fixed in it.
     ctx.strokeStyle = '#2b2b2b'; ctx.lineWidth = 4;
     ctx.beginPath();
@@ -355,7 +378,11 @@
     for (var hI = -12; hI <= 8; hI += 5) { ctx.moveTo(bp[0] + hI, bp[1] + 19); ctx.lineTo(bp[0] + hI + 5, bp[1] + 14); }
     ctx.moveTo(bp[0] - 13, bp[1] + 14); ctx.lineTo(bp[0] + 13, bp[1] + 14);
     ctx.stroke();
+  }
 
+  /** The base reaction force as an arrow, when the data has one. */
+  function drawBaseForce(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Base reaction force, when given.
     if (BASE_FORCE) {
       var F = point(BASE_FORCE, Math.min(current, BASE_FORCE.length / 3 - 1));
@@ -369,7 +396,11 @@
         ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1]);
       }
     }
+  }
 
+  /** Joints coloured by effort share, centres of mass, the end-effector. */
+  function drawJoints(g, P) {
+    var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Joints coloured by effort share, centres of mass, end-effector.
     model.bodies.forEach(function (b, i) {
       var p = px(P.pos[i]);
@@ -383,6 +414,7 @@
     ctx.strokeStyle = '#c81e1e'; ctx.lineWidth = 2;
     ctx.beginPath(); ctx.moveTo(ee[0] - 6, ee[1]); ctx.lineTo(ee[0] + 6, ee[1]); ctx.moveTo(ee[0], ee[1] - 6); ctx.lineTo(ee[0], ee[1] + 6); ctx.stroke();
   }
+
 
   function arrow(ctx, a, b, colour) {
     var dx = b[0] - a[0], dy = b[1] - a[1], l = Math.hypot(dx, dy);
