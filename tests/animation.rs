@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use evasolve::animation::data::{AnimationData, Series};
-use evasolve::run::{self, Options, Outcome};
+use evasolve::cli::run::{self, Outcome, RunOptions as Options};
 
 fn task(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks").join(name)

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use evasolve::run::{self, Options, Outcome};
+use evasolve::cli::run::{self, Outcome, RunOptions as Options};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -81,7 +81,7 @@ fn the_files_hold_the_solved_values_in_degrees_with_opensim_names() {
 }
 
 /// Largest difference between two torque tables' `tau.` columns, per joint, over `rows`.
-fn tau_difference(a: &evasolve::motion::Table, b: &[f64], nv: usize, rows: std::ops::Range<usize>) -> f64 {
+fn tau_difference(a: &evasolve::cli::dynamics::Table, b: &[f64], nv: usize, rows: std::ops::Range<usize>) -> f64 {
     let first = a.columns.len() - nv;
     let mut worst = 0.0f64;
     for k in rows {
@@ -100,7 +100,9 @@ fn a_mot_motion_gives_back_the_solved_torques() {
     let (n, nv) = (sol.len(), sol.nv);
     let robot = &task.robot_file;
     let gravity = task.loads.gravity;
-    let from_mot = evasolve::motion::run(robot, &dir.path().join("motion.mot"), gravity).expect("the .mot reads");
+    let (from_mot, notes) =
+        evasolve::cli::dynamics::run(robot, &dir.path().join("motion.mot"), gravity).expect("the .mot reads");
+    assert!(notes.is_empty(), "{notes:?}");
     assert_eq!(from_mot.len(), n);
     assert_eq!(from_mot.columns[..2], ["time", "q.ankle"]);
 
@@ -120,7 +122,7 @@ fn a_mot_motion_gives_back_the_solved_torques() {
     }
     let q_csv = dir.path().join("q.csv");
     std::fs::write(&q_csv, q_only).unwrap();
-    let from_csv = evasolve::motion::run(robot, &q_csv, gravity).unwrap();
+    let (from_csv, _) = evasolve::cli::dynamics::run(robot, &q_csv, gravity).unwrap();
     let peak = sol.tau.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
     let csv_values: Vec<f64> = (0..n).flat_map(|k| from_csv.row(k)[1 + nv..].to_vec()).collect();
     let same = tau_difference(&from_mot, &csv_values, nv, 0..n);

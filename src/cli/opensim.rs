@@ -25,12 +25,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
-use crate::motion::{format_number, Motion};
+use crate::model::Model;
 use crate::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
-use crate::tree::Model;
 
 /// The text of a Storage file: `name`, the header, the labels (time first) and the rows, each
 /// row `time` then `width` values taken from `values`.
@@ -226,7 +226,7 @@ fn read_rows(lines: Lines<'_>, labels: &[&str], file: &str) -> Result<(Vec<Vec<f
 
 /// Reads the Storage `text` (`file` names it in errors) as a motion of `model`: a `time` column
 /// and one column per degree of freedom, named by its URDF joint. The result has the columns
-/// `time` and `q.<joint>` in radians (metres), ready for [`crate::motion::Trajectory::new`],
+/// `time` and `q.<joint>` in radians (metres), ready for [`super::dynamics::Trajectory::new`],
 /// which differentiates the coordinates over time as for a CSV without `qd`/`qdd` columns.
 ///
 /// The header must end with `endheader`; `nRows` and `nColumns` (when given) must match the
@@ -319,14 +319,14 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
         }
         if model.dof(label).is_none() {
             let what = match model.joints.iter().find(|j| j.name == label).map(|j| &j.role) {
-                Some(crate::tree::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
-                Some(crate::tree::JointRole::Mimic { joint, .. }) => {
+                Some(crate::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
+                Some(crate::model::JointRole::Mimic { joint, .. }) => {
                     format!("'{label}' is a mimic joint that follows '{joint}', not a degree of freedom")
                 }
                 _ => format!(
                     "'{label}' is no joint of robot '{}'{}",
                     model.name,
-                    crate::tree::did_you_mean(model.closest_dof(label))
+                    crate::model::did_you_mean(model.closest_dof(label))
                 ),
             };
             return Err(Error::input(
