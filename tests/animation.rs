@@ -87,9 +87,10 @@ fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
     for (got, want) in size.iter().zip([1.241, 1.309, 1.344]) {
         assert!((got - want).abs() < 2e-3, "payload box {size:?}");
     }
-    assert!(data.optional.replayed_ee.is_none() && data.optional.base_force.is_none());
+    assert!(data.optional.replayed_ee.is_none() && data.optional.capacity.is_none());
     // The optional series the page knows are absent from the block, not null.
-    assert!(!evasolve::animation::data_block(&page).unwrap().contains("base_force"));
+    assert!(!evasolve::animation::data_block(&page).unwrap().contains("replayed_ee"));
+    assert!(data.optional.base_force.is_some());
 }
 
 #[test]
@@ -174,4 +175,42 @@ fn a_failed_run_leaves_no_page() {
     let e = run::solve(&file, &options).unwrap_err().to_string();
     assert!(e.contains("out of reach"), "{e}");
     assert!(!dir.path().join("out").exists(), "nothing written");
+}
+
+/// The base force of the page against the momentum balance, without Kane's pass: the world's
+/// force on the robot is `M (a_com - g)`, the centre of mass's acceleration taken by central
+/// differences of its positions at the samples. Measured: within 9e-7 of the 9.7 N peak
+/// (spartan_circle, no gravity) and 5e-8 of the 347 N peak (twin_arm_reach, under gravity).
+#[test]
+fn the_base_force_is_the_rate_of_change_of_momentum() {
+    for name in ["spartan_circle.yaml", "twin_arm_reach.yaml"] {
+        let (_dir, outcome) = solve(name, false, false);
+        let (_, data) = read_data(&outcome);
+        let (task, sol) = (&outcome.task, &outcome.solution);
+        let model = &task.model;
+        let force = data.optional.base_force.as_ref().expect("the page has the base force");
+        assert_eq!(force.shape, [sol.len(), 3]);
+        let force = force.values().unwrap();
+        let mut d = evasolve::data::Data::new(model);
+        let com: Vec<nalgebra::Vector3<f64>> = (0..sol.len())
+            .map(|k| {
+                evasolve::kinematics::positions(model, &mut d, sol.q_at(k));
+                evasolve::kinematics::center_of_mass(model, &d)
+            })
+            .collect();
+        let h = sol.time[1] - sol.time[0];
+        let mass = model.total_mass();
+        let g = task.loads.gravity;
+        let (mut worst, mut peak) = (0.0f64, 0.0f64);
+        for k in 1..sol.len() - 1 {
+            let a = (com[k + 1] - 2.0 * com[k] + com[k - 1]) / (h * h);
+            let want = mass * (a - g);
+            let got = nalgebra::Vector3::new(force[3 * k] as f64, force[3 * k + 1] as f64, force[3 * k + 2] as f64);
+            worst = worst.max((got - want).norm());
+            peak = peak.max(want.norm());
+        }
+        eprintln!("{name}: base force within {worst:.3e} N of M (a_com - g), peak {peak:.3e} N");
+        assert!(peak > 0.0);
+        assert!(worst < 1e-5 * peak, "{name}: {worst} N of {peak} N");
+    }
 }

@@ -12,10 +12,11 @@
 //!   limit) and the `end_effector` frame;
 //! - `boxes`: boxes to draw (the payload), each fixed in a frame;
 //! - `series`: `time` `[n]`, `q` and `tau` `[n, nv]`, `ee` and `target` `[n, 3]`, every sample;
-//! - `optional`: series a page draws when present and ignores when absent. Today `replayed_ee`
-//!   (`verify`); the page also draws `base_force` `[n, 3]` (N, an arrow at the base) and
-//!   `capacity` (`positive` and `negative`, each `[n, nv]` or `[1, nv]` for constants, N m or N,
-//!   both positive numbers) in place of the URDF effort limit when they are given.
+//! - `optional`: series a page draws when present and ignores when absent: `base_force` `[n, 3]`
+//!   (N, world axes: the world's force on the root link, an arrow at the base), `replayed_ee`
+//!   (`verify`), and `capacity` (`positive` and `negative`, each `[n, nv]` or `[1, nv]` for
+//!   constants, N m or N, both positive numbers), which replaces the URDF effort limit in the
+//!   effort colouring when it is given.
 
 use base64::Engine as _;
 use serde::{Deserialize, Serialize};

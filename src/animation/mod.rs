@@ -101,9 +101,36 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
         },
         optional: OptionalData {
             replayed_ee: replay.map(|r| Series::points(&r.ee)),
+            base_force: Some(Series::points(&base_forces(task, sol))),
             ..OptionalData::default()
         },
     }
+}
+
+/// The force the world exerts on the root link (the foot restraint, the mount) at every sample,
+/// world axes (N): Kane's pass at the sample's state under the task's loads, summed over the
+/// base by [`crate::interface_loads::Interfaces`].
+pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
+    let model = &task.model;
+    let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
+    let mut data = crate::data::Data::new(model);
+    let mut tau = vec![0.0; sol.nv];
+    let nv = sol.nv;
+    (0..sol.len())
+        .map(|k| {
+            let rows = k * nv..(k + 1) * nv;
+            crate::kane::inverse_dynamics(
+                model,
+                &mut data,
+                &sol.q[rows.clone()],
+                &sol.qd[rows.clone()],
+                &sol.qdd[rows],
+                &task.loads,
+                &mut tau,
+            );
+            interfaces.compute(model, &data, &task.loads, &mut []).force
+        })
+        .collect()
 }
 
 /// The page for `data`: the template with the style, the script and the data block put in.

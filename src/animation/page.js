@@ -393,7 +393,7 @@
         arrow(ctx, px(basePos), px(tip), '#0a7f6f');
         var tp = px(tip);
         ctx.fillStyle = '#0a7f6f'; ctx.font = '12px sans-serif';
-        ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1]);
+        ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1] - 9);
       }
     }
   }
