@@ -214,3 +214,28 @@ fn the_base_force_is_the_rate_of_change_of_momentum() {
         assert!(worst < 1e-5 * peak, "{name}: {worst} N of {peak} N");
     }
 }
+
+/// Capacities for the page: each joint's bounds at its angle, sample by sample; the URDF effort
+/// limits give `[-effort, effort]`, a joint without a limit 0 (no share shown).
+#[test]
+fn capacities_follow_the_joint_angles() {
+    let (_dir, outcome) = solve("spartan_circle.yaml", false, true);
+    let (model, sol) = (&outcome.task.model, &outcome.solution);
+    let capacity = evasolve::capacity::Capacity::from_efforts(model);
+    let series = evasolve::animation::capacity_series(&capacity, sol);
+    assert_eq!(series.positive.shape, [sol.len(), sol.nv]);
+    let (positive, negative) = (series.positive.values().unwrap(), series.negative.values().unwrap());
+    let knee = model.dof("knee").unwrap();
+    let ankle = model.dof("ankle").unwrap();
+    for k in [0, 700, sol.len() - 1] {
+        assert_eq!(positive[k * sol.nv + knee], 65.1f32);
+        assert_eq!(negative[k * sol.nv + knee], 65.1f32);
+        assert_eq!(positive[k * sol.nv + ankle], 0.0, "the ankle has no effort limit");
+    }
+    // A page with them parses back with them.
+    let mut data = evasolve::animation::data(&outcome.task, sol, None);
+    data.optional.capacity = Some(series.clone());
+    let page = evasolve::animation::page(&data);
+    let back: AnimationData = serde_json::from_str(evasolve::animation::data_block(&page).unwrap()).unwrap();
+    assert_eq!(back.optional.capacity, Some(series));
+}

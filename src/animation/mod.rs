@@ -133,6 +133,26 @@ pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
         .collect()
 }
 
+/// The per-sample capacities of `capacity` along `sol` (each joint's bounds at its angle) for
+/// `optional.capacity`, so that the page colours each joint by its effort against the capacity
+/// of the side used: `positive` the upper bound, `negative` minus the lower bound, 0 where the
+/// joint has no capacity or none in that direction (the page then shows no share).
+pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> data::Capacity {
+    let nv = sol.nv;
+    let (mut positive, mut negative) = (Vec::with_capacity(sol.q.len()), Vec::with_capacity(sol.q.len()));
+    for k in 0..sol.len() {
+        for d in 0..nv {
+            let (lo, hi) = capacity.at(d, sol.q[k * nv + d]).unwrap_or((0.0, 0.0));
+            positive.push(hi.max(0.0));
+            negative.push((-lo).max(0.0));
+        }
+    }
+    data::Capacity {
+        positive: Series::new(vec![sol.len(), nv], positive),
+        negative: Series::new(vec![sol.len(), nv], negative),
+    }
+}
+
 /// The page for `data`: the template with the style, the script and the data block put in.
 pub fn page(data: &AnimationData) -> String {
     let json = serde_json::to_string(data).expect("JSON of plain values");
