@@ -102,7 +102,7 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
         optional: OptionalData {
             replayed_ee: replay.map(|r| Series::points(&r.ee)),
             base_force: Some(Series::points(&base_forces(task, sol))),
-            ..OptionalData::default()
+            capacity: Some(capacity_series(&task.capacity, sol)),
         },
     }
 }
