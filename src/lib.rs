@@ -31,6 +31,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod bench;
+pub mod body;
 pub mod cholesky;
 pub mod dynamics;
 pub mod error;
@@ -41,6 +42,8 @@ pub mod motion;
 pub mod output;
 pub mod path;
 pub mod plot;
+pub mod pose;
+pub mod reach;
 pub mod redundancy;
 pub mod report;
 pub mod run;

@@ -82,6 +82,45 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Build a commented URDF from a body file (anthropometry or segments, suit, payload).
+    Model {
+        /// The body file (YAML).
+        body: PathBuf,
+        /// The URDF to write (atomically).
+        #[arg(short = 'o', long, value_name = "ROBOT.urdf")]
+        output: PathBuf,
+    },
+    /// Print every frame's position and roll-pitch-yaw, the centre of mass and the total mass.
+    Pose {
+        /// The URDF file.
+        robot: PathBuf,
+        /// Joint values, e.g. knee=47deg,hip=-52deg (others 0).
+        #[arg(long, value_name = "J=V,...", allow_hyphen_values = true)]
+        set: Option<String>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Find a posture within the joint limits that puts a frame at a target point.
+    Reach {
+        /// The URDF file.
+        robot: PathBuf,
+        /// The frame (URDF link) to place.
+        #[arg(long, value_name = "LINK")]
+        frame: String,
+        /// The target point in world axes (m), e.g. 0.6,1.2,0.
+        #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+        to: String,
+        /// The rows to match, e.g. x,y; default x,y,z.
+        #[arg(long, value_name = "ROWS", default_value = "x,y,z")]
+        rows: String,
+        /// A posture to start from and stay near, e.g. knee=40deg,hip=-50deg.
+        #[arg(long, value_name = "J=V,...", allow_hyphen_values = true)]
+        near: Option<String>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Inverse dynamics of a motion: joint torques for every row of a CSV of q, qd, qdd.
     Dynamics {
         /// The URDF file.
@@ -186,6 +225,42 @@ fn run(cli: Cli) -> Result<(), Error> {
                 );
             } else {
                 print!("{}", evasolve::bench::text(&model, &timings));
+            }
+        }
+        Command::Model { body, output } => {
+            let robot = evasolve::body::model(&body, &output)?;
+            println!(
+                "wrote {} ({} links, {} joints, {:.4} kg)",
+                output.display(),
+                robot.links.len(),
+                robot.joints.len(),
+                robot.total_mass()
+            );
+        }
+        Command::Pose { robot, set, json } => {
+            let pose = evasolve::pose::run(&robot, set.as_deref().unwrap_or(""))?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&pose.json()).expect("JSON"));
+            } else {
+                print!("{}", pose.text());
+            }
+        }
+        Command::Reach {
+            robot,
+            frame,
+            to,
+            rows,
+            near,
+            json,
+        } => {
+            let reached = evasolve::reach::run(&robot, &frame, &to, &rows, near.as_deref().unwrap_or(""))?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&reached.json()).expect("JSON"));
+            } else {
+                print!("{}", reached.text());
+            }
+            if let Some(failed) = reached.failure() {
+                return Err(Error::Check(failed));
             }
         }
         Command::Dynamics {
