@@ -122,12 +122,12 @@ impl Posed {
                 p.x,
                 p.y,
                 p.z,
-                rpy.x.to_degrees(),
-                rpy.y.to_degrees(),
-                rpy.z.to_degrees()
+                rpy.x.to_degrees() + 0.0,
+                rpy.y.to_degrees() + 0.0,
+                rpy.z.to_degrees() + 0.0
             );
         }
-        let c = self.com;
+        let c = self.com.map(|v| v + 0.0);
         let _ = writeln!(s, "\ncentre of mass: {:.6} {:.6} {:.6} m", c.x, c.y, c.z);
         let _ = writeln!(s, "total mass: {:.4} kg", self.total_mass);
         s
