@@ -42,6 +42,8 @@ pub struct Reached {
     pub target: Vector3<f64>,
     /// The posture, in degree-of-freedom order: name, kind, value (rad or m).
     pub joints: Vec<(String, JointKind, f64)>,
+    /// Each joint's limits (infinite when it has none).
+    pub limits: Vec<(f64, f64)>,
     /// Where the frame is at that posture.
     pub position: Vector3<f64>,
     /// Distance to the target on the rows (m).
@@ -252,6 +254,10 @@ pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Resul
         rows: goal.rows.clone(),
         target,
         joints: model.dofs.iter().zip(&q).map(|(d, &v)| (d.name.clone(), d.kind, v)).collect(),
+        limits: {
+            let (lo, hi) = bounds(&model);
+            lo.into_iter().zip(hi).collect()
+        },
         position: kinematics::frame_position(&model, &data, f),
         distance,
         tolerance: TOLERANCE,
@@ -268,6 +274,25 @@ fn trimmed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// `v` with `decimals` decimals, stepped towards the inside of `[lo, hi]` (in the units `back`
+/// converts to) when rounding would carry it across a limit: a posture at a limit stays within
+/// it once pasted into a task.
+fn inside(v: f64, decimals: usize, lo: f64, hi: f64, back: fn(f64) -> f64) -> String {
+    let unit = 10f64.powi(-(decimals as i32));
+    let mut text = trimmed(v, decimals);
+    for k in 1..4 {
+        let x: f64 = text.parse().unwrap_or(v);
+        if back(x) > hi {
+            text = trimmed(v - k as f64 * unit, decimals);
+        } else if back(x) < lo {
+            text = trimmed(v + k as f64 * unit, decimals);
+        } else {
+            break;
+        }
+    }
+    text
+}
+
 impl Reached {
     /// `initial: { ankle: 21.0 deg, ... }`, precise enough that pasting it keeps the frame
     /// within a few 1e-12 m of where it is.
@@ -275,11 +300,12 @@ impl Reached {
         let items: Vec<String> = self
             .joints
             .iter()
-            .map(|(n, k, v)| {
+            .zip(&self.limits)
+            .map(|((n, k, v), &(lo, hi))| {
                 if k.is_rotational() {
-                    format!("{n}: {} deg", trimmed(v.to_degrees(), 10))
+                    format!("{n}: {} deg", inside(v.to_degrees(), 10, lo, hi, f64::to_radians))
                 } else {
-                    format!("{n}: {}", trimmed(*v, 12))
+                    format!("{n}: {}", inside(*v, 12, lo, hi, |x| x))
                 }
             })
             .collect();
