@@ -31,18 +31,34 @@ pub fn parse_joint_values(model: &Model, file: &str, key: &str, text: &str) -> R
     let mut out: Vec<(usize, f64)> = Vec::new();
     for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let Some((name, value)) = item.split_once('=') else {
-            return Err(Error::input("", key, format!("'{item}' is not joint=value (e.g. knee=47deg)")));
+            return Err(Error::input(
+                "",
+                key,
+                format!("'{item}' is not joint=value (e.g. knee=47deg)"),
+            ));
         };
         let name = name.trim();
         let k = model.dof(name).ok_or_else(|| {
             let hint = crate::tree::did_you_mean(model.closest_dof(name));
-            Error::input(file, key, format!("no joint '{name}' (a degree of freedom) in the robot{hint}"))
+            Error::input(
+                file,
+                key,
+                format!("no joint '{name}' (a degree of freedom) in the robot{hint}"),
+            )
         })?;
         let (v, dim) = parse_quantity(value).map_err(|e| Error::input("", format!("{key} {name}"), e))?;
         let rotational = model.dofs[k].kind.is_rotational();
         if (rotational && dim == Dim::Length) || (!rotational && dim == Dim::Angle) {
-            let want = if rotational { "an angle (deg or rad)" } else { "a length (m, cm or mm)" };
-            return Err(Error::input("", format!("{key} {name}"), format!("'{value}' should be {want}")));
+            let want = if rotational {
+                "an angle (deg or rad)"
+            } else {
+                "a length (m, cm or mm)"
+            };
+            return Err(Error::input(
+                "",
+                format!("{key} {name}"),
+                format!("'{value}' should be {want}"),
+            ));
         }
         if out.iter().any(|&(j, _)| j == k) {
             return Err(Error::input("", key, format!("joint '{name}' is given twice")));
@@ -76,7 +92,12 @@ pub fn pose(model: &Model, q: &[f64]) -> Posed {
         .collect();
     Posed {
         robot: model.name.clone(),
-        joints: model.dofs.iter().zip(q).map(|(d, &v)| (d.name.clone(), d.kind, v)).collect(),
+        joints: model
+            .dofs
+            .iter()
+            .zip(q)
+            .map(|(d, &v)| (d.name.clone(), d.kind, v))
+            .collect(),
         frames,
         com: kinematics::center_of_mass(model, &data),
         total_mass: model.total_mass(),
@@ -107,8 +128,20 @@ impl Posed {
     pub fn text(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "robot: {} ({} degrees of freedom)", self.robot, self.joints.len());
-        let posture: Vec<String> = self.joints.iter().map(|(n, k, v)| format!("{n} {}", human(*k, *v))).collect();
-        let _ = writeln!(s, "posture: {}", if posture.is_empty() { "-".into() } else { posture.join(", ") });
+        let posture: Vec<String> = self
+            .joints
+            .iter()
+            .map(|(n, k, v)| format!("{n} {}", human(*k, *v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "posture: {}",
+            if posture.is_empty() {
+                "-".into()
+            } else {
+                posture.join(", ")
+            }
+        );
         let w = self.frames.iter().map(|f| f.0.len()).max().unwrap_or(5).max(5);
         let _ = writeln!(
             s,
@@ -135,7 +168,8 @@ impl Posed {
 
     /// The same as JSON (radians and metres).
     pub fn json(&self) -> Value {
-        let joints: serde_json::Map<String, Value> = self.joints.iter().map(|(n, _, v)| (n.clone(), json!(v))).collect();
+        let joints: serde_json::Map<String, Value> =
+            self.joints.iter().map(|(n, _, v)| (n.clone(), json!(v))).collect();
         let frames: Vec<Value> = self
             .frames
             .iter()

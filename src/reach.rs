@@ -58,8 +58,28 @@ pub const TOLERANCE: f64 = 1e-9;
 /// Limits of each degree of freedom; joints without position limits get `near +- pi` for the
 /// restarts and no bound for the steps.
 fn bounds(model: &Model) -> (Vec<f64>, Vec<f64>) {
-    let lo = model.dofs.iter().map(|d| if d.has_position_limits() { d.lower } else { f64::NEG_INFINITY }).collect();
-    let hi = model.dofs.iter().map(|d| if d.has_position_limits() { d.upper } else { f64::INFINITY }).collect();
+    let lo = model
+        .dofs
+        .iter()
+        .map(|d| {
+            if d.has_position_limits() {
+                d.lower
+            } else {
+                f64::NEG_INFINITY
+            }
+        })
+        .collect();
+    let hi = model
+        .dofs
+        .iter()
+        .map(|d| {
+            if d.has_position_limits() {
+                d.upper
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
     (lo, hi)
 }
 
@@ -76,7 +96,10 @@ impl Search<'_> {
     fn error(&mut self, q: &[f64]) -> DVector<f64> {
         kinematics::positions(self.model, &mut self.data, q);
         let p = kinematics::frame_position(self.model, &self.data, self.goal.frame);
-        DVector::from_iterator(self.goal.rows.len(), self.goal.rows.iter().map(|&r| p[r] - self.goal.target[r]))
+        DVector::from_iterator(
+            self.goal.rows.len(),
+            self.goal.rows.iter().map(|&r| p[r] - self.goal.target[r]),
+        )
     }
 
     /// The damped step over the free joints at `q` (after [`Search::error`] at `q`).
@@ -97,7 +120,9 @@ impl Search<'_> {
             for k in 0..a.nrows() {
                 a[(k, k)] += lambda * lambda;
             }
-            let Some(chol) = a.cholesky() else { return DVector::zeros(n) };
+            let Some(chol) = a.cholesky() else {
+                return DVector::zeros(n);
+            };
             dq = -(jf.transpose() * chol.solve(e));
             // Joints at a limit that the step pushes outward leave the free set.
             let mut changed = false;
@@ -165,7 +190,7 @@ pub fn reach(model: &Model, goal: &Goal) -> (Vec<f64>, f64) {
         hi,
     };
     let mut best = search.descend(&goal.near);
-    let mut rng = crate::bench::Rng::new(0x5eed_0f_1ea5);
+    let mut rng = crate::bench::Rng::new(0x5eed_f1ea);
     for _ in 0..60 {
         if best.1 < TOLERANCE * 1e-2 {
             break;
@@ -253,7 +278,12 @@ pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Resul
         frame: frame.to_string(),
         rows: goal.rows.clone(),
         target,
-        joints: model.dofs.iter().zip(&q).map(|(d, &v)| (d.name.clone(), d.kind, v)).collect(),
+        joints: model
+            .dofs
+            .iter()
+            .zip(&q)
+            .map(|(d, &v)| (d.name.clone(), d.kind, v))
+            .collect(),
         limits: {
             let (lo, hi) = bounds(&model);
             lo.into_iter().zip(hi).collect()
@@ -313,7 +343,11 @@ impl Reached {
     }
 
     fn rows_text(&self) -> String {
-        self.rows.iter().map(|&r| ["x", "y", "z"][r]).collect::<Vec<_>>().join(",")
+        self.rows
+            .iter()
+            .map(|&r| ["x", "y", "z"][r])
+            .collect::<Vec<_>>()
+            .join(",")
     }
 
     /// `None` when the target is reached, else the one-line failure.
@@ -351,7 +385,8 @@ impl Reached {
 
     /// The same as JSON: joint values in radians (or metres) and in the task's text form.
     pub fn json(&self) -> Value {
-        let joints: serde_json::Map<String, Value> = self.joints.iter().map(|(n, _, v)| (n.clone(), json!(v))).collect();
+        let joints: serde_json::Map<String, Value> =
+            self.joints.iter().map(|(n, _, v)| (n.clone(), json!(v))).collect();
         json!({
             "robot": self.robot,
             "frame": self.frame,

@@ -27,18 +27,27 @@ fn raw(text: &str) -> urdf_rs::Robot {
 }
 
 fn link<'a>(r: &'a urdf_rs::Robot, name: &str) -> &'a urdf_rs::Link {
-    r.links.iter().find(|l| l.name == name).unwrap_or_else(|| panic!("no link {name}"))
+    r.links
+        .iter()
+        .find(|l| l.name == name)
+        .unwrap_or_else(|| panic!("no link {name}"))
 }
 
 fn joint<'a>(r: &'a urdf_rs::Robot, name: &str) -> &'a urdf_rs::Joint {
-    r.joints.iter().find(|j| j.name == name).unwrap_or_else(|| panic!("no joint {name}"))
+    r.joints
+        .iter()
+        .find(|j| j.name == name)
+        .unwrap_or_else(|| panic!("no joint {name}"))
 }
 
 #[test]
 fn checked_in_urdfs_are_what_their_body_files_generate() {
     for (body, urdf) in [
         ("robots/astronaut_emu.body.yaml", "robots/astronaut_emu.urdf"),
-        ("robots/astronaut_whole_body.body.yaml", "robots/astronaut_whole_body.urdf"),
+        (
+            "robots/astronaut_whole_body.body.yaml",
+            "robots/astronaut_whole_body.urdf",
+        ),
     ] {
         let fresh = generate(body);
         let stored = std::fs::read_to_string(root().join(urdf)).unwrap();
@@ -69,7 +78,13 @@ fn sagittal_model_reproduces_table_1() {
         assert_eq!(i.inertia.izz, iz, "{name} Iz");
     }
     // Lengths: each joint sits at the far end of its parent segment.
-    for (j, len) in [("knee", 0.41), ("hip", 0.3875), ("shoulder", 0.6275), ("elbow", 0.397), ("wrist", 0.309)] {
+    for (j, len) in [
+        ("knee", 0.41),
+        ("hip", 0.3875),
+        ("shoulder", 0.6275),
+        ("elbow", 0.397),
+        ("wrist", 0.309),
+    ] {
         let xyz = joint(&r, j).origin.xyz;
         assert_relative_eq!(Vector3::new(xyz[0], xyz[1], xyz[2]).norm(), len, epsilon = 1e-15);
     }
@@ -83,7 +98,10 @@ fn sagittal_model_reproduces_table_1() {
         ("ankle", -40.0, 40.0),
     ] {
         let l = &joint(&r, j).limit;
-        assert!((l.lower.to_degrees() - lo).abs() < 1e-8 && (l.upper.to_degrees() - hi).abs() < 1e-8, "{j}");
+        assert!(
+            (l.lower.to_degrees() - lo).abs() < 1e-8 && (l.upper.to_degrees() - hi).abs() < 1e-8,
+            "{j}"
+        );
     }
     let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let t1: f64 = table.iter().map(|t| t.2).sum();
@@ -110,10 +128,17 @@ fn build(text: &str) -> evasolve::Result<evasolve::body::urdf_out::Robot> {
 #[test]
 fn de_leva_masses_and_lengths_are_the_fractions_times_mass_and_height() {
     let (h, m) = (1.62, 57.5);
-    let robot = build(&format!("layout: whole-body\nanthropometry: de-leva-female\nheight: {h}\nmass: {m}\n")).unwrap();
+    let robot = build(&format!(
+        "layout: whole-body\nanthropometry: de-leva-female\nheight: {h}\nmass: {m}\n"
+    ))
+    .unwrap();
     let r = raw(&evasolve::body::urdf_out::write(&robot));
     for (seg, frac, mm) in DE_LEVA_FEMALE {
-        let name = if seg == "trunk" || seg == "head" { seg.to_string() } else { format!("left_{seg}") };
+        let name = if seg == "trunk" || seg == "head" {
+            seg.to_string()
+        } else {
+            format!("left_{seg}")
+        };
         assert_relative_eq!(link(&r, &name).inertial.mass.value, frac * m, max_relative = 1e-9);
         let _ = mm;
     }
@@ -131,9 +156,16 @@ fn de_leva_masses_and_lengths_are_the_fractions_times_mass_and_height() {
     // moment about the medio-lateral axis m (0.260 L)^2 (transverse radius).
     let ua = &link(&r, "left_upper_arm").inertial;
     assert_relative_eq!(-ua.origin.xyz[1], 0.5754 * length(275.1), max_relative = 1e-9);
-    assert_relative_eq!(ua.inertia.izz, 0.0255 * m * (0.260 * length(275.1)).powi(2), max_relative = 1e-8);
+    assert_relative_eq!(
+        ua.inertia.izz,
+        0.0255 * m * (0.260 * length(275.1)).powi(2),
+        max_relative = 1e-8
+    );
     // In the sagittal layout the limbs carry both sides.
-    let sag = build(&format!("layout: sagittal\nanthropometry: de-leva-male\nheight: {h}\nmass: {m}\n")).unwrap();
+    let sag = build(&format!(
+        "layout: sagittal\nanthropometry: de-leva-male\nheight: {h}\nmass: {m}\n"
+    ))
+    .unwrap();
     let thigh = sag.link("upper_leg").unwrap().inertial.unwrap().0;
     assert_relative_eq!(thigh, 2.0 * 0.1416 * m, max_relative = 1e-12);
     assert_relative_eq!(sag.total_mass(), m, max_relative = 1e-12);
@@ -142,8 +174,18 @@ fn de_leva_masses_and_lengths_are_the_fractions_times_mass_and_height() {
 #[test]
 fn dempster_masses_follow_winter_table_4_1() {
     let robot = build("layout: whole-body\nanthropometry: dempster\nheight: 1.8\nmass: 80\n").unwrap();
-    for (name, frac) in [("left_upper_leg", 0.100), ("left_lower_leg", 0.0465), ("trunk", 0.497), ("head", 0.081), ("right_hand", 0.006)] {
-        assert_relative_eq!(robot.link(name).unwrap().inertial.unwrap().0, frac * 80.0, max_relative = 1e-12);
+    for (name, frac) in [
+        ("left_upper_leg", 0.100),
+        ("left_lower_leg", 0.0465),
+        ("trunk", 0.497),
+        ("head", 0.081),
+        ("right_hand", 0.006),
+    ] {
+        assert_relative_eq!(
+            robot.link(name).unwrap().inertial.unwrap().0,
+            frac * 80.0,
+            max_relative = 1e-12
+        );
     }
     assert_relative_eq!(robot.total_mass(), 80.0, max_relative = 1e-12);
 }
@@ -171,7 +213,11 @@ fn whole_body_is_a_mirror_image_and_its_mass_adds_up() {
                 plss: { mass: 66.46, box: [0.166, 0.813, 0.5], offset: [-0.23, 0.4, 0] }\n\
                 payload: { mass: 300, box: [1.0, 0.8, 0.6], offset: [0.2, 0, 0] }\n";
     let robot = build(text).unwrap();
-    assert_relative_eq!(robot.total_mass(), 73.0 + 2.0 * (1.5 + 2.0) + 66.46 + 300.0, max_relative = 1e-12);
+    assert_relative_eq!(
+        robot.total_mass(),
+        73.0 + 2.0 * (1.5 + 2.0) + 66.46 + 300.0,
+        max_relative = 1e-12
+    );
     let model = evasolve::urdf::parse(&evasolve::body::urdf_out::write(&robot), "wb.urdf").unwrap();
     assert_eq!(model.nv(), 26);
     // Same values on both sides: the arms mirror each other in the world (the trunk stays
@@ -189,24 +235,50 @@ fn whole_body_is_a_mirror_image_and_its_mass_adds_up() {
             }
         }
         let legs_zero: Vec<f64> = (0..model.nv())
-            .map(|d| if model.dofs[d].name.contains("shoulder") || model.dofs[d].name.contains("elbow") || model.dofs[d].name.contains("wrist") || model.dofs[d].name.contains("forearm") { q[d] } else { 0.0 })
+            .map(|d| {
+                if model.dofs[d].name.contains("shoulder")
+                    || model.dofs[d].name.contains("elbow")
+                    || model.dofs[d].name.contains("wrist")
+                    || model.dofs[d].name.contains("forearm")
+                {
+                    q[d]
+                } else {
+                    0.0
+                }
+            })
             .collect();
         kinematics::positions(&model, &mut data, &legs_zero);
         for f in 0..model.frames.len() {
             let name = &model.frames[f].name;
-            let Some(base) = name.strip_prefix("left_") else { continue };
-            if !(base.contains("arm") || base.contains("hand") || base.contains("wrist") || base.contains("shoulder") || base.contains("elbow")) {
+            let Some(base) = name.strip_prefix("left_") else {
+                continue;
+            };
+            if !(base.contains("arm")
+                || base.contains("hand")
+                || base.contains("wrist")
+                || base.contains("shoulder")
+                || base.contains("elbow"))
+            {
                 continue;
             }
             let l = kinematics::frame_pose(&model, &data, f);
             let r = kinematics::frame_pose(&model, &data, model.frame(&format!("right_{base}")).unwrap());
             let m = mirror_pose(&r);
-            assert!((l.pos - m.pos).norm() < 1e-12 && (l.rot - m.rot).norm() < 1e-12, "{name}");
+            assert!(
+                (l.pos - m.pos).norm() < 1e-12 && (l.rot - m.rot).norm() < 1e-12,
+                "{name}"
+            );
         }
         kinematics::positions(&model, &mut data, &q);
         let trunk = kinematics::frame_pose(&model, &data, model.frame("trunk").unwrap());
         for base in ["foot", "lower_leg", "upper_leg"] {
-            let rel = |side: &str| inverse(&trunk).compose(&kinematics::frame_pose(&model, &data, model.frame(&format!("{side}_{base}")).unwrap()));
+            let rel = |side: &str| {
+                inverse(&trunk).compose(&kinematics::frame_pose(
+                    &model,
+                    &data,
+                    model.frame(&format!("{side}_{base}")).unwrap(),
+                ))
+            };
             let (l, r) = (rel("left"), mirror_pose(&rel("right")));
             // Leg frames sit at the hip, knee and ankle on the left, at the ankle and knee on the
             // right: compare the ankles (foot frames) and the rotations of every segment.
@@ -225,7 +297,11 @@ fn whole_body_is_a_mirror_image_and_its_mass_adds_up() {
     // The left frame is at the knee, the right at the ankle: the centres of mass, measured from
     // the knee, mirror.
     let knee_l = Vector3::zeros();
-    let knee_r = Vector3::new(0.0, robot.joints.iter().find(|j| j.name == "right_knee").unwrap().xyz.y, 0.0);
+    let knee_r = Vector3::new(
+        0.0,
+        robot.joints.iter().find(|j| j.name == "right_knee").unwrap().xyz.y,
+        0.0,
+    );
     assert!(((cl - knee_l) - m * (cr - knee_r)).norm() < 1e-12, "{cl} {cr}");
 }
 
@@ -263,7 +339,11 @@ fn hanavan_shapes_match_closed_forms_and_integration() {
     let r = 0.06;
     let (c, t) = shapes::inertia(Shape::Frustum { r0: r, r1: 0.0 }, m, h);
     assert_relative_eq!(c.y, h / 4.0, max_relative = 1e-12);
-    assert_relative_eq!(t[(2, 2)], 3.0 * m * r * r / 20.0 + 3.0 * m * h * h / 80.0, max_relative = 1e-12);
+    assert_relative_eq!(
+        t[(2, 2)],
+        3.0 * m * r * r / 20.0 + 3.0 * m * h * h / 80.0,
+        max_relative = 1e-12
+    );
     assert_relative_eq!(t[(1, 1)], 3.0 * m * r * r / 10.0, max_relative = 1e-12);
     // A general frustum against integration.
     let (c, t) = shapes::inertia(Shape::Frustum { r0: 0.065, r1: 0.042 }, m, h);
@@ -299,7 +379,13 @@ fn model_cli(body_text: &str, name: &str) -> (i32, String) {
     let body = dir.path().join(name);
     std::fs::write(&body, body_text).unwrap();
     let out = dir.path().join("out.urdf");
-    let o = Command::new(env!("CARGO_BIN_EXE_evasolve")).arg("model").arg(&body).arg("-o").arg(&out).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .arg("model")
+        .arg(&body)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
     let code = o.status.code().unwrap_or(-1);
     if code != 0 {
         assert!(!out.exists(), "a failed model run wrote its output");
@@ -311,16 +397,46 @@ fn model_cli(body_text: &str, name: &str) -> (i32, String) {
 fn bad_body_files_are_refused_in_one_line() {
     let base = "layout: whole-body\nanthropometry: de-leva-male\nheight: 1.8\nmass: 75\n";
     let cases: &[(&str, &[&str])] = &[
-        ("layout: sagittal\nanthropometry: de-leva-mal\nheight: 1.8\nmass: 75\n", &["anthropometry", "de-leva-mal", "de-leva-male"]),
-        ("layout: sagittal\nanthropometry: dempster\nheight: -1.8\nmass: 75\n", &["height", "positive"]),
-        ("layout: sagittal\nanthropometry: dempster\nheight: 1.8\nmass: 0\n", &["mass", "positive"]),
-        (&format!("{base}segments:\n  forearm: {{ mass: -1 }}\n"), &["segments.forearm.mass", "negative"]),
-        (&format!("{base}segments:\n  hand: {{ shape: {{ box: [0.03, 0, 0.08] }} }}\n"), &["segments.hand.shape.box", "positive"]),
-        (&format!("{base}payload: {{ mass: 300, box: [1, -0.5, 1] }}\n"), &["payload.box", "positive"]),
-        (&format!("{base}payload: {{ mass: -3, box: [1, 1, 1] }}\n"), &["payload.mass"]),
-        (&format!("{base}segments:\n  thigh: {{ mass: 9 }}\n"), &["segments.thigh", "no segment"]),
-        (&format!("{base}joint_limits:\n  kne: {{ upper: 100 deg }}\n"), &["joint_limits.kne", "knee"]),
-        ("layout: sagittal\nsegments:\n  hand: { mass: 1 }\n", &["segments.", "length"]),
+        (
+            "layout: sagittal\nanthropometry: de-leva-mal\nheight: 1.8\nmass: 75\n",
+            &["anthropometry", "de-leva-mal", "de-leva-male"],
+        ),
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: -1.8\nmass: 75\n",
+            &["height", "positive"],
+        ),
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: 1.8\nmass: 0\n",
+            &["mass", "positive"],
+        ),
+        (
+            &format!("{base}segments:\n  forearm: {{ mass: -1 }}\n"),
+            &["segments.forearm.mass", "negative"],
+        ),
+        (
+            &format!("{base}segments:\n  hand: {{ shape: {{ box: [0.03, 0, 0.08] }} }}\n"),
+            &["segments.hand.shape.box", "positive"],
+        ),
+        (
+            &format!("{base}payload: {{ mass: 300, box: [1, -0.5, 1] }}\n"),
+            &["payload.box", "positive"],
+        ),
+        (
+            &format!("{base}payload: {{ mass: -3, box: [1, 1, 1] }}\n"),
+            &["payload.mass"],
+        ),
+        (
+            &format!("{base}segments:\n  thigh: {{ mass: 9 }}\n"),
+            &["segments.thigh", "no segment"],
+        ),
+        (
+            &format!("{base}joint_limits:\n  kne: {{ upper: 100 deg }}\n"),
+            &["joint_limits.kne", "knee"],
+        ),
+        (
+            "layout: sagittal\nsegments:\n  hand: { mass: 1 }\n",
+            &["segments.", "length"],
+        ),
         (&format!("{base}colour: blue\n"), &["colour"]),
     ];
     for (text, words) in cases {

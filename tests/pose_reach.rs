@@ -13,7 +13,11 @@ fn root() -> PathBuf {
 }
 
 fn evasolve(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_evasolve")).args(args).current_dir(root()).output().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
     (
         o.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&o.stdout).into_owned(),
@@ -48,7 +52,12 @@ fn emu_hand_com(q: [f64; 6]) -> (f64, f64) {
 }
 
 fn frame<'a>(pose: &'a Value, name: &str) -> &'a Value {
-    pose["frames"].as_array().unwrap().iter().find(|f| f["name"] == name).unwrap()
+    pose["frames"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["name"] == name)
+        .unwrap()
 }
 
 fn xyz(v: &Value) -> [f64; 3] {
@@ -70,7 +79,10 @@ fn pose_matches_planar_forward_kinematics() {
     let q = [21.0f64, 47.0, -52.0, 44.0, 130.0, -28.0].map(f64::to_radians);
     let (x, y) = emu_hand_com(q);
     let p = xyz(&frame(&pose, "hand_com")["position"]);
-    assert!((p[0] - x).abs() < 1e-12 && (p[1] - y).abs() < 1e-12 && p[2] == 0.0, "{p:?} vs {x} {y}");
+    assert!(
+        (p[0] - x).abs() < 1e-12 && (p[1] - y).abs() < 1e-12 && p[2] == 0.0,
+        "{p:?} vs {x} {y}"
+    );
     // README: hand_com at (0.629, 1.232) m in the paper's initial posture.
     assert!((x - 0.629).abs() < 5e-4 && (y - 1.232).abs() < 5e-4);
     // Orientation: the hand's absolute angle is -ankle + knee + hip + shoulder + elbow + wrist.
@@ -99,16 +111,40 @@ fn reach_json(args: &[&str]) -> (i32, Value, String) {
 fn reach_postures_are_within_limits_and_on_target() {
     let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let near = "ankle=21deg,knee=47deg,hip=-52deg,shoulder=44deg,elbow=130deg,wrist=-28deg";
-    for target in [[0.60, 1.25], [0.70, 1.10], [0.40, 1.45], [0.9, 0.9], [0.2, 1.6], [-0.3, 1.2]] {
+    for target in [
+        [0.60, 1.25],
+        [0.70, 1.10],
+        [0.40, 1.45],
+        [0.9, 0.9],
+        [0.2, 1.6],
+        [-0.3, 1.2],
+    ] {
         let to = format!("{},{},0", target[0], target[1]);
-        let (code, v, err) = reach_json(&["robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", &to, "--rows", "x,y", "--near", near]);
+        let (code, v, err) = reach_json(&[
+            "robots/astronaut_emu.urdf",
+            "--frame",
+            "hand_com",
+            "--to",
+            &to,
+            "--rows",
+            "x,y",
+            "--near",
+            near,
+        ]);
         assert_eq!(code, 0, "{to}: {err}");
         let joints = &v["joints"];
         let mut q = [0.0; 6];
-        for (k, name) in ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"].iter().enumerate() {
+        for (k, name) in ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"]
+            .iter()
+            .enumerate()
+        {
             q[k] = joints[name].as_f64().unwrap();
             let d = &model.dofs[model.dof(name).unwrap()];
-            assert!(q[k] >= d.lower && q[k] <= d.upper, "{to}: {name} = {} outside the limits", q[k]);
+            assert!(
+                q[k] >= d.lower && q[k] <= d.upper,
+                "{to}: {name} = {} outside the limits",
+                q[k]
+            );
         }
         let (x, y) = emu_hand_com(q);
         let miss = ((x - target[0]).powi(2) + (y - target[1]).powi(2)).sqrt();
@@ -121,14 +157,25 @@ fn reach_postures_are_within_limits_and_on_target() {
             let (rad, _) = evasolve::task::parse_quantity(val).unwrap();
             assert!((rad - q[k]).abs() < 1e-11, "{item}");
             let d = &model.dofs[k];
-            assert!(rad >= d.lower && rad <= d.upper, "{item} outside the limits once pasted");
+            assert!(
+                rad >= d.lower && rad <= d.upper,
+                "{item} outside the limits once pasted"
+            );
         }
     }
     // The 3-D whole-body model, all three rows, checked by `pose`.
     let wb = evasolve::urdf::load(&root().join("robots/astronaut_whole_body.urdf")).unwrap();
     for target in [[0.5, 1.2, -0.2], [0.3, 1.5, -0.4], [0.6, 0.9, 0.1]] {
         let to = format!("{},{},{}", target[0], target[1], target[2]);
-        let (code, v, err) = reach_json(&["robots/astronaut_whole_body.urdf", "--frame", "right_hand_com", "--to", &to, "--near", "right_elbow=60deg,right_shoulder_flexion=40deg"]);
+        let (code, v, err) = reach_json(&[
+            "robots/astronaut_whole_body.urdf",
+            "--frame",
+            "right_hand_com",
+            "--to",
+            &to,
+            "--near",
+            "right_elbow=60deg,right_shoulder_flexion=40deg",
+        ]);
         assert_eq!(code, 0, "{to}: {err}");
         let mut set = Vec::new();
         for d in &wb.dofs {
@@ -136,7 +183,13 @@ fn reach_postures_are_within_limits_and_on_target() {
             assert!(x >= d.lower && x <= d.upper, "{to}: {} outside its limits", d.name);
             set.push(format!("{}={x}", d.name));
         }
-        let (_, out, _) = evasolve(&["pose", "robots/astronaut_whole_body.urdf", "--set", &set.join(","), "--json"]);
+        let (_, out, _) = evasolve(&[
+            "pose",
+            "robots/astronaut_whole_body.urdf",
+            "--set",
+            &set.join(","),
+            "--json",
+        ]);
         let pose: Value = serde_json::from_str(&out).unwrap();
         let p = xyz(&frame(&pose, "right_hand_com")["position"]);
         let miss = (0..3).map(|k| (p[k] - target[k]).powi(2)).sum::<f64>().sqrt();
@@ -146,28 +199,114 @@ fn reach_postures_are_within_limits_and_on_target() {
 
 #[test]
 fn unreachable_targets_fail_with_the_closest_distance() {
-    let (code, out, err) = evasolve(&["reach", "robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", "3,1.2,0", "--rows", "x,y"]);
+    let (code, out, err) = evasolve(&[
+        "reach",
+        "robots/astronaut_emu.urdf",
+        "--frame",
+        "hand_com",
+        "--to",
+        "3,1.2,0",
+        "--rows",
+        "x,y",
+    ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("closest") && err.contains("hand_com"), "{err}");
     assert!(out.contains("initial:"), "{out}");
     // The full reach of the body is the sum of its segments: 3 m is beyond it by about 1.1 m.
-    let miss: f64 = err.split("reaches ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+    let miss: f64 = err
+        .split("reaches ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(miss > 0.5 && miss < 3.0, "{miss}");
     // z is out of the sagittal plane: no posture moves the hand there.
-    let (code, _, err) = evasolve(&["reach", "robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", "0.6,1.2,0.1"]);
+    let (code, _, err) = evasolve(&[
+        "reach",
+        "robots/astronaut_emu.urdf",
+        "--frame",
+        "hand_com",
+        "--to",
+        "0.6,1.2,0.1",
+    ]);
     assert_eq!(code, 1, "{err}");
 }
 
 #[test]
 fn bad_pose_and_reach_options_exit_2_in_one_line() {
     let cases: &[(&[&str], &[&str])] = &[
-        (&["pose", "robots/astronaut_emu.urdf", "--set", "kne=47deg"], &["--set", "kne", "knee", "astronaut_emu.urdf"]),
-        (&["pose", "robots/astronaut_emu.urdf", "--set", "knee=47 m"], &["knee", "angle"]),
-        (&["reach", "robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", "0.6,1.2", "--rows", "x,y"], &["--to", "three numbers"]),
-        (&["reach", "robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", "0.6,a,0"], &["--to"]),
-        (&["reach", "robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", "0.6,1.2,0", "--near", "elbw=30deg"], &["--near", "elbw", "elbow"]),
-        (&["reach", "robots/astronaut_emu.urdf", "--frame", "hand", "--to", "0.6,1.2,0", "--rows", "x,w"], &["--rows", "w"]),
-        (&["reach", "robots/astronaut_emu.urdf", "--frame", "hnd_com", "--to", "0.6,1.2,0"], &["--frame", "hand_com"]),
+        (
+            &["pose", "robots/astronaut_emu.urdf", "--set", "kne=47deg"],
+            &["--set", "kne", "knee", "astronaut_emu.urdf"],
+        ),
+        (
+            &["pose", "robots/astronaut_emu.urdf", "--set", "knee=47 m"],
+            &["knee", "angle"],
+        ),
+        (
+            &[
+                "reach",
+                "robots/astronaut_emu.urdf",
+                "--frame",
+                "hand_com",
+                "--to",
+                "0.6,1.2",
+                "--rows",
+                "x,y",
+            ],
+            &["--to", "three numbers"],
+        ),
+        (
+            &[
+                "reach",
+                "robots/astronaut_emu.urdf",
+                "--frame",
+                "hand_com",
+                "--to",
+                "0.6,a,0",
+            ],
+            &["--to"],
+        ),
+        (
+            &[
+                "reach",
+                "robots/astronaut_emu.urdf",
+                "--frame",
+                "hand_com",
+                "--to",
+                "0.6,1.2,0",
+                "--near",
+                "elbw=30deg",
+            ],
+            &["--near", "elbw", "elbow"],
+        ),
+        (
+            &[
+                "reach",
+                "robots/astronaut_emu.urdf",
+                "--frame",
+                "hand",
+                "--to",
+                "0.6,1.2,0",
+                "--rows",
+                "x,w",
+            ],
+            &["--rows", "w"],
+        ),
+        (
+            &[
+                "reach",
+                "robots/astronaut_emu.urdf",
+                "--frame",
+                "hnd_com",
+                "--to",
+                "0.6,1.2,0",
+            ],
+            &["--frame", "hand_com"],
+        ),
     ];
     for (args, words) in cases {
         let (code, _, err) = evasolve(args);
@@ -177,4 +316,67 @@ fn bad_pose_and_reach_options_exit_2_in_one_line() {
             assert!(err.contains(w), "'{w}' not in: {err}");
         }
     }
+}
+
+/// The ```yaml block of README.md whose first line is `# <name>...`.
+fn readme_block(name: &str) -> String {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = text
+        .find(&format!("```yaml\n# {name}"))
+        .unwrap_or_else(|| panic!("README has no block for {name}"));
+    let body = &text[start + "```yaml\n".len()..];
+    body[..body.find("```").unwrap()].to_string()
+}
+
+#[test]
+fn readme_walkthrough_from_scratch_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let scratch = dir.path().join("scratch");
+    std::fs::create_dir(&scratch).unwrap();
+    std::fs::write(
+        scratch.join("new_astronaut.body.yaml"),
+        readme_block("scratch/new_astronaut.body.yaml"),
+    )
+    .unwrap();
+    let task = readme_block("scratch/new_task.yaml");
+    std::fs::write(scratch.join("new_task.yaml"), &task).unwrap();
+    let run = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    run(&[
+        "model",
+        "scratch/new_astronaut.body.yaml",
+        "-o",
+        "scratch/new_astronaut.urdf",
+    ]);
+    let near = "ankle=20deg,knee=45deg,hip=-50deg,shoulder=45deg,elbow=110deg,wrist=-20deg";
+    run(&["pose", "scratch/new_astronaut.urdf", "--set", near]);
+    let out = run(&[
+        "reach",
+        "scratch/new_astronaut.urdf",
+        "--frame",
+        "hand_com",
+        "--to",
+        "0.65,1.3,0",
+        "--rows",
+        "x,y",
+        "--near",
+        near,
+    ]);
+    let initial = out.lines().find(|l| l.starts_with("initial:")).unwrap();
+    assert!(
+        task.contains(initial),
+        "README's task does not hold what reach prints now: {initial}"
+    );
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(readme.contains(initial), "README's reach output is stale");
+    let solved = run(&["solve", "scratch/new_task.yaml", "-o", "scratch/results"]);
+    assert!(solved.contains("largest path error"), "{solved}");
+    assert!(!solved.contains("LIMIT"), "a joint limit is broken: {solved}");
 }

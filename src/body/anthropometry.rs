@@ -161,21 +161,85 @@ fn de_leva_row(part: Part) -> DeLevaRow {
     };
     match part {
         // heel - toe tip
-        Part::Foot => row([0.0137, 0.0129], [0.4415, 0.4014], [0.257, 0.299], [0.245, 0.279], [0.124, 0.139], [258.1, 228.3], false),
+        Part::Foot => row(
+            [0.0137, 0.0129],
+            [0.4415, 0.4014],
+            [0.257, 0.299],
+            [0.245, 0.279],
+            [0.124, 0.139],
+            [258.1, 228.3],
+            false,
+        ),
         // knee - ankle joint centre
-        Part::LowerLeg => row([0.0433, 0.0481], [0.4395, 0.4352], [0.251, 0.267], [0.246, 0.263], [0.102, 0.092], [434.0, 432.3], false),
+        Part::LowerLeg => row(
+            [0.0433, 0.0481],
+            [0.4395, 0.4352],
+            [0.251, 0.267],
+            [0.246, 0.263],
+            [0.102, 0.092],
+            [434.0, 432.3],
+            false,
+        ),
         // hip - knee joint centre
-        Part::UpperLeg => row([0.1416, 0.1478], [0.4095, 0.3612], [0.329, 0.369], [0.329, 0.364], [0.149, 0.162], [422.2, 368.5], false),
+        Part::UpperLeg => row(
+            [0.1416, 0.1478],
+            [0.4095, 0.3612],
+            [0.329, 0.369],
+            [0.329, 0.364],
+            [0.149, 0.162],
+            [422.2, 368.5],
+            false,
+        ),
         // C7 - mid-hip (origin at the top)
-        Part::Trunk => row([0.4346, 0.4257], [0.5138, 0.4964], [0.328, 0.307], [0.306, 0.292], [0.169, 0.147], [603.3, 614.8], true),
+        Part::Trunk => row(
+            [0.4346, 0.4257],
+            [0.5138, 0.4964],
+            [0.328, 0.307],
+            [0.306, 0.292],
+            [0.169, 0.147],
+            [603.3, 614.8],
+            true,
+        ),
         // vertex - C7 (origin at the top)
-        Part::Head => row([0.0694, 0.0668], [0.5002, 0.4841], [0.303, 0.271], [0.315, 0.295], [0.261, 0.261], [242.9, 243.7], true),
+        Part::Head => row(
+            [0.0694, 0.0668],
+            [0.5002, 0.4841],
+            [0.303, 0.271],
+            [0.315, 0.295],
+            [0.261, 0.261],
+            [242.9, 243.7],
+            true,
+        ),
         // shoulder - elbow joint centre
-        Part::UpperArm => row([0.0271, 0.0255], [0.5772, 0.5754], [0.285, 0.278], [0.269, 0.260], [0.158, 0.148], [281.7, 275.1], false),
+        Part::UpperArm => row(
+            [0.0271, 0.0255],
+            [0.5772, 0.5754],
+            [0.285, 0.278],
+            [0.269, 0.260],
+            [0.158, 0.148],
+            [281.7, 275.1],
+            false,
+        ),
         // elbow - wrist joint centre
-        Part::Forearm => row([0.0162, 0.0138], [0.4574, 0.4559], [0.276, 0.261], [0.265, 0.257], [0.121, 0.094], [268.9, 264.3], false),
+        Part::Forearm => row(
+            [0.0162, 0.0138],
+            [0.4574, 0.4559],
+            [0.276, 0.261],
+            [0.265, 0.257],
+            [0.121, 0.094],
+            [268.9, 264.3],
+            false,
+        ),
         // wrist - 3rd metacarpal
-        Part::Hand => row([0.0061, 0.0056], [0.7900, 0.7474], [0.628, 0.531], [0.513, 0.454], [0.401, 0.335], [86.2, 78.0], false),
+        Part::Hand => row(
+            [0.0061, 0.0056],
+            [0.7900, 0.7474],
+            [0.628, 0.531],
+            [0.513, 0.454],
+            [0.401, 0.335],
+            [86.2, 78.0],
+            false,
+        ),
     }
 }
 
@@ -235,11 +299,20 @@ pub fn fractions(table: Table, part: Part) -> Fractions {
             // and none about the long axis, nor any for the trunk: de Leva's male values stand in.
             let dl = fractions(Table::DeLevaMale, part);
             let (gyration, note) = if rg.is_nan() {
-                (dl.gyration, "Dempster/Winter Table 4.1; radii of gyration de Leva male (Winter has none for the trunk)")
+                (
+                    dl.gyration,
+                    "Dempster/Winter Table 4.1; radii of gyration de Leva male (Winter has none for the trunk)",
+                )
             } else if part == Part::Foot {
-                ([dl.gyration[0], rg, rg], "Dempster/Winter Table 4.1; long-axis radius de Leva male")
+                (
+                    [dl.gyration[0], rg, rg],
+                    "Dempster/Winter Table 4.1; long-axis radius de Leva male",
+                )
             } else {
-                ([rg, dl.gyration[1], rg], "Dempster/Winter Table 4.1; long-axis radius de Leva male")
+                (
+                    [rg, dl.gyration[1], rg],
+                    "Dempster/Winter Table 4.1; long-axis radius de Leva male",
+                )
             };
             Fractions {
                 mass,
@@ -265,7 +338,14 @@ mod tests {
     #[test]
     fn mass_fractions_sum_to_one_over_a_whole_body() {
         for table in [Table::DeLevaMale, Table::DeLevaFemale, Table::Dempster] {
-            let paired = [Part::Foot, Part::LowerLeg, Part::UpperLeg, Part::UpperArm, Part::Forearm, Part::Hand];
+            let paired = [
+                Part::Foot,
+                Part::LowerLeg,
+                Part::UpperLeg,
+                Part::UpperArm,
+                Part::Forearm,
+                Part::Hand,
+            ];
             let sum: f64 = paired.iter().map(|&p| 2.0 * fractions(table, p).mass).sum::<f64>()
                 + fractions(table, Part::Trunk).mass
                 + fractions(table, Part::Head).mass;

@@ -97,7 +97,10 @@ pub fn suited(ctx: &Ctx, raw: &BodyFile, part: Part, at: &dyn Fn(f64) -> Placeme
     if factor != 1.0 {
         r.inertia.mass *= factor;
         r.inertia.tensor *= factor;
-        r.notes.push(format!("x {} for both sides (planar model of a symmetric body)", num(factor)));
+        r.notes.push(format!(
+            "x {} for both sides (planar model of a symmetric body)",
+            num(factor)
+        ));
     }
     Ok(r)
 }
@@ -129,25 +132,36 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
     super::check_limit_keys(ctx, raw, &known)?;
     let tabled = ctx.table.is_some();
     let limb = if tabled { 2.0 } else { 1.0 };
-    let mut robot = Robot::default();
-    robot.header = vec![
-        "Layout: sagittal, the paper's seven segments and six revolute joints in the x-y plane.".into(),
-        "Frames: x forward, y up, z to the left. The root `foot` is fixed to the worksite; its origin,".into(),
-        "the ankle joint centre, is the paper's inertial frame. Each segment's frame is at its joint".into(),
-        "nearer the foot. Zero posture: upright, arms hanging, the hand continuing the forearm.".into(),
-        "Signs (Table 2): ankle (axis -z) + tilts the shank forward; knee + is flexion; hip - is".into(),
-        "flexion; shoulder + raises the arm forward; elbow + is flexion; wrist + is palmar flexion.".into(),
-        "Numbers are rounded to 1e-10 (to 12 significant digits below 0.01).".into(),
-    ];
+    let mut robot = Robot {
+        header: vec![
+            "Layout: sagittal, the paper's seven segments and six revolute joints in the x-y plane.".into(),
+            "Frames: x forward, y up, z to the left. The root `foot` is fixed to the worksite; its origin,".into(),
+            "the ankle joint centre, is the paper's inertial frame. Each segment's frame is at its joint".into(),
+            "nearer the foot. Zero posture: upright, arms hanging, the hand continuing the forearm.".into(),
+            "Signs (Table 2): ankle (axis -z) + tilts the shank forward; knee + is flexion; hip - is".into(),
+            "flexion; shoulder + raises the arm forward; elbow + is flexion; wrist + is palmar flexion.".into(),
+            "Numbers are rounded to 1e-10 (to 12 significant digits below 0.01).".into(),
+        ],
+        ..Robot::default()
+    };
     if tabled {
-        robot.header.push("Limb segments carry both sides (twice one limb's mass and inertia); the head is fixed on the trunk.".into());
+        robot.header.push(
+            "Limb segments carry both sides (twice one limb's mass and inertia); the head is fixed on the trunk."
+                .into(),
+        );
     }
     // The foot (root).
     let has_foot = tabled || raw.segments.contains_key("foot");
     let mut resolved = std::collections::HashMap::new();
     let mut foot_length = 0.0;
     if has_foot {
-        let probe = segment::body(ctx, Part::Foot, raw.segments.get("foot"), "segments.foot", placement(Part::Foot, ctx, 1.0)(1.0))?;
+        let probe = segment::body(
+            ctx,
+            Part::Foot,
+            raw.segments.get("foot"),
+            "segments.foot",
+            placement(Part::Foot, ctx, 1.0)(1.0),
+        )?;
         foot_length = probe.length;
     }
     for part in super::anthropometry::Part::ALL {
@@ -181,7 +195,9 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         inertia: crate::tree::Inertia::ZERO,
         notes: vec![],
     };
-    robot.links.push(link("foot", title(Part::Foot), resolved.get("foot").unwrap_or(&empty)));
+    robot
+        .links
+        .push(link("foot", title(Part::Foot), resolved.get("foot").unwrap_or(&empty)));
     let len = |p: Part| resolved[p.name()].length;
     for (jname, parent, child, sign) in JOINTS {
         let xyz = match parent {
@@ -193,7 +209,11 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         let at = if parent == Part::Foot {
             "at the foot's origin, the ankle".to_string()
         } else {
-            format!("at the far end of the {}, {} m along it", parent.name(), num(xyz.norm()))
+            format!(
+                "at the far end of the {}, {} m along it",
+                parent.name(),
+                num(xyz.norm())
+            )
         };
         notes.insert(0, format!("{jname}: {} -> {}, {at}", parent.name(), child.name()));
         robot.joints.push(Joint {
@@ -206,20 +226,44 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
             limit: Some(limit),
             notes,
         });
-        robot.links.push(link(child.name(), title(child), &resolved[child.name()]));
+        robot
+            .links
+            .push(link(child.name(), title(child), &resolved[child.name()]));
         if child == Part::Trunk {
             trunk_extras(ctx, raw, &mut robot, &resolved)?;
         }
     }
-    hand_extras(ctx, raw, &mut robot, "hand", "hand_com", "hand_com_frame", "payload_grasp", "payload", resolved["hand"].inertia.com)?;
+    hand_extras(
+        ctx,
+        raw,
+        &mut robot,
+        "hand",
+        "hand_com",
+        "hand_com_frame",
+        "payload_grasp",
+        "payload",
+        resolved["hand"].inertia.com,
+    )?;
     Ok(robot)
 }
 
 /// The PLSS and the head, fixed on the trunk.
-fn trunk_extras(ctx: &Ctx, raw: &BodyFile, robot: &mut Robot, resolved: &std::collections::HashMap<&str, Resolved>) -> Result<()> {
+fn trunk_extras(
+    ctx: &Ctx,
+    raw: &BodyFile,
+    robot: &mut Robot,
+    resolved: &std::collections::HashMap<&str, Resolved>,
+) -> Result<()> {
     if let Some(p) = raw.suit.as_ref().and_then(|s| s.plss.as_ref()) {
         let (inertia, offset, notes) = super::plss(ctx, p)?;
-        robot.joints.push(fixed("plss_mount", "trunk", "plss", offset, Vector3::zeros(), vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()]));
+        robot.joints.push(fixed(
+            "plss_mount",
+            "trunk",
+            "plss",
+            offset,
+            Vector3::zeros(),
+            vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()],
+        ));
         robot.links.push(Link {
             name: "plss".into(),
             inertial: Some((inertia.mass, Vector3::zeros(), inertia.tensor)),
@@ -228,8 +272,17 @@ fn trunk_extras(ctx: &Ctx, raw: &BodyFile, robot: &mut Robot, resolved: &std::co
     }
     if let Some(head) = resolved.get("head") {
         let l = resolved["trunk"].length;
-        robot.joints.push(fixed("neck", "trunk", "head", Vector3::new(0.0, l, 0.0), Vector3::zeros(), vec!["neck: the head fixed on the top of the trunk (C7)".into()]));
-        robot.links.push(link("head", "head: frame at the neck (C7), along +y", head));
+        robot.joints.push(fixed(
+            "neck",
+            "trunk",
+            "head",
+            Vector3::new(0.0, l, 0.0),
+            Vector3::zeros(),
+            vec!["neck: the head fixed on the top of the trunk (C7)".into()],
+        ));
+        robot
+            .links
+            .push(link("head", "head: frame at the neck (C7), along +y", head));
     }
     Ok(())
 }
@@ -266,7 +319,9 @@ pub fn hand_extras(
         com_frame,
         com,
         Vector3::zeros(),
-        vec![format!("{com_frame}: the end-effector frame at the hand's centre of mass, axes parallel to the hand's; no mass")],
+        vec![format!(
+            "{com_frame}: the end-effector frame at the hand's centre of mass, axes parallel to the hand's; no mass"
+        )],
     ));
     robot.links.push(Link {
         name: com_frame.into(),
@@ -275,7 +330,16 @@ pub fn hand_extras(
     });
     if let Some(p) = &raw.payload {
         let p = super::payload(ctx, p)?;
-        robot.joints.push(fixed(grasp, hand, payload, com + p.offset, p.rpy, vec![format!("{grasp}: the payload held at the hand's centre of mass (the paper adds it there)")]));
+        robot.joints.push(fixed(
+            grasp,
+            hand,
+            payload,
+            com + p.offset,
+            p.rpy,
+            vec![format!(
+                "{grasp}: the payload held at the hand's centre of mass (the paper adds it there)"
+            )],
+        ));
         robot.links.push(Link {
             name: payload.into(),
             inertial: Some((p.inertia.mass, Vector3::zeros(), p.inertia.tensor)),

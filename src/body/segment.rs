@@ -112,10 +112,21 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
         }
         (None, Some((t, h, _, f))) => {
             let l = f.length * h;
-            notes.push(format!("length {} m = {} x height {} m ({})", num(l), num(f.length), num(h), cite(t, f)));
+            notes.push(format!(
+                "length {} m = {} x height {} m ({})",
+                num(l),
+                num(f.length),
+                num(h),
+                cite(t, f)
+            ));
             l
         }
-        (None, None) => return Err(ctx.bad(place, "has no length (give `length`, or an `anthropometry` with height and mass)")),
+        (None, None) => {
+            return Err(ctx.bad(
+                place,
+                "has no length (give `length`, or an `anthropometry` with height and mass)",
+            ))
+        }
     };
     let mass = match (spec.mass, table) {
         (Some(q), _) => {
@@ -125,7 +136,13 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
         }
         (None, Some((t, _, bm, f))) => {
             let m = f.mass * bm;
-            notes.push(format!("mass {} kg = {} x body mass {} kg ({})", num(m), num(f.mass), num(bm), cite(t, f)));
+            notes.push(format!(
+                "mass {} kg = {} x body mass {} kg ({})",
+                num(m),
+                num(f.mass),
+                num(bm),
+                cite(t, f)
+            ));
             m
         }
         (None, None) => return Err(ctx.bad(place, "has no mass (give `mass`, or an `anthropometry`)")),
@@ -135,7 +152,9 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
     }
     let table_com = table.map(|(t, _, _, f)| (f.com, cite(t, f)));
     let table_gyr = table.map(|(t, _, _, f)| (f.gyration, cite(t, f)));
-    let props = mass_properties(ctx, part, spec, place, at, length, mass, table_com, table_gyr, &mut notes)?;
+    let props = mass_properties(
+        ctx, part, spec, place, at, length, mass, table_com, table_gyr, &mut notes,
+    )?;
     Ok(Resolved {
         length,
         inertia: props,
@@ -146,7 +165,10 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
 /// The suit's addition to a segment of `length` (`suit.segments.<name>`).
 pub fn suit(ctx: &Ctx, part: Part, spec: &SegmentFile, place: &str, at: Placement, length: f64) -> Result<Resolved> {
     if spec.length.is_some() {
-        return Err(ctx.bad(&format!("{place}.length"), "a suit segment has the body segment's length; remove it"));
+        return Err(ctx.bad(
+            &format!("{place}.length"),
+            "a suit segment has the body segment's length; remove it",
+        ));
     }
     let Some(q) = spec.mass else {
         return Err(ctx.bad(place, "has no mass"));
@@ -195,7 +217,11 @@ fn mass_properties(
     let com = match (spec.com, shape, table_com) {
         (Some(ComFile::Fraction(q)), _, _) => {
             let c = ctx.plain(q, &format!("{place}.com"))?;
-            notes.push(format!("centre of mass {} of the length from the {} (body file)", num(c), part.proximal_end()));
+            notes.push(format!(
+                "centre of mass {} of the length from the {} (body file)",
+                num(c),
+                part.proximal_end()
+            ));
             along(c)
         }
         (Some(ComFile::Point(p)), _, _) => {
@@ -203,28 +229,48 @@ fn mass_properties(
             for k in 0..3 {
                 v[k] = ctx.length(p[k], &format!("{place}.com"))?;
             }
-            let from = if part == Part::Foot { Vector3::zeros() } else { at.proximal };
+            let from = if part == Part::Foot {
+                Vector3::zeros()
+            } else {
+                at.proximal
+            };
             notes.push(format!(
                 "centre of mass at [{} {} {}] m from the {} (body file)",
                 num(v.x),
                 num(v.y),
                 num(v.z),
-                if part == Part::Foot { "ankle" } else { part.proximal_end() },
+                if part == Part::Foot {
+                    "ankle"
+                } else {
+                    part.proximal_end()
+                },
             ));
             from + mirror_point(v, at.mirror)
         }
         (None, Some(s @ Shape::Frustum { .. }), _) => {
             let (c, _) = shape_props.expect("shape given");
             let c = c.y / length;
-            notes.push(format!("centre of mass {} of the length from the {}: the centroid of the {}", num(c), part.proximal_end(), shapes::describe(s)));
+            notes.push(format!(
+                "centre of mass {} of the length from the {}: the centroid of the {}",
+                num(c),
+                part.proximal_end(),
+                shapes::describe(s)
+            ));
             along(c)
         }
         (None, Some(s), _) => {
-            notes.push(format!("centre of mass at mid-length: the centre of the {}", shapes::describe(s)));
+            notes.push(format!(
+                "centre of mass at mid-length: the centre of the {}",
+                shapes::describe(s)
+            ));
             along(0.5)
         }
         (None, None, Some((c, why))) => {
-            notes.push(format!("centre of mass {} of the length from the {} ({why})", num(c), part.proximal_end()));
+            notes.push(format!(
+                "centre of mass {} of the length from the {} ({why})",
+                num(c),
+                part.proximal_end()
+            ));
             along(c)
         }
         (None, None, None) => return Err(ctx.bad(place, "has no centre of mass (give `com`)")),
@@ -243,15 +289,29 @@ fn mass_properties(
         for k in 0..3 {
             r[k] = ctx.plain(g[k], &format!("{place}.gyration"))?;
         }
-        notes.push(format!("inertia m (r L)^2 with radii of gyration [{} {} {}] x length about x, y, z (body file)", num(r[0]), num(r[1]), num(r[2])));
+        notes.push(format!(
+            "inertia m (r L)^2 with radii of gyration [{} {} {}] x length about x, y, z (body file)",
+            num(r[0]),
+            num(r[1]),
+            num(r[2])
+        ));
         gyration_tensor(mass, length, r)
     } else if let Some(s) = shape {
         let (_, t) = shape_props.expect("shape given");
         let density = mass / shapes::volume(s, length);
-        notes.push(format!("inertia of a uniform {} (Hanavan 1964), density {} kg/m^3", shapes::describe(s), num(density)));
+        notes.push(format!(
+            "inertia of a uniform {} (Hanavan 1964), density {} kg/m^3",
+            shapes::describe(s),
+            num(density)
+        ));
         t
     } else if let Some((r, why)) = table_gyr {
-        notes.push(format!("inertia m (r L)^2 with radii of gyration [{} {} {}] x length about x, y, z ({why})", num(r[0]), num(r[1]), num(r[2])));
+        notes.push(format!(
+            "inertia m (r L)^2 with radii of gyration [{} {} {}] x length about x, y, z ({why})",
+            num(r[0]),
+            num(r[1]),
+            num(r[2])
+        ));
         gyration_tensor(mass, length, r)
     } else {
         return Err(ctx.bad(place, "has no inertia (give `inertia`, `gyration` or `shape`)"));
@@ -279,12 +339,21 @@ pub fn tensor(ctx: &Ctx, i: &InertiaFile, place: &str) -> Result<Matrix3<f64>> {
 
 /// The shape of a `shape:` entry, its dimensions checked positive.
 fn parse_shape(ctx: &Ctx, s: &ShapeFile, place: &str, part: Part) -> Result<Shape> {
-    let count = [s.frustum.is_some(), s.elliptical_cylinder.is_some(), s.cuboid.is_some(), s.ellipsoid.is_some(), s.sphere.is_some()]
-        .iter()
-        .filter(|&&g| g)
-        .count();
+    let count = [
+        s.frustum.is_some(),
+        s.elliptical_cylinder.is_some(),
+        s.cuboid.is_some(),
+        s.ellipsoid.is_some(),
+        s.sphere.is_some(),
+    ]
+    .iter()
+    .filter(|&&g| g)
+    .count();
     if count != 1 {
-        return Err(ctx.bad(place, "give exactly one of frustum, elliptical_cylinder, box, ellipsoid, sphere"));
+        return Err(ctx.bad(
+            place,
+            "give exactly one of frustum, elliptical_cylinder, box, ellipsoid, sphere",
+        ));
     }
     let pos = |q: Quantity, key: &str| ctx.positive_length(q, &format!("{place}.{key}"));
     let shape = if let Some([a, b]) = s.frustum {
@@ -303,7 +372,11 @@ fn parse_shape(ctx: &Ctx, s: &ShapeFile, place: &str, part: Part) -> Result<Shap
         }
     } else if let Some(d) = s.ellipsoid {
         Shape::Ellipsoid {
-            semi: [pos(d[0], "ellipsoid")?, pos(d[1], "ellipsoid")?, pos(d[2], "ellipsoid")?],
+            semi: [
+                pos(d[0], "ellipsoid")?,
+                pos(d[1], "ellipsoid")?,
+                pos(d[2], "ellipsoid")?,
+            ],
         }
     } else {
         let r = pos(s.sphere.expect("one shape"), "sphere")?;

@@ -28,7 +28,11 @@ pub fn inertia(shape: Shape, mass: f64, length: f64) -> (Vector3<f64>, Matrix3<f
         Shape::Frustum { r0, r1 } => frustum(r0, r1, length, mass),
         Shape::EllipticalCylinder { a, b } => {
             let h2 = length * length / 12.0;
-            let d = Vector3::new(mass * (b * b / 4.0 + h2), mass * (a * a + b * b) / 4.0, mass * (a * a / 4.0 + h2));
+            let d = Vector3::new(
+                mass * (b * b / 4.0 + h2),
+                mass * (a * a + b * b) / 4.0,
+                mass * (a * a / 4.0 + h2),
+            );
             (Vector3::new(0.0, length / 2.0, 0.0), Matrix3::from_diagonal(&d))
         }
         Shape::Box { sides: [x, y, z] } => {

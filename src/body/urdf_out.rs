@@ -207,7 +207,7 @@ mod tests {
         assert_eq!(num(334.8), "334.8");
         assert_eq!(num(-0.0), "0");
         assert_eq!(num(2.0), "2");
-        for x in [1.234_567_890_123e-5, 0.012_345_678_9, 1234.567_890_123_4] {
+        for x in [1.234_567_890_123e-5, 0.012_345_678_9, 1_234.567_890_123_4] {
             let back: f64 = num(x).parse().unwrap();
             assert!((back - x).abs() <= 1e-10 * x.abs().max(1e-2), "{x}");
         }

@@ -29,7 +29,11 @@ use crate::error::Result;
 
 /// The joint groups, proximal to distal: (name, axis on the left side for the distal segment
 /// turning relative to the proximal one).
-const HIP: [(&str, [f64; 3]); 3] = [("hip_flexion", [0.0, 0.0, 1.0]), ("hip_abduction", [-1.0, 0.0, 0.0]), ("hip_rotation", [0.0, 1.0, 0.0])];
+const HIP: [(&str, [f64; 3]); 3] = [
+    ("hip_flexion", [0.0, 0.0, 1.0]),
+    ("hip_abduction", [-1.0, 0.0, 0.0]),
+    ("hip_rotation", [0.0, 1.0, 0.0]),
+];
 const KNEE: [(&str, [f64; 3]); 1] = [("knee", [0.0, 0.0, -1.0])];
 const ANKLE: [(&str, [f64; 3]); 2] = [("ankle_flexion", [0.0, 0.0, 1.0]), ("ankle_inversion", [1.0, 0.0, 0.0])];
 const SHOULDER: [(&str, [f64; 3]); 3] = [
@@ -39,20 +43,33 @@ const SHOULDER: [(&str, [f64; 3]); 3] = [
 ];
 const ELBOW: [(&str, [f64; 3]); 1] = [("elbow", [0.0, 0.0, 1.0])];
 const FOREARM: [(&str, [f64; 3]); 1] = [("forearm_rotation", [0.0, 1.0, 0.0])];
-const WRIST: [(&str, [f64; 3]); 2] = [("wrist_flexion", [0.0, 0.0, 1.0]), ("wrist_deviation", [-1.0, 0.0, 0.0])];
+const WRIST: [(&str, [f64; 3]); 2] = [
+    ("wrist_flexion", [0.0, 0.0, 1.0]),
+    ("wrist_deviation", [-1.0, 0.0, 0.0]),
+];
 
 /// Default limits: the paper's Table 2 where it has the joint (sign-adjusted to this layout's
 /// anatomical signs), else +-180 deg.
 pub fn default_limit(joint: &str) -> DefaultLimit {
     let t2 = "the paper's Table 2 (EMU)";
     let (lo, hi, effort, why) = match joint {
-        "hip_flexion" => (0.0, 70.0, 0.0, format!("{t2}, hip -70 .. 0 there with flexion negative")),
+        "hip_flexion" => (
+            0.0,
+            70.0,
+            0.0,
+            format!("{t2}, hip -70 .. 0 there with flexion negative"),
+        ),
         "knee" => (0.0, 120.0, 65.1, format!("{t2}; effort: Table 3 +65.1 / -41.5 N m")),
         "ankle_flexion" => (-40.0, 40.0, 0.0, t2.to_string()),
         "shoulder_flexion" => (0.0, 180.0, 71.2, format!("{t2}; effort: Table 3 +71.2 / -66.4 N m")),
         "elbow" => (0.0, 130.0, 48.1, format!("{t2}; effort: Table 3 +45.6 / -48.1 N m")),
         "wrist_flexion" => (-28.3, 22.8, 17.2, format!("{t2}; effort: Table 3 +13.1 / -17.2 N m")),
-        _ => (-180.0, 180.0, 0.0, "no published range in the paper: give it under joint_limits".into()),
+        _ => (
+            -180.0,
+            180.0,
+            0.0,
+            "no published range in the paper: give it under joint_limits".into(),
+        ),
     };
     DefaultLimit {
         limit: Limit {
@@ -71,7 +88,14 @@ pub fn default_limit(joint: &str) -> DefaultLimit {
 }
 
 const SIDES: [&str; 2] = ["left", "right"];
-const LIMBS: [Part; 6] = [Part::UpperLeg, Part::LowerLeg, Part::Foot, Part::UpperArm, Part::Forearm, Part::Hand];
+const LIMBS: [Part; 6] = [
+    Part::UpperLeg,
+    Part::LowerLeg,
+    Part::Foot,
+    Part::UpperArm,
+    Part::Forearm,
+    Part::Hand,
+];
 
 fn all_groups() -> Vec<&'static [(&'static str, [f64; 3])]> {
     vec![&HIP, &KNEE, &ANKLE, &SHOULDER, &ELBOW, &FOREARM, &WRIST]
@@ -91,7 +115,15 @@ struct Builder<'a> {
 impl Builder<'_> {
     /// Joints of `group` on `side` from `parent` to `child`, the first at `origin`; `reversed`
     /// when the chain runs distal to proximal (the right leg).
-    fn group(&mut self, side: &str, group: &[(&str, [f64; 3])], parent: &str, child: &str, origin: Vector3<f64>, reversed: bool) -> Result<()> {
+    fn group(
+        &mut self,
+        side: &str,
+        group: &[(&str, [f64; 3])],
+        parent: &str,
+        child: &str,
+        origin: Vector3<f64>,
+        reversed: bool,
+    ) -> Result<()> {
         let mut order: Vec<(&str, [f64; 3])> = group.to_vec();
         if reversed {
             order.reverse();
@@ -99,8 +131,16 @@ impl Builder<'_> {
         let mut from = parent.to_string();
         for (k, (name, axis)) in order.iter().enumerate() {
             let full = format!("{side}_{name}");
-            let to = if k + 1 == order.len() { child.to_string() } else { format!("{full}_link") };
-            let mut a = if side == "right" { mirrored(*axis) } else { Vector3::from(*axis) };
+            let to = if k + 1 == order.len() {
+                child.to_string()
+            } else {
+                format!("{full}_link")
+            };
+            let mut a = if side == "right" {
+                mirrored(*axis)
+            } else {
+                Vector3::from(*axis)
+            };
             if reversed {
                 a = -a;
             }
@@ -127,7 +167,10 @@ impl Builder<'_> {
                 self.robot.links.push(Link {
                     name: to.clone(),
                     inertial: None,
-                    notes: vec![format!("{to}: massless link between the joints of the {side} {}", name.split('_').next().unwrap_or(name))],
+                    notes: vec![format!(
+                        "{to}: massless link between the joints of the {side} {}",
+                        name.split('_').next().unwrap_or(name)
+                    )],
                 });
             }
             from = to;
@@ -178,14 +221,26 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
     let width = |q: Option<crate::task::Quantity>, key: &str, fraction: f64| -> Result<(f64, String)> {
         match (q, ctx.height) {
             (Some(q), _) => Ok((ctx.positive_length(q, key)?, "body file".into())),
-            (None, Some(h)) => Ok((fraction * h, format!("{} x height, Drillis and Contini, taken as the distance between the joint centres [assumption]", num(fraction)))),
+            (None, Some(h)) => Ok((
+                fraction * h,
+                format!(
+                    "{} x height, Drillis and Contini, taken as the distance between the joint centres [assumption]",
+                    num(fraction)
+                ),
+            )),
             (None, None) => Err(ctx.bad(key, "is needed (or a height to scale it from)")),
         }
     };
     let (hip_w, hip_why) = width(raw.hip_width, "hip_width", HIP_WIDTH)?;
     let (sh_w, sh_why) = width(raw.shoulder_width, "shoulder_width", SHOULDER_WIDTH)?;
     let ankle_height = ctx.height.map_or(0.0, |h| ANKLE_HEIGHT * h);
-    let foot_probe = suited(ctx, raw, Part::Foot, &placement(Part::Foot, "left", ankle_height, 1.0), 1.0)?;
+    let foot_probe = suited(
+        ctx,
+        raw,
+        Part::Foot,
+        &placement(Part::Foot, "left", ankle_height, 1.0),
+        1.0,
+    )?;
     let foot_length = foot_probe.length;
     let mut seg = std::collections::HashMap::new();
     for side in SIDES {
@@ -195,7 +250,10 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         }
     }
     for part in [Part::Trunk, Part::Head] {
-        seg.insert(part.name().to_string(), suited(ctx, raw, part, &placement(part, "left", ankle_height, foot_length), 1.0)?);
+        seg.insert(
+            part.name().to_string(),
+            suited(ctx, raw, part, &placement(part, "left", ankle_height, foot_length), 1.0)?,
+        );
     }
     let len = |k: &str| seg[k].length;
     let mut b = Builder {
@@ -212,8 +270,15 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         "restraint would close a loop, which a tree cannot hold). Signs are anatomical and equal on".into(),
         "both sides: + is flexion (dorsiflexion at the ankle), abduction, internal rotation,".into(),
         "pronation, radial deviation, inversion. Zero posture: upright, arms hanging, palms forward.".into(),
-        format!("Hip joint centres {} m apart ({hip_why}); shoulder joint centres {} m apart", num(hip_w), num(sh_w)),
-        format!("({sh_why}), at the top of the trunk. Ankle height {} m (0.039 x height, Drillis and Contini).", num(ankle_height)),
+        format!(
+            "Hip joint centres {} m apart ({hip_why}); shoulder joint centres {} m apart",
+            num(hip_w),
+            num(sh_w)
+        ),
+        format!(
+            "({sh_why}), at the top of the trunk. Ankle height {} m (0.039 x height, Drillis and Contini).",
+            num(ankle_height)
+        ),
         "Numbers are rounded to 1e-10 (to 12 significant digits below 0.01).".into(),
     ];
     b.robot.links.push(Link {
@@ -222,25 +287,76 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         notes: vec!["restraint: the foot restraint (root, fixed to the worksite), between the ankles".into()],
     });
     b.robot.joints.push(fixed("right_foot_restraint", "restraint", "right_foot", Vector3::new(0.0, 0.0, -hip_w / 2.0), Vector3::zeros(), vec!["right_foot_restraint: the right foot held by the restraint, its frame at the right ankle, under the right hip".into()]));
-    b.segment_link("right_foot", "right foot: frame at the right ankle; heel to toe along +x", &seg["right_foot"]);
+    b.segment_link(
+        "right_foot",
+        "right foot: frame at the right ankle; heel to toe along +x",
+        &seg["right_foot"],
+    );
     b.group("right", &ANKLE, "right_foot", "right_lower_leg", Vector3::zeros(), true)?;
-    b.segment_link("right_lower_leg", "right lower leg: frame at the right ankle, along +y to the knee", &seg["right_lower_leg"]);
-    b.group("right", &KNEE, "right_lower_leg", "right_upper_leg", Vector3::new(0.0, len("right_lower_leg"), 0.0), true)?;
-    b.segment_link("right_upper_leg", "right upper leg: frame at the right knee, along +y to the hip", &seg["right_upper_leg"]);
-    b.group("right", &HIP, "right_upper_leg", "right_hip", Vector3::new(0.0, len("right_upper_leg"), 0.0), true)?;
+    b.segment_link(
+        "right_lower_leg",
+        "right lower leg: frame at the right ankle, along +y to the knee",
+        &seg["right_lower_leg"],
+    );
+    b.group(
+        "right",
+        &KNEE,
+        "right_lower_leg",
+        "right_upper_leg",
+        Vector3::new(0.0, len("right_lower_leg"), 0.0),
+        true,
+    )?;
+    b.segment_link(
+        "right_upper_leg",
+        "right upper leg: frame at the right knee, along +y to the hip",
+        &seg["right_upper_leg"],
+    );
+    b.group(
+        "right",
+        &HIP,
+        "right_upper_leg",
+        "right_hip",
+        Vector3::new(0.0, len("right_upper_leg"), 0.0),
+        true,
+    )?;
     b.robot.links.push(Link {
         name: "right_hip".into(),
         inertial: None,
         notes: vec!["right_hip: massless frame at the right hip joint centre, fixed to the trunk".into()],
     });
-    b.robot.joints.push(fixed("pelvis", "right_hip", "trunk", Vector3::new(0.0, 0.0, hip_w / 2.0), Vector3::zeros(), vec!["pelvis: from the right hip joint centre to the mid-hip point, the trunk's frame".into()]));
-    b.segment_link("trunk", "trunk: frame at the mid-hip point, along +y to the neck (C7)", &seg["trunk"]);
+    b.robot.joints.push(fixed(
+        "pelvis",
+        "right_hip",
+        "trunk",
+        Vector3::new(0.0, 0.0, hip_w / 2.0),
+        Vector3::zeros(),
+        vec!["pelvis: from the right hip joint centre to the mid-hip point, the trunk's frame".into()],
+    ));
+    b.segment_link(
+        "trunk",
+        "trunk: frame at the mid-hip point, along +y to the neck (C7)",
+        &seg["trunk"],
+    );
     let lt = len("trunk");
-    b.robot.joints.push(fixed("neck", "trunk", "head", Vector3::new(0.0, lt, 0.0), Vector3::zeros(), vec!["neck: the head fixed on the trunk at C7 (no neck joint in this layout)".into()]));
+    b.robot.joints.push(fixed(
+        "neck",
+        "trunk",
+        "head",
+        Vector3::new(0.0, lt, 0.0),
+        Vector3::zeros(),
+        vec!["neck: the head fixed on the trunk at C7 (no neck joint in this layout)".into()],
+    ));
     b.segment_link("head", "head: frame at C7, along +y to the vertex", &seg["head"]);
     if let Some(p) = raw.suit.as_ref().and_then(|s| s.plss.as_ref()) {
         let (inertia, offset, notes) = super::plss(ctx, p)?;
-        b.robot.joints.push(fixed("plss_mount", "trunk", "plss", offset, Vector3::zeros(), vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()]));
+        b.robot.joints.push(fixed(
+            "plss_mount",
+            "trunk",
+            "plss",
+            offset,
+            Vector3::zeros(),
+            vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()],
+        ));
         b.robot.links.push(Link {
             name: "plss".into(),
             inertial: Some((inertia.mass, Vector3::zeros(), inertia.tensor)),
@@ -248,12 +364,45 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         });
     }
     // Left leg, down from the trunk.
-    b.group("left", &HIP, "trunk", "left_upper_leg", Vector3::new(0.0, 0.0, hip_w / 2.0), false)?;
-    b.segment_link("left_upper_leg", "left upper leg: frame at the left hip, along -y to the knee", &seg["left_upper_leg"]);
-    b.group("left", &KNEE, "left_upper_leg", "left_lower_leg", Vector3::new(0.0, -len("left_upper_leg"), 0.0), false)?;
-    b.segment_link("left_lower_leg", "left lower leg: frame at the left knee, along -y to the ankle", &seg["left_lower_leg"]);
-    b.group("left", &ANKLE, "left_lower_leg", "left_foot", Vector3::new(0.0, -len("left_lower_leg"), 0.0), false)?;
-    b.segment_link("left_foot", "left foot (free): frame at the left ankle; heel to toe along +x", &seg["left_foot"]);
+    b.group(
+        "left",
+        &HIP,
+        "trunk",
+        "left_upper_leg",
+        Vector3::new(0.0, 0.0, hip_w / 2.0),
+        false,
+    )?;
+    b.segment_link(
+        "left_upper_leg",
+        "left upper leg: frame at the left hip, along -y to the knee",
+        &seg["left_upper_leg"],
+    );
+    b.group(
+        "left",
+        &KNEE,
+        "left_upper_leg",
+        "left_lower_leg",
+        Vector3::new(0.0, -len("left_upper_leg"), 0.0),
+        false,
+    )?;
+    b.segment_link(
+        "left_lower_leg",
+        "left lower leg: frame at the left knee, along -y to the ankle",
+        &seg["left_lower_leg"],
+    );
+    b.group(
+        "left",
+        &ANKLE,
+        "left_lower_leg",
+        "left_foot",
+        Vector3::new(0.0, -len("left_lower_leg"), 0.0),
+        false,
+    )?;
+    b.segment_link(
+        "left_foot",
+        "left foot (free): frame at the left ankle; heel to toe along +x",
+        &seg["left_foot"],
+    );
     // Arms.
     let holder = match raw.payload.as_ref().and_then(|p| p.hand.as_deref()) {
         None | Some("right") => "right",
@@ -266,7 +415,11 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         let fa = format!("{side}_forearm");
         let hand = format!("{side}_hand");
         b.group(side, &SHOULDER, "trunk", &ua, Vector3::new(0.0, lt, z), false)?;
-        b.segment_link(&ua, &format!("{side} upper arm: frame at the shoulder, along -y"), &seg[&ua]);
+        b.segment_link(
+            &ua,
+            &format!("{side} upper arm: frame at the shoulder, along -y"),
+            &seg[&ua],
+        );
         b.group(side, &ELBOW, &ua, &fa, Vector3::new(0.0, -len(&ua), 0.0), false)?;
         b.segment_link(&fa, &format!("{side} forearm: frame at the elbow, along -y"), &seg[&fa]);
         let wrist = format!("{side}_wrist");
@@ -277,14 +430,28 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
             notes: vec![format!("{wrist}: massless link at the wrist, after the forearm rotation (the forearm's mass, symmetric about its axis, stays on the forearm)")],
         });
         b.group(side, &WRIST, &wrist, &hand, Vector3::zeros(), false)?;
-        b.segment_link(&hand, &format!("{side} hand: frame at the wrist, along -y"), &seg[&hand]);
+        b.segment_link(
+            &hand,
+            &format!("{side} hand: frame at the wrist, along -y"),
+            &seg[&hand],
+        );
         let com = seg[&hand].inertia.com;
         let empty = BodyFile {
             payload: None,
             ..serde_yaml::from_str("layout: whole-body").expect("minimal body file")
         };
         let src = if side == holder { raw } else { &empty };
-        hand_extras(ctx, src, &mut b.robot, &hand, &format!("{side}_hand_com"), &format!("{side}_hand_com_frame"), "payload_grasp", "payload", com)?;
+        hand_extras(
+            ctx,
+            src,
+            &mut b.robot,
+            &hand,
+            &format!("{side}_hand_com"),
+            &format!("{side}_hand_com_frame"),
+            "payload_grasp",
+            "payload",
+            com,
+        )?;
     }
     Ok(b.robot)
 }
