@@ -176,6 +176,62 @@ impl Search<'_> {
         let d = e.norm();
         (q, d)
     }
+
+    /// Moves a posture that reaches the target towards `near` while keeping it: a step along
+    /// the projection of `near - q` onto the null space of the free joints' Jacobian, then
+    /// Gauss-Newton steps back onto the target; kept while the posture gets nearer to `near`
+    /// and the target stays within a thousandth of the tolerance, halved when refused.
+    fn settle(&mut self, mut q: Vec<f64>, near: &[f64]) -> Vec<f64> {
+        let n = q.len();
+        let m = self.goal.rows.len();
+        let far = |q: &[f64]| q.iter().zip(near).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+        let mut alpha = 1.0;
+        for _ in 0..300 {
+            self.error(&q);
+            kinematics::frame_jacobian(self.model, &self.data, self.goal.frame, &mut self.jac);
+            let mut jf = DMatrix::from_fn(m, n, |r, c| self.jac[(self.goal.rows[r], c)]);
+            let mut z = DVector::from_fn(n, |c, _| near[c] - q[c]);
+            for c in 0..n {
+                if (q[c] <= self.lo[c] && z[c] < 0.0) || (q[c] >= self.hi[c] && z[c] > 0.0) {
+                    z[c] = 0.0;
+                    jf.column_mut(c).fill(0.0);
+                }
+            }
+            let mut a = &jf * jf.transpose();
+            for k in 0..m {
+                a[(k, k)] += 1e-12;
+            }
+            let Some(chol) = a.cholesky() else { break };
+            let nz = &z - jf.transpose() * chol.solve(&(&jf * &z));
+            if nz.norm() < 1e-10 {
+                break;
+            }
+            let mut trial: Vec<f64> = q.iter().zip(nz.iter()).map(|(a, b)| a + alpha * b).collect();
+            self.clip(&mut trial);
+            let mut e = self.error(&trial);
+            for _ in 0..30 {
+                if e.norm() < TOLERANCE * 1e-3 {
+                    break;
+                }
+                let dq = self.step(&trial, &e, 1e-9);
+                for c in 0..n {
+                    trial[c] += dq[c];
+                }
+                self.clip(&mut trial);
+                e = self.error(&trial);
+            }
+            if e.norm() < TOLERANCE * 1e-3 && far(&trial) < far(&q) * (1.0 - 1e-12) {
+                q = trial;
+                alpha = (alpha * 2.0).min(1.0);
+            } else {
+                alpha /= 2.0;
+                if alpha < 1e-4 {
+                    break;
+                }
+            }
+        }
+        q
+    }
 }
 
 /// The posture of `model` nearest (by the search above) to reaching `goal`.
@@ -209,6 +265,13 @@ pub fn reach(model: &Model, goal: &Goal) -> (Vec<f64>, f64) {
         if found.1 < best.1 {
             best = found;
         }
+    }
+    if best.1 < TOLERANCE * 1e-3 {
+        let mut near = goal.near.clone();
+        search.clip(&mut near);
+        let q = search.settle(best.0, &near);
+        let d = search.error(&q).norm();
+        best = (q, d);
     }
     best
 }
