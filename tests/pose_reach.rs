@@ -380,3 +380,34 @@ fn readme_walkthrough_from_scratch_runs() {
     assert!(solved.contains("largest path error"), "{solved}");
     assert!(!solved.contains("LIMIT"), "a joint limit is broken: {solved}");
 }
+
+#[test]
+fn reach_returns_the_near_posture_when_it_already_reaches() {
+    // The paper's initial posture puts hand_com at a point; asked for that point from there,
+    // reach must answer that posture (the nearest one) and not wander along the null space.
+    let q = [21.0f64, 47.0, -52.0, 44.0, 130.0, -28.0].map(f64::to_radians);
+    let (x, y) = emu_hand_com(q);
+    let to = format!("{x},{y},0");
+    let near = "ankle=21deg,knee=47deg,hip=-52deg,shoulder=44deg,elbow=130deg,wrist=-28deg";
+    let (code, v, err) = reach_json(&["robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", &to, "--rows", "x,y", "--near", near]);
+    assert_eq!(code, 0, "{err}");
+    for (k, name) in ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"].iter().enumerate() {
+        let got = v["joints"][name].as_f64().unwrap();
+        assert!((got - q[k]).abs() < 1e-9, "{name}: {got} vs {}", q[k]);
+    }
+    // A target 5 cm away from a posture well inside the limits is reached by a posture a few
+    // degrees away, not by a distant one.
+    let near2 = "ankle=10deg,knee=40deg,hip=-40deg,shoulder=60deg,elbow=90deg,wrist=0deg";
+    let q2 = [10.0f64, 40.0, -40.0, 60.0, 90.0, 0.0].map(f64::to_radians);
+    let (x2, y2) = emu_hand_com(q2);
+    let to2 = format!("{},{},0", x2 + 0.03, y2 - 0.04);
+    let (code, v, _) = reach_json(&["robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", &to2, "--rows", "x,y", "--near", near2]);
+    assert_eq!(code, 0);
+    let moved: f64 = ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"]
+        .iter()
+        .enumerate()
+        .map(|(k, n)| (v["joints"][n].as_f64().unwrap() - q2[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(moved.to_degrees() < 10.0, "moved {} deg", moved.to_degrees());
+}
