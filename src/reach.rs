@@ -18,9 +18,9 @@ use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
+use crate::model::{JointKind, Model};
 use crate::pose::parse_joint_values;
 use crate::task::{parse_quantity, Dim};
-use crate::tree::{JointKind, Model};
 
 /// What reach is asked for.
 #[derive(Debug, Clone)]
@@ -246,7 +246,7 @@ pub fn reach(model: &Model, goal: &Goal) -> (Vec<f64>, f64) {
         hi,
     };
     let mut best = search.descend(&goal.near);
-    let mut rng = crate::bench::Rng::new(0x5eed_f1ea);
+    let mut rng = crate::sampling::Rng::new(0x5eed_f1ea);
     for _ in 0..60 {
         if best.1 < TOLERANCE * 1e-2 {
             break;
@@ -318,7 +318,7 @@ pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Resul
     let model = crate::urdf::load(robot)?;
     let file = robot.display().to_string();
     let f = model.frame(frame).ok_or_else(|| {
-        let hint = crate::tree::did_you_mean(model.closest_frame(frame));
+        let hint = crate::model::did_you_mean(model.closest_frame(frame));
         Error::input(&file, "--frame", format!("no link '{frame}'{hint}"))
     })?;
     let target = parse_target(to)?;

@@ -12,8 +12,8 @@ use std::path::Path;
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use crate::error::{Error, Result};
+use crate::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, Model};
 use crate::spatial::Pose;
-use crate::tree::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, Model};
 
 /// Reads and checks the URDF file at `path`.
 pub fn load(path: &Path) -> Result<Model> {
@@ -235,7 +235,7 @@ fn check_element(doc: &roxmltree::Document, node: roxmltree::Node, place: &str, 
         match node.attribute("type") {
             None => return Err(Error::input(file, place, "<joint> has no type attribute")),
             Some(t) if !JOINT_TYPES.contains(&t) => {
-                let hint = crate::tree::closest(t, JOINT_TYPES.iter().copied())
+                let hint = crate::model::closest(t, JOINT_TYPES.iter().copied())
                     .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                 return Err(Error::input(
                     file,
@@ -761,7 +761,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
                 ));
             }
             let target = *joint_index.get(m.joint.as_str()).ok_or_else(|| {
-                let hint = crate::tree::closest(&m.joint, robot.joints.iter().map(|j| j.name.as_str()))
+                let hint = crate::model::closest(&m.joint, robot.joints.iter().map(|j| j.name.as_str()))
                     .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                 Error::input(
                     file,
@@ -804,6 +804,9 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
     let mut link_offset: Vec<Pose> = vec![Pose::IDENTITY; robot.links.len()];
     let mut bodies: Vec<Body> = Vec::new();
     let mut base_inertia = link_inertia(&robot.links[root], src, file)?;
+    // Each link's own inertia, in its own frame, kept on its frame.
+    let mut own_inertia: Vec<Inertia> = vec![Inertia::ZERO; robot.links.len()];
+    own_inertia[root] = base_inertia;
     let mut joints_info = Vec::with_capacity(order.len());
     for &ji in &order {
         let j = &robot.joints[ji];
@@ -813,6 +816,7 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
         let axis = Vector3::from(j.axis.xyz.0);
         let axis = if axis.norm() > 0.0 { axis.normalize() } else { axis };
         let inertia = link_inertia(&robot.links[child], src, file)?;
+        own_inertia[child] = inertia;
         let role;
         match kinds[ji] {
             None => {
@@ -885,15 +889,16 @@ fn build(robot: &urdf_rs::Robot, src: &Source, file: &str) -> Result<Model> {
             name: link.name.clone(),
             body: link_body[l],
             offset: link_offset[l],
+            inertia: own_inertia[l],
         })
         .collect();
-    Ok(Model {
-        name: robot.name.clone(),
-        root: robot.links[root].name.clone(),
+    Ok(Model::new(
+        robot.name.clone(),
+        robot.links[root].name.clone(),
         bodies,
         dofs,
         frames,
-        joints: joints_info,
+        joints_info,
         base_inertia,
-    })
+    ))
 }

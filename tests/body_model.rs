@@ -222,7 +222,7 @@ fn whole_body_is_a_mirror_image_and_its_mass_adds_up() {
     assert_eq!(model.nv(), 26);
     // Same values on both sides: the arms mirror each other in the world (the trunk stays
     // upright with the legs at 0), the legs relative to the trunk.
-    let mut rng = evasolve::bench::Rng::new(7);
+    let mut rng = evasolve::sampling::Rng::new(7);
     let mut data = Data::new(&model);
     for _ in 0..20 {
         let mut q = vec![0.0; model.nv()];

@@ -389,9 +389,22 @@ fn reach_returns_the_near_posture_when_it_already_reaches() {
     let (x, y) = emu_hand_com(q);
     let to = format!("{x},{y},0");
     let near = "ankle=21deg,knee=47deg,hip=-52deg,shoulder=44deg,elbow=130deg,wrist=-28deg";
-    let (code, v, err) = reach_json(&["robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", &to, "--rows", "x,y", "--near", near]);
+    let (code, v, err) = reach_json(&[
+        "robots/astronaut_emu.urdf",
+        "--frame",
+        "hand_com",
+        "--to",
+        &to,
+        "--rows",
+        "x,y",
+        "--near",
+        near,
+    ]);
     assert_eq!(code, 0, "{err}");
-    for (k, name) in ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"].iter().enumerate() {
+    for (k, name) in ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"]
+        .iter()
+        .enumerate()
+    {
         let got = v["joints"][name].as_f64().unwrap();
         assert!((got - q[k]).abs() < 1e-9, "{name}: {got} vs {}", q[k]);
     }
@@ -401,7 +414,17 @@ fn reach_returns_the_near_posture_when_it_already_reaches() {
     let q2 = [10.0f64, 40.0, -40.0, 60.0, 90.0, 0.0].map(f64::to_radians);
     let (x2, y2) = emu_hand_com(q2);
     let to2 = format!("{},{},0", x2 + 0.03, y2 - 0.04);
-    let (code, v, _) = reach_json(&["robots/astronaut_emu.urdf", "--frame", "hand_com", "--to", &to2, "--rows", "x,y", "--near", near2]);
+    let (code, v, _) = reach_json(&[
+        "robots/astronaut_emu.urdf",
+        "--frame",
+        "hand_com",
+        "--to",
+        &to2,
+        "--rows",
+        "x,y",
+        "--near",
+        near2,
+    ]);
     assert_eq!(code, 0);
     let moved: f64 = ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"]
         .iter()

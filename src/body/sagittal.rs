@@ -192,7 +192,7 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
     };
     let empty = Resolved {
         length: 0.0,
-        inertia: crate::tree::Inertia::ZERO,
+        inertia: crate::model::Inertia::ZERO,
         notes: vec![],
     };
     robot
