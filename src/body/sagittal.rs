@@ -18,7 +18,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::anthropometry::{Part, ANKLE_HEIGHT};
 use super::segment::{self, Ctx, Placement, Resolved};
-use super::spec::BodyFile;
+use super::spec::{BodyFile, PayloadFile};
 use super::urdf_out::{num, Joint, Limit, Link, Robot};
 use super::DefaultLimit;
 use crate::error::Result;
@@ -233,15 +233,18 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
             trunk_extras(ctx, raw, &mut robot, &resolved)?;
         }
     }
+    let names = HandFrames {
+        hand: "hand",
+        com_frame: "hand_com",
+        com_joint: "hand_com_frame",
+        grasp: "payload_grasp",
+        payload: "payload",
+    };
     hand_extras(
         ctx,
-        raw,
+        raw.payload.as_ref(),
         &mut robot,
-        "hand",
-        "hand_com",
-        "hand_com_frame",
-        "payload_grasp",
-        "payload",
+        &names,
         resolved["hand"].inertia.com,
     )?;
     Ok(robot)
@@ -301,18 +304,30 @@ pub fn fixed(name: &str, parent: &str, child: &str, xyz: Vector3<f64>, rpy: Vect
     }
 }
 
+/// The names of the hand's centre-of-mass frame, its joint, the grasp joint and the payload.
+pub struct HandFrames<'a> {
+    pub hand: &'a str,
+    pub com_frame: &'a str,
+    pub com_joint: &'a str,
+    pub grasp: &'a str,
+    pub payload: &'a str,
+}
+
 /// The hand's centre-of-mass frame and the payload held there.
 pub fn hand_extras(
     ctx: &Ctx,
-    raw: &BodyFile,
+    payload: Option<&PayloadFile>,
     robot: &mut Robot,
-    hand: &str,
-    com_frame: &str,
-    com_joint: &str,
-    grasp: &str,
-    payload: &str,
+    names: &HandFrames,
     com: Vector3<f64>,
 ) -> Result<()> {
+    let HandFrames {
+        hand,
+        com_frame,
+        com_joint,
+        grasp,
+        payload: payload_link,
+    } = *names;
     robot.joints.push(fixed(
         com_joint,
         hand,
@@ -328,12 +343,12 @@ pub fn hand_extras(
         inertial: None,
         notes: vec![],
     });
-    if let Some(p) = &raw.payload {
+    if let Some(p) = payload {
         let p = super::payload(ctx, p)?;
         robot.joints.push(fixed(
             grasp,
             hand,
-            payload,
+            payload_link,
             com + p.offset,
             p.rpy,
             vec![format!(
@@ -341,7 +356,7 @@ pub fn hand_extras(
             )],
         ));
         robot.links.push(Link {
-            name: payload.into(),
+            name: payload_link.into(),
             inertial: Some((p.inertia.mass, Vector3::zeros(), p.inertia.tensor)),
             notes: p.notes,
         });

@@ -207,7 +207,6 @@ fn mass_properties(
     table_gyr: Option<([f64; 3], String)>,
     notes: &mut Vec<String>,
 ) -> Result<Inertia> {
-    let axis = (at.distal - at.proximal).normalize();
     let shape = match &spec.shape {
         Some(s) => Some(parse_shape(ctx, s, &format!("{place}.shape"), part)?),
         None => None,
@@ -279,7 +278,6 @@ fn mass_properties(
     if given.iter().filter(|&&g| g).count() > 1 {
         return Err(ctx.bad(place, "give only one of `inertia`, `gyration` and `shape`"));
     }
-    let _ = axis;
     let tensor = if let Some(i) = &spec.inertia {
         let t = tensor(ctx, i, &format!("{place}.inertia"))?;
         notes.push("inertia about the centre of mass, link axes (body file)".to_string());

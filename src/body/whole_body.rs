@@ -17,10 +17,12 @@
 //! links at one centre, in the order proximal to distal: hip and shoulder flexion, abduction,
 //! rotation; wrist flexion, deviation; ankle flexion, inversion (reversed along the right leg).
 
+use std::collections::HashMap;
+
 use nalgebra::Vector3;
 
 use super::anthropometry::{Part, ANKLE_HEIGHT, HIP_WIDTH, SHOULDER_WIDTH};
-use super::sagittal::{fixed, hand_extras, link, suited};
+use super::sagittal::{fixed, hand_extras, link, suited, HandFrames};
 use super::segment::{Ctx, Placement, Resolved};
 use super::spec::BodyFile;
 use super::urdf_out::{num, Joint, Limit, Link, Robot};
@@ -110,6 +112,9 @@ struct Builder<'a> {
     ctx: &'a Ctx<'a>,
     raw: &'a BodyFile,
     robot: Robot,
+    seg: HashMap<String, Resolved>,
+    hip_w: f64,
+    sh_w: f64,
 }
 
 impl Builder<'_> {
@@ -178,8 +183,9 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn segment_link(&mut self, name: &str, title: &str, r: &Resolved) {
-        self.robot.links.push(link(name, title, r));
+    fn segment_link(&mut self, name: &str, title: &str) {
+        let l = link(name, title, &self.seg[name]);
+        self.robot.links.push(l);
     }
 }
 
@@ -206,6 +212,35 @@ fn placement(part: Part, side: &str, ankle_height: f64, foot_length: f64) -> imp
 
 /// Builds the whole-body robot.
 pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
+    check_keys(ctx, raw)?;
+    let (hip_w, hip_why) = width(ctx, raw.hip_width, "hip_width", HIP_WIDTH)?;
+    let (sh_w, sh_why) = width(ctx, raw.shoulder_width, "shoulder_width", SHOULDER_WIDTH)?;
+    let ankle_height = ctx.height.map_or(0.0, |h| ANKLE_HEIGHT * h);
+    let mut b = Builder {
+        ctx,
+        raw,
+        robot: Robot::default(),
+        seg: segments(ctx, raw, ankle_height)?,
+        hip_w,
+        sh_w,
+    };
+    b.robot.header = header(hip_w, &hip_why, sh_w, &sh_why, ankle_height);
+    b.right_leg()?;
+    b.trunk()?;
+    b.left_leg()?;
+    let holder = match raw.payload.as_ref().and_then(|p| p.hand.as_deref()) {
+        None | Some("right") => "right",
+        Some("left") => "left",
+        Some(other) => return Err(ctx.bad("payload.hand", format!("'{other}' is not left or right"))),
+    };
+    for side in SIDES {
+        b.arm(side, side == holder)?;
+    }
+    Ok(b.robot)
+}
+
+/// Refuses segment and joint names the layout does not have.
+fn check_keys(ctx: &Ctx, raw: &BodyFile) -> Result<()> {
     let names: Vec<&str> = Part::ALL.iter().map(|p| p.name()).collect();
     super::check_segment_keys(ctx, raw, &names)?;
     let mut known = Vec::new();
@@ -217,32 +252,35 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
             }
         }
     }
-    super::check_limit_keys(ctx, raw, &known)?;
-    let width = |q: Option<crate::task::Quantity>, key: &str, fraction: f64| -> Result<(f64, String)> {
-        match (q, ctx.height) {
-            (Some(q), _) => Ok((ctx.positive_length(q, key)?, "body file".into())),
-            (None, Some(h)) => Ok((
-                fraction * h,
-                format!(
-                    "{} x height, Drillis and Contini, taken as the distance between the joint centres [assumption]",
-                    num(fraction)
-                ),
-            )),
-            (None, None) => Err(ctx.bad(key, "is needed (or a height to scale it from)")),
-        }
-    };
-    let (hip_w, hip_why) = width(raw.hip_width, "hip_width", HIP_WIDTH)?;
-    let (sh_w, sh_why) = width(raw.shoulder_width, "shoulder_width", SHOULDER_WIDTH)?;
-    let ankle_height = ctx.height.map_or(0.0, |h| ANKLE_HEIGHT * h);
-    let foot_probe = suited(
+    super::check_limit_keys(ctx, raw, &known)
+}
+
+/// A width from the file, or the Drillis-Contini fraction of the height.
+fn width(ctx: &Ctx, q: Option<crate::task::Quantity>, key: &str, fraction: f64) -> Result<(f64, String)> {
+    match (q, ctx.height) {
+        (Some(q), _) => Ok((ctx.positive_length(q, key)?, "body file".into())),
+        (None, Some(h)) => Ok((
+            fraction * h,
+            format!(
+                "{} x height, Drillis and Contini, taken as the distance between the joint centres [assumption]",
+                num(fraction)
+            ),
+        )),
+        (None, None) => Err(ctx.bad(key, "is needed (or a height to scale it from)")),
+    }
+}
+
+/// Every segment resolved in its link frame, keyed `left_upper_arm`, `trunk`, ...
+fn segments(ctx: &Ctx, raw: &BodyFile, ankle_height: f64) -> Result<HashMap<String, Resolved>> {
+    let foot = suited(
         ctx,
         raw,
         Part::Foot,
         &placement(Part::Foot, "left", ankle_height, 1.0),
         1.0,
     )?;
-    let foot_length = foot_probe.length;
-    let mut seg = std::collections::HashMap::new();
+    let foot_length = foot.length;
+    let mut seg = HashMap::new();
     for side in SIDES {
         for part in LIMBS {
             let r = suited(ctx, raw, part, &placement(part, side, ankle_height, foot_length), 1.0)?;
@@ -250,18 +288,14 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
         }
     }
     for part in [Part::Trunk, Part::Head] {
-        seg.insert(
-            part.name().to_string(),
-            suited(ctx, raw, part, &placement(part, "left", ankle_height, foot_length), 1.0)?,
-        );
+        let r = suited(ctx, raw, part, &placement(part, "left", ankle_height, foot_length), 1.0)?;
+        seg.insert(part.name().to_string(), r);
     }
-    let len = |k: &str| seg[k].length;
-    let mut b = Builder {
-        ctx,
-        raw,
-        robot: Robot::default(),
-    };
-    b.robot.header = vec![
+    Ok(seg)
+}
+
+fn header(hip_w: f64, hip_why: &str, sh_w: f64, sh_why: &str, ankle_height: f64) -> Vec<String> {
+    vec![
         "Layout: whole-body, a 3-D tree: trunk and head; two arms (3-DoF shoulder, elbow, forearm".into(),
         "rotation, 2-DoF wrist); two legs (3-DoF hip, knee, 2-DoF ankle). x forward, y up, z left.".into(),
         "Root `restraint`: the foot restraint, on the mid-sagittal plane at ankle height. The right".into(),
@@ -280,178 +314,169 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
             num(ankle_height)
         ),
         "Numbers are rounded to 1e-10 (to 12 significant digits below 0.01).".into(),
-    ];
-    b.robot.links.push(Link {
-        name: "restraint".into(),
+    ]
+}
+
+fn massless(name: &str, note: String) -> Link {
+    Link {
+        name: name.into(),
         inertial: None,
-        notes: vec!["restraint: the foot restraint (root, fixed to the worksite), between the ankles".into()],
-    });
-    b.robot.joints.push(fixed("right_foot_restraint", "restraint", "right_foot", Vector3::new(0.0, 0.0, -hip_w / 2.0), Vector3::zeros(), vec!["right_foot_restraint: the right foot held by the restraint, its frame at the right ankle, under the right hip".into()]));
-    b.segment_link(
-        "right_foot",
-        "right foot: frame at the right ankle; heel to toe along +x",
-        &seg["right_foot"],
-    );
-    b.group("right", &ANKLE, "right_foot", "right_lower_leg", Vector3::zeros(), true)?;
-    b.segment_link(
-        "right_lower_leg",
-        "right lower leg: frame at the right ankle, along +y to the knee",
-        &seg["right_lower_leg"],
-    );
-    b.group(
-        "right",
-        &KNEE,
-        "right_lower_leg",
-        "right_upper_leg",
-        Vector3::new(0.0, len("right_lower_leg"), 0.0),
-        true,
-    )?;
-    b.segment_link(
-        "right_upper_leg",
-        "right upper leg: frame at the right knee, along +y to the hip",
-        &seg["right_upper_leg"],
-    );
-    b.group(
-        "right",
-        &HIP,
-        "right_upper_leg",
-        "right_hip",
-        Vector3::new(0.0, len("right_upper_leg"), 0.0),
-        true,
-    )?;
-    b.robot.links.push(Link {
-        name: "right_hip".into(),
-        inertial: None,
-        notes: vec!["right_hip: massless frame at the right hip joint centre, fixed to the trunk".into()],
-    });
-    b.robot.joints.push(fixed(
-        "pelvis",
-        "right_hip",
-        "trunk",
-        Vector3::new(0.0, 0.0, hip_w / 2.0),
-        Vector3::zeros(),
-        vec!["pelvis: from the right hip joint centre to the mid-hip point, the trunk's frame".into()],
-    ));
-    b.segment_link(
-        "trunk",
-        "trunk: frame at the mid-hip point, along +y to the neck (C7)",
-        &seg["trunk"],
-    );
-    let lt = len("trunk");
-    b.robot.joints.push(fixed(
-        "neck",
-        "trunk",
-        "head",
-        Vector3::new(0.0, lt, 0.0),
-        Vector3::zeros(),
-        vec!["neck: the head fixed on the trunk at C7 (no neck joint in this layout)".into()],
-    ));
-    b.segment_link("head", "head: frame at C7, along +y to the vertex", &seg["head"]);
-    if let Some(p) = raw.suit.as_ref().and_then(|s| s.plss.as_ref()) {
-        let (inertia, offset, notes) = super::plss(ctx, p)?;
-        b.robot.joints.push(fixed(
-            "plss_mount",
-            "trunk",
-            "plss",
-            offset,
-            Vector3::zeros(),
-            vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()],
+        notes: vec![note],
+    }
+}
+
+impl Builder<'_> {
+    fn len(&self, key: &str) -> f64 {
+        self.seg[key].length
+    }
+
+    /// The restraint, the right foot on it, and the right leg up to the right hip.
+    fn right_leg(&mut self) -> Result<()> {
+        self.robot.links.push(massless(
+            "restraint",
+            "restraint: the foot restraint (root, fixed to the worksite), between the ankles".into(),
         ));
-        b.robot.links.push(Link {
-            name: "plss".into(),
-            inertial: Some((inertia.mass, Vector3::zeros(), inertia.tensor)),
-            notes,
-        });
+        self.robot.joints.push(fixed(
+            "right_foot_restraint",
+            "restraint",
+            "right_foot",
+            Vector3::new(0.0, 0.0, -self.hip_w / 2.0),
+            Vector3::zeros(),
+            vec!["right_foot_restraint: the right foot held by the restraint, its frame at the right ankle, under the right hip".into()],
+        ));
+        self.segment_link(
+            "right_foot",
+            "right foot: frame at the right ankle; heel to toe along +x",
+        );
+        self.group("right", &ANKLE, "right_foot", "right_lower_leg", Vector3::zeros(), true)?;
+        self.segment_link(
+            "right_lower_leg",
+            "right lower leg: frame at the right ankle, along +y to the knee",
+        );
+        let knee = Vector3::new(0.0, self.len("right_lower_leg"), 0.0);
+        self.group("right", &KNEE, "right_lower_leg", "right_upper_leg", knee, true)?;
+        self.segment_link(
+            "right_upper_leg",
+            "right upper leg: frame at the right knee, along +y to the hip",
+        );
+        let hip = Vector3::new(0.0, self.len("right_upper_leg"), 0.0);
+        self.group("right", &HIP, "right_upper_leg", "right_hip", hip, true)?;
+        self.robot.links.push(massless(
+            "right_hip",
+            "right_hip: massless frame at the right hip joint centre, fixed to the trunk".into(),
+        ));
+        Ok(())
     }
-    // Left leg, down from the trunk.
-    b.group(
-        "left",
-        &HIP,
-        "trunk",
-        "left_upper_leg",
-        Vector3::new(0.0, 0.0, hip_w / 2.0),
-        false,
-    )?;
-    b.segment_link(
-        "left_upper_leg",
-        "left upper leg: frame at the left hip, along -y to the knee",
-        &seg["left_upper_leg"],
-    );
-    b.group(
-        "left",
-        &KNEE,
-        "left_upper_leg",
-        "left_lower_leg",
-        Vector3::new(0.0, -len("left_upper_leg"), 0.0),
-        false,
-    )?;
-    b.segment_link(
-        "left_lower_leg",
-        "left lower leg: frame at the left knee, along -y to the ankle",
-        &seg["left_lower_leg"],
-    );
-    b.group(
-        "left",
-        &ANKLE,
-        "left_lower_leg",
-        "left_foot",
-        Vector3::new(0.0, -len("left_lower_leg"), 0.0),
-        false,
-    )?;
-    b.segment_link(
-        "left_foot",
-        "left foot (free): frame at the left ankle; heel to toe along +x",
-        &seg["left_foot"],
-    );
-    // Arms.
-    let holder = match raw.payload.as_ref().and_then(|p| p.hand.as_deref()) {
-        None | Some("right") => "right",
-        Some("left") => "left",
-        Some(other) => return Err(ctx.bad("payload.hand", format!("'{other}' is not left or right"))),
-    };
-    for side in SIDES {
-        let z = if side == "left" { sh_w / 2.0 } else { -sh_w / 2.0 };
-        let ua = format!("{side}_upper_arm");
-        let fa = format!("{side}_forearm");
-        let hand = format!("{side}_hand");
-        b.group(side, &SHOULDER, "trunk", &ua, Vector3::new(0.0, lt, z), false)?;
-        b.segment_link(
-            &ua,
-            &format!("{side} upper arm: frame at the shoulder, along -y"),
-            &seg[&ua],
+
+    /// The trunk on the right hip, with the head and the PLSS.
+    fn trunk(&mut self) -> Result<()> {
+        self.robot.joints.push(fixed(
+            "pelvis",
+            "right_hip",
+            "trunk",
+            Vector3::new(0.0, 0.0, self.hip_w / 2.0),
+            Vector3::zeros(),
+            vec!["pelvis: from the right hip joint centre to the mid-hip point, the trunk's frame".into()],
+        ));
+        self.segment_link("trunk", "trunk: frame at the mid-hip point, along +y to the neck (C7)");
+        self.robot.joints.push(fixed(
+            "neck",
+            "trunk",
+            "head",
+            Vector3::new(0.0, self.len("trunk"), 0.0),
+            Vector3::zeros(),
+            vec!["neck: the head fixed on the trunk at C7 (no neck joint in this layout)".into()],
+        ));
+        self.segment_link("head", "head: frame at C7, along +y to the vertex");
+        if let Some(p) = self.raw.suit.as_ref().and_then(|s| s.plss.as_ref()) {
+            let (inertia, offset, notes) = super::plss(self.ctx, p)?;
+            self.robot.joints.push(fixed(
+                "plss_mount",
+                "trunk",
+                "plss",
+                offset,
+                Vector3::zeros(),
+                vec!["plss_mount: the PLSS, rigidly mounted on the back of the suit's hard upper torso".into()],
+            ));
+            self.robot.links.push(Link {
+                name: "plss".into(),
+                inertial: Some((inertia.mass, Vector3::zeros(), inertia.tensor)),
+                notes,
+            });
+        }
+        Ok(())
+    }
+
+    /// The left leg, down from the trunk to the free left foot.
+    fn left_leg(&mut self) -> Result<()> {
+        let hip = Vector3::new(0.0, 0.0, self.hip_w / 2.0);
+        self.group("left", &HIP, "trunk", "left_upper_leg", hip, false)?;
+        self.segment_link(
+            "left_upper_leg",
+            "left upper leg: frame at the left hip, along -y to the knee",
         );
-        b.group(side, &ELBOW, &ua, &fa, Vector3::new(0.0, -len(&ua), 0.0), false)?;
-        b.segment_link(&fa, &format!("{side} forearm: frame at the elbow, along -y"), &seg[&fa]);
-        let wrist = format!("{side}_wrist");
-        b.group(side, &FOREARM, &fa, &wrist, Vector3::new(0.0, -len(&fa), 0.0), false)?;
-        b.robot.links.push(Link {
-            name: wrist.clone(),
-            inertial: None,
-            notes: vec![format!("{wrist}: massless link at the wrist, after the forearm rotation (the forearm's mass, symmetric about its axis, stays on the forearm)")],
-        });
-        b.group(side, &WRIST, &wrist, &hand, Vector3::zeros(), false)?;
-        b.segment_link(
-            &hand,
-            &format!("{side} hand: frame at the wrist, along -y"),
-            &seg[&hand],
+        let knee = Vector3::new(0.0, -self.len("left_upper_leg"), 0.0);
+        self.group("left", &KNEE, "left_upper_leg", "left_lower_leg", knee, false)?;
+        self.segment_link(
+            "left_lower_leg",
+            "left lower leg: frame at the left knee, along -y to the ankle",
         );
-        let com = seg[&hand].inertia.com;
-        let empty = BodyFile {
-            payload: None,
-            ..serde_yaml::from_str("layout: whole-body").expect("minimal body file")
+        let ankle = Vector3::new(0.0, -self.len("left_lower_leg"), 0.0);
+        self.group("left", &ANKLE, "left_lower_leg", "left_foot", ankle, false)?;
+        self.segment_link(
+            "left_foot",
+            "left foot (free): frame at the left ankle; heel to toe along +x",
+        );
+        Ok(())
+    }
+
+    /// One arm from the trunk to the hand's centre-of-mass frame, with the payload if `holds`.
+    fn arm(&mut self, side: &str, holds: bool) -> Result<()> {
+        let z = if side == "left" {
+            self.sh_w / 2.0
+        } else {
+            -self.sh_w / 2.0
         };
-        let src = if side == holder { raw } else { &empty };
-        hand_extras(
-            ctx,
-            src,
-            &mut b.robot,
-            &hand,
-            &format!("{side}_hand_com"),
-            &format!("{side}_hand_com_frame"),
-            "payload_grasp",
-            "payload",
-            com,
+        let (ua, fa, hand, wrist) = (
+            format!("{side}_upper_arm"),
+            format!("{side}_forearm"),
+            format!("{side}_hand"),
+            format!("{side}_wrist"),
+        );
+        self.group(
+            side,
+            &SHOULDER,
+            "trunk",
+            &ua,
+            Vector3::new(0.0, self.len("trunk"), z),
+            false,
         )?;
+        self.segment_link(&ua, &format!("{side} upper arm: frame at the shoulder, along -y"));
+        self.group(side, &ELBOW, &ua, &fa, Vector3::new(0.0, -self.len(&ua), 0.0), false)?;
+        self.segment_link(&fa, &format!("{side} forearm: frame at the elbow, along -y"));
+        self.group(
+            side,
+            &FOREARM,
+            &fa,
+            &wrist,
+            Vector3::new(0.0, -self.len(&fa), 0.0),
+            false,
+        )?;
+        self.robot.links.push(massless(
+            &wrist,
+            format!("{wrist}: massless link at the wrist, after the forearm rotation (the forearm's mass, symmetric about its axis, stays on the forearm)"),
+        ));
+        self.group(side, &WRIST, &wrist, &hand, Vector3::zeros(), false)?;
+        self.segment_link(&hand, &format!("{side} hand: frame at the wrist, along -y"));
+        let com = self.seg[&hand].inertia.com;
+        let payload = if holds { self.raw.payload.as_ref() } else { None };
+        let names = HandFrames {
+            hand: &hand,
+            com_frame: &format!("{side}_hand_com"),
+            com_joint: &format!("{side}_hand_com_frame"),
+            grasp: "payload_grasp",
+            payload: "payload",
+        };
+        hand_extras(self.ctx, payload, &mut self.robot, &names, com)
     }
-    Ok(b.robot)
 }
