@@ -194,6 +194,19 @@ fn cite(t: Table, f: anthropometry::Fractions) -> String {
     }
 }
 
+/// One segment (or suit addition) being resolved: what its centre of mass and inertia need.
+struct Seg<'a> {
+    ctx: &'a Ctx<'a>,
+    part: Part,
+    spec: &'a SegmentFile,
+    place: &'a str,
+    at: Placement,
+    length: f64,
+    mass: f64,
+    /// The Hanavan shape, if given, with its centre of mass and inertia.
+    shape: Option<(Shape, Vector3<f64>, Matrix3<f64>)>,
+}
+
 /// Centre of mass and inertia of `mass` on the segment, from whichever the file gives.
 fn mass_properties(
     ctx: &Ctx,
@@ -208,11 +221,52 @@ fn mass_properties(
     notes: &mut Vec<String>,
 ) -> Result<Inertia> {
     let shape = match &spec.shape {
-        Some(s) => Some(parse_shape(ctx, s, &format!("{place}.shape"), part)?),
+        Some(s) => {
+            let shape = parse_shape(ctx, s, &format!("{place}.shape"), part)?;
+            let (c, t) = shapes::inertia(shape, mass, length);
+            Some((shape, c, t))
+        }
         None => None,
     };
+    let given = [spec.inertia.is_some(), spec.gyration.is_some(), shape.is_some()];
+    if given.iter().filter(|&&g| g).count() > 1 {
+        return Err(ctx.bad(place, "give only one of `inertia`, `gyration` and `shape`"));
+    }
+    let seg = Seg {
+        ctx,
+        part,
+        spec,
+        place,
+        at,
+        length,
+        mass,
+        shape,
+    };
+    let com = centre_of_mass(&seg, table_com, notes)?;
+    let tensor = inertia_tensor(&seg, table_gyr, notes)?;
+    if let Err(why) = crate::urdf::check_inertia_tensor(&tensor) {
+        return Err(ctx.bad(place, format!("inertia is not physical: {why}")));
+    }
+    if let Some(src) = &spec.source {
+        notes.push(format!("body file: {src}"));
+    }
+    Ok(Inertia { mass, com, tensor })
+}
+
+/// The centre of mass in the link frame: given (a fraction or a point), the shape's, or the
+/// table's.
+fn centre_of_mass(seg: &Seg, table_com: Option<(f64, String)>, notes: &mut Vec<String>) -> Result<Vector3<f64>> {
+    let Seg {
+        ctx,
+        part,
+        spec,
+        place,
+        at,
+        length,
+        ..
+    } = *seg;
     let along = |c: f64| at.proximal + (at.distal - at.proximal) * c;
-    let shape_props = shape.map(|s| shapes::inertia(s, mass, length));
+    let shape = seg.shape.map(|s| s.0);
     let com = match (spec.com, shape, table_com) {
         (Some(ComFile::Fraction(q)), _, _) => {
             let c = ctx.plain(q, &format!("{place}.com"))?;
@@ -247,8 +301,7 @@ fn mass_properties(
             from + mirror_point(v, at.mirror)
         }
         (None, Some(s @ Shape::Frustum { .. }), _) => {
-            let (c, _) = shape_props.expect("shape given");
-            let c = c.y / length;
+            let c = seg.shape.expect("shape given").1.y / length;
             notes.push(format!(
                 "centre of mass {} of the length from the {}: the centroid of the {}",
                 num(c),
@@ -274,10 +327,22 @@ fn mass_properties(
         }
         (None, None, None) => return Err(ctx.bad(place, "has no centre of mass (give `com`)")),
     };
-    let given = [spec.inertia.is_some(), spec.gyration.is_some(), shape.is_some()];
-    if given.iter().filter(|&&g| g).count() > 1 {
-        return Err(ctx.bad(place, "give only one of `inertia`, `gyration` and `shape`"));
-    }
+    Ok(com)
+}
+
+/// The inertia tensor about the centre of mass, link axes: given, from radii of gyration, from
+/// the shape, or from the table's radii.
+fn inertia_tensor(seg: &Seg, table_gyr: Option<([f64; 3], String)>, notes: &mut Vec<String>) -> Result<Matrix3<f64>> {
+    let Seg {
+        ctx,
+        spec,
+        place,
+        at,
+        length,
+        mass,
+        ..
+    } = *seg;
+    let shape = seg.shape.map(|s| s.0);
     let tensor = if let Some(i) = &spec.inertia {
         let t = tensor(ctx, i, &format!("{place}.inertia"))?;
         notes.push("inertia about the centre of mass, link axes (body file)".to_string());
@@ -295,7 +360,7 @@ fn mass_properties(
         ));
         gyration_tensor(mass, length, r)
     } else if let Some(s) = shape {
-        let (_, t) = shape_props.expect("shape given");
+        let t = seg.shape.expect("shape given").2;
         let density = mass / shapes::volume(s, length);
         notes.push(format!(
             "inertia of a uniform {} (Hanavan 1964), density {} kg/m^3",
@@ -314,13 +379,7 @@ fn mass_properties(
     } else {
         return Err(ctx.bad(place, "has no inertia (give `inertia`, `gyration` or `shape`)"));
     };
-    if let Err(why) = crate::urdf::check_inertia_tensor(&tensor) {
-        return Err(ctx.bad(place, format!("inertia is not physical: {why}")));
-    }
-    if let Some(src) = &spec.source {
-        notes.push(format!("body file: {src}"));
-    }
-    Ok(Inertia { mass, com, tensor })
+    Ok(tensor)
 }
 
 fn gyration_tensor(mass: f64, length: f64, r: [f64; 3]) -> Matrix3<f64> {
