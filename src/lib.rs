@@ -56,8 +56,10 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod body;
+pub mod capacity;
 pub mod data;
 pub mod error;
+pub mod feasibility;
 pub mod forward_dynamics;
 pub mod interface_loads;
 pub mod kane;
@@ -73,6 +75,7 @@ pub mod report;
 pub mod sampling;
 pub mod solve;
 pub mod spatial;
+pub mod suit;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;
