@@ -14,6 +14,8 @@
 //! carry twice one limb's mass and inertia, and the head is a link fixed on the trunk. With
 //! explicit segments (as the paper's Table 1) every segment is taken as given.
 
+use std::collections::HashMap;
+
 use nalgebra::{Matrix3, Vector3};
 
 use super::anthropometry::{Part, ANKLE_HEIGHT};
@@ -150,36 +152,7 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
                 .into(),
         );
     }
-    // The foot (root).
-    let has_foot = tabled || raw.segments.contains_key("foot");
-    let mut resolved = std::collections::HashMap::new();
-    let mut foot_length = 0.0;
-    if has_foot {
-        let probe = segment::body(
-            ctx,
-            Part::Foot,
-            raw.segments.get("foot"),
-            "segments.foot",
-            placement(Part::Foot, ctx, 1.0)(1.0),
-        )?;
-        foot_length = probe.length;
-    }
-    for part in super::anthropometry::Part::ALL {
-        let present = match part {
-            Part::Foot => has_foot,
-            Part::Head => tabled || raw.segments.contains_key("head"),
-            _ => true,
-        };
-        if !present {
-            continue;
-        }
-        let factor = match part {
-            Part::Trunk | Part::Head => 1.0,
-            _ => limb,
-        };
-        let at = placement(part, ctx, foot_length);
-        resolved.insert(part.name(), suited(ctx, raw, part, &at, factor)?);
-    }
+    let resolved = resolve_all(ctx, raw, limb)?;
     let title = |p: Part| match p {
         Part::Foot => "foot (root, fixed to the worksite; its origin is the ankle joint centre)",
         Part::LowerLeg => "lower leg: frame at the ankle, along +y",
@@ -250,13 +223,45 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
     Ok(robot)
 }
 
+/// Every segment of the layout the file has, resolved in its link frame with its suit
+/// addition; the limbs times `limb` (2 when they stand for both sides).
+fn resolve_all<'a>(ctx: &Ctx, raw: &BodyFile, limb: f64) -> Result<HashMap<&'a str, Resolved>> {
+    let tabled = ctx.table.is_some();
+    // The foot (root).
+    let has_foot = tabled || raw.segments.contains_key("foot");
+    let mut resolved = HashMap::new();
+    let mut foot_length = 0.0;
+    if has_foot {
+        let probe = segment::body(
+            ctx,
+            Part::Foot,
+            raw.segments.get("foot"),
+            "segments.foot",
+            placement(Part::Foot, ctx, 1.0)(1.0),
+        )?;
+        foot_length = probe.length;
+    }
+    for part in super::anthropometry::Part::ALL {
+        let present = match part {
+            Part::Foot => has_foot,
+            Part::Head => tabled || raw.segments.contains_key("head"),
+            _ => true,
+        };
+        if !present {
+            continue;
+        }
+        let factor = match part {
+            Part::Trunk | Part::Head => 1.0,
+            _ => limb,
+        };
+        let at = placement(part, ctx, foot_length);
+        resolved.insert(part.name(), suited(ctx, raw, part, &at, factor)?);
+    }
+    Ok(resolved)
+}
+
 /// The PLSS and the head, fixed on the trunk.
-fn trunk_extras(
-    ctx: &Ctx,
-    raw: &BodyFile,
-    robot: &mut Robot,
-    resolved: &std::collections::HashMap<&str, Resolved>,
-) -> Result<()> {
+fn trunk_extras(ctx: &Ctx, raw: &BodyFile, robot: &mut Robot, resolved: &HashMap<&str, Resolved>) -> Result<()> {
     if let Some(p) = raw.suit.as_ref().and_then(|s| s.plss.as_ref()) {
         let (inertia, offset, notes) = super::plss(ctx, p)?;
         robot.joints.push(fixed(
