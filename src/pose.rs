@@ -48,7 +48,13 @@ pub fn parse_joint_values(model: &Model, file: &str, key: &str, text: &str) -> R
         })?;
         let (v, dim) = parse_quantity(value).map_err(|e| Error::input("", format!("{key} {name}"), e))?;
         let rotational = model.dofs[k].kind.is_rotational();
-        if (rotational && dim == Dim::Length) || (!rotational && dim == Dim::Angle) {
+        let fits = match dim {
+            Dim::Plain => true,
+            Dim::Angle => rotational,
+            Dim::Length => !rotational,
+            _ => false,
+        };
+        if !fits {
             let want = if rotational {
                 "an angle (deg or rad)"
             } else {

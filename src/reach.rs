@@ -286,7 +286,7 @@ pub fn parse_target(text: &str) -> Result<Vector3<f64>> {
     let mut v = Vector3::zeros();
     for k in 0..3 {
         let (x, dim) = parse_quantity(parts[k]).map_err(|_| bad())?;
-        if dim == Dim::Angle {
+        if !matches!(dim, Dim::Plain | Dim::Length) {
             return Err(bad());
         }
         v[k] = x;

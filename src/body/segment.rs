@@ -30,8 +30,8 @@ impl Ctx<'_> {
     /// A plain number or a length (m) at `place`.
     pub fn length(&self, q: Quantity, place: &str) -> Result<f64> {
         match q.1 {
-            Dim::Angle => Err(self.bad(place, "is a length: write it in m, cm or mm, not in an angle unit")),
-            _ => Ok(q.0),
+            Dim::Plain | Dim::Length => Ok(q.0),
+            _ => Err(self.bad(place, "is a length: write it in m, cm or mm (or plain metres)")),
         }
     }
 
@@ -46,8 +46,8 @@ impl Ctx<'_> {
     /// An angle (a plain number is radians) at `place`.
     pub fn angle(&self, q: Quantity, place: &str) -> Result<f64> {
         match q.1 {
-            Dim::Length => Err(self.bad(place, "is an angle: write it in deg or rad")),
-            _ => Ok(q.0),
+            Dim::Plain | Dim::Angle => Ok(q.0),
+            _ => Err(self.bad(place, "is an angle: write it in deg or rad (or plain radians)")),
         }
     }
 
