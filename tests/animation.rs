@@ -87,7 +87,24 @@ fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
     for (got, want) in size.iter().zip([1.241, 1.309, 1.344]) {
         assert!((got - want).abs() < 2e-3, "payload box {size:?}");
     }
-    assert!(data.optional.replayed_ee.is_none() && data.optional.capacity.is_none());
+    assert!(data.optional.replayed_ee.is_none());
+    // The task gives no capacity: the URDF efforts stand in, per joint and direction (0 where
+    // a joint has none, as the hip and ankle).
+    let capacity = data.optional.capacity.as_ref().expect("capacities from the efforts");
+    let task =
+        evasolve::task::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks/spartan_circle.yaml"))
+            .unwrap();
+    let nv = task.model.nv();
+    let positive = capacity.positive.values().expect("decodes");
+    for (d, dof) in task.model.dofs.iter().enumerate() {
+        assert_eq!(
+            positive[d] as f64,
+            dof.effort.unwrap_or(0.0) as f32 as f64,
+            "{}",
+            dof.name
+        );
+        assert_eq!(positive[nv + d], positive[d]);
+    }
     // The optional series the page knows are absent from the block, not null.
     assert!(!evasolve::animation::data_block(&page).unwrap().contains("replayed_ee"));
     assert!(data.optional.base_force.is_some());
