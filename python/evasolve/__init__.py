@@ -1,0 +1,16 @@
+"""evasolve: redundant inverse kinematics and Kane inverse dynamics for kinematic chains and
+trees read from URDF, with numpy arrays of float64 in and out.
+
+    >>> import evasolve
+    >>> m = evasolve.Model("robots/arm7.urdf")
+    >>> tau = m.inverse_dynamics(q, qd, qdd, gravity=(0, 0, -9.81))
+    >>> s = evasolve.Task("tasks/payload_transfer.yaml").solve()
+    >>> s.tau.max(axis=0), s.summary["max_path_error"], s.verify()["passed"]
+
+Arrays are SI and radians. Errors are `InputError` (bad files, keys, values, array shapes,
+NaN) and `SolveError` (singular posture, target out of reach, divergence), both `Error`.
+"""
+
+from ._native import Error, InputError, Model, Solution, SolveError, Task, __version__
+
+__all__ = ["Error", "InputError", "Model", "Solution", "SolveError", "Task", "__version__"]

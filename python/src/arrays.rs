@@ -1,0 +1,133 @@
+//! numpy arrays in and out: joint vectors one state or a batch of states a row, checked for
+//! shape and for NaN before any of them reaches the library (whose engines assume both).
+
+use std::borrow::Cow;
+
+use numpy::ndarray::{ArrayD, IxDyn};
+use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayLikeDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+use crate::errors::bad_argument;
+
+/// An array argument as the engines take it: a flat row-major copy (or view) of `rows x width`
+/// numbers; `rows` is `None` for a single state given as a 1-D array.
+pub struct States<'a> {
+    pub values: Cow<'a, [f64]>,
+    pub rows: Option<usize>,
+    pub width: usize,
+}
+
+impl States<'_> {
+    /// Number of states (1 for a 1-D argument).
+    pub fn count(&self) -> usize {
+        self.rows.unwrap_or(1)
+    }
+
+    /// State `k`.
+    pub fn row(&self, k: usize) -> &[f64] {
+        &self.values[k * self.width..(k + 1) * self.width]
+    }
+}
+
+/// A shape as Python prints it: `(7,)`, `(3, 7)`.
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+/// Reads argument `name`: a 1-D array of `width` numbers (one state) or a 2-D array of rows of
+/// `width` numbers (a batch), every number finite.
+pub fn states<'a>(arr: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str, width: usize) -> PyResult<States<'a>> {
+    let shape = arr.shape();
+    let rows = match shape {
+        [n] if *n == width => None,
+        [k, n] if *n == width => Some(*k),
+        _ => {
+            return Err(bad_argument(
+                name,
+                format!(
+                    "has shape {}; this takes ({width},) for one state or (k, {width}) for k states",
+                    shape_text(shape)
+                ),
+            ))
+        }
+    };
+    let values = match arr.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+    };
+    if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+        let place = match rows {
+            None => format!("{name}[{at}]"),
+            Some(_) => format!("{name}[{}, {}]", at / width.max(1), at % width.max(1)),
+        };
+        return Err(bad_argument(
+            &place,
+            format!("is {}: every value must be finite", values[at]),
+        ));
+    }
+    Ok(States { values, rows, width })
+}
+
+/// Checks that `other` holds as many states as `first` and in the same form (both 1-D, or both
+/// 2-D with the same number of rows).
+pub fn same_count(first: &States, first_name: &str, other: &States, name: &str) -> PyResult<()> {
+    if first.rows == other.rows {
+        return Ok(());
+    }
+    let describe = |s: &States| match s.rows {
+        None => format!("one state ({},)", s.width),
+        Some(k) => format!("{k} states ({k}, {})", s.width),
+    };
+    Err(bad_argument(
+        name,
+        format!(
+            "holds {} but {first_name} holds {}: give both as 1-D arrays or both with one row per state",
+            describe(other),
+            describe(first)
+        ),
+    ))
+}
+
+/// Reads a vector of three finite numbers (gravity); `None` is zero.
+pub fn vector3(arr: Option<PyArrayLike1<'_, f64, AllowTypeChange>>, name: &str) -> PyResult<nalgebra::Vector3<f64>> {
+    let Some(arr) = arr else {
+        return Ok(nalgebra::Vector3::zeros());
+    };
+    let v = arr.as_array();
+    if v.len() != 3 {
+        return Err(bad_argument(
+            name,
+            format!("has {} values; it takes three (x, y, z)", v.len()),
+        ));
+    }
+    if let Some(at) = v.iter().position(|x| !x.is_finite()) {
+        return Err(bad_argument(
+            &format!("{name}[{at}]"),
+            format!("is {}: every value must be finite", v[at]),
+        ));
+    }
+    Ok(nalgebra::Vector3::new(v[0], v[1], v[2]))
+}
+
+/// A float64 array of `shape` holding `values` (row-major).
+pub fn output<'py>(py: Python<'py>, values: Vec<f64>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
+    let array = ArrayD::from_shape_vec(IxDyn(shape), values).expect("the values fill the shape");
+    PyArrayDyn::from_owned_array(py, array)
+}
+
+/// The output shape for per-state results of `item` shape: `item` alone for one state, with a
+/// leading count for a batch.
+pub fn batch_shape(states: &States, item: &[usize]) -> Vec<usize> {
+    let mut shape = Vec::with_capacity(item.len() + 1);
+    if let Some(k) = states.rows {
+        shape.push(k);
+    }
+    shape.extend_from_slice(item);
+    shape
+}

@@ -1,0 +1,25 @@
+//! The Python package `evasolve`: robots read from URDF, their dynamics and kinematics, and
+//! tasks solved over time, with numpy arrays of float64 in and out. The Python side
+//! (`evasolve/__init__.py`) re-exports what this module defines.
+
+mod arrays;
+mod errors;
+mod model;
+mod solution;
+mod task;
+
+use pyo3::prelude::*;
+
+/// The compiled part of the `evasolve` package; import `evasolve` instead.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<model::PyModel>()?;
+    m.add_class::<task::PyTask>()?;
+    m.add_class::<solution::PySolution>()?;
+    m.add("Error", py.get_type::<errors::Error>())?;
+    m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add("SolveError", py.get_type::<errors::SolveError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

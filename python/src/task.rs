@@ -1,0 +1,207 @@
+//! `evasolve.Task`: a task read from a YAML file or built from a dictionary with the same keys,
+//! and `solve`, which gives an [`crate::solution::PySolution`].
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use evasolve::task::Task;
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use serde_json::Value;
+
+use crate::errors::{bad_argument, to_py, Stage};
+use crate::model::PyModel;
+use crate::solution::PySolution;
+
+/// What `from_dict` calls the dictionary in messages, in place of a file name.
+const DICT_FILE: &str = "<dict>";
+
+/// A task ready to solve: robot, controlled frame, path over time, redundancy resolution and
+/// loads, read and checked as `evasolve solve` reads a task file.
+#[pyclass(name = "Task", module = "evasolve", frozen)]
+pub struct PyTask {
+    pub(crate) task: Arc<Task>,
+}
+
+/// A dictionary value as JSON, with `place` (the dotted key) named when it cannot be one.
+fn to_json(value: &Bound<'_, PyAny>, place: &str) -> PyResult<Value> {
+    if value.is_none() {
+        return Ok(Value::Null);
+    }
+    if value.is_instance_of::<PyBool>() {
+        return Ok(Value::Bool(value.extract()?));
+    }
+    if value.is_instance_of::<PyString>() {
+        return Ok(Value::String(value.extract()?));
+    }
+    if let Ok(dict) = value.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in dict.iter() {
+            let key: String = k.extract().map_err(|_| {
+                bad_argument(
+                    place_or_top(place),
+                    format!("has the key {}, not a string", k.repr().map(|r| r.to_string()).unwrap_or_default()),
+                )
+            })?;
+            let inner = if place.is_empty() { key.clone() } else { format!("{place}.{key}") };
+            map.insert(key, to_json(&v, &inner)?);
+        }
+        return Ok(Value::Object(map));
+    }
+    if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() || is_ndarray(value) {
+        let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
+        return items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| to_json(v, &format!("{}[{i}]", place_or_top(place))))
+            .collect::<PyResult<Vec<_>>>()
+            .map(Value::Array);
+    }
+    if value.is_instance_of::<PyInt>() {
+        if let Ok(i) = value.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+    }
+    if value.is_instance_of::<PyFloat>() || value.hasattr("__float__")? {
+        let x: f64 = value.extract().or_else(|_| value.call_method0("__float__")?.extract())?;
+        return serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| bad_argument(place_or_top(place), format!("is {x}: every number must be finite")));
+    }
+    Err(bad_argument(
+        place_or_top(place),
+        format!(
+            "is a {}, which a task cannot hold (use numbers, strings, lists and dictionaries)",
+            value.get_type().name()?
+        ),
+    ))
+}
+
+fn place_or_top(place: &str) -> &str {
+    if place.is_empty() {
+        DICT_FILE
+    } else {
+        place
+    }
+}
+
+fn is_ndarray(value: &Bound<'_, PyAny>) -> bool {
+    value.hasattr("ndim").unwrap_or(false) && value.hasattr("tolist").unwrap_or(false)
+        && !value.getattr("ndim").and_then(|n| n.extract::<usize>()).is_ok_and(|n| n == 0)
+}
+
+#[pymethods]
+impl PyTask {
+    /// Reads and checks the task file at `path` (YAML, as `evasolve solve` takes); the robot
+    /// path in it is relative to the task file. Raises InputError naming the file, the line or
+    /// key and what is wrong.
+    #[new]
+    fn new(py: Python<'_>, path: PathBuf) -> PyResult<PyTask> {
+        let task = py
+            .detach(|| evasolve::task::load(&path))
+            .map_err(|e| to_py(e, Stage::Read))?;
+        Ok(PyTask { task: Arc::new(task) })
+    }
+
+    /// A task from a dictionary with the keys of a task file (nested dictionaries for nested
+    /// keys, strings such as "30 deg" where the file takes them); the robot path is relative to
+    /// the working directory.
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, values: &Bound<'_, PyDict>) -> PyResult<PyTask> {
+        let json = to_json(values.as_any(), "")?;
+        let stem = json.get("name").and_then(Value::as_str).unwrap_or("task").to_string();
+        let text = serde_yaml::to_string(&json)
+            .map_err(|e| bad_argument(DICT_FILE, format!("cannot be written as a task: {e}")))?;
+        let dir = std::env::current_dir()
+            .map_err(|e| bad_argument(DICT_FILE, format!("the working directory cannot be read ({e})")))?;
+        let task = py
+            .detach(|| evasolve::task::parse(&text, DICT_FILE, &dir, &stem))
+            .map_err(|e| to_py(e, Stage::Read))?;
+        Ok(PyTask { task: Arc::new(task) })
+    }
+
+    /// Solves the task over its whole duration (without the GIL). Raises SolveError at a
+    /// singular posture, a target out of reach or a path error beyond `max_path_error`.
+    fn solve(&self, py: Python<'_>) -> PyResult<PySolution> {
+        let task = Arc::clone(&self.task);
+        let sol = py
+            .detach(|| evasolve::solve::solve(&task))
+            .map_err(|e| to_py(e, Stage::Compute))?;
+        Ok(PySolution::new(task, sol))
+    }
+
+    /// The task's name (the file stem unless the task gives `name`).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.task.name
+    }
+
+    /// The task file as given (`<dict>` for `from_dict`).
+    #[getter]
+    fn file(&self) -> &str {
+        &self.task.file
+    }
+
+    /// The URDF file of the robot.
+    #[getter]
+    fn robot_file(&self) -> String {
+        self.task.robot_file.display().to_string()
+    }
+
+    /// The robot, as `Model` reads it.
+    #[getter]
+    fn model(&self) -> PyModel {
+        PyModel::from_model(self.task.model.clone(), self.robot_file())
+    }
+
+    /// The controlled frame.
+    #[getter]
+    fn frame(&self) -> &str {
+        &self.task.model.frames[self.task.frame].name
+    }
+
+    /// Duration (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.task.duration
+    }
+
+    /// Output samples per second.
+    #[getter]
+    fn rate(&self) -> f64 {
+        self.task.rate
+    }
+
+    /// Number of output samples of a solve (one at t = 0 and one every 1/rate).
+    #[getter]
+    fn samples(&self) -> usize {
+        evasolve::solve::sample_count(&self.task)
+    }
+
+    /// Gravity (m/s^2, world axes).
+    #[getter]
+    fn gravity(&self) -> [f64; 3] {
+        let g = self.task.loads.gravity;
+        [g.x, g.y, g.z]
+    }
+
+    /// Initial joint values (rad or m).
+    #[getter]
+    fn q0(&self) -> Vec<f64> {
+        self.task.q0.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        let t = &self.task;
+        format!(
+            "<evasolve.Task '{}': robot '{}' ({} dof), frame '{}', {} s at {} Hz ({} samples)>",
+            t.name,
+            t.model.name,
+            t.model.nv(),
+            self.frame(),
+            t.duration,
+            t.rate,
+            self.samples()
+        )
+    }
+}
