@@ -1,18 +1,18 @@
 //! numpy arrays in and out: joint vectors one state or a batch of states a row, checked for
 //! shape and for NaN before any of them reaches the library (whose engines assume both).
 
-use std::borrow::Cow;
-
 use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors::bad_argument;
 
-/// An array argument as the engines take it: a flat row-major copy (or view) of `rows x width`
-/// numbers; `rows` is `None` for a single state given as a 1-D array.
-pub struct States<'a> {
-    pub values: Cow<'a, [f64]>,
+/// An array argument as the engines take it: `rows x width` numbers, row-major; `rows` is
+/// `None` for a single state given as a 1-D array.
+pub struct States<'py> {
+    array: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    /// A C-ordered copy when the array is not contiguous.
+    copy: Option<Vec<f64>>,
     pub rows: Option<usize>,
     pub width: usize,
 }
@@ -23,6 +23,32 @@ impl States<'_> {
         self.rows.unwrap_or(1)
     }
 
+    /// Every number, row after row.
+    pub fn values(&self) -> &[f64] {
+        match &self.copy {
+            Some(v) => v,
+            None => self.array.as_slice().expect("checked contiguous"),
+        }
+    }
+
+    /// The states as plain numbers, which the engines may read without the GIL (the array
+    /// stays borrowed read-only, by numpy's borrow flags, while `self` lives).
+    pub fn rows(&self) -> Rows<'_> {
+        Rows {
+            values: self.values(),
+            width: self.width,
+        }
+    }
+}
+
+/// The numbers of [`States`], one state a row.
+#[derive(Clone, Copy)]
+pub struct Rows<'a> {
+    values: &'a [f64],
+    width: usize,
+}
+
+impl Rows<'_> {
     /// State `k`.
     pub fn row(&self, k: usize) -> &[f64] {
         &self.values[k * self.width..(k + 1) * self.width]
@@ -41,9 +67,13 @@ fn shape_text(shape: &[usize]) -> String {
 }
 
 /// Reads argument `name`: a 1-D array of `width` numbers (one state) or a 2-D array of rows of
-/// `width` numbers (a batch), every number finite.
-pub fn states<'a>(arr: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str, width: usize) -> PyResult<States<'a>> {
-    let shape = arr.shape();
+/// `width` numbers (a batch), every number finite; anything numpy turns into such an array of
+/// float64 is taken.
+pub fn states<'py>(arg: &Bound<'py, PyAny>, name: &str, width: usize) -> PyResult<States<'py>> {
+    let array: PyArrayLikeDyn<'py, f64, AllowTypeChange> = arg
+        .extract()
+            .map_err(|e: PyErr| bad_argument(name, format!("not an array of numbers ({})", one_line(&e.to_string()))))?;
+    let shape = array.shape();
     let rows = match shape {
         [n] if *n == width => None,
         [k, n] if *n == width => Some(*k),
@@ -51,27 +81,37 @@ pub fn states<'a>(arr: &'a PyArrayLikeDyn<'_, f64, AllowTypeChange>, name: &str,
             return Err(bad_argument(
                 name,
                 format!(
-                    "has shape {}; this takes ({width},) for one state or (k, {width}) for k states",
+                    "shape {} where this takes ({width},) for one state or (k, {width}) for k states",
                     shape_text(shape)
                 ),
             ))
         }
     };
-    let values = match arr.as_slice() {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+    let copy = match array.as_slice() {
+        Ok(_) => None,
+        Err(_) => Some(array.as_array().iter().copied().collect()),
     };
-    if let Some(at) = values.iter().position(|v| !v.is_finite()) {
+    let states = States {
+        array,
+        copy,
+        rows,
+        width,
+    };
+    if let Some(at) = states.values().iter().position(|v| !v.is_finite()) {
         let place = match rows {
             None => format!("{name}[{at}]"),
             Some(_) => format!("{name}[{}, {}]", at / width.max(1), at % width.max(1)),
         };
         return Err(bad_argument(
             &place,
-            format!("is {}: every value must be finite", values[at]),
+            format!("{}, where every value must be finite", states.values()[at]),
         ));
     }
-    Ok(States { values, rows, width })
+    Ok(states)
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// Checks that `other` holds as many states as `first` and in the same form (both 1-D, or both
@@ -95,21 +135,24 @@ pub fn same_count(first: &States, first_name: &str, other: &States, name: &str) 
 }
 
 /// Reads a vector of three finite numbers (gravity); `None` is zero.
-pub fn vector3(arr: Option<PyArrayLike1<'_, f64, AllowTypeChange>>, name: &str) -> PyResult<nalgebra::Vector3<f64>> {
-    let Some(arr) = arr else {
+pub fn vector3(arg: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<nalgebra::Vector3<f64>> {
+    let Some(arg) = arg.filter(|a| !a.is_none()) else {
         return Ok(nalgebra::Vector3::zeros());
     };
+    let arr: PyArrayLike1<'_, f64, AllowTypeChange> = arg
+        .extract()
+            .map_err(|e: PyErr| bad_argument(name, format!("not three numbers ({})", one_line(&e.to_string()))))?;
     let v = arr.as_array();
     if v.len() != 3 {
         return Err(bad_argument(
             name,
-            format!("has {} values; it takes three (x, y, z)", v.len()),
+            format!("{} values where this takes three (x, y, z)", v.len()),
         ));
     }
     if let Some(at) = v.iter().position(|x| !x.is_finite()) {
         return Err(bad_argument(
             &format!("{name}[{at}]"),
-            format!("is {}: every value must be finite", v[at]),
+            format!("{}, where every value must be finite", v[at]),
         ));
     }
     Ok(nalgebra::Vector3::new(v[0], v[1], v[2]))

@@ -8,14 +8,14 @@ use evasolve::kane::Loads;
 use evasolve::kinematics::{self, Data};
 use evasolve::tree::Model;
 use nalgebra::Matrix6xX;
-use numpy::{AllowTypeChange, PyArray1, PyArrayDyn, PyArrayLike1, PyArrayLikeDyn};
+use numpy::{PyArray1, PyArrayDyn};
 use pyo3::prelude::*;
 
 use crate::arrays::{batch_shape, output, same_count, states, vector3, States};
 use crate::errors::{bad_argument, to_py, to_py_at, Stage};
 
-type Arg<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
-type Vec3Arg<'py> = Option<PyArrayLike1<'py, f64, AllowTypeChange>>;
+type Arg<'py> = Bound<'py, PyAny>;
+type Vec3Arg<'a, 'py> = Option<&'a Bound<'py, PyAny>>;
 
 /// A robot read from a URDF file: its degrees of freedom, frames and inertias.
 ///
@@ -183,29 +183,31 @@ impl PyModel {
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: Arg<'py>,
-        qd: Arg<'py>,
-        qdd: Arg<'py>,
-        gravity: Vec3Arg<'py>,
+        q: &Arg<'py>,
+        qd: &Arg<'py>,
+        qdd: &Arg<'py>,
+        gravity: Vec3Arg<'_, 'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.nv();
-        let (q, qd, qdd) = (states(&q, "q", n)?, states(&qd, "qd", n)?, states(&qdd, "qdd", n)?);
+        let (q, qd, qdd) = (states(q, "q", n)?, states(qd, "qd", n)?, states(qdd, "qdd", n)?);
         same_count(&q, "q", &qd, "qd")?;
         same_count(&q, "q", &qdd, "qdd")?;
+        let (qr, qdr, qddr) = (q.rows(), qd.rows(), qdd.rows());
         let loads = Loads::gravity(vector3(gravity, "gravity")?);
         let out = self.each(py, &q, n, |model, data, k, tau| {
-            evasolve::kane::inverse_dynamics(model, data, q.row(k), qd.row(k), qdd.row(k), &loads, tau);
+            evasolve::kane::inverse_dynamics(model, data, qr.row(k), qdr.row(k), qddr.row(k), &loads, tau);
             Ok(())
         })?;
         Ok(output(py, out, &batch_shape(&q, &[n])))
     }
 
     /// The joint-space mass matrix M(q), dof x dof (composite rigid bodies).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: Arg<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Arg<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.nv();
-        let q = states(&q, "q", n)?;
+        let q = states(q, "q", n)?;
+        let qr = q.rows();
         let out = self.each(py, &q, n * n, |model, data, k, m| {
-            evasolve::dynamics::mass_matrix(model, data, q.row(k));
+            evasolve::dynamics::mass_matrix(model, data, qr.row(k));
             for r in 0..n {
                 for c in 0..n {
                     m[r * n + c] = data.mass[(r, c)];
@@ -222,29 +224,31 @@ impl PyModel {
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
-        q: Arg<'py>,
-        qd: Arg<'py>,
-        tau: Arg<'py>,
-        gravity: Vec3Arg<'py>,
+        q: &Arg<'py>,
+        qd: &Arg<'py>,
+        tau: &Arg<'py>,
+        gravity: Vec3Arg<'_, 'py>,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.nv();
-        let (q, qd, tau) = (states(&q, "q", n)?, states(&qd, "qd", n)?, states(&tau, "tau", n)?);
+        let (q, qd, tau) = (states(q, "q", n)?, states(qd, "qd", n)?, states(tau, "tau", n)?);
         same_count(&q, "q", &qd, "qd")?;
         same_count(&q, "q", &tau, "tau")?;
+        let (qr, qdr, taur) = (q.rows(), qd.rows(), tau.rows());
         let loads = Loads::gravity(vector3(gravity, "gravity")?);
         let out = self.each(py, &q, n, |model, data, k, qdd| {
-            evasolve::dynamics::forward_dynamics(model, data, q.row(k), qd.row(k), tau.row(k), &loads, qdd)
+            evasolve::dynamics::forward_dynamics(model, data, qr.row(k), qdr.row(k), taur.row(k), &loads, qdd)
         })?;
         Ok(output(py, out, &batch_shape(&q, &[n])))
     }
 
     /// World pose of `frame` as a 4 x 4 homogeneous matrix (rotation, then the origin in the
     /// last column; metres).
-    fn frame_pose<'py>(&self, py: Python<'py>, q: Arg<'py>, frame: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn frame_pose<'py>(&self, py: Python<'py>, q: &Arg<'py>, frame: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let f = self.frame_index(frame)?;
-        let q = states(&q, "q", self.nv())?;
+        let q = states(q, "q", self.nv())?;
+        let qr = q.rows();
         let out = self.each(py, &q, 16, |model, data, k, t| {
-            kinematics::positions(model, data, q.row(k));
+            kinematics::positions(model, data, qr.row(k));
             let pose = kinematics::frame_pose(model, data, f);
             for r in 0..3 {
                 for c in 0..3 {
@@ -260,13 +264,14 @@ impl PyModel {
 
     /// The 6 x dof Jacobian of `frame`: rows 0-2 the velocity of the frame origin, rows 3-5 the
     /// angular velocity, both in world axes.
-    fn frame_jacobian<'py>(&self, py: Python<'py>, q: Arg<'py>, frame: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn frame_jacobian<'py>(&self, py: Python<'py>, q: &Arg<'py>, frame: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.nv();
         let f = self.frame_index(frame)?;
-        let q = states(&q, "q", n)?;
+        let q = states(q, "q", n)?;
+        let qr = q.rows();
         let mut jac = Matrix6xX::zeros(n);
         let out = self.each(py, &q, 6 * n, |model, data, k, out| {
-            kinematics::positions(model, data, q.row(k));
+            kinematics::positions(model, data, qr.row(k));
             kinematics::frame_jacobian(model, data, f, &mut jac);
             for r in 0..6 {
                 for c in 0..n {
@@ -279,10 +284,11 @@ impl PyModel {
     }
 
     /// World position of the centre of mass of the whole robot, base included (m).
-    fn center_of_mass<'py>(&self, py: Python<'py>, q: Arg<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let q = states(&q, "q", self.nv())?;
+    fn center_of_mass<'py>(&self, py: Python<'py>, q: &Arg<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let q = states(q, "q", self.nv())?;
+        let qr = q.rows();
         let out = self.each(py, &q, 3, |model, data, k, c| {
-            kinematics::positions(model, data, q.row(k));
+            kinematics::positions(model, data, qr.row(k));
             c.copy_from_slice(kinematics::center_of_mass(model, data).as_slice());
             Ok(())
         })?;

@@ -40,7 +40,7 @@ fn to_json(value: &Bound<'_, PyAny>, place: &str) -> PyResult<Value> {
             let key: String = k.extract().map_err(|_| {
                 bad_argument(
                     place_or_top(place),
-                    format!("has the key {}, not a string", k.repr().map(|r| r.to_string()).unwrap_or_default()),
+                    format!("the key {}, not a string", k.repr().map(|r| r.to_string()).unwrap_or_default()),
                 )
             })?;
             let inner = if place.is_empty() { key.clone() } else { format!("{place}.{key}") };
@@ -66,12 +66,12 @@ fn to_json(value: &Bound<'_, PyAny>, place: &str) -> PyResult<Value> {
         let x: f64 = value.extract().or_else(|_| value.call_method0("__float__")?.extract())?;
         return serde_json::Number::from_f64(x)
             .map(Value::Number)
-            .ok_or_else(|| bad_argument(place_or_top(place), format!("is {x}: every number must be finite")));
+            .ok_or_else(|| bad_argument(place_or_top(place), format!("{x}, where every number must be finite")));
     }
     Err(bad_argument(
         place_or_top(place),
         format!(
-            "is a {}, which a task cannot hold (use numbers, strings, lists and dictionaries)",
+            "a value of type {}, which a task cannot hold (use numbers, strings, lists and dictionaries)",
             value.get_type().name()?
         ),
     ))
@@ -88,6 +88,25 @@ fn place_or_top(place: &str) -> &str {
 fn is_ndarray(value: &Bound<'_, PyAny>) -> bool {
     value.hasattr("ndim").unwrap_or(false) && value.hasattr("tolist").unwrap_or(false)
         && !value.getattr("ndim").and_then(|n| n.extract::<usize>()).is_ok_and(|n| n == 0)
+}
+
+/// An error about the YAML text `from_dict` wrote, told of the dictionary: without the text's
+/// line and column (the key names the place), paths relative to the working directory.
+fn dict_error(err: evasolve::Error) -> evasolve::Error {
+    let evasolve::Error::Input { file, place, msg } = err else {
+        return err;
+    };
+    let mut rest = place.as_str();
+    if let Some(after) = rest.strip_prefix("line ") {
+        let digits = after.find(|c: char| !c.is_ascii_digit()).unwrap_or(after.len());
+        rest = after[digits..].trim_start_matches(", ");
+        if let Some(col) = rest.strip_prefix("column ") {
+            let digits = col.find(|c: char| !c.is_ascii_digit()).unwrap_or(col.len());
+            rest = col[digits..].trim_start_matches(", ");
+        }
+    }
+    let msg = msg.replace("relative to the task file", "relative to the working directory");
+    evasolve::Error::input(file, rest, msg)
 }
 
 #[pymethods]
@@ -112,11 +131,10 @@ impl PyTask {
         let stem = json.get("name").and_then(Value::as_str).unwrap_or("task").to_string();
         let text = serde_yaml::to_string(&json)
             .map_err(|e| bad_argument(DICT_FILE, format!("cannot be written as a task: {e}")))?;
-        let dir = std::env::current_dir()
-            .map_err(|e| bad_argument(DICT_FILE, format!("the working directory cannot be read ({e})")))?;
+        // Relative paths joined to an empty folder stay relative: to the working directory.
         let task = py
-            .detach(|| evasolve::task::parse(&text, DICT_FILE, &dir, &stem))
-            .map_err(|e| to_py(e, Stage::Read))?;
+            .detach(|| evasolve::task::parse(&text, DICT_FILE, std::path::Path::new(""), &stem))
+            .map_err(|e| to_py(dict_error(e), Stage::Read))?;
         Ok(PyTask { task: Arc::new(task) })
     }
 
