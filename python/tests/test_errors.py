@@ -76,7 +76,7 @@ Z = np.zeros(7)
         (lambda m: m.mass_matrix(np.zeros((2, 3, 7))), r"^q: shape \(2, 3, 7\)"),
         (lambda m: m.mass_matrix(np.zeros((4, 6))), r"^q: shape \(4, 6\)"),
         (lambda m: m.inverse_dynamics(Z, Z, np.full(7, np.nan)), r"^qdd\[0\]: NaN, where every value must be finite$"),
-        (lambda m: m.forward_dynamics(np.eye(7)[:3] * np.inf, np.zeros((3, 7)), np.zeros((3, 7))), r"^q\[0, 0\]: inf"),
+        (lambda m: m.forward_dynamics(np.full((3, 7), np.inf), np.zeros((3, 7)), np.zeros((3, 7))), r"^q\[0, 0\]: inf"),
         (lambda m: m.inverse_dynamics(Z, Z, Z, gravity=(0, -9.81)), r"^gravity: 2 values where this takes three"),
         (lambda m: m.inverse_dynamics(Z, Z, Z, gravity=(0, np.nan, 0)), r"^gravity\[1\]: NaN"),
         (lambda m: m.inverse_dynamics("abc", Z, Z), r"^q: not an array of numbers"),
