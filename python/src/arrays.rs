@@ -72,7 +72,7 @@ fn shape_text(shape: &[usize]) -> String {
 pub fn states<'py>(arg: &Bound<'py, PyAny>, name: &str, width: usize) -> PyResult<States<'py>> {
     let array: PyArrayLikeDyn<'py, f64, AllowTypeChange> = arg
         .extract()
-            .map_err(|e: PyErr| bad_argument(name, format!("not an array of numbers ({})", one_line(&e.to_string()))))?;
+        .map_err(|e: PyErr| bad_argument(name, format!("not an array of numbers ({})", one_line(&e.to_string()))))?;
     let shape = array.shape();
     let rows = match shape {
         [n] if *n == width => None,
@@ -141,7 +141,7 @@ pub fn vector3(arg: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<nalgebra:
     };
     let arr: PyArrayLike1<'_, f64, AllowTypeChange> = arg
         .extract()
-            .map_err(|e: PyErr| bad_argument(name, format!("not three numbers ({})", one_line(&e.to_string()))))?;
+        .map_err(|e: PyErr| bad_argument(name, format!("not three numbers ({})", one_line(&e.to_string()))))?;
     let v = arr.as_array();
     if v.len() != 3 {
         return Err(bad_argument(

@@ -100,7 +100,9 @@ where
 fn limits<'py>(py: Python<'py>, values: impl Iterator<Item = Option<f64>>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_vec(
         py,
-        values.map(|v| v.filter(|x| x.is_finite()).unwrap_or(f64::NAN)).collect(),
+        values
+            .map(|v| v.filter(|x| x.is_finite()).unwrap_or(f64::NAN))
+            .collect(),
     )
 }
 

@@ -40,10 +40,17 @@ fn to_json(value: &Bound<'_, PyAny>, place: &str) -> PyResult<Value> {
             let key: String = k.extract().map_err(|_| {
                 bad_argument(
                     place_or_top(place),
-                    format!("the key {}, not a string", k.repr().map(|r| r.to_string()).unwrap_or_default()),
+                    format!(
+                        "the key {}, not a string",
+                        k.repr().map(|r| r.to_string()).unwrap_or_default()
+                    ),
                 )
             })?;
-            let inner = if place.is_empty() { key.clone() } else { format!("{place}.{key}") };
+            let inner = if place.is_empty() {
+                key.clone()
+            } else {
+                format!("{place}.{key}")
+            };
             map.insert(key, to_json(&v, &inner)?);
         }
         return Ok(Value::Object(map));
@@ -63,7 +70,9 @@ fn to_json(value: &Bound<'_, PyAny>, place: &str) -> PyResult<Value> {
         }
     }
     if value.is_instance_of::<PyFloat>() || value.hasattr("__float__")? {
-        let x: f64 = value.extract().or_else(|_| value.call_method0("__float__")?.extract())?;
+        let x: f64 = value
+            .extract()
+            .or_else(|_| value.call_method0("__float__")?.extract())?;
         return serde_json::Number::from_f64(x)
             .map(Value::Number)
             .ok_or_else(|| bad_argument(place_or_top(place), format!("{x}, where every number must be finite")));
@@ -86,8 +95,12 @@ fn place_or_top(place: &str) -> &str {
 }
 
 fn is_ndarray(value: &Bound<'_, PyAny>) -> bool {
-    value.hasattr("ndim").unwrap_or(false) && value.hasattr("tolist").unwrap_or(false)
-        && !value.getattr("ndim").and_then(|n| n.extract::<usize>()).is_ok_and(|n| n == 0)
+    value.hasattr("ndim").unwrap_or(false)
+        && value.hasattr("tolist").unwrap_or(false)
+        && !value
+            .getattr("ndim")
+            .and_then(|n| n.extract::<usize>())
+            .is_ok_and(|n| n == 0)
 }
 
 /// An error about the YAML text `from_dict` wrote, told of the dictionary: without the text's
