@@ -1,12 +1,15 @@
 """Time of one `Model.inverse_dynamics` call from Python, and of the batched form per state, on
-the bundled robots (and the public ones in ../shared/robots when that folder is there). The
-Rust figures to set beside these come from `cargo bench --bench engine -- id/` (criterion),
+the bundled robots (and the public ones in ../shared/robots when that folder is there, or $EVASOLVE_SHARED_ROBOTS). The
+batched form's time per state is the Rust call's plus a loop step, so the difference is the cost
+of one call's crossing from Python (argument checks, arrays in and out). The Rust figures to set
+beside these come from `cargo bench --bench engine -- id/` (criterion),
 which cycles through 128 random states within the limits under gravity (0, 0, -9.81) as this
 script does.
 
     python python/benchmarks/overhead.py            # from the repository root
 """
 
+import os
 import statistics
 import sys
 import time
@@ -17,32 +20,35 @@ import numpy as np
 import evasolve
 
 ROOT = Path(__file__).resolve().parents[2]
+SHARED = Path(os.environ.get("EVASOLVE_SHARED_ROBOTS", ROOT.parent / "shared" / "robots"))
 ROBOTS = [
     ("astronaut_emu", ROOT / "robots" / "astronaut_emu.urdf"),
     ("arm7", ROOT / "robots" / "arm7.urdf"),
     ("twin_arm_torso", ROOT / "robots" / "twin_arm_torso.urdf"),
-    ("ur5", ROOT.parent / "shared" / "robots" / "ur5" / "ur5_robot.urdf"),
-    ("panda_arm", ROOT.parent / "shared" / "robots" / "panda" / "panda_arm.urdf"),
-    ("iiwa", ROOT.parent / "shared" / "robots" / "iiwa" / "lbr_iiwa14.urdf"),
-    ("talos", ROOT.parent / "shared" / "robots" / "talos" / "talos_reduced.urdf"),
+    ("ur5", SHARED / "ur5" / "ur5_robot.urdf"),
+    ("panda_arm", SHARED / "panda" / "panda_arm.urdf"),
+    ("iiwa", SHARED / "iiwa" / "lbr_iiwa14.urdf"),
+    ("talos", SHARED / "talos" / "talos_reduced.urdf"),
 ]
 STATES = 128
 GRAVITY = (0.0, 0.0, -9.81)
 
 
 def median_per_call(fn, calls, repeats=31):
-    """Median over `repeats` runs of the time per call of `calls` calls (s)."""
+    """Median over `repeats` runs of the time per call of `calls` calls (s), in CPU time of this
+    thread, which a machine shared with other work does not inflate as it does wall time (the
+    batched form runs on this thread too, with the GIL released)."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.thread_time()
         fn(calls)
-        times.append((time.perf_counter() - start) / calls)
+        times.append((time.thread_time() - start) / calls)
     return statistics.median(times)
 
 
 def main():
     rng = np.random.default_rng(0)
-    print(f"{'robot':<16}{'dof':>4}{'one call (us)':>16}{'batch of 10000, per state (us)':>34}")
+    print(f"{'robot':<16}{'dof':>4}{'one call (us)':>16}{'batch of 10000, per state (us)':>34}{'difference (us)':>18}")
     for name, path in ROBOTS:
         if not path.exists():
             print(f"{name:<16} skipped: {path} is absent", file=sys.stderr)
@@ -68,7 +74,7 @@ def main():
 
         one = median_per_call(single, 2000)
         per_state = median_per_call(batched, 3, repeats=15) / big
-        print(f"{name:<16}{m.dof:>4}{one * 1e6:>16.3f}{per_state * 1e6:>34.3f}")
+        print(f"{name:<16}{m.dof:>4}{one * 1e6:>16.3f}{per_state * 1e6:>34.3f}{(one - per_state) * 1e6:>18.3f}")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,7 @@
 //! numpy arrays in and out: joint vectors one state or a batch of states a row, checked for
 //! shape and for NaN before any of them reaches the library (whose engines assume both).
 
-use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{AllowTypeChange, PyArrayDyn, PyArrayLike1, PyArrayLikeDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors::bad_argument;
@@ -139,6 +138,16 @@ pub fn vector3(arg: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<nalgebra:
     let Some(arg) = arg.filter(|a| !a.is_none()) else {
         return Ok(nalgebra::Vector3::zeros());
     };
+    // The common case, a tuple or list of three numbers, without building an array.
+    if let Ok([x, y, z]) = arg.extract::<[f64; 3]>() {
+        if let Some(at) = [x, y, z].iter().position(|v| !v.is_finite()) {
+            return Err(bad_argument(
+                &format!("{name}[{at}]"),
+                format!("{}, where every value must be finite", [x, y, z][at]),
+            ));
+        }
+        return Ok(nalgebra::Vector3::new(x, y, z));
+    }
     let arr: PyArrayLike1<'_, f64, AllowTypeChange> = arg
         .extract()
         .map_err(|e: PyErr| bad_argument(name, format!("not three numbers ({})", one_line(&e.to_string()))))?;
@@ -158,10 +167,18 @@ pub fn vector3(arg: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<nalgebra:
     Ok(nalgebra::Vector3::new(v[0], v[1], v[2]))
 }
 
-/// A float64 array of `shape` holding `values` (row-major).
+/// A float64 array of `shape` holding `values` (row-major), in memory numpy owns.
 pub fn output<'py>(py: Python<'py>, values: Vec<f64>, shape: &[usize]) -> Bound<'py, PyArrayDyn<f64>> {
-    let array = ArrayD::from_shape_vec(IxDyn(shape), values).expect("the values fill the shape");
-    PyArrayDyn::from_owned_array(py, array)
+    // SAFETY: the array is new, C-ordered and of `values.len()` elements, and every element is
+    // written before Python can see it.
+    unsafe {
+        let array = PyArrayDyn::<f64>::new(py, shape, false);
+        array
+            .as_slice_mut()
+            .expect("a new array is contiguous")
+            .copy_from_slice(&values);
+        array
+    }
 }
 
 /// The output shape for per-state results of `item` shape: `item` alone for one state, with a
