@@ -23,10 +23,10 @@ create_exception!(
     "A computation that could not be carried out on valid input: a singular posture, a target out of reach, a mass matrix that is not positive definite, a diverging replay."
 );
 
-/// What the library was doing when the error arose. The library's error type does not (yet)
-/// tell numerical failures from bad input by its variants, so the stage decides: whatever
-/// reading a file, a dictionary or an argument finds is bad input; whatever a computation on
-/// inputs already accepted finds is a numerical failure.
+/// What the library was doing when the error arose. The library types its numerical failures
+/// (singular posture, out of reach, departure from the path, divergence, a mass matrix that is
+/// not positive definite); a few failures of a computation on accepted input still come as
+/// [`evasolve::Error::Input`], and the stage tells those from bad input.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stage {
     /// Reading a URDF or task, checking arguments.
@@ -47,9 +47,11 @@ pub fn to_py_at(err: evasolve::Error, stage: Stage, row: Option<usize>) -> PyErr
         msg.push_str(&format!(" (state {k} of the batch)"));
     }
     match (&err, stage) {
+        _ if err.is_numerical() => SolveError::new_err(msg),
         (evasolve::Error::Input { .. }, Stage::Read) => InputError::new_err(msg),
         (evasolve::Error::Input { .. }, Stage::Compute) => SolveError::new_err(msg),
-        (evasolve::Error::Check(_), _) => SolveError::new_err(msg),
+        // A check that ran and failed, and whatever kind the library adds next.
+        _ => Error::new_err(msg),
     }
 }
 

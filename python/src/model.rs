@@ -5,8 +5,9 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use evasolve::kane::Loads;
-use evasolve::kinematics::{self, Data};
-use evasolve::tree::Model;
+use evasolve::kinematics;
+use evasolve::Data;
+use evasolve::Model;
 use nalgebra::Matrix6xX;
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::prelude::*;
@@ -48,7 +49,7 @@ impl PyModel {
                 format!(
                     "no frame '{frame}' in robot '{}'{}",
                     self.model.name,
-                    evasolve::tree::did_you_mean(self.model.closest_frame(frame))
+                    evasolve::model::did_you_mean(self.model.closest_frame(frame))
                 ),
             )
         })
@@ -209,7 +210,7 @@ impl PyModel {
         let q = states(q, "q", n)?;
         let qr = q.rows();
         let out = self.each(py, &q, n * n, |model, data, k, m| {
-            evasolve::dynamics::mass_matrix(model, data, qr.row(k));
+            evasolve::mass_matrix::mass_matrix(model, data, qr.row(k));
             for r in 0..n {
                 for c in 0..n {
                     m[r * n + c] = data.mass[(r, c)];
@@ -238,7 +239,7 @@ impl PyModel {
         let (qr, qdr, taur) = (q.rows(), qd.rows(), tau.rows());
         let loads = Loads::gravity(vector3(gravity, "gravity")?);
         let out = self.each(py, &q, n, |model, data, k, qdd| {
-            evasolve::dynamics::forward_dynamics(model, data, qr.row(k), qdr.row(k), taur.row(k), &loads, qdd)
+            evasolve::forward_dynamics::forward_dynamics(model, data, qr.row(k), qdr.row(k), taur.row(k), &loads, qdd)
         })?;
         Ok(output(py, out, &batch_shape(&q, &[n])))
     }

@@ -108,7 +108,7 @@ impl PySolution {
             None => Err(PyKeyError::new_err(format!(
                 "no column '{name}' in the solution of {}{}",
                 self.task.name,
-                evasolve::tree::did_you_mean(evasolve::tree::closest(name, names.iter().map(String::as_str)))
+                evasolve::model::did_you_mean(evasolve::model::closest(name, names.iter().map(String::as_str)))
             ))),
         }
     }
