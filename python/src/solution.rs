@@ -18,6 +18,7 @@ use crate::task::PyTask;
 /// column of the `trajectory.csv` that `evasolve solve` writes, by its name (`s["ee.x"]`).
 #[pyclass(name = "Solution", module = "evasolve", frozen)]
 pub struct PySolution {
+    owner: PyTask,
     task: Arc<Task>,
     sol: Solution,
     /// The CSV's column names and its numbers, row-major (filled on first use).
@@ -25,9 +26,10 @@ pub struct PySolution {
 }
 
 impl PySolution {
-    pub(crate) fn new(task: Arc<Task>, sol: Solution) -> PySolution {
+    pub(crate) fn new(owner: PyTask, sol: Solution) -> PySolution {
         PySolution {
-            task,
+            task: Arc::clone(&owner.task),
+            owner,
             sol,
             table: OnceLock::new(),
         }
@@ -125,9 +127,7 @@ impl PySolution {
     /// The task that was solved.
     #[getter]
     fn task(&self) -> PyTask {
-        PyTask {
-            task: Arc::clone(&self.task),
-        }
+        self.owner.share()
     }
 
     /// The content of the summary.json that `evasolve solve` writes, as a dictionary: run

@@ -21,6 +21,26 @@ const DICT_FILE: &str = "<dict>";
 #[pyclass(name = "Task", module = "evasolve", frozen)]
 pub struct PyTask {
     pub(crate) task: Arc<Task>,
+    /// The task's keys as a YAML document, and the folder its relative paths start from: what
+    /// `with_values` changes and builds again.
+    doc: Arc<serde_yaml::Value>,
+    dir: PathBuf,
+}
+
+impl PyTask {
+    pub(crate) fn share(&self) -> PyTask {
+        PyTask {
+            task: Arc::clone(&self.task),
+            doc: Arc::clone(&self.doc),
+            dir: self.dir.clone(),
+        }
+    }
+}
+
+/// A dictionary as the YAML document of a task.
+fn document(values: &Bound<'_, PyDict>) -> PyResult<serde_yaml::Value> {
+    let json = to_json(values.as_any(), "")?;
+    serde_yaml::to_value(&json).map_err(|e| bad_argument(DICT_FILE, format!("cannot be written as a task: {e}")))
 }
 
 /// A dictionary value as JSON, with `place` (the dotted key) named when it cannot be one.
@@ -118,7 +138,11 @@ fn dict_error(err: evasolve::Error) -> evasolve::Error {
             rest = col[digits..].trim_start_matches(", ");
         }
     }
-    let msg = msg.replace("relative to the task file", "relative to the working directory");
+    let msg = if file == DICT_FILE {
+        msg.replace("relative to the task file", "relative to the working directory")
+    } else {
+        msg
+    };
     evasolve::Error::input(file, rest, msg)
 }
 
@@ -132,23 +156,65 @@ impl PyTask {
         let task = py
             .detach(|| evasolve::task::load(&path))
             .map_err(|e| to_py(e, Stage::Read))?;
-        Ok(PyTask { task: Arc::new(task) })
+        let file = path.display().to_string();
+        let doc = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|text| serde_yaml::from_str(&text).ok())
+            .ok_or_else(|| bad_argument(&file, "changed while it was read"))?;
+        let dir = path.parent().map(PathBuf::from).unwrap_or_default();
+        Ok(PyTask {
+            task: Arc::new(task),
+            doc: Arc::new(doc),
+            dir,
+        })
     }
 
     /// A task from a dictionary with the keys of a task file (nested dictionaries for nested
     /// keys, strings such as "30 deg" where the file takes them); the robot path is relative to
-    /// the working directory.
+    /// the working directory. Messages name `<dict>` and the key.
     #[staticmethod]
     fn from_dict(py: Python<'_>, values: &Bound<'_, PyDict>) -> PyResult<PyTask> {
-        let json = to_json(values.as_any(), "")?;
-        let stem = json.get("name").and_then(Value::as_str).unwrap_or("task").to_string();
-        let text = serde_yaml::to_string(&json)
-            .map_err(|e| bad_argument(DICT_FILE, format!("cannot be written as a task: {e}")))?;
+        let mut doc = document(values)?;
+        if doc.get("name").is_none() {
+            evasolve::task::builder::set_key(&mut doc, "name", "task".into()).map_err(|e| to_py(e, Stage::Read))?;
+        }
         // Relative paths joined to an empty folder stay relative: to the working directory.
+        let dir = PathBuf::new();
         let task = py
-            .detach(|| evasolve::task::parse(&text, DICT_FILE, std::path::Path::new(""), &stem))
+            .detach(|| evasolve::task::from_value(&doc, DICT_FILE, &dir, None))
             .map_err(|e| to_py(dict_error(e), Stage::Read))?;
-        Ok(PyTask { task: Arc::new(task) })
+        Ok(PyTask {
+            task: Arc::new(task),
+            doc: Arc::new(doc),
+            dir,
+        })
+    }
+
+    /// A copy of the task with some keys set, dotted for nested ones:
+    /// `t.with_values({"path.radius": 0.1, "initial.knee": "50 deg", "rate": 200})`. The copy
+    /// is checked as a task file would be; the robot is read again only when `robot` is set.
+    fn with_values(&self, py: Python<'_>, values: &Bound<'_, PyDict>) -> PyResult<PyTask> {
+        let mut doc = (*self.doc).clone();
+        let mut robot = false;
+        for (k, v) in values.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| bad_argument("with_values", "every key must be a string such as 'path.radius'"))?;
+            let value = serde_yaml::to_value(to_json(&v, &key)?)
+                .map_err(|e| bad_argument(&key, format!("cannot be written as a task value: {e}")))?;
+            evasolve::task::builder::set_key(&mut doc, &key, value).map_err(|e| to_py(e, Stage::Read))?;
+            robot |= key == "robot";
+        }
+        let (file, dir) = (self.task.file.clone(), self.dir.clone());
+        let model = (!robot).then_some(&self.task.model);
+        let task = py
+            .detach(|| evasolve::task::from_value(&doc, &file, &dir, model))
+            .map_err(|e| to_py(dict_error(e), Stage::Read))?;
+        Ok(PyTask {
+            task: Arc::new(task),
+            doc: Arc::new(doc),
+            dir: self.dir.clone(),
+        })
     }
 
     /// Solves the task over its whole duration (without the GIL). Raises SolveError at a
@@ -158,7 +224,7 @@ impl PyTask {
         let sol = py
             .detach(|| evasolve::solve::solve(&task))
             .map_err(|e| to_py(e, Stage::Compute))?;
-        Ok(PySolution::new(task, sol))
+        Ok(PySolution::new(self.share(), sol))
     }
 
     /// The task's name (the file stem unless the task gives `name`).

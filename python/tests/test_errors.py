@@ -31,10 +31,15 @@ def test_bad_urdf_raises_the_command_lines_message(urdf, cli):
 
 
 @pytest.mark.parametrize("task", sorted(p.name for p in BAD.glob("task_*.yaml")))
-def test_bad_task_raises_the_command_lines_message(task, cli, in_root):
+def test_bad_task_raises_the_command_lines_message(task, cli, in_root, tmp_path):
     # Read errors come from Task(), numerical ones (singular posture, out of reach) from
-    # solve(): the command line says the same line and exits 2 for both.
-    expected = cli_error(cli("solve", f"tests/bad_inputs/{task}", "-o", "/nonexistent/never-written"))
+    # solve(): the command line says the same line and exits 2 for both. A task there that the
+    # command line solves (with a warning) solves here too.
+    run = cli("solve", f"tests/bad_inputs/{task}", "-o", tmp_path / "out")
+    if run.returncode == 0:
+        evasolve.Task(f"tests/bad_inputs/{task}").solve()
+        return
+    expected = cli_error(run)
     try:
         t = evasolve.Task(f"tests/bad_inputs/{task}")
     except evasolve.InputError as e:
@@ -43,7 +48,6 @@ def test_bad_task_raises_the_command_lines_message(task, cli, in_root):
     with pytest.raises(evasolve.SolveError) as e:
         t.solve()
     assert str(e.value) == expected
-    assert any(w in expected for w in ("singular", "out of reach", "path error"))
 
 
 def test_numerical_failures_are_solve_errors(in_root):

@@ -143,3 +143,39 @@ def test_unknown_column_is_a_key_error_with_a_suggestion(solved):
     with pytest.raises(KeyError, match="did you mean 'tau.knee'"):
         s["tau.kne"]
     assert "tau.knee" in s and "tau.kne" not in s
+
+
+def test_with_values_equals_the_same_change_in_the_file(tmp_path, in_root):
+    # The copy with dotted keys set solves as a task file with those values does.
+    base = evasolve.Task("tasks/spartan_circle.yaml")
+    varied = base.with_values({"path.radius": 0.05, "initial.elbow": "125 deg", "rate": 50})
+    text = (ROOT / "tasks" / "spartan_circle.yaml").read_text()
+    for old, new in (("radius: 0.075", "radius: 0.05"), ("elbow: 130 deg", "elbow: 125 deg"), ("rate: 100 ", "rate: 50 ")):
+        assert old in text
+        text = text.replace(old, new)
+    changed = ROOT / "tasks" / "_with_values_check.yaml"
+    changed.write_text(text)
+    try:
+        ref = evasolve.Task(changed).solve()
+    finally:
+        changed.unlink()
+    s = varied.solve()
+    assert varied.rate == 50 and base.rate == 100 and len(s) == 1001
+    np.testing.assert_array_equal(s.q, ref.q)
+    np.testing.assert_array_equal(s.tau, ref.tau)
+    # The original is unchanged.
+    np.testing.assert_array_equal(base.solve().q, evasolve.Task("tasks/spartan_circle.yaml").solve().q)
+
+
+def test_with_values_refuses_bad_keys_and_values(in_root):
+    base = evasolve.Task("tasks/spartan_circle.yaml")
+    with pytest.raises(evasolve.InputError, match="unknown field `radiuss`"):
+        base.with_values({"path.radiuss": 0.05})
+    with pytest.raises(evasolve.InputError, match="a dotted key needs a name between dots"):
+        base.with_values({"path..radius": 0.05})
+    with pytest.raises(evasolve.InputError, match="duration"):
+        base.with_values({"duration": -1})
+    with pytest.raises(evasolve.InputError, match="NaN"):
+        base.with_values({"rate": float("nan")})
+    varied = evasolve.Task.from_dict(PAYLOAD).with_values({"duration": 3})
+    assert varied.samples == 301 and varied.file == "<dict>"
