@@ -95,6 +95,9 @@ class Task:
     def from_dict(values: dict[str, Any]) -> Task:
         """A task from a dictionary with the keys of a task file; the robot path is relative to
         the working directory."""
+    def with_values(self, values: dict[str, Any]) -> Task:
+        """A copy with some keys set, dotted for nested ones
+        (`{"path.radius": 0.1, "initial.knee": "50 deg"}`), checked as a task file would be."""
     def solve(self) -> Solution:
         """Solves the task over its duration (without the GIL); raises SolveError at a singular
         posture, a target out of reach or a path error beyond `max_path_error`."""
