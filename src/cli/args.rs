@@ -30,6 +30,9 @@ pub struct TaskArgs {
     /// Override the task's rate (output samples per second).
     #[arg(long, value_name = "HZ")]
     pub rate: Option<f64>,
+    /// Do not write animation.html.
+    #[arg(long)]
+    pub no_animation: bool,
 }
 
 #[derive(Subcommand)]

@@ -8,6 +8,7 @@ pub mod args;
 pub mod bench;
 pub mod dynamics;
 pub mod inspect;
+pub mod opensim;
 pub mod plot;
 pub mod run;
 
@@ -58,6 +59,7 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
         acceleration: args.acceleration,
         rate: args.rate,
         verify,
+        no_animation: args.no_animation,
     };
     let outcome = run::solve(&args.task, &options)?;
     print!("{}", outcome.text);
