@@ -427,6 +427,16 @@ fn check_word(j: &JointSummary) -> String {
     }
 }
 
+/// The robot file's warnings (non-physical inertia, limits that look like degrees, ...) as JSON
+/// objects: kind, element, name, line and message.
+pub fn model_warnings_json(model: &crate::model::Model) -> Value {
+    model
+        .warnings
+        .iter()
+        .map(|w| json!({"kind": w.kind.name(), "element": w.element, "name": w.name, "line": w.line, "message": w.message}))
+        .collect()
+}
+
 fn method_name(m: &Method) -> &'static str {
     match m {
         Method::MinNorm => "min-norm",
@@ -502,6 +512,8 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         "max_damping": sol.max_damping,
         "violations": joints.iter().map(|j| j.violations.len()).sum::<usize>(),
         "joints": list,
+        "robot_warnings": model_warnings_json(&task.model),
+        "task_warnings": task.warnings,
         "units": {
             "duration": "s", "rate": "1/s", "feedback": "1/s", "max_path_error": "m",
             "max_orientation_error": "rad", "sigma_min": "m/rad (position rows) or 1 (rotation rows), per unit joint rate",

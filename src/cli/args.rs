@@ -44,6 +44,10 @@ pub enum Command {
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
+        /// Refuse a robot file with warnings (non-physical inertia, limits that look like
+        /// degrees, joints held fixed, mimics ignored), exit 2.
+        #[arg(long)]
+        strict: bool,
     },
     /// Solve a task: joint angles, velocities, accelerations and torques over time.
     Solve {
@@ -133,5 +137,8 @@ pub enum Command {
         /// Write the table to this file (atomically) instead of standard output.
         #[arg(short = 'o', long, value_name = "OUT.csv")]
         output: Option<PathBuf>,
+        /// Refuse a robot file with warnings, exit 2.
+        #[arg(long)]
+        strict: bool,
     },
 }

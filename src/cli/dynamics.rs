@@ -813,12 +813,11 @@ pub fn compare_torques(model: &Model, motion: &Motion, table: &Table, given: &Gi
     ))
 }
 
-/// The whole `dynamics` command on files: reads the robot and the motion, computes the torques
+/// The whole `dynamics` command on a loaded robot: reads the motion, computes the torques
 /// under `gravity`, and returns the output table with the notes to print (columns ignored, the
 /// comparison with given torques). Nothing is written here, so an error leaves every file as it
 /// was.
-pub fn run(robot: &Path, motion_path: &Path, gravity: Vector3<f64>) -> Result<(Table, Vec<String>)> {
-    let model = crate::urdf::load(robot)?;
+pub fn run(model: &Model, motion_path: &Path, gravity: Vector3<f64>) -> Result<(Table, Vec<String>)> {
     let file = motion_path.display().to_string();
     let mut motion = if super::opensim::is_storage(motion_path) {
         super::opensim::read_motion(&read_text(motion_path)?, &file, &model)?

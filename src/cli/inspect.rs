@@ -232,5 +232,6 @@ pub fn json(model: &Model) -> Value {
         "joints": joints,
         "bodies": bodies,
         "frames": frames,
+        "warnings": crate::report::model_warnings_json(model),
     })
 }

@@ -22,7 +22,7 @@ use crate::error::{Error, Result};
 /// for `main` to print.
 pub fn execute(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Inspect { robot, json } => inspect_command(&robot, json),
+        Command::Inspect { robot, json, strict } => inspect_command(&robot, json, strict),
         Command::Solve { args, strict, verify } => solve_command(args, verify, strict),
         Command::Verify { args } => solve_command(args, true, false),
         Command::Bench {
@@ -38,7 +38,8 @@ pub fn execute(cli: Cli) -> Result<()> {
             motion,
             gravity,
             output,
-        } => dynamics_command(&robot, &motion, gravity.as_deref(), output),
+            strict,
+        } => dynamics_command(&robot, &motion, gravity.as_deref(), output, strict),
         Command::Model { body, output } => model_command(&body, &output),
         Command::Pose { robot, set, json } => pose_command(&robot, set.as_deref(), json),
         Command::Reach {
@@ -87,8 +88,27 @@ fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&
     }
 }
 
-fn inspect_command(robot: &Path, json: bool) -> Result<()> {
-    let model = crate::urdf::load(robot)?;
+/// Reads a robot for a command: its warnings go to stderr, or with `strict` the first is the
+/// error (exit 2).
+fn robot(path: &Path, strict: bool) -> Result<crate::model::Model> {
+    let model = crate::urdf::load(path)?;
+    warn_or_refuse(&model, &path.display().to_string(), strict)?;
+    Ok(model)
+}
+
+/// Prints `model`'s warnings on stderr, one line each, or refuses the model with `strict`.
+pub(crate) fn warn_or_refuse(model: &crate::model::Model, file: &str, strict: bool) -> Result<()> {
+    if strict {
+        return crate::urdf::refuse_warnings(model, file);
+    }
+    for w in &model.warnings {
+        eprintln!("warning: {file}: {w}");
+    }
+    Ok(())
+}
+
+fn inspect_command(path: &Path, json: bool, strict: bool) -> Result<()> {
+    let model = robot(path, strict)?;
     if json {
         println!("{}", pretty(&inspect::json(&model)));
     } else {
@@ -105,6 +125,7 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
         rate: args.rate,
         verify,
         no_animation: args.no_animation,
+        strict_robot: strict,
     };
     let outcome = run::solve(&args.task, &options)?;
     print!("{}", outcome.text);
@@ -145,12 +166,19 @@ fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: 
     Ok(())
 }
 
-fn dynamics_command(robot: &Path, motion: &Path, gravity: Option<&str>, output: Option<PathBuf>) -> Result<()> {
+fn dynamics_command(
+    path: &Path,
+    motion: &Path,
+    gravity: Option<&str>,
+    output: Option<PathBuf>,
+    strict: bool,
+) -> Result<()> {
     let gravity = gravity
         .map(dynamics::parse_gravity)
         .transpose()?
         .unwrap_or_else(nalgebra::Vector3::zeros);
-    let (table, notes) = dynamics::run(robot, motion, gravity)?;
+    let model = robot(path, strict)?;
+    let (table, notes) = dynamics::run(&model, motion, gravity)?;
     for note in notes {
         eprintln!("{note}");
     }

@@ -54,6 +54,8 @@ pub struct RunOptions {
     pub verify: bool,
     /// Leave out `animation.html`.
     pub no_animation: bool,
+    /// Refuse a robot file with warnings instead of printing them.
+    pub strict_robot: bool,
 }
 
 /// Solves the task file at `path` with `options`, writes every output file and says what
@@ -61,6 +63,11 @@ pub struct RunOptions {
 pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
+    crate::cli::warn_or_refuse(
+        &task.model,
+        &task.robot_file.display().to_string(),
+        options.strict_robot,
+    )?;
     for w in &task.warnings {
         eprintln!("warning: {w}");
     }
