@@ -98,7 +98,7 @@ fn a_mot_motion_gives_back_the_solved_torques() {
     let outcome = solve("spartan_circle.yaml", dir.path());
     let (sol, task) = (&outcome.solution, &outcome.task);
     let (n, nv) = (sol.len(), sol.nv);
-    let robot = &task.robot_file;
+    let robot = &task.model;
     let gravity = task.loads.gravity;
     let (from_mot, notes) =
         evasolve::cli::dynamics::run(robot, &dir.path().join("motion.mot"), gravity).expect("the .mot reads");

@@ -820,13 +820,13 @@ pub fn compare_torques(model: &Model, motion: &Motion, table: &Table, given: &Gi
 pub fn run(model: &Model, motion_path: &Path, gravity: Vector3<f64>) -> Result<(Table, Vec<String>)> {
     let file = motion_path.display().to_string();
     let mut motion = if super::opensim::is_storage(motion_path) {
-        super::opensim::read_motion(&read_text(motion_path)?, &file, &model)?
+        super::opensim::read_motion(&read_text(motion_path)?, &file, model)?
     } else {
         Motion::read(motion_path)?
     };
-    let given = split_solve_outputs(&model, &mut motion);
-    let trajectory = Trajectory::new(&model, &motion, &file)?;
-    let table = torques(&model, &motion, &trajectory, &Loads::gravity(gravity), &file)?;
+    let given = split_solve_outputs(model, &mut motion);
+    let trajectory = Trajectory::new(model, &motion, &file)?;
+    let table = torques(model, &motion, &trajectory, &Loads::gravity(gravity), &file)?;
     let mut notes = Vec::new();
     if !given.ignored.is_empty() {
         notes.push(format!(
