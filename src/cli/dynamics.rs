@@ -835,7 +835,7 @@ pub fn run(model: &Model, motion_path: &Path, gravity: Vector3<f64>) -> Result<(
             given.ignored.join(", ")
         ));
     }
-    notes.extend(compare_torques(&model, &motion, &table, &given));
+    notes.extend(compare_torques(model, &motion, &table, &given));
     Ok((table, notes))
 }
 
