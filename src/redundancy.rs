@@ -22,13 +22,13 @@
 //! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
 //! size ([`crate::cholesky`]), so nothing is allocated per sample.
 
-use nalgebra::{Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
 
 use crate::cholesky::Factor;
 
 use crate::kinematics::{self, Data};
 use crate::path::Target;
-use crate::spatial::{inv_left_jacobian, rotation_log};
+use crate::spatial::{inv_left_jacobian, rotation_log, skew};
 use crate::task::{Acceleration, Method, Task};
 use crate::tree::Model;
 
@@ -84,9 +84,12 @@ pub struct Resolver {
     /// Whether the last velocity evaluation succeeded (its poses, factor and `y` are there for
     /// an acceleration to use).
     ready: bool,
-    /// Full 6 x n frame Jacobian and its derivative.
+    /// The task rows over all six: the frame Jacobian's linear rows (world axes) and the
+    /// rotational task rows `J_l^-1(e) E J_w` ([`Resolver::task_error`]), and their derivative.
     pub jac: Matrix6xX<f64>,
     pub jdot: Matrix6xX<f64>,
+    /// The frame Jacobian's angular rows `J_w` (world angular velocity).
+    jw: Matrix3xX<f64>,
     /// Column k of J and of J-dot over the selected rows (row a of the task in entry a, zero
     /// past the m rows): the m x m products become sums of small outer products.
     sel: Vec<Vector6<f64>>,
@@ -99,6 +102,9 @@ pub struct Resolver {
     factor: Factor,
     y: Vector6<f64>,
     e_rot: Vector3<f64>,
+    /// `E = R_d R^T` and `J_l^-1(e)` at the last velocity evaluation.
+    rel: Matrix3<f64>,
+    jinv: Matrix3<f64>,
     lambda2: f64,
     eig_min_vec: Vector6<f64>,
     sigma_min: f64,
@@ -135,6 +141,7 @@ impl Resolver {
             ready: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
+            jw: Matrix3xX::zeros(n),
             sel: vec![Vector6::zeros(); n],
             sel_dot: vec![Vector6::zeros(); n],
             z: vec![0.0; n],
@@ -143,6 +150,8 @@ impl Resolver {
             factor: Factor::identity(task.rows.len()),
             y: Vector6::zeros(),
             e_rot: Vector3::zeros(),
+            rel: Matrix3::identity(),
+            jinv: Matrix3::identity(),
             lambda2: 0.0,
             eig_min_vec: Vector6::zeros(),
             sigma_min: f64::NAN,
@@ -174,25 +183,25 @@ impl Resolver {
         }
         self.ready = false;
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
-        // The orientation error only matters when a rotation row is controlled.
-        let e_pos = if self.rotation_rows {
-            let pose = kinematics::frame_pose(model, data, self.frame);
-            self.e_rot = rotation_log(&(target.rot * pose.rot.transpose()));
-            target.pos - pose.pos
-        } else {
-            self.e_rot = Vector3::zeros();
-            target.pos - kinematics::frame_position(model, data, self.frame)
-        };
-        let xi = Vector6::new(
-            target.vel.x,
-            target.vel.y,
-            target.vel.z,
-            target.omega.x,
-            target.omega.y,
-            target.omega.z,
-        );
-        let e = Vector6::new(e_pos.x, e_pos.y, e_pos.z, self.e_rot.x, self.e_rot.y, self.e_rot.z);
+        let (xi, e) = self.task_error(model, data, target);
+        self.null_space_goal(q);
+        let jz = self.assemble(n);
+        self.damping(want_sigma);
         let m = self.m();
+        let mut u = Vector6::zeros();
+        for (k, &r) in self.rows.iter().enumerate() {
+            self.a[(k, k)] += self.lambda2;
+            u[k] = xi[r] + self.feedback * e[r] - jz[k];
+        }
+        if !self.factor.refactor(&self.a, m, 1e-14) {
+            return Err(Failure::Singular { sigma: self.sigma_min });
+        }
+        let y = self.factor.solve(&u);
+        self.y = y;
+        self.ready = true;
+        for k in 0..n {
+            qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
+        }
         let (mut pe, mut oe) = (0.0, 0.0);
         for &r in &self.rows {
             if r < 3 {
@@ -201,16 +210,71 @@ impl Resolver {
                 oe += e[r] * e[r];
             }
         }
-        // Null-space goal z(q).
-        for k in 0..n {
-            let mut z = -self.posture_gain * (q[k] - self.q0[k]);
-            if self.mid[k].is_finite() {
-                z -= self.limit_gain * (q[k] - self.mid[k]);
+        Ok(StepInfo {
+            sigma_min: self.sigma_min,
+            damping: self.lambda2,
+            position_error: pe.sqrt(),
+            orientation_error: oe.sqrt(),
+        })
+    }
+
+    /// The task velocity `xi` and error `e` (six entries each, rows as in the task) at the poses
+    /// in `data`, and the task's rotational rows in `jac`.
+    ///
+    /// The rotational error is the rotation vector `e = log(R_d R^T)` (world axes), and what a
+    /// subset of `rx`, `ry`, `rz` controls is exactly the selected components of `e`: with
+    /// `E = R_d R^T` turning at `w_d - E w` (w = J_w qd the frame's world angular velocity),
+    /// `e' = J_l^-1(e) (w_d - E w)`, so the rotational task rows are those of
+    /// `J_l^-1(e) E J_w` and their commanded velocity is `J_l^-1(e) w_d + K e`. Each selected
+    /// component then obeys `e_r' = -K e_r` whatever the components not selected do. With all
+    /// three rows the rows span the same space as `J_w`'s and the result is that of the
+    /// classical `J_w qd = w_d + K e` up to terms of order |e|.
+    fn task_error(&mut self, model: &Model, data: &Data, target: &Target) -> (Vector6<f64>, Vector6<f64>) {
+        let (e_pos, xi_rot) = if self.rotation_rows {
+            let pose = kinematics::frame_pose(model, data, self.frame);
+            self.rel = target.rot * pose.rot.transpose();
+            self.e_rot = rotation_log(&self.rel);
+            self.jinv = inv_left_jacobian(&self.e_rot);
+            let map = self.jinv * self.rel;
+            for k in 0..self.jac.ncols() {
+                let w = Vector3::new(self.jac[(3, k)], self.jac[(4, k)], self.jac[(5, k)]);
+                self.jw.set_column(k, &w);
+                self.jac.fixed_view_mut::<3, 1>(3, k).copy_from(&(map * w));
             }
-            self.z[k] = z;
+            (target.pos - pose.pos, self.jinv * target.omega)
+        } else {
+            self.e_rot = Vector3::zeros();
+            let p = kinematics::frame_position(model, data, self.frame);
+            (target.pos - p, target.omega)
+        };
+        let xi = Vector6::new(
+            target.vel.x,
+            target.vel.y,
+            target.vel.z,
+            xi_rot.x,
+            xi_rot.y,
+            xi_rot.z,
+        );
+        let e = Vector6::new(e_pos.x, e_pos.y, e_pos.z, self.e_rot.x, self.e_rot.y, self.e_rot.z);
+        (xi, e)
+    }
+
+    /// The null-space goal z(q): posture and joint-limit pulls.
+    fn null_space_goal(&mut self, q: &[f64]) {
+        for (k, z) in self.z.iter_mut().enumerate() {
+            let mut v = -self.posture_gain * (q[k] - self.q0[k]);
+            if self.mid[k].is_finite() {
+                v -= self.limit_gain * (q[k] - self.mid[k]);
+            }
+            *z = v;
         }
-        // A = J W^-1 J^T over the selected rows, as a sum over the joints of w_k c_k c_k^T (c_k
-        // column k over the rows; zero outside the leading m x m block), and J z alike.
+    }
+
+    /// `A = J W^-1 J^T` over the selected rows, as a sum over the joints of `w_k c_k c_k^T` (c_k
+    /// column k over the rows; zero outside the leading m x m block), with the selected columns
+    /// kept in `sel`; returns `J z`.
+    fn assemble(&mut self, n: usize) -> Vector6<f64> {
+        let m = self.m();
         let a = &mut self.a;
         a.fill(0.0);
         let mut jz = Vector6::zeros();
@@ -230,12 +294,19 @@ impl Resolver {
                 a[(j, i)] = a[(i, j)];
             }
         }
+        jz
+    }
+
+    /// The smallest singular value (when needed) and the damping `lambda^2` of the method.
+    ///
+    /// The damping needs the exact smallest singular value only below its threshold. Beyond two
+    /// rows a Cholesky factorisation of `A - threshold^2 I` first tells whether it is above
+    /// (positive definite); then the damping is zero, and the value is estimated only for a
+    /// sample's report (inverse iteration: never below the true value, so never below the
+    /// threshold either).
+    fn damping(&mut self, want_sigma: bool) {
+        let m = self.m();
         let damped = matches!(self.method, Method::Damped { .. });
-        // The damping needs the exact smallest singular value only below its threshold. Beyond
-        // two rows a Cholesky factorisation of A - threshold^2 I first tells whether it is above
-        // (A - threshold^2 I positive definite); then the damping is zero, and the value is
-        // estimated only for a sample's report (inverse iteration: never below the true value,
-        // so never below the threshold either).
         let clear = match self.method {
             Method::Damped { threshold, .. } if m > 2 => exceeds(&self.a, m, threshold * threshold),
             _ => false,
@@ -255,26 +326,6 @@ impl Resolver {
             }
             _ => 0.0,
         };
-        let mut u = Vector6::zeros();
-        for (k, &r) in self.rows.iter().enumerate() {
-            self.a[(k, k)] += self.lambda2;
-            u[k] = xi[r] + self.feedback * e[r] - jz[k];
-        }
-        if !self.factor.refactor(&self.a, m, 1e-14) {
-            return Err(Failure::Singular { sigma: self.sigma_min });
-        }
-        let y = self.factor.solve(&u);
-        self.y = y;
-        self.ready = true;
-        for k in 0..n {
-            qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
-        }
-        Ok(StepInfo {
-            sigma_min: self.sigma_min,
-            damping: self.lambda2,
-            position_error: pe.sqrt(),
-            orientation_error: oe.sqrt(),
-        })
     }
 
     /// Joint accelerations for the velocities `qd` just returned by [`Resolver::velocity`] at
@@ -292,93 +343,29 @@ impl Resolver {
         qdd: &mut [f64],
     ) {
         let n = model.nv();
-        let m = self.m();
         assert!(self.ready, "acceleration() follows a successful velocity()");
         debug_assert_eq!(q.len(), n);
         kinematics::velocities_of_chain(model, data, qd, &self.chain);
         kinematics::frame_jacobian_dot(model, data, self.frame, &mut self.jdot);
-        // Task velocity achieved, and the derivative of the task error.
-        let mut jqd = Vector6::zeros();
-        let mut jdqd = Vector6::zeros();
-        for k in 0..n {
-            jqd += self.jac.fixed_view::<6, 1>(0, k) * qd[k];
-            jdqd += self.jdot.fixed_view::<6, 1>(0, k) * qd[k];
-        }
-        let e_pos_dot = target.vel - Vector3::new(jqd[0], jqd[1], jqd[2]);
-        let e_rot_dot = if self.rotation_rows {
-            let omega = Vector3::new(jqd[3], jqd[4], jqd[5]);
-            let rel = target.rot * kinematics::frame_pose(model, data, self.frame).rot.transpose();
-            inv_left_jacobian(&self.e_rot) * (target.omega - rel * omega)
-        } else {
-            Vector3::zeros()
-        };
-        let e_dot = Vector6::new(
-            e_pos_dot.x,
-            e_pos_dot.y,
-            e_pos_dot.z,
-            e_rot_dot.x,
-            e_rot_dot.y,
-            e_rot_dot.z,
-        );
-        let xi_dot = Vector6::new(
-            target.acc.x,
-            target.acc.y,
-            target.acc.z,
-            target.alpha.x,
-            target.alpha.y,
-            target.alpha.z,
-        );
-        // z' along the motion.
+        let (xi_dot, e_dot) = self.task_error_rate(qd, target);
+        // z' along the motion, and J z'.
+        let mut jzd = Vector6::zeros();
         for k in 0..n {
             let mut zd = -self.posture_gain * qd[k];
             if self.mid[k].is_finite() {
                 zd -= self.limit_gain * qd[k];
             }
             self.zd[k] = zd;
-        }
-        let mut rhs = Vector6::zeros();
-        // J z' and (consistent mode) J' over the rows, J' W^-1 J^T and J' z.
-        let mut jzd = Vector6::zeros();
-        for k in 0..n {
-            jzd += self.sel[k] * self.zd[k];
+            jzd += self.sel[k] * zd;
         }
         match mode {
-            Acceleration::Consistent => {
-                let mut g = Matrix6::zeros();
-                let mut jdz = Vector6::zeros();
-                for k in 0..n {
-                    let c = select(&self.rows, &self.jdot, k);
-                    self.sel_dot[k] = c;
-                    let (wc, sk) = (c * self.winv[k], &self.sel[k]);
-                    for i in 0..m {
-                        for j in 0..m {
-                            g[(i, j)] += wc[i] * sk[j];
-                        }
-                    }
-                    jdz += c * self.z[k];
-                }
-                let mut a_dot = g + g.transpose();
-                if let Method::Damped { max, threshold } = self.method {
-                    if self.sigma_min < threshold {
-                        // sigma^2 is the smallest eigenvalue of J W^-1 J^T: its rate is e^T A0' e.
-                        let s2_dot = self.eig_min_vec.dot(&(a_dot * self.eig_min_vec));
-                        let l2_dot = -max * max * s2_dot / (threshold * threshold);
-                        for k in 0..m {
-                            a_dot[(k, k)] += l2_dot;
-                        }
-                    }
-                }
-                let ay = a_dot * self.y;
-                for (a, &r) in self.rows.iter().enumerate() {
-                    rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdz[a] - jzd[a] - ay[a];
-                }
-                let y_dot = self.factor.solve(&rhs);
-                for k in 0..n {
-                    let s = self.sel_dot[k].dot(&self.y) + self.sel[k].dot(&y_dot);
-                    qdd[k] = self.zd[k] + self.winv[k] * s;
-                }
-            }
+            Acceleration::Consistent => self.consistent(n, &xi_dot, &e_dot, &jzd, qdd),
             Acceleration::Paper => {
+                let mut jdqd = Vector6::zeros();
+                for k in 0..n {
+                    jdqd += self.jdot.fixed_view::<6, 1>(0, k) * qd[k];
+                }
+                let mut rhs = Vector6::zeros();
                 for (a, &r) in self.rows.iter().enumerate() {
                     rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdqd[r] - jzd[a];
                 }
@@ -389,6 +376,120 @@ impl Resolver {
             }
         }
     }
+
+    /// The time derivatives of the task velocity and of the task error along the motion, and
+    /// in `jdot` the derivative of the task rows: for the rotational rows `M J_w` with
+    /// `M = J_l^-1(e) E`, `M' J_w + M J_w'`, where `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E`
+    /// and `D(e)[e']` is the directional derivative of `J_l^-1` (see [`Resolver::task_error`]).
+    fn task_error_rate(&mut self, qd: &[f64], target: &Target) -> (Vector6<f64>, Vector6<f64>) {
+        let n = qd.len();
+        let mut v = Vector3::zeros();
+        for k in 0..n {
+            v += self.jac.fixed_view::<3, 1>(0, k) * qd[k];
+        }
+        let e_pos_dot = target.vel - v;
+        let (e_rot_dot, xi_rot_dot) = if self.rotation_rows {
+            let mut w = Vector3::zeros();
+            for k in 0..n {
+                w += self.jw.column(k) * qd[k];
+            }
+            let turn = target.omega - self.rel * w;
+            let e_rot_dot = self.jinv * turn;
+            let d = inv_left_jacobian_rate(&self.e_rot, &e_rot_dot);
+            let map = self.jinv * self.rel;
+            let map_dot = d * self.rel + self.jinv * skew(&turn) * self.rel;
+            for k in 0..n {
+                let wd = Vector3::new(self.jdot[(3, k)], self.jdot[(4, k)], self.jdot[(5, k)]);
+                let row = map_dot * self.jw.column(k) + map * wd;
+                self.jdot.fixed_view_mut::<3, 1>(3, k).copy_from(&row);
+            }
+            (e_rot_dot, d * target.omega + self.jinv * target.alpha)
+        } else {
+            (Vector3::zeros(), target.alpha)
+        };
+        let xi_dot = Vector6::new(
+            target.acc.x,
+            target.acc.y,
+            target.acc.z,
+            xi_rot_dot.x,
+            xi_rot_dot.y,
+            xi_rot_dot.z,
+        );
+        let e_dot = Vector6::new(
+            e_pos_dot.x,
+            e_pos_dot.y,
+            e_pos_dot.z,
+            e_rot_dot.x,
+            e_rot_dot.y,
+            e_rot_dot.z,
+        );
+        (xi_dot, e_dot)
+    }
+
+    /// The consistent acceleration `qdd = z' + W^-1 (J'^T y + J^T y')` with
+    /// `y' = A^-1 (u' - A' y)` (module documentation).
+    fn consistent(&mut self, n: usize, xi_dot: &Vector6<f64>, e_dot: &Vector6<f64>, jzd: &Vector6<f64>, qdd: &mut [f64]) {
+        let m = self.m();
+        let mut g = Matrix6::zeros();
+        let mut jdz = Vector6::zeros();
+        for k in 0..n {
+            let c = select(&self.rows, &self.jdot, k);
+            self.sel_dot[k] = c;
+            let (wc, sk) = (c * self.winv[k], &self.sel[k]);
+            for i in 0..m {
+                for j in 0..m {
+                    g[(i, j)] += wc[i] * sk[j];
+                }
+            }
+            jdz += c * self.z[k];
+        }
+        let mut a_dot = g + g.transpose();
+        if let Method::Damped { max, threshold } = self.method {
+            if self.sigma_min < threshold {
+                // sigma^2 is the smallest eigenvalue of J W^-1 J^T: its rate is e^T A0' e.
+                let s2_dot = self.eig_min_vec.dot(&(a_dot * self.eig_min_vec));
+                let l2_dot = -max * max * s2_dot / (threshold * threshold);
+                for k in 0..m {
+                    a_dot[(k, k)] += l2_dot;
+                }
+            }
+        }
+        let ay = a_dot * self.y;
+        let mut rhs = Vector6::zeros();
+        for (a, &r) in self.rows.iter().enumerate() {
+            rhs[a] = xi_dot[r] + self.feedback * e_dot[r] - jdz[a] - jzd[a] - ay[a];
+        }
+        let y_dot = self.factor.solve(&rhs);
+        for k in 0..n {
+            let s = self.sel_dot[k].dot(&self.y) + self.sel[k].dot(&y_dot);
+            qdd[k] = self.zd[k] + self.winv[k] * s;
+        }
+    }
+}
+
+/// The directional derivative of `J_l^-1` at `phi` along `d`: the rate of
+/// [`inv_left_jacobian`]`(phi(t))` when `phi' = d`. With `K = [phi]x`, `a = |phi|` and
+/// `J_l^-1 = I - K/2 + c(a) K^2`, `c(a) = 1/a^2 - (1 + cos a) / (2 a sin a)`, it is
+/// `-[d]x/2 + (c'(a)/a) (phi . d) K^2 + c(a) ([d]x K + K [d]x)`.
+pub fn inv_left_jacobian_rate(phi: &Vector3<f64>, d: &Vector3<f64>) -> Matrix3<f64> {
+    let a = phi.norm();
+    let (k, kd) = (skew(phi), skew(d));
+    let (c, c_rate) = if a < 0.1 {
+        // Series: c = 1/12 + a^2/720 + a^4/30240 + a^6/1209600, c'/a = 1/360 + a^2/7560 + a^4/201600.
+        let a2 = a * a;
+        (
+            1.0 / 12.0 + a2 / 720.0 + a2 * a2 / 30240.0 + a2 * a2 * a2 / 1209600.0,
+            1.0 / 360.0 + a2 / 7560.0 + a2 * a2 / 201600.0,
+        )
+    } else {
+        let (s, half) = (a.sin(), 0.5 * a);
+        let cot = 1.0 / half.tan();
+        let csc2 = 1.0 / (half.sin() * half.sin());
+        let c = 1.0 / (a * a) - (1.0 + a.cos()) / (2.0 * a * s);
+        let c_prime = -2.0 / (a * a * a) + (a * csc2 + 2.0 * cot) / (4.0 * a * a);
+        (c, c_prime / a)
+    };
+    kd * -0.5 + k * k * (c_rate * phi.dot(d)) + (kd * k + k * kd) * c
 }
 
 /// Column `k` of `jac` over the task `rows` (entry a holds row `rows[a]`), zero past them.
@@ -487,4 +588,28 @@ fn inverse_iteration(a: &Matrix6<f64>, m: usize, start: &Vector6<f64>) -> (f64, 
     }
     // Outside the leading block a is zero and x too, so the whole product is the block's.
     (x.dot(&(a * x)), x)
+}
+
+#[cfg(test)]
+mod rate_tests {
+    use super::*;
+
+    /// The directional derivative of `J_l^-1` against central differences, across the series
+    /// switch at 0.1 rad and up to near pi.
+    #[test]
+    fn inv_left_jacobian_rate_is_the_derivative() {
+        for (phi, d) in [
+            (Vector3::new(1e-5, -2e-5, 3e-6), Vector3::new(0.3, 0.1, -0.7)),
+            (Vector3::new(0.05, 0.06, -0.04), Vector3::new(-0.2, 0.5, 0.4)),
+            (Vector3::new(0.07, -0.03, 0.0), Vector3::new(1.0, 0.0, 0.0)),
+            (Vector3::new(0.4, -1.1, 0.6), Vector3::new(0.3, 0.2, -0.5)),
+            (Vector3::new(2.0, 1.5, -1.0), Vector3::new(-0.1, 0.4, 0.2)),
+        ] {
+            let h = 1e-6;
+            let fd = (inv_left_jacobian(&(phi + d * h)) - inv_left_jacobian(&(phi - d * h))) / (2.0 * h);
+            let exact = inv_left_jacobian_rate(&phi, &d);
+            let err = (fd - exact).amax();
+            assert!(err < 1e-8 * (1.0 + exact.amax()), "phi {phi:?}: {err:e}\n{fd}\n{exact}");
+        }
+    }
 }

@@ -79,24 +79,35 @@ fn task_jacobian(task: &Task, data: &mut Data, q: &[f64]) -> DMatrix<f64> {
     DMatrix::from_fn(task.rows.len(), n, |a, k| jac[(task.rows[a], k)])
 }
 
-/// The task velocity commanded at sample `k`: the path velocity plus feedback on the error,
-/// both computed here from the path and forward kinematics.
-fn commanded(task: &Task, data: &mut Data, sol: &Solution, k: usize, r0: &Matrix3<f64>) -> DVector<f64> {
+/// The controlled rows and the task velocity commanded at sample `k`, computed here from the
+/// path and forward kinematics: position rows are the frame Jacobian's linear rows with
+/// `v = xi_d + K e_p`; a rotational row r is row r of `J_l^-1(e) E J_w`, with `E = R_d R^T`,
+/// `e = log E`, and `v = (J_l^-1(e) w_d + K e)_r` (README: "Rotational rows").
+fn commanded(task: &Task, data: &mut Data, sol: &Solution, k: usize, r0: &Matrix3<f64>) -> (DMatrix<f64>, DVector<f64>) {
+    let n = task.model.nv();
     let target = task.path.at(sol.time[k], r0);
+    let mut jac = Matrix6xX::zeros(n);
     kinematics::positions(&task.model, data, sol.q_at(k));
+    kinematics::frame_jacobian(&task.model, data, task.frame, &mut jac);
     let pose = kinematics::frame_pose(&task.model, data, task.frame);
     let ep = target.pos - pose.pos;
-    let er = rotation_log(&(target.rot * pose.rot.transpose()));
-    let xi = [
-        target.vel.x,
-        target.vel.y,
-        target.vel.z,
-        target.omega.x,
-        target.omega.y,
-        target.omega.z,
-    ];
+    let rel = target.rot * pose.rot.transpose();
+    let er = rotation_log(&rel);
+    let jinv = evasolve::spatial::inv_left_jacobian(&er);
+    let rows_rot = jinv * rel * jac.fixed_rows::<3>(3);
+    let w = jinv * target.omega;
+    let xi = [target.vel.x, target.vel.y, target.vel.z, w.x, w.y, w.z];
     let e = [ep.x, ep.y, ep.z, er.x, er.y, er.z];
-    DVector::from_iterator(task.rows.len(), task.rows.iter().map(|&r| xi[r] + task.feedback * e[r]))
+    let j = DMatrix::from_fn(task.rows.len(), n, |a, c| {
+        let r = task.rows[a];
+        if r < 3 {
+            jac[(r, c)]
+        } else {
+            rows_rot[(r - 3, c)]
+        }
+    });
+    let v = DVector::from_iterator(task.rows.len(), task.rows.iter().map(|&r| xi[r] + task.feedback * e[r]));
+    (j, v)
 }
 
 /// How well the accelerations match the solved velocities: per joint, the largest difference
@@ -461,11 +472,10 @@ fn check_min_norm(task: &Task, sol: &Solution, what: &str) {
     let (mut off_row, mut residual, mut peak) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..sol.len() {
         let qd = DVector::from_column_slice(row(&sol.qd, n, k));
-        let j = task_jacobian(task, &mut data, sol.q_at(k));
+        let (j, v) = commanded(task, &mut data, sol, k, &r0);
         let jp = j.clone().pseudo_inverse(1e-12).unwrap();
         let null = DMatrix::identity(n, n) - &jp * &j;
         off_row = off_row.max((&null * &qd).amax());
-        let v = commanded(task, &mut data, sol, k, &r0);
         residual = residual.max((&j * &qd - v).amax());
         peak = peak.max(qd.amax());
     }
