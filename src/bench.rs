@@ -216,7 +216,7 @@ fn bench_task(model: &Model, frame: usize, rows: &[usize], q0: &[f64], loads: &L
         acceleration: Acceleration::Consistent,
         substeps: 1,
         max_path_error: f64::INFINITY,
-        replay_window: 1.0,
+        replay_window: None,
     }
 }
 

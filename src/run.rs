@@ -34,10 +34,17 @@ impl Outcome {
         let failed: Vec<&str> = replay
             .checks
             .iter()
-            .filter(|c| !c.passed())
+            .filter(|c| c.failed())
             .map(|c| c.name.as_str())
             .collect();
         (!failed.is_empty()).then(|| format!("verification failed: {}", failed.join("; ")))
+    }
+
+    /// A one-line description of the verification checks that could not run, if any.
+    pub fn checks_not_run(&self) -> Option<String> {
+        let replay = self.replay.as_ref()?;
+        let names: Vec<&str> = replay.not_run().map(|c| c.name.as_str()).collect();
+        (!names.is_empty()).then(|| format!("verification incomplete (--strict): not run: {}", names.join("; ")))
     }
 }
 
@@ -101,7 +108,9 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
         files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
         let csv = verify::replay_csv(&task, &solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
-        files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+        if r.dynamic_ran {
+            files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+        }
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
     }

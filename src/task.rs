@@ -226,8 +226,9 @@ pub struct Task {
     pub substeps: usize,
     /// Largest path error tolerated before the solve stops as unreachable (m).
     pub max_path_error: f64,
-    /// Length of the dynamic replay's windows (s): each restarts from the solved state.
-    pub replay_window: f64,
+    /// Length of the dynamic replay's windows (s), each restarting from the solved state; `None`
+    /// lets `verify` choose it from the measured open-loop growth rate.
+    pub replay_window: Option<f64>,
 }
 
 /// Row names of the task space, in order.
@@ -500,8 +501,8 @@ pub fn parse_with(text: &str, file: &str, dir: &FsPath, stem: &str, overrides: &
             format!("max_path_error must be positive, not {max_path_error}"),
         ));
     }
-    let replay_window = raw.replay_window.map_or(duration, |q| q.0);
-    if replay_window <= 0.0 {
+    let replay_window = raw.replay_window.map(|q| q.0);
+    if let Some(replay_window) = replay_window.filter(|&w| w <= 0.0) {
         return Err(bad(
             "replay_window",
             format!("replay_window must be positive, not {replay_window}"),

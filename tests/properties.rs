@@ -97,7 +97,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         acceleration: Acceleration::Consistent,
         substeps: 1,
         max_path_error: 1e-3,
-        replay_window: 1.0,
+        replay_window: None,
     }
 }
 

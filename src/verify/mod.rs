@@ -1,0 +1,248 @@
+//! `evasolve verify`: the paper's ADAMS check (Section 4, Figs. 7-12) done with numbers, one
+//! module per check.
+//!
+//! 1. [`kinematic`] replay: the solved q(t) drives the model; the end-effector is compared with
+//!    the commanded path over the task's controlled rows at every sample and at the midpoints.
+//! 2. [`dynamic`] replay: forward dynamics under the solved torques, integrated by the adaptive
+//!    [`dormand_prince`] method, restarted from the solved state in windows that the measured
+//!    open-loop [`growth`] rate chooses (or `replay_window`).
+//! 3. Cross-algorithm [`torques`]: Kane's torques against M(q) qdd + h(q, qd) at every sample.
+//!
+//! Every check that can run runs: when forward dynamics is impossible (a moving body with no
+//! mass, a singular mass matrix) the dynamic replay is reported as not run, with the reason.
+
+pub mod dormand_prince;
+pub mod dynamic;
+pub mod growth;
+pub mod interpolation;
+pub mod kinematic;
+mod report;
+pub mod torques;
+
+use nalgebra::Vector3;
+
+pub use growth::{Window, WindowSource};
+pub use kinematic::KinematicReplay;
+pub use report::{json, replay_csv, text};
+
+use crate::error::Result;
+use crate::kinematics::{self, Data};
+use crate::solve::Solution;
+use crate::task::Task;
+
+/// One pass/fail line, or a check that could not run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    pub name: String,
+    pub value: f64,
+    pub tolerance: f64,
+    pub unit: &'static str,
+    /// Why the check could not run (then `value` means nothing).
+    pub not_run: Option<String>,
+}
+
+impl Check {
+    fn measured(name: impl Into<String>, value: f64, tolerance: f64, unit: &'static str) -> Check {
+        Check {
+            name: name.into(),
+            value,
+            tolerance,
+            unit,
+            not_run: None,
+        }
+    }
+
+    /// True when the check ran and the value is within the tolerance.
+    pub fn passed(&self) -> bool {
+        self.ran() && self.value <= self.tolerance
+    }
+
+    /// True when the check ran.
+    pub fn ran(&self) -> bool {
+        self.not_run.is_none()
+    }
+
+    /// True when the check ran and failed.
+    pub fn failed(&self) -> bool {
+        self.ran() && !self.passed()
+    }
+}
+
+/// Tolerances of the checks (README: "Verification").
+pub mod tolerance {
+    /// Kinematic replay, end-effector position at samples and midpoints (m).
+    pub const KINEMATIC_POSITION: f64 = 1e-6;
+    /// Kinematic replay, orientation at samples and midpoints (rad).
+    pub const KINEMATIC_ORIENTATION: f64 = 1e-6;
+    /// Dynamic replay, end-effector position over the whole run (m).
+    pub const DYNAMIC_POSITION: f64 = 1e-4;
+    /// Kane against M qdd + h, relative to the largest torque.
+    pub const TORQUE_RELATIVE: f64 = 1e-9;
+}
+
+/// Everything the checks found, sample by sample, for the report and the plots.
+#[derive(Debug, Clone)]
+pub struct Replay {
+    pub kinematic: KinematicReplay,
+    /// Whether the dynamic replay ran; when not, `q`, `qd`, `qdd` and `ee` are empty.
+    pub dynamic_ran: bool,
+    /// Dynamic replay: joint states and accelerations at the samples (flat, samples x nv).
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    /// End-effector trace of the dynamic replay.
+    pub ee: Vec<Vector3<f64>>,
+    /// The replay window and the open-loop growth rate behind it (when it could be measured).
+    pub window: Option<Window>,
+    /// Torques by the mass-matrix route, M qdd + h (flat).
+    pub tau_mass_matrix: Vec<f64>,
+    /// Integrator work: accepted and rejected steps.
+    pub steps: usize,
+    pub rejected: usize,
+    pub checks: Vec<Check>,
+    /// What the user can change when a check failed.
+    pub hints: Vec<String>,
+}
+
+impl Replay {
+    /// True when every check that ran passed.
+    pub fn passed(&self) -> bool {
+        !self.checks.iter().any(Check::failed)
+    }
+
+    /// The checks that could not run.
+    pub fn not_run(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| !c.ran())
+    }
+}
+
+/// Runs every check that can run on a solved task.
+pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
+    let model = &task.model;
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, &task.q0);
+    let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+    let kinematic = kinematic::replay(task, sol, &mut data, &rot0);
+    let (tau_mass_matrix, tau_diff) = torques::mass_matrix_torques(task, sol, &mut data);
+    let dynamic = dynamic_check(task, sol, &mut data);
+    let mut checks = kinematic_checks(task, &kinematic);
+    checks.push(dynamic.check);
+    checks.push(Check::measured(
+        "torques: Kane against M(q) qdd + h(q, qd), relative",
+        tau_diff,
+        tolerance::TORQUE_RELATIVE,
+        "",
+    ));
+    let dynamic_ran = dynamic.replay.is_some();
+    let replay = dynamic.replay.unwrap_or_default();
+    Ok(Replay {
+        kinematic,
+        dynamic_ran,
+        q: replay.q,
+        qd: replay.qd,
+        qdd: replay.qdd,
+        ee: replay.ee,
+        window: dynamic.window,
+        tau_mass_matrix,
+        steps: replay.steps,
+        rejected: replay.rejected,
+        checks,
+        hints: dynamic.hints,
+    })
+}
+
+/// The kinematic replay's checks: position (samples and midpoints), and orientation when the
+/// task has rotational rows.
+fn kinematic_checks(task: &Task, k: &KinematicReplay) -> Vec<Check> {
+    let worst = |v: &[f64], mid: f64| v.iter().fold(mid, |a, &b| a.max(b));
+    let mut checks = vec![Check::measured(
+        "kinematic replay: end-effector position at samples and midpoints",
+        worst(&k.position_error, k.midpoint_position_error),
+        tolerance::KINEMATIC_POSITION,
+        "m",
+    )];
+    if task.rows.iter().any(|&r| r >= 3) {
+        checks.push(Check::measured(
+            "kinematic replay: orientation (controlled rows) at samples and midpoints",
+            worst(&k.orientation_error, k.midpoint_orientation_error),
+            tolerance::KINEMATIC_ORIENTATION,
+            "rad",
+        ));
+    }
+    checks
+}
+
+/// The dynamic replay's check, what it replayed, its window and its hints.
+struct DynamicCheck {
+    check: Check,
+    replay: Option<dynamic::DynamicReplay>,
+    window: Option<Window>,
+    hints: Vec<String>,
+}
+
+fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
+    let name = "dynamic replay: end-effector position";
+    let not_run = |why: String, window: Option<Window>| DynamicCheck {
+        check: Check {
+            not_run: Some(why),
+            ..Check::measured(name, 0.0, tolerance::DYNAMIC_POSITION, "m")
+        },
+        replay: None,
+        window,
+        hints: Vec::new(),
+    };
+    if sol.len() < 2 {
+        return not_run("it needs at least two samples (duration x rate >= 1)".into(), None);
+    }
+    let (growth, when) = match growth::open_loop_growth(task, sol, data) {
+        Ok(g) => g,
+        Err(e) => return not_run(format!("forward dynamics is impossible: {e}"), None),
+    };
+    let window = Window::choose(task, sol.len(), growth, when);
+    let name = if window.single {
+        name.to_string()
+    } else {
+        format!("{name} (windows of {:.4} s)", window.seconds)
+    };
+    let (value, replay, mut hints) = match dynamic::replay(task, sol, window.samples, data) {
+        Ok(r) => (dynamic::end_effector_error(sol, &r), Some(r), Vec::new()),
+        Err(dynamic::Stop::Impossible(why)) => {
+            return not_run(format!("forward dynamics is impossible: {why}"), Some(window))
+        }
+        Err(dynamic::Stop::Diverged(why)) => (f64::INFINITY, None, vec![why]),
+    };
+    let check = Check::measured(name, value, tolerance::DYNAMIC_POSITION, "m");
+    if check.failed() {
+        hints.push(replay_hint(task, sol, &window));
+    }
+    DynamicCheck {
+        check,
+        replay,
+        window: Some(window),
+        hints,
+    }
+}
+
+/// What to try when the dynamic replay drifts (README: "Verification").
+fn replay_hint(task: &Task, sol: &Solution, window: &Window) -> String {
+    let duration = sol.time[sol.len() - 1];
+    let automatic = window.automatic(duration);
+    if window.source == WindowSource::Task && window.seconds > 1.01 * automatic {
+        format!(
+            "the open-loop growth is {:.3} /s, so an error grows e^{:.1} over a window of {:.4} s: remove replay_window from {} for the automatic window, or set replay_window: {:.3}",
+            window.growth,
+            window.growth * window.seconds,
+            window.seconds,
+            task.file,
+            automatic
+        )
+    } else {
+        format!(
+            "the open-loop growth ({:.3} /s) explains at most e^{:.1} over a window of {:.4} s, less than this drift: set replay_window: {:.3} to see whether the drift shrinks with the window (the system's growth) or not (the torques do not reproduce the motion)",
+            window.growth,
+            window.growth * window.seconds,
+            window.seconds,
+            window.seconds / 4.0
+        )
+    }
+}

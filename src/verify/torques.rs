@@ -1,0 +1,34 @@
+//! The cross-algorithm torque check: Kane's torques (the solution's) against the mass-matrix
+//! route `M(q) qdd + h(q, qd)` (composite rigid bodies and the recursive bias forces) at every
+//! sample.
+
+use crate::dynamics;
+use crate::kinematics::Data;
+use crate::solve::Solution;
+use crate::task::Task;
+
+/// The torques `M(q) qdd + h(q, qd)` at every sample (flat, samples x nv) and their largest
+/// difference from Kane's, relative to the largest of Kane's torques.
+pub fn mass_matrix_torques(task: &Task, sol: &Solution, data: &mut Data) -> (Vec<f64>, f64) {
+    let model = &task.model;
+    let n = model.nv();
+    let len = sol.len();
+    let mut tau_mm = Vec::with_capacity(len * n);
+    let mut h = vec![0.0; n];
+    for k in 0..len {
+        let range = k * n..(k + 1) * n;
+        let (q, qd, qdd) = (sol.q_at(k), &sol.qd[range.clone()], &sol.qdd[range]);
+        dynamics::bias_forces(model, data, q, qd, &task.loads, &mut h);
+        dynamics::mass_matrix(model, data, q);
+        for (i, hi) in h.iter().enumerate() {
+            let mut s = *hi;
+            for (j, a) in qdd.iter().enumerate() {
+                s += data.mass[(i, j)] * a;
+            }
+            tau_mm.push(s);
+        }
+    }
+    let scale = sol.tau.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-12);
+    let diff = sol.tau.iter().zip(&tau_mm).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    (tau_mm, diff / scale)
+}
