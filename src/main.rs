@@ -55,6 +55,9 @@ enum Command {
         /// Output folder; default results/<task name>.
         #[arg(short = 'o', long, value_name = "DIR")]
         output: Option<PathBuf>,
+        /// Exit with code 1 when a check could not run (e.g. no forward dynamics).
+        #[arg(long)]
+        strict: bool,
         /// Override the task's acceleration: consistent or paper.
         #[arg(long, value_name = "MODE")]
         acceleration: Option<String>,
@@ -138,6 +141,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         Command::Verify {
             task,
             output,
+            strict,
             acceleration,
             rate,
         } => {
@@ -151,6 +155,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             print!("{}", outcome.text);
             if let Some(failed) = outcome.failed_checks() {
                 return Err(Error::Check(failed));
+            }
+            if let Some(not_run) = outcome.checks_not_run().filter(|_| strict) {
+                return Err(Error::Check(not_run));
             }
         }
         Command::Bench {

@@ -61,6 +61,20 @@ pub struct Options {
     pub verify: bool,
 }
 
+/// The joints the task moved most, for a run that broke a limit: why those joints went far.
+fn velocity_share_line(task: &Task, sol: &Solution) -> String {
+    let top: Vec<String> = sol
+        .velocity_share()
+        .iter()
+        .take(3)
+        .map(|&(j, share)| format!("{} {:.0} %", task.model.dofs[j].name, 100.0 * share))
+        .collect();
+    format!(
+        "joints the task used most (share of the integral of qd^2, what the resolver minimises): {}\n",
+        top.join(", ")
+    )
+}
+
 /// Solves the task file at `path` with `options`, writes every output file and says what
 /// happened.
 pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
@@ -86,6 +100,9 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
     // The trajectory is formatted and written under a temporary name while the solve runs; it
     // and every other file are put in place only when the whole run has succeeded. A failed
     // write stops the solve; its error is the one to report.
+    if let Some(warning) = solve::start_warning(&task) {
+        eprintln!("warning: {warning}");
+    }
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
     let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
     let trajectory = writer.finish()?;
@@ -103,6 +120,9 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
+    if joints.iter().any(|j| !j.violations.is_empty()) {
+        text.push_str(&velocity_share_line(&task, &solution));
+    }
     if let Some(r) = &replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
         files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);

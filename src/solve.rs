@@ -5,14 +5,14 @@
 //! methods", Numer. Algorithms 53, 2010), which uses that exact derivative: two evaluations of
 //! velocity and acceleration per step, the first shared with the sample.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{Error, Result};
 use crate::kane;
 use crate::kinematics::{self, Data};
 use crate::path::Target;
 use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};
-use crate::task::{Acceleration, Task};
+use crate::task::{Acceleration, Method, Task};
 
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
 #[derive(Debug, Clone)]
@@ -84,7 +84,39 @@ fn reach(task: &Task, data: &Data) -> (Vector3<f64>, f64) {
     (anchor, total)
 }
 
-fn failure_error(task: &Task, t: f64, f: Failure) -> Error {
+/// The chain's joints: the degrees of freedom that move the controlled frame.
+pub fn chain_joints(task: &Task) -> usize {
+    let model = &task.model;
+    let mut dofs: Vec<usize> = kinematics::chain_to(model, task.frame)
+        .iter()
+        .map(|&i| model.bodies[i].dof)
+        .collect();
+    dofs.sort_unstable();
+    dofs.dedup();
+    dofs.len()
+}
+
+/// What the user can change near a singular posture, for the method in use: `damped` for the
+/// others; under `damped`, its own settings, a posture goal or another start (with the
+/// smallest singular value at the start, `start_sigma`, when known).
+pub fn singularity_hint(task: &Task, start_sigma: f64) -> String {
+    match task.method {
+        Method::Damped { max, threshold } => {
+            let start = if start_sigma.is_finite() {
+                format!(" (smallest singular value at the start {start_sigma:.2e})")
+            } else {
+                String::new()
+            };
+            format!(
+                "under damped, raise max_path_error (now {:.1e}), change redundancy damping (now {max}) or threshold (now {threshold}), add a posture goal (redundancy: {{posture: 1}}), or start further from the singular posture{start}",
+                task.max_path_error
+            )
+        }
+        _ => "try redundancy: {method: damped}".to_string(),
+    }
+}
+
+fn failure_error(task: &Task, t: f64, f: Failure, start_sigma: f64) -> Error {
     let Failure::Singular { sigma } = f;
     let s = if sigma.is_finite() {
         format!(" (smallest singular value {sigma:.2e})")
@@ -95,9 +127,56 @@ fn failure_error(task: &Task, t: f64, f: Failure) -> Error {
         &task.file,
         format!("t = {t:.4} s"),
         format!(
-            "singular posture{s}: the task rows cannot be moved independently; min-norm cannot pass it, use redundancy: {{method: damped}}"
+            "singular posture{s}: the task rows cannot be moved independently; {}",
+            singularity_hint(task, start_sigma)
         ),
     )
+}
+
+/// The task's rows against the joints that can move them: more rows than joints can never be
+/// realised.
+fn check_rows(task: &Task) -> Result<()> {
+    let (m, n) = (task.rows.len(), chain_joints(task));
+    if m > n {
+        let link = &task.model.frames[task.frame].name;
+        return Err(Error::input(
+            &task.file,
+            "task_space",
+            format!(
+                "the chain from the root to '{link}' has {n} joint(s) for {m} task rows: remove rows from task_space or choose an end-effector with more joints above it"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A warning when the start posture is within the damping threshold of a singular posture (the
+/// damped method's threshold, 0.05 for the others), with the smallest singular value there;
+/// `None` when it is clear, or when the start cannot be evaluated (the solve then says why).
+pub fn start_warning(task: &Task) -> Option<String> {
+    let model = &task.model;
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, &task.q0);
+    let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+    let mut resolver = Resolver::new(task);
+    let mut qd = vec![0.0; model.nv()];
+    let target = task.path.at(0.0, &rot0);
+    let sigma = match resolver.velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd) {
+        Ok(info) => info.sigma_min,
+        Err(Failure::Singular { sigma }) => sigma,
+    };
+    let threshold = match task.method {
+        Method::Damped { threshold, .. } => threshold,
+        _ => 0.05,
+    };
+    (sigma < threshold).then(|| {
+        format!(
+            "{}: the start posture is near a singular posture (smallest singular value {sigma:.2e}, below {} {threshold}): the path error may exceed max_path_error; {}",
+            task.file,
+            if matches!(task.method, Method::Damped { .. }) { "the damping threshold" } else { "damped's default threshold" },
+            singularity_hint(task, sigma)
+        )
+    })
 }
 
 /// Solves `task` over its whole duration.
@@ -108,29 +187,12 @@ pub fn solve(task: &Task) -> Result<Solution> {
 /// Samples solved between two calls of the observer of [`solve_observed`].
 const OBSERVED_BLOCK: usize = 256;
 
-/// [`solve`], handing `observe` every block of samples as soon as it is solved (the solution so
-/// far and the range of new samples), so that writing can run alongside; the blocks cover every
-/// sample once, in order, when the solve succeeds. `observe` returning `Break` stops the solve
-/// with an error.
-pub fn solve_observed(
-    task: &Task,
-    observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>) -> std::ops::ControlFlow<()>,
-) -> Result<Solution> {
-    let model = &task.model;
-    let n = model.nv();
-    let samples = sample_count(task);
-    let dt = 1.0 / task.rate;
-    let h = dt / task.substeps as f64;
-    let mut data = Data::new(model);
-    let mut resolver = Resolver::new(task);
-    kinematics::positions(model, &mut data, &task.q0);
-    let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
-
-    // Out of reach: checked on the commanded path before any integration.
-    let (anchor, radius) = reach(task, &data);
+/// Refuses a path that leaves the chain's reach, before any integration.
+fn check_reach(task: &Task, data: &Data, rot0: &Matrix3<f64>, samples: usize) -> Result<()> {
+    let (anchor, radius) = reach(task, data);
     for k in 0..samples {
-        let t = k as f64 * dt;
-        let p = task.path.at(t, &rot0).pos;
+        let t = k as f64 / task.rate;
+        let p = task.path.at(t, rot0).pos;
         let mut d2 = 0.0;
         for &r in task.rows.iter().filter(|&&r| r < 3) {
             d2 += (p[r] - anchor[r]) * (p[r] - anchor[r]);
@@ -146,66 +208,160 @@ pub fn solve_observed(
             ));
         }
     }
+    Ok(())
+}
 
-    let mut sol = Solution {
-        nv: n,
-        time: Vec::with_capacity(samples),
-        q: Vec::with_capacity(samples * n),
-        qd: Vec::with_capacity(samples * n),
-        qdd: Vec::with_capacity(samples * n),
-        tau: Vec::with_capacity(samples * n),
-        ee: Vec::with_capacity(samples),
-        target: Vec::with_capacity(samples),
-        position_error: Vec::with_capacity(samples),
-        orientation_error: Vec::with_capacity(samples),
-        sigma_min: f64::INFINITY,
-        sigma_min_time: 0.0,
-        max_damping: 0.0,
-    };
-    let mut q = task.q0.clone();
-    let mut qd = vec![0.0; n];
-    let mut qdd = vec![0.0; n];
-    let mut tau = vec![0.0; n];
-    let (mut f0, mut g0, mut fy, mut gy, mut qt) =
-        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+/// The joint state at the current sample and the integrator's scratch.
+struct State {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    f0: Vec<f64>,
+    g0: Vec<f64>,
+    fy: Vec<f64>,
+    gy: Vec<f64>,
+    qt: Vec<f64>,
+    /// Smallest singular value at the start, for hints.
+    start_sigma: f64,
+}
+
+impl State {
+    fn new(task: &Task) -> State {
+        let n = task.model.nv();
+        let z = || vec![0.0; n];
+        State {
+            q: task.q0.clone(),
+            qd: z(),
+            qdd: z(),
+            tau: z(),
+            f0: z(),
+            g0: z(),
+            fy: z(),
+            gy: z(),
+            qt: z(),
+            start_sigma: f64::NAN,
+        }
+    }
+}
+
+impl Solution {
+    fn with_capacity(n: usize, samples: usize) -> Solution {
+        Solution {
+            nv: n,
+            time: Vec::with_capacity(samples),
+            q: Vec::with_capacity(samples * n),
+            qd: Vec::with_capacity(samples * n),
+            qdd: Vec::with_capacity(samples * n),
+            tau: Vec::with_capacity(samples * n),
+            ee: Vec::with_capacity(samples),
+            target: Vec::with_capacity(samples),
+            position_error: Vec::with_capacity(samples),
+            orientation_error: Vec::with_capacity(samples),
+            sigma_min: f64::INFINITY,
+            sigma_min_time: 0.0,
+            max_damping: 0.0,
+        }
+    }
+
+    fn push(&mut self, t: f64, st: &State, ee: Vector3<f64>, target: &Target, info: &StepInfo) {
+        if info.sigma_min < self.sigma_min {
+            self.sigma_min = info.sigma_min;
+            self.sigma_min_time = t;
+        }
+        self.max_damping = self.max_damping.max(info.damping);
+        self.time.push(t);
+        self.q.extend_from_slice(&st.q);
+        self.qd.extend_from_slice(&st.qd);
+        self.qdd.extend_from_slice(&st.qdd);
+        self.tau.extend_from_slice(&st.tau);
+        self.ee.push(ee);
+        self.target.push(target.pos);
+        self.position_error.push(info.position_error);
+        self.orientation_error.push(info.orientation_error);
+    }
+
+    /// Each joint's share of the integral of qd^2 over the run (what min-norm minimises), the
+    /// largest first: which joints the task used most.
+    pub fn velocity_share(&self) -> Vec<(usize, f64)> {
+        let n = self.nv;
+        let mut sum = vec![0.0; n];
+        for k in 0..self.len() {
+            for (j, s) in sum.iter_mut().enumerate() {
+                *s += self.qd[k * n + j] * self.qd[k * n + j];
+            }
+        }
+        let total: f64 = sum.iter().sum();
+        let mut share: Vec<(usize, f64)> = sum
+            .iter()
+            .enumerate()
+            .map(|(j, &s)| (j, if total > 0.0 { s / total } else { 0.0 }))
+            .collect();
+        share.sort_by(|a, b| b.1.total_cmp(&a.1));
+        share
+    }
+}
+
+/// The checks of a solved sample: finite values, and the path error within `max_path_error`.
+fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> {
+    let finite = st.q.iter().chain(&st.qd).chain(&st.qdd).chain(&st.tau).all(|x| x.is_finite());
+    if !finite {
+        return Err(Error::input(
+            &task.file,
+            format!("t = {t:.4} s"),
+            format!(
+                "the solve diverged (a joint value, velocity, acceleration or torque is not finite); {}",
+                singularity_hint(task, st.start_sigma)
+            ),
+        ));
+    }
+    if info.position_error > task.max_path_error || info.orientation_error > 10.0 * task.max_path_error {
+        return Err(Error::input(
+            &task.file,
+            format!("t = {t:.4} s"),
+            format!(
+                "the end-effector is {:.3e} m ({:.3e} rad) from the target, more than max_path_error {:.1e}: the target is out of reach or the posture is singular (smallest singular value {:.2e}); {}",
+                info.position_error,
+                info.orientation_error,
+                task.max_path_error,
+                info.sigma_min,
+                singularity_hint(task, st.start_sigma)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// [`solve`], handing `observe` every block of samples as soon as it is solved (the solution so
+/// far and the range of new samples), so that writing can run alongside; the blocks cover every
+/// sample once, in order, when the solve succeeds. `observe` returning `Break` stops the solve
+/// with an error.
+pub fn solve_observed(
+    task: &Task,
+    observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>) -> std::ops::ControlFlow<()>,
+) -> Result<Solution> {
+    let model = &task.model;
+    let samples = sample_count(task);
+    let dt = 1.0 / task.rate;
+    let mut data = Data::new(model);
+    let mut resolver = Resolver::new(task);
+    kinematics::positions(model, &mut data, &task.q0);
+    let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+    check_rows(task)?;
+    check_reach(task, &data, &rot0, samples)?;
+    let mut sol = Solution::with_capacity(model.nv(), samples);
+    let mut st = State::new(task);
     for k in 0..samples {
         let t = k as f64 * dt;
         let target = task.path.at(t, &rot0);
-        let info = sample(task, &mut resolver, &mut data, &q, &target, &mut qd, &mut qdd, &mut tau)
-            .map_err(|f| failure_error(task, t, f))?;
+        let info = sample(task, &mut resolver, &mut data, &st.q, &target, &mut st.qd, &mut st.qdd, &mut st.tau)
+            .map_err(|f| failure_error(task, t, f, st.start_sigma))?;
+        if k == 0 {
+            st.start_sigma = info.sigma_min;
+        }
         let ee = kinematics::frame_position(model, &data, task.frame);
-        let finite = q.iter().chain(&qd).chain(&qdd).chain(&tau).all(|x| x.is_finite());
-        if !finite {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                "the solve diverged (a joint value, velocity, acceleration or torque is not finite); try redundancy: {method: damped}",
-            ));
-        }
-        if info.position_error > task.max_path_error || info.orientation_error > 10.0 * task.max_path_error {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                format!(
-                    "the end-effector is {:.3e} m ({:.3e} rad) from the target, more than max_path_error {:.1e}: the target is out of reach or the posture is singular (smallest singular value {:.2e}); try redundancy: {{method: damped}}",
-                    info.position_error, info.orientation_error, task.max_path_error, info.sigma_min
-                ),
-            ));
-        }
-        if info.sigma_min < sol.sigma_min {
-            sol.sigma_min = info.sigma_min;
-            sol.sigma_min_time = t;
-        }
-        sol.max_damping = sol.max_damping.max(info.damping);
-        sol.time.push(t);
-        sol.q.extend_from_slice(&q);
-        sol.qd.extend_from_slice(&qd);
-        sol.qdd.extend_from_slice(&qdd);
-        sol.tau.extend_from_slice(&tau);
-        sol.ee.push(ee);
-        sol.target.push(target.pos);
-        sol.position_error.push(info.position_error);
-        sol.orientation_error.push(info.orientation_error);
+        check_sample(task, t, &st, &info)?;
+        sol.push(t, &st, ee, &target, &info);
         if ((k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples)
             && observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1).is_break()
         {
@@ -218,36 +374,52 @@ pub fn solve_observed(
         if k + 1 == samples {
             break;
         }
-        // Sub-steps to the next sample by the two-derivative Runge-Kutta method of order four:
-        // with f = qd and g = qdd (the consistent acceleration, the exact time derivative of
-        // qd along the motion),
-        //   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
-        // two evaluations of (f, g) per step where RK4 needs four of f; the first reuses the
-        // sample's.
-        f0.copy_from_slice(&qd);
-        if task.acceleration == Acceleration::Consistent {
-            g0.copy_from_slice(&qdd);
-        } else {
-            // The output is the paper's acceleration; integration needs the exact one.
-            resolver.acceleration(model, &mut data, &q, &qd, &target, Acceleration::Consistent, &mut g0);
-        }
-        for s in 0..task.substeps {
-            let t0 = t + s as f64 * h;
-            if s > 0 {
-                let tg = task.path.at(t0, &rot0);
-                eval(task, &mut resolver, &mut data, &q, &tg, &mut f0, &mut g0, t0)?;
-            }
-            for j in 0..n {
-                qt[j] = q[j] + 0.5 * h * f0[j] + h * h / 8.0 * g0[j];
-            }
-            let tg = task.path.at(t0 + 0.5 * h, &rot0);
-            eval(task, &mut resolver, &mut data, &qt, &tg, &mut fy, &mut gy, t0)?;
-            for j in 0..n {
-                q[j] += h * f0[j] + h * h / 6.0 * (g0[j] + 2.0 * gy[j]);
-            }
-        }
+        advance(task, &mut resolver, &mut data, &mut st, t, &target, &rot0)?;
     }
     Ok(sol)
+}
+
+/// Sub-steps from the sample at `t` to the next by the two-derivative Runge-Kutta method of
+/// order four: with f = qd and g = qdd (the consistent acceleration, the exact time derivative
+/// of qd along the motion),
+///   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
+/// two evaluations of (f, g) per step where RK4 needs four of f; the first reuses the sample's.
+fn advance(
+    task: &Task,
+    resolver: &mut Resolver,
+    data: &mut Data,
+    st: &mut State,
+    t: f64,
+    target: &Target,
+    rot0: &Matrix3<f64>,
+) -> Result<()> {
+    let model = &task.model;
+    let n = model.nv();
+    let h = (1.0 / task.rate) / task.substeps as f64;
+    st.f0.copy_from_slice(&st.qd);
+    if task.acceleration == Acceleration::Consistent {
+        st.g0.copy_from_slice(&st.qdd);
+    } else {
+        // The output is the paper's acceleration; integration needs the exact one.
+        resolver.acceleration(model, data, &st.q, &st.qd, target, Acceleration::Consistent, &mut st.g0);
+    }
+    let sigma = st.start_sigma;
+    for s in 0..task.substeps {
+        let t0 = t + s as f64 * h;
+        if s > 0 {
+            let tg = task.path.at(t0, rot0);
+            eval(task, resolver, data, &st.q, &tg, &mut st.f0, &mut st.g0, t0, sigma)?;
+        }
+        for j in 0..n {
+            st.qt[j] = st.q[j] + 0.5 * h * st.f0[j] + h * h / 8.0 * st.g0[j];
+        }
+        let tg = task.path.at(t0 + 0.5 * h, rot0);
+        eval(task, resolver, data, &st.qt, &tg, &mut st.fy, &mut st.gy, t0, sigma)?;
+        for j in 0..n {
+            st.q[j] += h * st.f0[j] + h * h / 6.0 * (st.g0[j] + 2.0 * st.gy[j]);
+        }
+    }
+    Ok(())
 }
 
 /// One output sample at `(q, target)`: the joint velocities (with the smallest singular value),
@@ -295,8 +467,9 @@ fn eval(
     qd: &mut [f64],
     qdd: &mut [f64],
     t: f64,
+    start_sigma: f64,
 ) -> Result<()> {
     stage(task, resolver, data, q, target, qd, qdd)
         .map(|_| ())
-        .map_err(|f| failure_error(task, t, f))
+        .map_err(|f| failure_error(task, t, f, start_sigma))
 }
