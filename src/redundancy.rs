@@ -62,6 +62,9 @@ pub struct StepInfo {
     pub position_error: f64,
     /// Orientation error norm over the selected rotation rows (rad).
     pub orientation_error: f64,
+    /// The whole angle |log(R_d R^T)| between the target and the achieved orientation, the
+    /// components not controlled included (rad; 0 without rotational rows).
+    pub rotation_angle: f64,
 }
 
 /// Per-sample scratch of the resolver, allocated once.
@@ -215,6 +218,7 @@ impl Resolver {
             damping: self.lambda2,
             position_error: pe.sqrt(),
             orientation_error: oe.sqrt(),
+            rotation_angle: self.e_rot.norm(),
         })
     }
 
@@ -247,14 +251,7 @@ impl Resolver {
             let p = kinematics::frame_position(model, data, self.frame);
             (target.pos - p, target.omega)
         };
-        let xi = Vector6::new(
-            target.vel.x,
-            target.vel.y,
-            target.vel.z,
-            xi_rot.x,
-            xi_rot.y,
-            xi_rot.z,
-        );
+        let xi = Vector6::new(target.vel.x, target.vel.y, target.vel.z, xi_rot.x, xi_rot.y, xi_rot.z);
         let e = Vector6::new(e_pos.x, e_pos.y, e_pos.z, self.e_rot.x, self.e_rot.y, self.e_rot.z);
         (xi, e)
     }
@@ -428,7 +425,14 @@ impl Resolver {
 
     /// The consistent acceleration `qdd = z' + W^-1 (J'^T y + J^T y')` with
     /// `y' = A^-1 (u' - A' y)` (module documentation).
-    fn consistent(&mut self, n: usize, xi_dot: &Vector6<f64>, e_dot: &Vector6<f64>, jzd: &Vector6<f64>, qdd: &mut [f64]) {
+    fn consistent(
+        &mut self,
+        n: usize,
+        xi_dot: &Vector6<f64>,
+        e_dot: &Vector6<f64>,
+        jzd: &Vector6<f64>,
+        qdd: &mut [f64],
+    ) {
         let m = self.m();
         let mut g = Matrix6::zeros();
         let mut jdz = Vector6::zeros();

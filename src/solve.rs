@@ -302,9 +302,19 @@ impl Solution {
     }
 }
 
+/// The largest angle between the target and the achieved orientation that rotational rows
+/// accept (rad, 172 deg): beyond it the rotation vector log(R_d R^T) nears its wrap at 180 deg,
+/// where its components jump.
+const MAX_ROTATION_ANGLE: f64 = 3.0;
+
 /// The checks of a solved sample: finite values, and the path error within `max_path_error`.
 fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> {
-    let finite = st.q.iter().chain(&st.qd).chain(&st.qdd).chain(&st.tau).all(|x| x.is_finite());
+    let finite =
+        st.q.iter()
+            .chain(&st.qd)
+            .chain(&st.qdd)
+            .chain(&st.tau)
+            .all(|x| x.is_finite());
     if !finite {
         return Err(Error::input(
             &task.file,
@@ -312,6 +322,16 @@ fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> 
             format!(
                 "the solve diverged (a joint value, velocity, acceleration or torque is not finite); {}",
                 singularity_hint(task, st.start_sigma)
+            ),
+        ));
+    }
+    if info.rotation_angle > MAX_ROTATION_ANGLE {
+        return Err(Error::input(
+            &task.file,
+            format!("t = {t:.4} s"),
+            format!(
+                "the end-effector is turned {:.1} deg from the target orientation (the rotation components the task does not control included): the rotation vector that the rotational rows hold wraps at 180 deg; control more of rx, ry, rz, or add a posture goal (redundancy: {{posture: 1}})",
+                info.rotation_angle.to_degrees()
             ),
         ));
     }
@@ -354,8 +374,17 @@ pub fn solve_observed(
     for k in 0..samples {
         let t = k as f64 * dt;
         let target = task.path.at(t, &rot0);
-        let info = sample(task, &mut resolver, &mut data, &st.q, &target, &mut st.qd, &mut st.qdd, &mut st.tau)
-            .map_err(|f| failure_error(task, t, f, st.start_sigma))?;
+        let info = sample(
+            task,
+            &mut resolver,
+            &mut data,
+            &st.q,
+            &target,
+            &mut st.qd,
+            &mut st.qdd,
+            &mut st.tau,
+        )
+        .map_err(|f| failure_error(task, t, f, st.start_sigma))?;
         if k == 0 {
             st.start_sigma = info.sigma_min;
         }

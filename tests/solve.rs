@@ -83,7 +83,13 @@ fn task_jacobian(task: &Task, data: &mut Data, q: &[f64]) -> DMatrix<f64> {
 /// path and forward kinematics: position rows are the frame Jacobian's linear rows with
 /// `v = xi_d + K e_p`; a rotational row r is row r of `J_l^-1(e) E J_w`, with `E = R_d R^T`,
 /// `e = log E`, and `v = (J_l^-1(e) w_d + K e)_r` (README: "Rotational rows").
-fn commanded(task: &Task, data: &mut Data, sol: &Solution, k: usize, r0: &Matrix3<f64>) -> (DMatrix<f64>, DVector<f64>) {
+fn commanded(
+    task: &Task,
+    data: &mut Data,
+    sol: &Solution,
+    k: usize,
+    r0: &Matrix3<f64>,
+) -> (DMatrix<f64>, DVector<f64>) {
     let n = task.model.nv();
     let target = task.path.at(sol.time[k], r0);
     let mut jac = Matrix6xX::zeros(n);

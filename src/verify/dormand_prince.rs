@@ -135,4 +135,3 @@ impl DormandPrince {
         Ok(proposal)
     }
 }
-

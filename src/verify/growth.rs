@@ -76,7 +76,10 @@ impl Window {
 
     /// One line saying which window the replay used and why.
     pub fn describe(&self) -> String {
-        let growth = format!("open-loop growth {:.3} /s at t = {:.3} s", self.growth, self.growth_time);
+        let growth = format!(
+            "open-loop growth {:.3} /s at t = {:.3} s",
+            self.growth, self.growth_time
+        );
         match (self.source, self.single) {
             (WindowSource::Task, true) => format!("replay in one window (replay_window in the task): {growth}"),
             (WindowSource::Task, false) => {

@@ -151,16 +151,19 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     })
 }
 
-/// The kinematic replay's checks: position (samples and midpoints), and orientation when the
-/// task has rotational rows.
+/// The kinematic replay's checks over the controlled rows: position when the task has position
+/// rows, orientation when it has rotational rows (samples and midpoints).
 fn kinematic_checks(task: &Task, k: &KinematicReplay) -> Vec<Check> {
     let worst = |v: &[f64], mid: f64| v.iter().fold(mid, |a, &b| a.max(b));
-    let mut checks = vec![Check::measured(
-        "kinematic replay: end-effector position at samples and midpoints",
-        worst(&k.position_error, k.midpoint_position_error),
-        tolerance::KINEMATIC_POSITION,
-        "m",
-    )];
+    let mut checks = Vec::new();
+    if task.rows.iter().any(|&r| r < 3) {
+        checks.push(Check::measured(
+            "kinematic replay: end-effector position at samples and midpoints",
+            worst(&k.position_error, k.midpoint_position_error),
+            tolerance::KINEMATIC_POSITION,
+            "m",
+        ));
+    }
     if task.rows.iter().any(|&r| r >= 3) {
         checks.push(Check::measured(
             "kinematic replay: orientation (controlled rows) at samples and midpoints",

@@ -29,6 +29,10 @@ pub fn mass_matrix_torques(task: &Task, sol: &Solution, data: &mut Data) -> (Vec
         }
     }
     let scale = sol.tau.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-12);
-    let diff = sol.tau.iter().zip(&tau_mm).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    let diff = sol
+        .tau
+        .iter()
+        .zip(&tau_mm)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     (tau_mm, diff / scale)
 }
