@@ -69,7 +69,7 @@ fn reach(task: &Task, data: &Data) -> (Vector3<f64>, f64) {
     let mut next = frame.body;
     while let Some(i) = next {
         let b = &model.bodies[i];
-        if b.kind == crate::tree::JointKind::Prismatic {
+        if b.kind == crate::model::JointKind::Prismatic {
             let d = &model.dofs[b.dof];
             total += (b.scale * d.lower + b.offset)
                 .abs()
@@ -123,14 +123,15 @@ fn failure_error(task: &Task, t: f64, f: Failure, start_sigma: f64) -> Error {
     } else {
         String::new()
     };
-    Error::input(
-        &task.file,
-        format!("t = {t:.4} s"),
-        format!(
+    Error::Singular {
+        file: task.file.clone(),
+        time: t,
+        sigma,
+        msg: format!(
             "singular posture{s}: the task rows cannot be moved independently; {}",
             singularity_hint(task, start_sigma)
         ),
-    )
+    }
 }
 
 /// The task's rows against the joints that can move them: more rows than joints can never be
@@ -150,10 +151,14 @@ fn check_rows(task: &Task) -> Result<()> {
     Ok(())
 }
 
-/// A warning when the start posture is within the damping threshold of a singular posture (the
-/// damped method's threshold, 0.05 for the others), with the smallest singular value there;
-/// `None` when it is clear, or when the start cannot be evaluated (the solve then says why).
+/// A warning when, under `damped`, the start posture is within the damping threshold of a
+/// singular posture, with the smallest singular value there: the damping is on from the start
+/// and the path error may grow. `None` when it is clear, for the other methods (whose solve
+/// stops at a singular posture with its own message), or when the start cannot be evaluated.
 pub fn start_warning(task: &Task) -> Option<String> {
+    let Method::Damped { threshold, .. } = task.method else {
+        return None;
+    };
     let model = &task.model;
     let mut data = Data::new(model);
     kinematics::positions(model, &mut data, &task.q0);
@@ -165,15 +170,10 @@ pub fn start_warning(task: &Task) -> Option<String> {
         Ok(info) => info.sigma_min,
         Err(Failure::Singular { sigma }) => sigma,
     };
-    let threshold = match task.method {
-        Method::Damped { threshold, .. } => threshold,
-        _ => 0.05,
-    };
     (sigma < threshold).then(|| {
         format!(
-            "{}: the start posture is near a singular posture (smallest singular value {sigma:.2e}, below {} {threshold}): the path error may exceed max_path_error; {}",
+            "{}: the start posture is near a singular posture (smallest singular value {sigma:.2e}, below the damping threshold {threshold}): the damping acts from the start and the path error may exceed max_path_error; {}",
             task.file,
-            if matches!(task.method, Method::Damped { .. }) { "the damping threshold" } else { "damped's default threshold" },
             singularity_hint(task, sigma)
         )
     })
@@ -198,14 +198,16 @@ fn check_reach(task: &Task, data: &Data, rot0: &Matrix3<f64>, samples: usize) ->
             d2 += (p[r] - anchor[r]) * (p[r] - anchor[r]);
         }
         if d2.sqrt() > radius * (1.0 + 1e-9) {
-            return Err(Error::input(
-                &task.file,
-                format!("t = {t:.4} s"),
-                format!(
+            return Err(Error::OutOfReach {
+                file: task.file.clone(),
+                time: t,
+                distance: d2.sqrt(),
+                reach: radius,
+                msg: format!(
                     "target [{:.4}, {:.4}, {:.4}] m is out of reach: {:.4} m from the chain's first joint, which reaches {:.4} m at most",
                     p.x, p.y, p.z, d2.sqrt(), radius
                 ),
-            ));
+            });
         }
     }
     Ok(())
@@ -316,30 +318,34 @@ fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> 
             .chain(&st.tau)
             .all(|x| x.is_finite());
     if !finite {
-        return Err(Error::input(
-            &task.file,
-            format!("t = {t:.4} s"),
-            format!(
+        return Err(Error::Diverged {
+            file: task.file.clone(),
+            time: t,
+            msg: format!(
                 "the solve diverged (a joint value, velocity, acceleration or torque is not finite); {}",
                 singularity_hint(task, st.start_sigma)
             ),
-        ));
+        });
     }
     if info.rotation_angle > MAX_ROTATION_ANGLE {
-        return Err(Error::input(
-            &task.file,
-            format!("t = {t:.4} s"),
-            format!(
+        return Err(Error::PathDeparture {
+            file: task.file.clone(),
+            time: t,
+            position: info.position_error,
+            orientation: info.rotation_angle,
+            msg: format!(
                 "the end-effector is turned {:.1} deg from the target orientation (the rotation components the task does not control included): the rotation vector that the rotational rows hold wraps at 180 deg; control more of rx, ry, rz, or add a posture goal (redundancy: {{posture: 1}})",
                 info.rotation_angle.to_degrees()
             ),
-        ));
+        });
     }
     if info.position_error > task.max_path_error || info.orientation_error > 10.0 * task.max_path_error {
-        return Err(Error::input(
-            &task.file,
-            format!("t = {t:.4} s"),
-            format!(
+        return Err(Error::PathDeparture {
+            file: task.file.clone(),
+            time: t,
+            position: info.position_error,
+            orientation: info.orientation_error,
+            msg: format!(
                 "the end-effector is {:.3e} m ({:.3e} rad) from the target, more than max_path_error {:.1e}: the target is out of reach or the posture is singular (smallest singular value {:.2e}); {}",
                 info.position_error,
                 info.orientation_error,
@@ -347,7 +353,7 @@ fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> 
                 info.sigma_min,
                 singularity_hint(task, st.start_sigma)
             ),
-        ));
+        });
     }
     Ok(())
 }

@@ -82,8 +82,8 @@ fn rotation_errors(task: &Task, sol: &evasolve::solve::Solution) -> (f64, f64) {
     (held, free)
 }
 
-/// Checks every subset; returns the subsets refused because the start posture is near singular
-/// for them (warned before solving).
+/// Checks every subset; returns the subsets whose solve stopped on a numerical failure (near a
+/// singular posture).
 fn check_all(text: &str, what: &str, joints: usize) -> Vec<String> {
     let mut near_singular = Vec::new();
     for rows in subsets() {
@@ -101,8 +101,7 @@ fn check_all(text: &str, what: &str, joints: usize) -> Vec<String> {
         let sol = match evasolve::solve::solve(&task) {
             Ok(sol) => sol,
             Err(e) => {
-                let warning = evasolve::solve::start_warning(&task);
-                assert!(warning.is_some(), "{what} [{rows}]: {e}");
+                assert!(e.is_numerical(), "{what} [{rows}]: {e}");
                 eprintln!("{what} [{rows}]: refused near a singular start: {e}");
                 near_singular.push(rows);
                 continue;
@@ -163,8 +162,8 @@ fn every_rotation_subset_verifies_on_the_spatial_arm() {
 #[test]
 fn every_rotation_subset_verifies_on_the_tree() {
     // Five rows on the five joints to the right hand: with x, y, z, rx, ry the start posture is
-    // within 0.02 of a singular one (the wrist cannot turn the hand about both axes there), so
-    // the solve is refused after a warning; every other subset verifies.
+    // within 0.02 of a singular one (smallest singular value 1.8e-2: the wrist cannot turn the
+    // hand about both axes there), and min-norm leaves the path; every other subset verifies.
     assert_eq!(check_all(TREE, "twin_arm", 5), vec!["x, y, z, rx, ry".to_string()]);
 }
 

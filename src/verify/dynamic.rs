@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use super::dormand_prince::DormandPrince;
 use super::interpolation::TorqueSpline;
-use crate::dynamics;
+use crate::forward_dynamics;
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
 use crate::solve::Solution;
@@ -57,7 +57,7 @@ pub fn replay(task: &Task, sol: &Solution, window: usize, data: &mut Data) -> st
     let mut rhs = |t: f64, x: &[f64], dx: &mut [f64], data: &mut Data| -> Result<()> {
         spline.at(&sol.tau, t, &mut tau);
         dx[..n].copy_from_slice(&x[n..]);
-        dynamics::forward_dynamics(model, data, &x[..n], &x[n..], &tau, &task.loads, &mut dx[n..])
+        forward_dynamics::forward_dynamics(model, data, &x[..n], &x[n..], &tau, &task.loads, &mut dx[n..])
             .map_err(|e| Error::input(&task.file, format!("replay at t = {t:.4} s"), e.to_string()))
     };
     let stop = |e: Error| match e {

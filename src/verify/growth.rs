@@ -10,7 +10,7 @@
 
 use nalgebra::{DMatrix, Schur};
 
-use crate::dynamics;
+use crate::{forward_dynamics, mass_matrix};
 use crate::error::Result;
 use crate::kinematics::Data;
 use crate::solve::Solution;
@@ -138,7 +138,7 @@ pub fn growth_at(task: &Task, sol: &Solution, k: usize, data: &mut Data) -> Resu
     let q0 = sol.q_at(k);
     let rest = vec![0.0; n];
     let mut hold = vec![0.0; n];
-    dynamics::bias_forces(model, data, q0, &rest, &task.loads, &mut hold);
+    mass_matrix::bias_forces(model, data, q0, &rest, &task.loads, &mut hold);
     let mut a = DMatrix::zeros(2 * n, 2 * n);
     for j in 0..n {
         a[(j, n + j)] = 1.0;
@@ -148,9 +148,9 @@ pub fn growth_at(task: &Task, sol: &Solution, k: usize, data: &mut Data) -> Resu
     for c in 0..n {
         let h = 1e-6 * (1.0 + q0[c].abs());
         q[c] = q0[c] + h;
-        dynamics::forward_dynamics(model, data, &q, &rest, &hold, &task.loads, &mut plus)?;
+        forward_dynamics::forward_dynamics(model, data, &q, &rest, &hold, &task.loads, &mut plus)?;
         q[c] = q0[c] - h;
-        dynamics::forward_dynamics(model, data, &q, &rest, &hold, &task.loads, &mut minus)?;
+        forward_dynamics::forward_dynamics(model, data, &q, &rest, &hold, &task.loads, &mut minus)?;
         q[c] = q0[c];
         for i in 0..n {
             a[(n + i, c)] = (plus[i] - minus[i]) / (2.0 * h);

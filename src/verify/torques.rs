@@ -2,7 +2,7 @@
 //! route `M(q) qdd + h(q, qd)` (composite rigid bodies and the recursive bias forces) at every
 //! sample.
 
-use crate::dynamics;
+use crate::mass_matrix;
 use crate::kinematics::Data;
 use crate::solve::Solution;
 use crate::task::Task;
@@ -18,8 +18,8 @@ pub fn mass_matrix_torques(task: &Task, sol: &Solution, data: &mut Data) -> (Vec
     for k in 0..len {
         let range = k * n..(k + 1) * n;
         let (q, qd, qdd) = (sol.q_at(k), &sol.qd[range.clone()], &sol.qdd[range]);
-        dynamics::bias_forces(model, data, q, qd, &task.loads, &mut h);
-        dynamics::mass_matrix(model, data, q);
+        mass_matrix::bias_forces(model, data, q, qd, &task.loads, &mut h);
+        mass_matrix::mass_matrix(model, data, q);
         for (i, hi) in h.iter().enumerate() {
             let mut s = *hi;
             for (j, a) in qdd.iter().enumerate() {

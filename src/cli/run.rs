@@ -50,7 +50,7 @@ impl Outcome {
 
 /// What the command line may change of a task, and what to do besides solving.
 #[derive(Debug, Clone, Default)]
-pub struct Options {
+pub struct RunOptions {
     /// Output folder; default `results/<task name>`.
     pub output: Option<PathBuf>,
     /// Acceleration mode in place of the task's: `consistent` or `paper`.
@@ -77,7 +77,7 @@ fn velocity_share_line(task: &Task, sol: &Solution) -> String {
 
 /// Solves the task file at `path` with `options`, writes every output file and says what
 /// happened.
-pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
+pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
     match options.acceleration.as_deref() {
@@ -118,7 +118,7 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
@@ -129,7 +129,7 @@ pub fn solve(path: &Path, options: &Options) -> Result<Outcome> {
         let csv = verify::replay_csv(&task, &solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
         if r.dynamic_ran {
-            files.extend(crate::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
         }
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
