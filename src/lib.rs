@@ -55,9 +55,12 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
+pub mod capacity;
 pub mod data;
 pub mod error;
+pub mod feasibility;
 pub mod forward_dynamics;
+pub mod interface_loads;
 pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;
@@ -69,6 +72,7 @@ pub mod report;
 pub mod sampling;
 pub mod solve;
 pub mod spatial;
+pub mod suit;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;
