@@ -24,8 +24,8 @@ initial: { shoulder_yaw: 20 deg, shoulder_pitch: 30 deg, elbow: -60 deg, forearm
 path:
   kind: waypoints
   points:
-    - { time: 1, by: [0.08, 0.04, 0.03], rotate: [10 deg, -15 deg, 30 deg] }
-    - { time: 2, by: [0.02, 0.10, -0.02], rotate: [20 deg, 10 deg, 15 deg] }
+    - { time: 1, by: BY1, rotate: ROT1 }
+    - { time: 2, by: BY2, rotate: ROT2 }
 redundancy: { method: damped, damping: 0.05, threshold: 0.05 }
 ";
 
@@ -36,13 +36,42 @@ gravity: [0, 0, -9.81]
 duration: 2
 rate: 100
 initial: { right_shoulder_pitch: -50 deg, right_shoulder_roll: 40 deg, right_elbow: 80 deg, right_wrist: -40 deg, waist: -20 deg }
-path: { kind: line, by: [0.06, -0.03, 0.05], rotate: [10 deg, -10 deg, 20 deg] }
+path: { kind: line, by: BY1, rotate: ROT1 }
 redundancy: { method: min-norm, posture: 0.5 }
 ";
 
+/// The task `text` for `rows`: the path moves and turns only along the controlled axes (a path
+/// along an axis the task does not control is refused when the task is read), so the rotation
+/// targets turn about the selected world axes only and the position stays put without position
+/// rows; the components not selected are free to drift.
 fn task_of(text: &str, rows: &str) -> Task {
+    try_task(text, rows).unwrap_or_else(|e| panic!("{rows}: {e}"))
+}
+
+fn try_task(text: &str, rows: &str) -> evasolve::Result<Task> {
+    let has = |r: &str| rows.split(", ").any(|x| x == r);
+    // The tree's hand has five joints: its five-row subsets are square, so it moves less.
+    let scale = if text.contains("twin_arm_torso") { 0.3 } else { 1.0 };
+    let vector = |v: [f64; 3], names: [&str; 3], unit: &str| {
+        let parts: Vec<String> = (0..3)
+            .map(|i| {
+                if has(names[i]) {
+                    format!("{}{unit}", scale * v[i])
+                } else {
+                    "0".to_string()
+                }
+            })
+            .collect();
+        format!("[{}]", parts.join(", "))
+    };
+    let (p, r) = (["x", "y", "z"], ["rx", "ry", "rz"]);
+    let text = text
+        .replace("BY1", &vector([0.06, -0.03, 0.05], p, ""))
+        .replace("BY2", &vector([0.02, 0.10, -0.02], p, ""))
+        .replace("ROT1", &vector([10.0, -15.0, 30.0], r, " deg"))
+        .replace("ROT2", &vector([20.0, 10.0, 15.0], r, " deg"));
     let text = format!("{text}task_space: [{rows}]\n");
-    task::parse(&text, "rows.yaml", &root().join("tasks"), "rows").unwrap_or_else(|e| panic!("{rows}: {e}"))
+    task::parse(&text, "rows.yaml", &root().join("tasks"), "rows")
 }
 
 /// The subsets: every non-empty subset of rx, ry, rz, alone and after x, y, z.
@@ -87,17 +116,17 @@ fn rotation_errors(task: &Task, sol: &evasolve::solve::Solution) -> (f64, f64) {
 fn check_all(text: &str, what: &str, joints: usize) -> Vec<String> {
     let mut near_singular = Vec::new();
     for rows in subsets() {
-        let task = task_of(text, &rows);
-        if task.rows.len() > joints {
-            let err = evasolve::solve::solve(&task)
-                .expect_err("more rows than joints")
-                .to_string();
+        let count = rows.split(", ").count();
+        if count > joints {
+            // Refused when the task is read.
+            let err = try_task(text, &rows).expect_err("more rows than joints").to_string();
             assert!(
-                err.contains(&format!("has {joints} joint(s) for {} task rows", task.rows.len())),
+                err.contains(&format!("has {joints} joints for {count} task rows")),
                 "{what} [{rows}]: {err}"
             );
             continue;
         }
+        let task = task_of(text, &rows);
         let sol = match evasolve::solve::solve(&task) {
             Ok(sol) => sol,
             Err(e) => {
@@ -167,17 +196,11 @@ fn every_rotation_subset_verifies_on_the_tree() {
     assert_eq!(check_all(TREE, "twin_arm", 5), vec!["x, y, z, rx, ry".to_string()]);
 }
 
-/// The issue's case: `[x, y, z, rz]` on the arm with the shipped waypoints. The solve used to
-/// leave 2.5e-3 rad on the controlled component and verify printed it as a position error.
+/// The issue's case: `[x, y, z, rz]` on the arm with waypoints that turn about z. The solve used
+/// to leave 2.5e-3 rad on the controlled component and verify printed it as a position error.
 #[test]
-fn the_shipped_waypoints_with_position_and_rz() {
-    let text = std::fs::read_to_string(root().join("tasks/arm7_turn_waypoints.yaml")).unwrap();
-    let text: String = text
-        .lines()
-        .filter(|l| !l.starts_with("task_space") && !l.starts_with("replay_window"))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let task = task_of(&text, "x, y, z, rz");
+fn position_and_rz_on_the_arm() {
+    let task = task_of(ARM7, "x, y, z, rz");
     let sol = evasolve::solve::solve(&task).unwrap();
     let replay = evasolve::verify::verify(&task, &sol).unwrap();
     let text = evasolve::verify::text(&task, &sol, &replay);

@@ -271,7 +271,8 @@ fn singular_start_hints_fit_the_method() {
     assert!(error.contains("try redundancy: {method: damped}"), "{error}");
 }
 
-/// More task rows than joints on the chain: both counts, and no method advice.
+/// More task rows than joints on the chain: the task reader refuses such a file; a task built
+/// or changed in a program gets the solver's message, with both counts and no method advice.
 #[test]
 fn too_many_rows_name_the_joints_and_the_rows() {
     let dir = scratch("rows");
@@ -279,9 +280,10 @@ fn too_many_rows_name_the_joints_and_the_rows() {
         let task = arm_task(
             &dir,
             &format!("rows_{}", method.len()),
-            &format!("duration: 0.5\ninitial: {{ shoulder: 20 deg, elbow: 60 deg }}\npath: {{ kind: line, by: [0.01, 0, 0] }}\ntask_space: [x, y, z]\nredundancy: {{ method: {method} }}\n"),
+            &format!("duration: 0.5\ninitial: {{ shoulder: 20 deg, elbow: 60 deg }}\npath: {{ kind: line, by: [0.01, 0.01, 0] }}\ntask_space: [x, y]\nredundancy: {{ method: {method} }}\n"),
         );
-        let t = task::load(&task).unwrap();
+        let mut t = task::load(&task).unwrap();
+        t.rows = vec![0, 1, 2];
         let err = solve(&t).unwrap_err().to_string();
         assert!(
             err.contains("the chain from the root to 'tip' has 2 joint(s) for 3 task rows"),
