@@ -66,7 +66,7 @@ fn times_and_rates_take_their_units() {
     .unwrap();
     assert_eq!((minutes.duration, minutes.rate), (120.0, 10.0));
     let window = parse(&format!("{}replay_window: 250 ms\n", spartan_text())).unwrap();
-    assert_eq!(window.replay_window, 0.25);
+    assert_eq!(window.replay_window, Some(0.25));
     // A waypoint's time in milliseconds.
     let points = "path:\n  kind: waypoints\n  points:\n    - { time: 1500 ms, by: [0.01, 0, 0] }\n";
     let text = spartan_with(&[(
