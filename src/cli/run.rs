@@ -80,6 +80,9 @@ fn velocity_share_line(task: &Task, sol: &Solution) -> String {
 pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let overrides = task::Overrides { rate: options.rate };
     let mut task = task::load_with(path, &overrides)?;
+    for w in &task.warnings {
+        eprintln!("warning: {w}");
+    }
     match options.acceleration.as_deref() {
         None => {}
         Some("consistent") => task.acceleration = Acceleration::Consistent,
