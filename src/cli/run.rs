@@ -59,6 +59,8 @@ pub struct RunOptions {
     pub rate: Option<f64>,
     /// Verify the solution (kinematic and dynamic replay, torques by a second algorithm).
     pub verify: bool,
+    /// Leave out `animation.html`.
+    pub no_animation: bool,
 }
 
 /// The joints the task moved most, for a run that broke a limit: why those joints went far.
@@ -122,6 +124,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
@@ -136,6 +139,10 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         }
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
+    }
+    if !options.no_animation {
+        let page = crate::animation::prepare(&dir.join("animation.html"), &task, &solution, replay.as_ref())?;
+        files.push(page);
     }
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
