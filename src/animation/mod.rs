@@ -100,7 +100,7 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
             target: Series::points(&sol.target),
         },
         optional: OptionalData {
-            replayed_ee: replay.map(|r| Series::points(&r.ee)),
+            replayed_ee: replay.filter(|r| r.dynamic_ran).map(|r| Series::points(&r.ee)),
             base_force: Some(Series::points(&base_forces(task, sol))),
             capacity: Some(capacity_series(&task.capacity, sol)),
         },
