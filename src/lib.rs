@@ -56,6 +56,7 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod animation;
+pub mod body;
 pub mod capacity;
 pub mod data;
 pub mod error;
@@ -68,6 +69,8 @@ pub mod mass_matrix;
 pub mod model;
 pub mod output;
 pub mod path;
+pub mod pose;
+pub mod reach;
 pub mod redundancy;
 pub mod report;
 pub mod sampling;

@@ -85,6 +85,45 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Build a commented URDF from a body file (anthropometry or segments, suit, payload).
+    Model {
+        /// The body file (YAML).
+        body: PathBuf,
+        /// The URDF to write (atomically).
+        #[arg(short = 'o', long, value_name = "ROBOT.urdf")]
+        output: PathBuf,
+    },
+    /// Print every frame's position and roll-pitch-yaw, the centre of mass and the total mass.
+    Pose {
+        /// The URDF file.
+        robot: PathBuf,
+        /// Joint values, e.g. knee=47deg,hip=-52deg (others 0).
+        #[arg(long, value_name = "J=V,...", allow_hyphen_values = true)]
+        set: Option<String>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Find a posture within the joint limits that puts a frame at a target point.
+    Reach {
+        /// The URDF file.
+        robot: PathBuf,
+        /// The frame (URDF link) to place.
+        #[arg(long, value_name = "LINK")]
+        frame: String,
+        /// The target point in world axes (m), e.g. 0.6,1.2,0.
+        #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+        to: String,
+        /// The rows to match, e.g. x,y; default x,y,z.
+        #[arg(long, value_name = "ROWS", default_value = "x,y,z")]
+        rows: String,
+        /// A posture to start from and stay near, e.g. knee=40deg,hip=-50deg.
+        #[arg(long, value_name = "J=V,...", allow_hyphen_values = true)]
+        near: Option<String>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Inverse dynamics of a motion: joint torques for every row of a CSV of q, qd, qdd.
     Dynamics {
         /// The URDF file.

@@ -39,6 +39,51 @@ pub fn execute(cli: Cli) -> Result<()> {
             gravity,
             output,
         } => dynamics_command(&robot, &motion, gravity.as_deref(), output),
+        Command::Model { body, output } => model_command(&body, &output),
+        Command::Pose { robot, set, json } => pose_command(&robot, set.as_deref(), json),
+        Command::Reach {
+            robot,
+            frame,
+            to,
+            rows,
+            near,
+            json,
+        } => reach_command(&robot, &frame, &to, &rows, near.as_deref(), json),
+    }
+}
+
+fn model_command(body: &Path, output: &Path) -> Result<()> {
+    let robot = crate::body::model(body, output)?;
+    println!(
+        "wrote {} ({} links, {} joints, {:.4} kg)",
+        output.display(),
+        robot.links.len(),
+        robot.joints.len(),
+        robot.total_mass()
+    );
+    Ok(())
+}
+
+fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
+    let pose = crate::pose::run(robot, set.unwrap_or(""))?;
+    if json {
+        println!("{}", pretty(&pose.json()));
+    } else {
+        print!("{}", pose.text());
+    }
+    Ok(())
+}
+
+fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&str>, json: bool) -> Result<()> {
+    let reached = crate::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
+    if json {
+        println!("{}", pretty(&reached.json()));
+    } else {
+        print!("{}", reached.text());
+    }
+    match reached.failure() {
+        Some(failed) => Err(Error::Check(failed)),
+        None => Ok(()),
     }
 }
 
