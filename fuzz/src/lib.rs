@@ -225,8 +225,8 @@ pub fn task_parse(data: &[u8], root: &Path) {
         task.limit_gain,
         task.feedback,
         task.max_path_error,
-        task.replay_window,
     ];
+    numbers.extend(task.replay_window);
     numbers.extend(task.q0.iter().copied());
     numbers.extend(task.weights.iter().copied());
     numbers.extend(v3(&task.loads.gravity));

@@ -53,7 +53,8 @@ pub enum Command {
     Solve {
         #[command(flatten)]
         args: TaskArgs,
-        /// Exit with code 1 when any joint limit is broken.
+        /// Exit with code 1 when any joint limit is broken (with --verify, also when a check
+        /// could not run).
         #[arg(long)]
         strict: bool,
         /// Also verify the solution (as `evasolve verify`).
@@ -64,6 +65,9 @@ pub enum Command {
     Verify {
         #[command(flatten)]
         args: TaskArgs,
+        /// Exit with code 1 when a check could not run (e.g. no forward dynamics).
+        #[arg(long)]
+        strict: bool,
     },
     /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
     Bench {

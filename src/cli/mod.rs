@@ -24,7 +24,7 @@ pub fn execute(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Inspect { robot, json, strict } => inspect_command(&robot, json, strict),
         Command::Solve { args, strict, verify } => solve_command(args, verify, strict),
-        Command::Verify { args } => solve_command(args, true, false),
+        Command::Verify { args, strict } => solve_command(args, true, strict),
         Command::Bench {
             robot,
             frame,
@@ -131,6 +131,9 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
     print!("{}", outcome.text);
     if let Some(failed) = outcome.failed_checks() {
         return Err(Error::Check(failed));
+    }
+    if let Some(not_run) = outcome.checks_not_run().filter(|_| strict) {
+        return Err(Error::Check(not_run));
     }
     let broken = outcome.violations();
     if strict && broken > 0 {

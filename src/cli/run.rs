@@ -34,10 +34,17 @@ impl Outcome {
         let failed: Vec<&str> = replay
             .checks
             .iter()
-            .filter(|c| !c.passed())
+            .filter(|c| c.failed())
             .map(|c| c.name.as_str())
             .collect();
         (!failed.is_empty()).then(|| format!("verification failed: {}", failed.join("; ")))
+    }
+
+    /// A one-line description of the verification checks that could not run, if any.
+    pub fn checks_not_run(&self) -> Option<String> {
+        let replay = self.replay.as_ref()?;
+        let names: Vec<&str> = replay.not_run().map(|c| c.name.as_str()).collect();
+        (!names.is_empty()).then(|| format!("verification incomplete (--strict): not run: {}", names.join("; ")))
     }
 }
 
@@ -56,6 +63,20 @@ pub struct RunOptions {
     pub no_animation: bool,
     /// Refuse a robot file with warnings instead of printing them.
     pub strict_robot: bool,
+}
+
+/// The joints the task moved most, for a run that broke a limit: why those joints went far.
+fn velocity_share_line(task: &Task, sol: &Solution) -> String {
+    let top: Vec<String> = sol
+        .velocity_share()
+        .iter()
+        .take(3)
+        .map(|&(j, share)| format!("{} {:.0} %", task.model.dofs[j].name, 100.0 * share))
+        .collect();
+    format!(
+        "joints the task used most (share of the integral of qd^2, what the resolver minimises): {}\n",
+        top.join(", ")
+    )
 }
 
 /// Solves the task file at `path` with `options`, writes every output file and says what
@@ -91,6 +112,9 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     // The trajectory is formatted and written under a temporary name while the solve runs; it
     // and every other file are put in place only when the whole run has succeeded. A failed
     // write stops the solve; its error is the one to report.
+    if let Some(warning) = solve::start_warning(&task) {
+        eprintln!("warning: {warning}");
+    }
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
     let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
     let trajectory = writer.finish()?;
@@ -109,12 +133,17 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
     let mut text = report::table(&task, &solution, &joints);
+    if joints.iter().any(|j| !j.violations.is_empty()) {
+        text.push_str(&velocity_share_line(&task, &solution));
+    }
     if let Some(r) = &replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
         files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
         let csv = verify::replay_csv(&task, &solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
-        files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+        if r.dynamic_ran {
+            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
+        }
         text.push('\n');
         text.push_str(&verify::text(&task, &solution, r));
     }

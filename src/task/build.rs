@@ -271,7 +271,7 @@ struct Options {
     acceleration: Acceleration,
     substeps: usize,
     max_path_error: f64,
-    replay_window: f64,
+    replay_window: Option<f64>,
 }
 
 fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Options> {
@@ -297,8 +297,8 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
             format!("max_path_error must be positive, not {max_path_error}"),
         ));
     }
-    let replay_window = raw.replay_window.map_or(duration, |q| q.0);
-    if replay_window <= 0.0 {
+    let replay_window = raw.replay_window.map(|q| q.0);
+    if let Some(replay_window) = replay_window.filter(|&w| w <= 0.0) {
         return Err(r.bad(
             "replay_window",
             format!("replay_window must be positive, not {replay_window}"),

@@ -264,7 +264,7 @@ impl TaskBuilder {
         self.put(&["max_path_error"], metres.into())
     }
 
-    /// Length of the dynamic replay's windows (s).
+    /// Length of the dynamic replay's windows (s), in place of the automatic window.
     pub fn replay_window(&mut self, seconds: f64) -> &mut Self {
         self.put(&["replay_window"], seconds.into())
     }

@@ -88,8 +88,9 @@ pub struct Task {
     pub substeps: usize,
     /// Largest path error tolerated before the solve stops as unreachable (m).
     pub max_path_error: f64,
-    /// Length of the dynamic replay's windows (s): each restarts from the solved state.
-    pub replay_window: f64,
+    /// Length of the dynamic replay's windows (s), each restarting from the solved state; `None`
+    /// lets `verify` choose it from the measured open-loop growth rate.
+    pub replay_window: Option<f64>,
     /// The astronaut's strength per joint and the base's limits (the URDF efforts where the
     /// task gives none).
     pub capacity: crate::capacity::Capacity,
