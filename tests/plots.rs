@@ -99,3 +99,37 @@ fn verify_writes_every_plot_with_labels_and_legends() {
     assert!(posture.contains("payload box") && posture.contains("hand_com"));
     assert!(posture.contains("<polygon"), "posture.svg draws no payload box");
 }
+
+#[test]
+fn the_posture_plot_draws_the_payload_links_own_box() {
+    // The paper's payload box is the one of equal inertia (no geometry in the URDF); a payload
+    // with a collision box is drawn with that box, whatever its size.
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = std::fs::read_to_string(root.join("robots/astronaut_emu.urdf"))
+        .unwrap()
+        .replace(
+            "  <link name=\"payload\">\n",
+            "  <link name=\"payload\">\n    <collision><geometry><box size=\"0.5 0.4 0.3\"/></geometry></collision>\n",
+        );
+    assert!(urdf.contains("box size=\"0.5 0.4 0.3\""));
+    std::fs::write(dir.path().join("robot.urdf"), urdf).unwrap();
+    let task = std::fs::read_to_string(root.join("tasks/spartan_circle.yaml"))
+        .unwrap()
+        .replace("../robots/astronaut_emu.urdf", "robot.urdf");
+    std::fs::write(dir.path().join("task.yaml"), task).unwrap();
+    let out = dir.path().join("out");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(["solve", "task.yaml", "-o", out.to_str().unwrap(), "--no-animation"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let posture = std::fs::read_to_string(out.join("plots/posture.svg")).unwrap();
+    assert!(
+        posture.contains("payload box 0.5 x 0.4 x 0.3 m (collision)"),
+        "no collision box label"
+    );
+    let paper = std::fs::read_to_string(root.join("robots/astronaut_emu.urdf")).unwrap();
+    assert!(!paper.contains("<collision>"), "the bundled payload has no geometry");
+}

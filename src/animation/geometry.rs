@@ -17,6 +17,32 @@ const PARALLEL: f64 = 1e-9;
 /// payload link has one. A URDF that cannot be read again gives no boxes (it was read once
 /// already, so this does not happen short of the file changing under the run).
 pub fn payload_boxes(task: &Task) -> Vec<BoxData> {
+    payload_box_poses(task)
+        .into_iter()
+        .map(|b| BoxData {
+            link: b.link,
+            frame: b.frame,
+            size: b.size,
+            pose: PoseData::from(&b.local),
+            source: b.source.into(),
+        })
+        .collect()
+}
+
+/// A payload link's box: its sides (m), its centre and axes in the link's frame, and where it
+/// comes from (`collision`, `visual`, or `inertia`: the uniform box of the link's mass and
+/// inertia).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PayloadBox {
+    pub link: String,
+    pub frame: usize,
+    pub size: [f64; 3],
+    pub local: Pose,
+    pub source: &'static str,
+}
+
+/// The boxes of the links whose name contains `payload` ([`PayloadBox`]).
+pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
     let Ok(robot) = urdf_rs::read_file(&task.robot_file) else {
         return Vec::new();
     };
@@ -60,12 +86,12 @@ pub fn payload_boxes(task: &Task) -> Vec<BoxData> {
             Some((size, local, "inertia"))
         });
         if let Some((size, local, source)) = found {
-            boxes.push(BoxData {
+            boxes.push(PayloadBox {
                 link: link.name.clone(),
                 frame,
                 size,
-                pose: PoseData::from(&local),
-                source: source.into(),
+                local,
+                source,
             });
         }
     }

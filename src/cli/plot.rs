@@ -21,6 +21,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::animation::geometry::PayloadBox;
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
@@ -54,10 +55,6 @@ const S: i32 = 4;
 const MARKERS: usize = 40;
 /// Number of instants of the posture plot.
 const INSTANTS: usize = 5;
-/// The Spartan payload of the paper's task, 1.344 m x 1.241 m in its frame's x-y plane; drawn for a
-/// frame whose name contains `payload`.
-const PAYLOAD_BOX: (f64, f64) = (1.344, 1.241);
-
 /// Distinct colours for the joints (Tableau 10); beyond ten joints they repeat, dashed.
 const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
@@ -670,11 +667,11 @@ struct Figure {
     /// Joint origins.
     joints: Vec<Vector3<f64>>,
     end_effector: Vector3<f64>,
-    /// Corners of payload boxes.
-    payloads: Vec<[Vector3<f64>; 4]>,
+    /// The eight corners of each payload box.
+    payloads: Vec<Vec<Vector3<f64>>>,
 }
 
-fn figure(model: &Model, data: &mut Data, q: &[f64], time: f64, frame: usize) -> Figure {
+fn figure(model: &Model, data: &mut Data, q: &[f64], time: f64, frame: usize, boxes: &[PayloadBox]) -> Figure {
     kinematics::positions(model, data, q);
     let base = model
         .frame(&model.root)
@@ -696,15 +693,19 @@ fn figure(model: &Model, data: &mut Data, q: &[f64], time: f64, frame: usize) ->
         if fr.offset.pos.norm() > 1e-9 {
             frame_links.push((origin, pose.pos));
         }
-        if fr.name.to_lowercase().contains("payload") {
-            let (a, b) = (PAYLOAD_BOX.0 / 2.0, PAYLOAD_BOX.1 / 2.0);
-            let (ex, ey) = (pose.rot.column(0).into_owned(), pose.rot.column(1).into_owned());
-            payloads.push([
-                pose.pos + ex * a + ey * b,
-                pose.pos - ex * a + ey * b,
-                pose.pos - ex * a - ey * b,
-                pose.pos + ex * a - ey * b,
-            ]);
+        for b in boxes.iter().filter(|b| b.frame == f) {
+            let centre = pose.compose(&b.local);
+            let corners = (0..8)
+                .map(|k| {
+                    let sign = |bit: usize| if k >> bit & 1 == 1 { 0.5 } else { -0.5 };
+                    centre.point(&Vector3::new(
+                        sign(0) * b.size[0],
+                        sign(1) * b.size[1],
+                        sign(2) * b.size[2],
+                    ))
+                })
+                .collect();
+            payloads.push(corners);
         }
     }
     Figure {
@@ -741,9 +742,10 @@ fn shade(i: usize, count: usize) -> RGBColor {
 fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
     let model = &task.model;
     let mut data = Data::new(model);
+    let boxes = crate::animation::geometry::payload_box_poses(task);
     let figures: Vec<Figure> = instants(sol.len(), INSTANTS)
         .into_iter()
-        .map(|k| figure(model, &mut data, sol.q_at(k), sol.time[k], task.frame))
+        .map(|k| figure(model, &mut data, sol.q_at(k), sol.time[k], task.frame, &boxes))
         .collect();
     let (axes, x, y) = posture_view(&figures, sol);
     let pr = |p: &Vector3<f64>| project(p, axes, 1.0);
@@ -783,7 +785,49 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
     if let Some(p) = pr(&base) {
         chart.draw_series(std::iter::once(TriangleMarker::new(p, z(8), BLACK.filled())))?;
     }
-    posture_legend(&legend_area, task, &figures, has_payload)
+    let notes: Vec<String> = boxes
+        .iter()
+        .map(|b| {
+            let [x, y, z] = b.size;
+            format!(
+                "{} box {} x {} x {} m ({})",
+                b.link,
+                short(x),
+                short(y),
+                short(z),
+                b.source
+            )
+        })
+        .collect();
+    posture_legend(&legend_area, task, &figures, has_payload, &notes)
+}
+
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain): the outline of a
+/// box's projected corners.
+fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(2 * points.len());
+    for pass in [false, true] {
+        let start = out.len();
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass {
+            Box::new(points.iter().rev())
+        } else {
+            Box::new(points.iter())
+        };
+        for &p in iter {
+            while out.len() >= start + 2 && cross(out[out.len() - 2], out[out.len() - 1], p) <= 0.0 {
+                out.pop();
+            }
+            out.push(p);
+        }
+        out.pop();
+    }
+    out
 }
 
 /// The plane of the two largest extents of the joint origins (for a planar robot, its plane),
@@ -822,8 +866,8 @@ fn draw_figure(
 ) -> DrawResult<bool> {
     let mut has_payload = false;
     for corners in &f.payloads {
-        let pts: Vec<(f64, f64)> = corners.iter().filter_map(pr).collect();
-        if pts.len() == 4 {
+        let pts = hull(corners.iter().filter_map(pr).collect());
+        if pts.len() >= 3 {
             has_payload = true;
             if last {
                 chart.draw_series(std::iter::once(Polygon::new(pts.clone(), colour.mix(0.06).filled())))?;
@@ -864,7 +908,7 @@ fn draw_figure(
 }
 
 /// The posture plot's legend: the instants, the markers, the payload box and the base.
-fn posture_legend(area: &Area<'_>, task: &Task, figures: &[Figure], has_payload: bool) -> DrawResult {
+fn posture_legend(area: &Area<'_>, task: &Task, figures: &[Figure], has_payload: bool, notes: &[String]) -> DrawResult {
     let n = figures.len();
     let last = shade(n.saturating_sub(1), n);
     let mut entries: Vec<Entry> = figures
@@ -887,12 +931,7 @@ fn posture_legend(area: &Area<'_>, task: &Task, figures: &[Figure], has_payload:
         entries.push(entry("payload box".into(), Swatch::Rect(last)));
     }
     entries.push(entry(format!("base ({})", task.model.root), Swatch::Triangle(BLACK)));
-    let notes: Vec<String> = if has_payload {
-        vec![format!("payload box {} m x {} m", PAYLOAD_BOX.0, PAYLOAD_BOX.1)]
-    } else {
-        Vec::new()
-    };
-    legend(area, 12, &entries, &notes)
+    legend(area, 12, &entries, notes)
 }
 
 // ------------------------------------------------------------------------------------------------
