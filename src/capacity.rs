@@ -160,7 +160,7 @@ pub(crate) fn place_of(text: &str, name: &str) -> String {
 pub(crate) fn number(v: &Value, what: &str) -> std::result::Result<f64, String> {
     let x = match v {
         Value::Number(n) => n.as_f64().ok_or_else(|| format!("{what} is not a number"))?,
-        Value::String(s) => crate::task::parse_quantity(s).map(|(x, _)| x)?,
+        Value::String(s) => crate::units::parse_quantity(s).map(|(x, _)| x)?,
         _ => return Err(format!("{what} must be a number")),
     };
     if x.is_finite() {

@@ -202,7 +202,7 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
                     message: format!(
                         "{} is {} {unit} outside its range from t = {:.2} s for {:.2} s",
                         dof.name,
-                        crate::report::significant(-value),
+                        crate::output::significant(-value),
                         x.first_time,
                         x.time_outside
                     ),

@@ -80,6 +80,7 @@ pub mod suit;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;
+pub mod units;
 pub mod urdf;
 pub mod verify;
 

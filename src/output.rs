@@ -237,3 +237,17 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
 pub fn push_number(line: &mut String, buf: &mut zmij::Buffer, v: f64) {
     line.push_str(buf.format(v));
 }
+
+/// `v` with at least three significant digits (and two decimals), scientific when tiny.
+pub fn significant(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a < 1e-3 {
+        return format!("{v:.2e}");
+    }
+    let decimals = if a == 0.0 {
+        2
+    } else {
+        (2 - a.log10().floor() as i32).clamp(2, 6) as usize
+    };
+    format!("{v:.decimals$}")
+}

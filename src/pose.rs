@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
 use crate::model::{JointKind, Model};
-use crate::task::{parse_quantity, Dim};
+use crate::units::{parse_quantity, Dim};
 
 /// The frames' poses at one posture.
 #[derive(Debug, Clone)]

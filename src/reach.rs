@@ -20,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
 use crate::model::{JointKind, Model};
 use crate::pose::parse_joint_values;
-use crate::task::{parse_quantity, Dim};
+use crate::units::{parse_quantity, Dim};
 
 /// What reach is asked for.
 #[derive(Debug, Clone)]

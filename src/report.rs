@@ -182,21 +182,7 @@ fn show(kind: JointKind, limited: Limited, v: f64) -> String {
         (Limited::Effort, true) => (v, "N m"),
         (Limited::Effort, false) => (v, "N"),
     };
-    format!("{} {unit}", significant(v))
-}
-
-/// `v` with at least three significant digits (and two decimals), scientific when tiny.
-pub fn significant(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && a < 1e-3 {
-        return format!("{v:.2e}");
-    }
-    let decimals = if a == 0.0 {
-        2
-    } else {
-        (2 - a.log10().floor() as i32).clamp(2, 6) as usize
-    };
-    format!("{v:.decimals$}")
+    format!("{} {unit}", crate::output::significant(v))
 }
 
 /// The violation of `limit` by the samples `values` over `time`, if any: for [`Limited::Upper`]
@@ -623,7 +609,7 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::significant;
+    use crate::output::significant;
 
     #[test]
     fn small_amounts_keep_their_size() {

@@ -7,11 +7,11 @@ use std::collections::BTreeMap;
 use super::paths::Start;
 use super::raw::{PathFile, TaskFile};
 use super::reader::Reader;
-use super::units::{Dim, Quantity};
 use super::ROW_NAMES;
 use crate::error::Result;
 use crate::model::{JointKind, Model};
 use crate::path::Path;
+use crate::units::{Dim, Quantity};
 
 /// Refuses a unit of the wrong kind: a length written in degrees, a time in millimetres, a gain
 /// with any unit. Joint values take an angle for rotational joints and a length for prismatic

@@ -29,10 +29,9 @@ mod raw;
 mod reader;
 mod samples;
 mod strength;
-pub mod units;
 
+pub use crate::units::{parse_quantity, Dim, Quantity};
 pub use builder::TaskBuilder;
-pub use units::{parse_quantity, Dim, Quantity};
 
 use reader::Reader;
 

@@ -5,10 +5,10 @@ use nalgebra::{Matrix3, Vector3};
 use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
 use super::samples::read_samples;
-use super::units::Quantity;
 use crate::error::Result;
 use crate::path::{Path, Spline};
 use crate::spatial::rpy_matrix;
+use crate::units::Quantity;
 
 /// The initial pose of the end-effector, which a path's relative parts start from.
 #[derive(Debug, Clone, Copy)]

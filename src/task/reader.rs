@@ -4,8 +4,8 @@
 use std::path::Path as FsPath;
 
 use super::raw::TaskFile;
-use super::units::hint_for_key;
 use crate::error::{Error, Result};
+use crate::units::hint_for_key;
 
 /// The source of a task being read.
 #[derive(Debug, Clone)]
