@@ -128,7 +128,6 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
     let column = |v: &[f64], d: usize| -> Vec<f64> { (0..sol.len()).map(|k| v[k * n + d]).collect() };
     for (d, dof) in model.dofs.iter().enumerate() {
         let q = column(&sol.q, d);
-        let e = column(effort, d);
         let mut m = JointMargins {
             name: dof.name.clone(),
             effort_pct: None,
@@ -139,129 +138,19 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
             angle_time: 0.0,
             velocity: None,
         };
-        let unit = if dof.kind.is_rotational() { "N m" } else { "N" };
         if capacity.joints[d].is_some() {
-            // Margin per sample, from the capacity on the side used.
-            let (pct, cap): (Vec<f64>, Vec<f64>) = (0..sol.len())
-                .map(|k| {
-                    let (lo, hi) = capacity.at(d, q[k]).expect("checked");
-                    let c = if e[k] >= 0.0 { hi } else { lo };
-                    let margin = if c * e[k] >= 0.0 && c != 0.0 {
-                        100.0 * (1.0 - e[k].abs() / c.abs())
-                    } else if e[k] == 0.0 {
-                        100.0
-                    } else {
-                        // The capacity cannot act in this direction at all.
-                        -100.0 * (1.0 + e[k].abs())
-                    };
-                    (margin, c)
-                })
-                .unzip();
-            let k = (0..pct.len()).min_by(|&a, &b| pct[a].total_cmp(&pct[b])).unwrap_or(0);
-            (m.effort_pct, m.effort_worst, m.capacity_worst, m.effort_time) = (Some(pct[k]), e[k], cap[k], sol.time[k]);
-            let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
-            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
-                let w = x.worst;
-                limiting.push(Limiting {
-                    item: dof.name.clone(),
-                    quantity: "effort",
-                    margin: pct[w],
-                    first_time: x.first_time,
-                    duration: x.time_outside,
-                    message: format!(
-                        "{} effort {:.1} {unit} is {:.0} % of its capacity {:.1} {unit} from t = {:.2} s for {:.2} s",
-                        dof.name,
-                        e[w],
-                        100.0 - pct[w],
-                        cap[w],
-                        x.first_time,
-                        x.time_outside
-                    ),
-                });
-            }
+            limiting.extend(effort_margin(model, sol, d, &q, &column(effort, d), capacity, &mut m));
         }
         if dof.has_position_limits() {
-            let dist: Vec<f64> = q.iter().map(|v| (v - dof.lower).min(dof.upper - v)).collect();
-            let k = (0..dist.len())
-                .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-                .unwrap_or(0);
-            (m.angle, m.angle_time) = (Some(dist[k]), sol.time[k]);
-            let beyond: Vec<f64> = dist.iter().map(|x| -x).collect();
-            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
-                let (value, unit) = if dof.kind.is_rotational() {
-                    (dist[x.worst].to_degrees(), "deg")
-                } else {
-                    (dist[x.worst], "m")
-                };
-                limiting.push(Limiting {
-                    item: dof.name.clone(),
-                    quantity: "angle",
-                    margin: dist[x.worst],
-                    first_time: x.first_time,
-                    duration: x.time_outside,
-                    message: format!(
-                        "{} is {} {unit} outside its range from t = {:.2} s for {:.2} s",
-                        dof.name,
-                        crate::output::significant(-value),
-                        x.first_time,
-                        x.time_outside
-                    ),
-                });
-            }
+            limiting.extend(angle_margin(model, sol, d, &q, &mut m));
         }
         if let Some(limit) = dof.velocity {
-            let qd = column(&sol.qd, d);
-            let over: Vec<f64> = qd.iter().map(|v| v.abs() - limit).collect();
-            m.velocity = Some(-over.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
-            if let Some(x) = excursion(&over, &sol.time, 1e-9 * limit.max(1.0)) {
-                limiting.push(Limiting {
-                    item: dof.name.clone(),
-                    quantity: "velocity",
-                    margin: -over[x.worst],
-                    first_time: x.first_time,
-                    duration: x.time_outside,
-                    message: format!(
-                        "{} velocity {:.3} is above its limit {limit} from t = {:.2} s for {:.2} s",
-                        dof.name,
-                        qd[x.worst].abs(),
-                        x.first_time,
-                        x.time_outside
-                    ),
-                });
-            }
+            limiting.extend(velocity_margin(model, sol, d, limit, &column(&sol.qd, d), &mut m));
         }
         joints.push(m);
     }
     if let Some(base) = base {
-        for (quantity, limit, pick) in [
-            (
-                "base force",
-                capacity.base_force,
-                (|w: &Wrench| w.force.norm()) as fn(&Wrench) -> f64,
-            ),
-            ("base moment", capacity.base_moment, |w: &Wrench| w.moment.norm()),
-        ] {
-            let Some(limit) = limit else { continue };
-            let pct: Vec<f64> = base.iter().map(|w| 100.0 * (1.0 - pick(w) / limit)).collect();
-            let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
-            if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
-                let unit = if quantity == "base force" { "N" } else { "N m" };
-                limiting.push(Limiting {
-                    item: "base".into(),
-                    quantity,
-                    margin: pct[x.worst],
-                    first_time: x.first_time,
-                    duration: x.time_outside,
-                    message: format!(
-                        "{quantity} {:.1} {unit} is {:.0} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
-                        pick(&base[x.worst]),
-                        100.0 - pct[x.worst],
-                        x.first_time,
-                        x.time_outside
-                    ),
-                });
-            }
-        }
+        limiting.extend(base_margins(sol, base, capacity));
     }
     let min_effort_margin_pct = joints.iter().filter_map(|j| j.effort_pct).reduce(f64::min);
     Verdict {
@@ -270,6 +159,154 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
         limiting,
         min_effort_margin_pct,
     }
+}
+
+/// Joint `d`'s effort margin at every sample, from the capacity of the side used; the worst into
+/// `m`, the failing stretch as the result.
+fn effort_margin(
+    model: &Model,
+    sol: &Solution,
+    d: usize,
+    q: &[f64],
+    e: &[f64],
+    capacity: &Capacity,
+    m: &mut JointMargins,
+) -> Option<Limiting> {
+    let dof = &model.dofs[d];
+    let unit = if dof.kind.is_rotational() { "N m" } else { "N" };
+    let (pct, cap): (Vec<f64>, Vec<f64>) = (0..sol.len())
+        .map(|k| {
+            let (lo, hi) = capacity.at(d, q[k]).expect("a joint with a capacity");
+            let c = if e[k] >= 0.0 { hi } else { lo };
+            let margin = if c * e[k] >= 0.0 && c != 0.0 {
+                100.0 * (1.0 - e[k].abs() / c.abs())
+            } else if e[k] == 0.0 {
+                100.0
+            } else {
+                // The capacity cannot act in this direction at all.
+                -100.0 * (1.0 + e[k].abs())
+            };
+            (margin, c)
+        })
+        .unzip();
+    let k = (0..pct.len()).min_by(|&a, &b| pct[a].total_cmp(&pct[b])).unwrap_or(0);
+    (m.effort_pct, m.effort_worst, m.capacity_worst, m.effort_time) = (Some(pct[k]), e[k], cap[k], sol.time[k]);
+    let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
+    let x = excursion(&beyond, &sol.time, 1e-9)?;
+    let w = x.worst;
+    Some(Limiting {
+        item: dof.name.clone(),
+        quantity: "effort",
+        margin: pct[w],
+        first_time: x.first_time,
+        duration: x.time_outside,
+        message: format!(
+            "{} effort {:.1} {unit} is {:.0} % of its capacity {:.1} {unit} from t = {:.2} s for {:.2} s",
+            dof.name,
+            e[w],
+            100.0 - pct[w],
+            cap[w],
+            x.first_time,
+            x.time_outside
+        ),
+    })
+}
+
+/// Joint `d`'s distance to the nearer position limit; the worst into `m`, the stretch outside
+/// the range as the result.
+fn angle_margin(model: &Model, sol: &Solution, d: usize, q: &[f64], m: &mut JointMargins) -> Option<Limiting> {
+    let dof = &model.dofs[d];
+    let dist: Vec<f64> = q.iter().map(|v| (v - dof.lower).min(dof.upper - v)).collect();
+    let k = (0..dist.len())
+        .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+        .unwrap_or(0);
+    (m.angle, m.angle_time) = (Some(dist[k]), sol.time[k]);
+    let beyond: Vec<f64> = dist.iter().map(|x| -x).collect();
+    let x = excursion(&beyond, &sol.time, 1e-9)?;
+    let (value, unit) = if dof.kind.is_rotational() {
+        (dist[x.worst].to_degrees(), "deg")
+    } else {
+        (dist[x.worst], "m")
+    };
+    Some(Limiting {
+        item: dof.name.clone(),
+        quantity: "angle",
+        margin: dist[x.worst],
+        first_time: x.first_time,
+        duration: x.time_outside,
+        message: format!(
+            "{} is {} {unit} outside its range from t = {:.2} s for {:.2} s",
+            dof.name,
+            crate::output::significant(-value),
+            x.first_time,
+            x.time_outside
+        ),
+    })
+}
+
+/// Joint `d`'s velocity margin `limit - |qd|`; the worst into `m`, the stretch above the limit as
+/// the result.
+fn velocity_margin(
+    model: &Model,
+    sol: &Solution,
+    d: usize,
+    limit: f64,
+    qd: &[f64],
+    m: &mut JointMargins,
+) -> Option<Limiting> {
+    let dof = &model.dofs[d];
+    let over: Vec<f64> = qd.iter().map(|v| v.abs() - limit).collect();
+    m.velocity = Some(-over.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
+    let x = excursion(&over, &sol.time, 1e-9 * limit.max(1.0))?;
+    Some(Limiting {
+        item: dof.name.clone(),
+        quantity: "velocity",
+        margin: -over[x.worst],
+        first_time: x.first_time,
+        duration: x.time_outside,
+        message: format!(
+            "{} velocity {:.3} is above its limit {limit} from t = {:.2} s for {:.2} s",
+            dof.name,
+            qd[x.worst].abs(),
+            x.first_time,
+            x.time_outside
+        ),
+    })
+}
+
+/// The base reaction's force and moment magnitudes against the foot restraint's limits.
+fn base_margins(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> Vec<Limiting> {
+    let mut out = Vec::new();
+    for (quantity, limit, pick) in [
+        (
+            "base force",
+            capacity.base_force,
+            (|w: &Wrench| w.force.norm()) as fn(&Wrench) -> f64,
+        ),
+        ("base moment", capacity.base_moment, |w: &Wrench| w.moment.norm()),
+    ] {
+        let Some(limit) = limit else { continue };
+        let pct: Vec<f64> = base.iter().map(|w| 100.0 * (1.0 - pick(w) / limit)).collect();
+        let beyond: Vec<f64> = pct.iter().map(|p| -p).collect();
+        if let Some(x) = excursion(&beyond, &sol.time, 1e-9) {
+            let unit = if quantity == "base force" { "N" } else { "N m" };
+            out.push(Limiting {
+                item: "base".into(),
+                quantity,
+                margin: pct[x.worst],
+                first_time: x.first_time,
+                duration: x.time_outside,
+                message: format!(
+                    "{quantity} {:.1} {unit} is {:.0} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
+                    pick(&base[x.worst]),
+                    100.0 - pct[x.worst],
+                    x.first_time,
+                    x.time_outside
+                ),
+            });
+        }
+    }
+    out
 }
 
 impl Verdict {

@@ -589,7 +589,7 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
                 .map_or("", |u| u.reason);
             let _ = writeln!(
                 s,
-                "  no {} limit, not checked: {} ({reason})",
+                "  no {} limit, not checked: {}: {reason}",
                 limited.name(),
                 without.join(", ")
             );
