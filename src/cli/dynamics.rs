@@ -328,28 +328,7 @@ impl Trajectory {
         let layout = Layout::new(model, motion, file)?;
         let nv = model.nv();
         let n = motion.rows.len();
-        let time = match layout.time {
-            Some(k) => {
-                let t = motion.column(k);
-                for i in 1..n {
-                    if t[i] <= t[i - 1] {
-                        let what = if t[i] == t[i - 1] { "repeats" } else { "is before" };
-                        return Err(Error::input(
-                            file,
-                            format!("line {}, column 'time'", motion.lines[i]),
-                            format!(
-                                "time {} {what} {} on line {}: time must increase strictly",
-                                t[i],
-                                t[i - 1],
-                                motion.lines[i - 1]
-                            ),
-                        ));
-                    }
-                }
-                Some(t)
-            }
-            None => None,
-        };
+        let time = layout.time.map(|k| increasing_time(motion, k, file)).transpose()?;
         let gather = |cols: &[usize]| -> Vec<f64> {
             let mut v = Vec::with_capacity(n * nv);
             for row in &motion.rows {
@@ -361,18 +340,18 @@ impl Trajectory {
         let given_qd = layout.qd.as_deref().map(gather);
         let given_qdd = layout.qdd.as_deref().map(gather);
         let (qd_derived, qdd_derived) = (given_qd.is_none(), given_qdd.is_none());
+        let mut t = Trajectory {
+            nv,
+            rows: n,
+            qd: given_qd.unwrap_or_else(|| vec![0.0; n * nv]),
+            qdd: given_qdd.unwrap_or_else(|| vec![0.0; n * nv]),
+            q,
+            qd_derived,
+            qdd_derived,
+        };
         if !qd_derived && !qdd_derived {
-            return Ok(Trajectory {
-                nv,
-                rows: n,
-                q,
-                qd: given_qd.expect("given"),
-                qdd: given_qdd.expect("given"),
-                qd_derived,
-                qdd_derived,
-            });
+            return Ok(t);
         }
-
         let missing = if qd_derived { "qd" } else { "qdd" };
         let Some(time) = time else {
             return Err(Error::input(
@@ -394,9 +373,16 @@ impl Trajectory {
                 ),
             ));
         }
-        let spline = NotAKnotSpline::new(&time);
-        let mut qd = given_qd.unwrap_or_else(|| vec![0.0; n * nv]);
-        let mut qdd = given_qdd.unwrap_or_else(|| vec![0.0; n * nv]);
+        t.differentiate(&time);
+        t.check_finite(model, motion, file)?;
+        Ok(t)
+    }
+
+    /// The derivatives the motion does not give, by the not-a-knot spline over `time`: `qd` from
+    /// `q`, and `qdd` from the given `qd` (or from `q` when both are derived).
+    fn differentiate(&mut self, time: &[f64]) {
+        let (n, nv) = (self.rows, self.nv);
+        let spline = NotAKnotSpline::new(time);
         let (mut y, mut d1, mut d2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         for j in 0..nv {
             let column = |flat: &[f64], out: &mut [f64]| {
@@ -404,32 +390,39 @@ impl Trajectory {
                     *o = flat[i * nv + j];
                 }
             };
-            column(&q, &mut y);
+            column(&self.q, &mut y);
             spline.derivatives(&y, &mut d1, &mut d2);
-            if qd_derived {
+            if self.qd_derived {
                 for i in 0..n {
-                    qd[i * nv + j] = d1[i];
+                    self.qd[i * nv + j] = d1[i];
                 }
             }
-            if qdd_derived {
-                if !qd_derived {
+            if self.qdd_derived {
+                if !self.qd_derived {
                     // Accelerations from the velocities the file gives, not from q.
-                    column(&qd, &mut y);
+                    column(&self.qd, &mut y);
                     spline.derivatives(&y, &mut d2, &mut d1);
                 }
                 for i in 0..n {
-                    qdd[i * nv + j] = d2[i];
+                    self.qdd[i * nv + j] = d2[i];
                 }
             }
         }
-        // Time steps far shorter than the change in value overflow the differences: refuse them
-        // rather than return infinities.
-        for (derived, values, what) in [(qd_derived, &qd, "a velocity"), (qdd_derived, &qdd, "an acceleration")] {
+    }
+
+    /// Time steps far shorter than the change in value overflow the differences: refused rather
+    /// than returned as infinities.
+    fn check_finite(&self, model: &Model, motion: &Motion, file: &str) -> Result<()> {
+        let nv = self.nv;
+        for (derived, values, what) in [
+            (self.qd_derived, &self.qd, "a velocity"),
+            (self.qdd_derived, &self.qdd, "an acceleration"),
+        ] {
             let Some(k) = values.iter().position(|v| !v.is_finite()).filter(|_| derived) else {
                 continue;
             };
             let (i, j) = (k / nv, k % nv);
-            let from = if what == "an acceleration" && !qd_derived {
+            let from = if what == "an acceleration" && !self.qd_derived {
                 "qd"
             } else {
                 "q"
@@ -444,15 +437,7 @@ impl Trajectory {
                 ),
             ));
         }
-        Ok(Trajectory {
-            nv,
-            rows: n,
-            q,
-            qd,
-            qdd,
-            qd_derived,
-            qdd_derived,
-        })
+        Ok(())
     }
 
     /// Number of samples.
@@ -658,6 +643,27 @@ pub fn format_number(s: &mut String, x: f64) {
     } else {
         let _ = write!(s, "{x:e}");
     }
+}
+
+/// The `time` column (index `k`) of `motion`, refused unless it increases strictly.
+fn increasing_time(motion: &Motion, k: usize, file: &str) -> Result<Vec<f64>> {
+    let t = motion.column(k);
+    for i in 1..t.len() {
+        if t[i] <= t[i - 1] {
+            let what = if t[i] == t[i - 1] { "repeats" } else { "is before" };
+            return Err(Error::input(
+                file,
+                format!("line {}, column 'time'", motion.lines[i]),
+                format!(
+                    "time {} {what} {} on line {}: time must increase strictly",
+                    t[i],
+                    t[i - 1],
+                    motion.lines[i - 1]
+                ),
+            ));
+        }
+    }
+    Ok(t)
 }
 
 /// Joint torques for every sample of `motion`: the motion's columns repeated, then
