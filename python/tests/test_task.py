@@ -63,7 +63,10 @@ def test_verify_reports_every_check_with_its_value_and_verdict(solved):
     assert v["passed"] is True
     assert len(v["checks"]) == 4
     for c in v["checks"]:
-        assert set(c) == {"name", "value", "tolerance", "unit", "passed"}
+        assert set(c) == {"name", "value", "tolerance", "unit", "ran", "not_run", "passed"}
+        # Every check ran here (nothing is missing for forward dynamics), so each verdict is its
+        # value against its tolerance.
+        assert c["ran"] is True and c["not_run"] is None
         assert c["passed"] == (c["value"] <= c["tolerance"])
 
 
