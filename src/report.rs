@@ -394,6 +394,39 @@ impl Drop for TrajectoryWriter {
     }
 }
 
+/// Below the table: one line per violation, and the joints that have no effort or velocity
+/// limit (nothing checked there), with the reason.
+fn limit_notes(joints: &[JointSummary], s: &mut String) {
+    for j in joints {
+        for v in &j.violations {
+            let _ = writeln!(s, "  ! {} {}", j.name, v.message);
+        }
+    }
+    for limited in [Limited::Effort, Limited::Velocity] {
+        let without: Vec<&str> = joints
+            .iter()
+            .filter(|j| j.unchecked.iter().any(|u| u.limited == limited))
+            .map(|j| j.name.as_str())
+            .collect();
+        if let (Some(first), false) = (
+            joints.iter().find(|j| without.contains(&j.name.as_str())),
+            without.is_empty(),
+        ) {
+            let reason = first
+                .unchecked
+                .iter()
+                .find(|u| u.limited == limited)
+                .map_or("", |u| u.reason);
+            let _ = writeln!(
+                s,
+                "  no {} limit, not checked: {}: {reason}",
+                limited.name(),
+                without.join(", ")
+            );
+        }
+    }
+}
+
 /// The check column: `LIMIT` when a limit is broken, `ok` when every limit holds, and which
 /// limits a joint has none of (so nothing was checked there).
 fn check_word(j: &JointSummary) -> String {
@@ -567,34 +600,7 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
             check_word(j)
         );
     }
-    for j in joints {
-        for v in &j.violations {
-            let _ = writeln!(s, "  ! {} {}", j.name, v.message);
-        }
-    }
-    for limited in [Limited::Effort, Limited::Velocity] {
-        let without: Vec<&str> = joints
-            .iter()
-            .filter(|j| j.unchecked.iter().any(|u| u.limited == limited))
-            .map(|j| j.name.as_str())
-            .collect();
-        if let (Some(first), false) = (
-            joints.iter().find(|j| without.contains(&j.name.as_str())),
-            without.is_empty(),
-        ) {
-            let reason = first
-                .unchecked
-                .iter()
-                .find(|u| u.limited == limited)
-                .map_or("", |u| u.reason);
-            let _ = writeln!(
-                s,
-                "  no {} limit, not checked: {}: {reason}",
-                limited.name(),
-                without.join(", ")
-            );
-        }
-    }
+    limit_notes(joints, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
         s,
