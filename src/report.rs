@@ -230,9 +230,17 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
 }
 
 /// The trajectory as CSV: time, q, qd, qdd, tau per joint, achieved end-effector position, path
-/// errors. Radians, metres, seconds, N m.
+/// errors, then the suit's torques, the efforts, the base reaction and the named interface loads
+/// (README: "trajectory.csv"). Radians, metres, seconds, N m, N.
 pub fn trajectory_csv(task: &Task, sol: &Solution) -> String {
-    csv_header(task) + &csv_rows(sol, 0..sol.len())
+    let mut rows = RowMaker::new(task);
+    let mut values = Vec::with_capacity(sol.len() * rows.width());
+    for k in 0..sol.len() {
+        rows.push(sol, k, &mut values);
+    }
+    let mut s = csv_header(task);
+    format_rows(&values, rows.width(), &mut s);
+    s
 }
 
 /// The header line of the trajectory CSV.
@@ -243,38 +251,86 @@ pub fn csv_header(task: &Task) -> String {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
-    s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error\n");
+    s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
+    for prefix in ["suit", "effort"] {
+        for d in &task.model.dofs {
+            let _ = write!(s, ",{prefix}.{}", d.name);
+        }
+    }
+    let wrench = ["fx", "fy", "fz", "mx", "my", "mz"];
+    for c in wrench {
+        let _ = write!(s, ",base.{c}");
+    }
+    for name in &task.interfaces.names {
+        for c in wrench {
+            let _ = write!(s, ",load.{name}.{c}");
+        }
+    }
+    s.push('\n');
     s
 }
 
-/// The CSV lines of samples `rows`.
-pub fn csv_rows(sol: &Solution, rows: std::ops::Range<usize>) -> String {
-    let width = row_width(sol.nv);
-    let mut s = String::with_capacity(rows.len() * width * 20);
-    let mut values = Vec::with_capacity(width);
-    for k in rows {
-        values.clear();
-        row_values(sol, k, &mut values);
-        format_rows(&values, width, &mut s);
-    }
-    s
+/// The numbers of trajectory rows: the solution's own values, then what Kane's pass at the
+/// sample gives besides the torques (the base reaction and the interface loads) and the suit's
+/// torques with the efforts. Its scratch is allocated once, so a streamed solve stays within a
+/// fixed allocation.
+#[derive(Debug, Clone)]
+pub struct RowMaker {
+    model: crate::model::Model,
+    loads: crate::kane::Loads,
+    suit: crate::suit::Suit,
+    interfaces: crate::interface_loads::Interfaces,
+    data: crate::data::Data,
+    tau: Vec<f64>,
+    wrenches: Vec<crate::interface_loads::Wrench>,
 }
 
-/// Numbers in one trajectory CSV row: time, q, qd, qdd, tau, the end-effector position and the
-/// two path errors.
-pub fn row_width(nv: usize) -> usize {
-    4 * nv + 6
-}
-
-/// Appends the numbers of sample `k` to `out` in the CSV's column order.
-pub fn row_values(sol: &Solution, k: usize, out: &mut Vec<f64>) {
-    let n = sol.nv;
-    out.push(sol.time[k]);
-    for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
-        out.extend_from_slice(&arr[k * n..(k + 1) * n]);
+impl RowMaker {
+    /// Rows of `task`'s trajectory.
+    pub fn new(task: &Task) -> RowMaker {
+        RowMaker {
+            model: task.model.clone(),
+            loads: task.loads.clone(),
+            suit: task.suit.clone(),
+            interfaces: task.interfaces.clone(),
+            data: crate::data::Data::new(&task.model),
+            tau: vec![0.0; task.model.nv()],
+            wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
+        }
     }
-    let e = sol.ee[k];
-    out.extend_from_slice(&[e.x, e.y, e.z, sol.position_error[k], sol.orientation_error[k]]);
+
+    /// Numbers in one row.
+    pub fn width(&self) -> usize {
+        6 * self.model.nv() + 6 + 6 + 6 * self.interfaces.len()
+    }
+
+    /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
+    pub fn push(&mut self, sol: &Solution, k: usize, out: &mut Vec<f64>) {
+        let n = sol.nv;
+        out.push(sol.time[k]);
+        for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
+            out.extend_from_slice(&arr[k * n..(k + 1) * n]);
+        }
+        let e = sol.ee[k];
+        out.extend_from_slice(&[e.x, e.y, e.z, sol.position_error[k], sol.orientation_error[k]]);
+        let (q, qd, qdd) = (
+            &sol.q[k * n..(k + 1) * n],
+            &sol.qd[k * n..(k + 1) * n],
+            &sol.qdd[k * n..(k + 1) * n],
+        );
+        let start = out.len();
+        out.extend((0..n).map(|d| self.suit.torque(d, q[d], qd[d])));
+        for d in 0..n {
+            out.push(sol.tau[k * n + d] + out[start + d]);
+        }
+        crate::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, &self.loads, &mut self.tau);
+        let base = self
+            .interfaces
+            .compute(&self.model, &self.data, &self.loads, &mut self.wrenches);
+        for w in std::iter::once(&base).chain(&self.wrenches) {
+            out.extend_from_slice(&[w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z]);
+        }
+    }
 }
 
 /// Appends CSV lines of `width` numbers each, taken from `values` row after row.
@@ -299,6 +355,7 @@ pub fn format_rows(values: &[f64], width: usize, out: &mut String) {
 /// dropped unfinished (a failed solve), it leaves nothing behind.
 #[derive(Debug)]
 pub struct TrajectoryWriter {
+    rows: RowMaker,
     width: usize,
     block: Vec<f64>,
     sender: Option<std::sync::mpsc::SyncSender<Vec<f64>>>,
@@ -318,7 +375,8 @@ impl TrajectoryWriter {
     pub fn start(path: &std::path::Path, task: &Task) -> crate::Result<TrajectoryWriter> {
         let mut file = crate::output::AtomicFile::create(path)?;
         file.write(csv_header(task).as_bytes())?;
-        let width = row_width(task.model.nv());
+        let rows = RowMaker::new(task);
+        let width = rows.width();
         let (sender, receiver) = std::sync::mpsc::sync_channel::<Vec<f64>>(16);
         // Bounded (so preallocated) and never full: at most 16 queued blocks, one being written
         // and one being filled exist before one comes back.
@@ -336,6 +394,7 @@ impl TrajectoryWriter {
             Ok(file)
         });
         Ok(TrajectoryWriter {
+            rows,
             width,
             block: Vec::with_capacity(BLOCK_ROWS * width),
             sender: Some(sender),
@@ -349,7 +408,7 @@ impl TrajectoryWriter {
     /// solving on: [`TrajectoryWriter::finish`] reports the error).
     pub fn push(&mut self, sol: &Solution, rows: std::ops::Range<usize>) -> std::ops::ControlFlow<()> {
         for k in rows {
-            row_values(sol, k, &mut self.block);
+            self.rows.push(sol, k, &mut self.block);
             if self.block.len() >= BLOCK_ROWS * self.width {
                 self.send();
             }

@@ -208,3 +208,86 @@ fn the_astronaut_at_rest_under_gravity_is_held_by_its_weight() {
         w[0]
     );
 }
+
+#[test]
+fn the_trajectory_carries_suit_efforts_base_and_interface_loads() {
+    // The paper's task with the example suit and two interfaces: a moving joint (the wrist) and
+    // the fixed grasp of the payload.
+    let root = common::root();
+    let text = std::fs::read_to_string(root.join("tasks/spartan_circle.yaml"))
+        .unwrap()
+        .replace("rate: 100", "rate: 10")
+        + "suit: ../robots/emu_suit.example.yaml\ninterface_loads: [wrist, payload_grasp]\n";
+    let task = evasolve::task::parse(&text, "spartan.yaml", &root.join("tasks"), "spartan").unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let csv = evasolve::report::trajectory_csv(&task, &sol);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let model = &task.model;
+    let mut data = Data::new(model);
+    let n = model.nv();
+    let mut tau = vec![0.0; n];
+    let wrist = model.dof("wrist").unwrap();
+    for (k, r) in rows.iter().enumerate() {
+        let q = &sol.q[k * n..(k + 1) * n];
+        for (d, dof) in model.dofs.iter().enumerate() {
+            let suit = task.suit.torque(d, q[d], sol.qd[k * n + d]);
+            assert_eq!(r[col(&format!("suit.{}", dof.name))], suit);
+            assert_eq!(r[col(&format!("effort.{}", dof.name))], sol.tau[k * n + d] + suit);
+        }
+        // The wrist's interface wrench, projected on its axis, is its torque.
+        inverse_dynamics(
+            model,
+            &mut data,
+            q,
+            &sol.qd[k * n..(k + 1) * n],
+            &sol.qdd[k * n..(k + 1) * n],
+            &task.loads,
+            &mut tau,
+        );
+        let m = Vector3::new(
+            r[col("load.wrist.mx")],
+            r[col("load.wrist.my")],
+            r[col("load.wrist.mz")],
+        );
+        let s = data.axis[model.dofs[wrist].body];
+        assert!(
+            (s.dot(&m) - tau[wrist]).abs() < 1e-9 * (1.0 + tau[wrist].abs()),
+            "t = {}",
+            r[0]
+        );
+        // The grasp carries the payload's inertia force: microgravity, so m a_c of the payload.
+        let f = Vector3::new(
+            r[col("load.payload_grasp.fx")],
+            r[col("load.payload_grasp.fy")],
+            r[col("load.payload_grasp.fz")],
+        );
+        let all: Vec<usize> = vec![model.frame("payload").unwrap()];
+        let o = kinematics::frame_position(model, &data, all[0]);
+        let expected = balance(model, &data, &task.loads, &all, &o);
+        assert!(
+            (f - expected.force).norm() < 1e-9 * (1.0 + expected.force.norm()),
+            "t = {}: {f:?} vs {:?}",
+            r[0],
+            expected.force
+        );
+        // The base reaction: the whole robot's momentum rate.
+        let b = Vector3::new(r[col("base.fx")], r[col("base.fy")], r[col("base.fz")]);
+        let whole: Vec<usize> = (0..model.frames.len()).collect();
+        let expected = balance(model, &data, &task.loads, &whole, &Vector3::zeros());
+        assert!((b - expected.force).norm() < 1e-9 * (1.0 + expected.force.norm()));
+    }
+    // The suit is felt: the efforts differ from the rigid-body torques.
+    assert!(rows
+        .iter()
+        .any(|r| (r[col("effort.elbow")] - r[col("tau.elbow")]).abs() > 1.0));
+}

@@ -994,6 +994,10 @@ fn cli_writes_the_trajectory_and_the_summary() {
         expected.extend(joints.iter().map(|j| format!("{p}.{j}")));
     }
     expected.extend(["ee.x", "ee.y", "ee.z", "path_error", "orientation_error"].map(String::from));
+    for p in ["suit", "effort"] {
+        expected.extend(joints.iter().map(|j| format!("{p}.{j}")));
+    }
+    expected.extend(["fx", "fy", "fz", "mx", "my", "mz"].map(|c| format!("base.{c}")));
     assert_eq!(header, expected);
     assert_eq!(rows.len(), 2001);
     // The file holds the library's numbers exactly (shortest round-trip formatting).

@@ -39,9 +39,10 @@ impl PySolution {
         self.table.get_or_init(|| {
             let header = evasolve::report::csv_header(&self.task);
             let names = header.trim_end().split(',').map(str::to_string).collect();
-            let mut values = Vec::with_capacity(self.sol.len() * evasolve::report::row_width(self.sol.nv));
+            let mut rows = evasolve::report::RowMaker::new(&self.task);
+            let mut values = Vec::with_capacity(self.sol.len() * rows.width());
             for k in 0..self.sol.len() {
-                evasolve::report::row_values(&self.sol, k, &mut values);
+                rows.push(&self.sol, k, &mut values);
             }
             (names, values)
         })
