@@ -127,13 +127,7 @@ impl Capacity {
 
     /// Reads a crew capacity file (YAML) for `model`.
     pub fn load(model: &Model, path: &std::path::Path) -> Result<Capacity> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(&file, "", format!("cannot read the capacity file ({e})")))?;
-        let value: Value = serde_yaml::from_str(&text).map_err(|e| {
-            let place = e.location().map(|l| format!("line {}", l.line())).unwrap_or_default();
-            Error::input(&file, place, e.to_string())
-        })?;
+        let (file, text, value) = read_yaml(path, "capacity")?;
         Capacity::parse(model, &value, &file, &text)
     }
 
@@ -141,6 +135,19 @@ impl Capacity {
     pub fn at(&self, d: usize, q: f64) -> Option<(f64, f64)> {
         self.joints[d].as_ref().map(|c| (c.lower.at(q), c.upper.at(q)))
     }
+}
+
+/// A YAML file's name, text and value (`what` names the kind of file in messages).
+pub(crate) fn read_yaml(path: &std::path::Path, what: &str) -> Result<(String, String, Value)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(&file, "", format!("cannot read the {what} file ({e})")))?;
+    let value: Value = serde_yaml::from_str(&text).map_err(|e| {
+        let place = e.location().map(|l| format!("line {}", l.line())).unwrap_or_default();
+        let msg = e.to_string();
+        Error::input(&file, place, msg.split(" at line ").next().unwrap_or(&msg).to_string())
+    })?;
+    Ok((file, text, value))
 }
 
 /// `line N, key 'name'` when the key is found in `text`, else `key 'name'`.

@@ -74,13 +74,7 @@ impl Suit {
 
     /// Reads a suit file (YAML) for `model`.
     pub fn load(model: &Model, path: &std::path::Path) -> Result<Suit> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Error::input(&file, "", format!("cannot read the suit file ({e})")))?;
-        let value: Value = serde_yaml::from_str(&text).map_err(|e| {
-            let place = e.location().map(|l| format!("line {}", l.line())).unwrap_or_default();
-            Error::input(&file, place, e.to_string())
-        })?;
+        let (file, text, value) = crate::capacity::read_yaml(path, "suit")?;
         Suit::parse(model, &value, &file, &text)
     }
 

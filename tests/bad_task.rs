@@ -1,25 +1,9 @@
 //! `evasolve solve` on task files with one mistake each (tests/bad_inputs/task_*.yaml): exit code
 //! 2, one stderr line `error: FILE: PLACE: what is wrong`, no panic, and nothing written.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Every file (hidden ones included) under `dir`.
-fn files_under(dir: &Path) -> Vec<PathBuf> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            v.extend(files_under(&p));
-        }
-        v.push(p);
-    }
-    v
-}
+use common::{evasolve, files_under, root};
 
 /// Runs `evasolve solve tests/bad_inputs/NAME -o TMPDIR` and checks what every bad input must
 /// give; returns the one stderr line without its `error: ` prefix.
@@ -27,9 +11,8 @@ fn refused(name: &str) -> String {
     let task = format!("tests/bad_inputs/{name}");
     assert!(root().join(&task).exists(), "{task} is missing");
     let tmp = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+    let o = evasolve()
         .args(["solve", &task, "-o", tmp.path().to_str().unwrap()])
-        .current_dir(root())
         .output()
         .expect("runs evasolve");
     let stderr = String::from_utf8_lossy(&o.stderr).to_string();
@@ -403,10 +386,9 @@ fn a_failed_solve_leaves_earlier_results_alone() {
         "task_singular_start.yaml",
         "task_zero_rate.yaml",
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        let o = evasolve()
             .args(["solve", &format!("tests/bad_inputs/{name}"), "-o"])
             .arg(tmp.path())
-            .current_dir(root())
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(2), "{name}");
