@@ -103,7 +103,7 @@ fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
             "{}",
             dof.name
         );
-        assert_eq!(positive[nv + d], positive[d]);
+        assert_eq!(capacity.positive.shape, [1, nv], "constant capacities take one row");
     }
     // The optional series the page knows are absent from the block, not null.
     assert!(!evasolve::animation::data_block(&page).unwrap().contains("replayed_ee"));
@@ -239,15 +239,30 @@ fn capacities_follow_the_joint_angles() {
     let (_dir, outcome) = solve("spartan_circle.yaml", false, true);
     let (model, sol) = (&outcome.task.model, &outcome.solution);
     let capacity = evasolve::capacity::Capacity::from_efforts(model);
+    // Constant bounds: one row serves every sample.
     let series = evasolve::animation::capacity_series(&capacity, sol);
-    assert_eq!(series.positive.shape, [sol.len(), sol.nv]);
+    assert_eq!(series.positive.shape, [1, sol.nv]);
     let (positive, negative) = (series.positive.values().unwrap(), series.negative.values().unwrap());
     let knee = model.dof("knee").unwrap();
     let ankle = model.dof("ankle").unwrap();
+    assert_eq!(positive[knee], 65.1f32);
+    assert_eq!(negative[knee], 65.1f32);
+    assert_eq!(positive[ankle], 0.0, "the ankle has no effort limit");
+    // An angle table: each sample's bounds at its joint angle.
+    let text = "elbow: { angle: [120 deg, 135 deg], lower: [-40, -50], upper: [30, 45] }";
+    let table: serde_yaml::Value = serde_yaml::from_str(text).unwrap();
+    let varying = evasolve::capacity::Capacity::parse(model, &table, "crew.yaml", text).unwrap();
+    let by_angle = evasolve::animation::capacity_series(&varying, sol);
+    assert_eq!(by_angle.positive.shape, [sol.len(), sol.nv]);
+    let up = by_angle.positive.values().unwrap();
+    let elbow = model.dof("elbow").unwrap();
     for k in [0, 700, sol.len() - 1] {
-        assert_eq!(positive[k * sol.nv + knee], 65.1f32);
-        assert_eq!(negative[k * sol.nv + knee], 65.1f32);
-        assert_eq!(positive[k * sol.nv + ankle], 0.0, "the ankle has no effort limit");
+        let q = sol.q[k * sol.nv + elbow];
+        let s = ((q - 120f64.to_radians()) / 15f64.to_radians()).clamp(0.0, 1.0);
+        assert!(
+            (up[k * sol.nv + elbow] as f64 - (30.0 + 15.0 * s)).abs() < 1e-4,
+            "sample {k}"
+        );
     }
     // A page with them parses back with them.
     let mut data = evasolve::animation::data(&outcome.task, sol, None);

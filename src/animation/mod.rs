@@ -139,8 +139,16 @@ pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
 /// joint has no capacity or none in that direction (the page then shows no share).
 pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> data::Capacity {
     let nv = sol.nv;
-    let (mut positive, mut negative) = (Vec::with_capacity(sol.q.len()), Vec::with_capacity(sol.q.len()));
-    for k in 0..sol.len() {
+    // Constant bounds (no angle tables) need one row, not one per sample.
+    let constant = capacity.joints.iter().flatten().all(|c| {
+        matches!(
+            (&c.lower, &c.upper),
+            (crate::capacity::Bound::Constant(_), crate::capacity::Bound::Constant(_))
+        )
+    });
+    let rows = if constant { 1.min(sol.len()) } else { sol.len() };
+    let (mut positive, mut negative) = (Vec::with_capacity(rows * nv), Vec::with_capacity(rows * nv));
+    for k in 0..rows {
         for d in 0..nv {
             let (lo, hi) = capacity.at(d, sol.q[k * nv + d]).unwrap_or((0.0, 0.0));
             positive.push(hi.max(0.0));
@@ -148,8 +156,8 @@ pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> 
         }
     }
     data::Capacity {
-        positive: Series::new(vec![sol.len(), nv], positive),
-        negative: Series::new(vec![sol.len(), nv], negative),
+        positive: Series::new(vec![rows, nv], positive),
+        negative: Series::new(vec![rows, nv], negative),
     }
 }
 
