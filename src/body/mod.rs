@@ -29,14 +29,7 @@ use urdf_out::{num, Limit, Robot};
 
 /// Reads and builds the body file at `path`.
 pub fn load(path: &Path) -> Result<Robot> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let why = match e.kind() {
-            std::io::ErrorKind::NotFound => "no such file".to_string(),
-            _ => format!("cannot read the file ({e})"),
-        };
-        Error::input(&file, "", why)
-    })?;
+    let (file, text) = crate::task::read_text(path)?;
     let stem = path
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())

@@ -576,17 +576,7 @@ fn trace_plot(
         yl = yl.min(*y);
         yh = yh.max(*y);
     }
-    let xdesc = format!("{} ({unit})", ROW_NAMES[axes[0]]);
-    let ydesc = format!("{} ({unit})", ROW_NAMES[axes[1]]);
-    let mut chart = equal_chart(&left, (xl, xh), (yl, yh), 0.06)?;
-    let (xr, yr) = (chart.x_range(), chart.y_range());
-    draw_mesh(
-        &mut chart,
-        &xdesc,
-        &ydesc,
-        (xr.end - xr.start, 8),
-        (yr.end - yr.start, 8),
-    )?;
+    let mut chart = plane_chart(&left, axes, unit, (xl, xh), (yl, yh), 0.06)?;
 
     for t in traces {
         match t.swatch {
@@ -758,17 +748,7 @@ fn posture_plot(root: &Area<'_>, task: &Task, sol: &Solution) -> DrawResult {
     );
     let area = root.margin(z(6), 0, 0, 0).titled(&title, (FONT, z(TITLE_SIZE)))?;
     let (left, legend_area) = area.split_horizontally(z(WIDTH as i32 - LEGEND_WIDTH as i32 - 30));
-    let mut chart = equal_chart(&left, x, y, 0.04)?;
-    let (xr, yr) = (chart.x_range(), chart.y_range());
-    let xdesc = format!("{} (m)", ROW_NAMES[axes[0]]);
-    let ydesc = format!("{} (m)", ROW_NAMES[axes[1]]);
-    draw_mesh(
-        &mut chart,
-        &xdesc,
-        &ydesc,
-        (xr.end - xr.start, 8),
-        (yr.end - yr.start, 8),
-    )?;
+    let mut chart = plane_chart(&left, axes, "m", x, y, 0.04)?;
     draw_curve(&mut chart, sol.target.iter().map(|p| p2(pr(p))), COMMANDED, 2, false)?;
     let n = figures.len();
     let mut has_payload = false;
@@ -938,6 +918,30 @@ fn posture_legend(area: &Area<'_>, task: &Task, figures: &[Figure], has_payload:
 // Shared drawing.
 
 /// A chart on `area` whose ranges cover `x` and `y` with equal scales on both axes.
+/// An equal-axis chart of the plane of task `axes` over ranges `x`, `y` (in `unit`), with its
+/// grid and axis labels.
+fn plane_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    axes: [usize; 2],
+    unit: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+    pad: f64,
+) -> DrawResult<Chart<'a, 'b>> {
+    let mut chart = equal_chart(area, x, y, pad)?;
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let xdesc = format!("{} ({unit})", ROW_NAMES[axes[0]]);
+    let ydesc = format!("{} ({unit})", ROW_NAMES[axes[1]]);
+    draw_mesh(
+        &mut chart,
+        &xdesc,
+        &ydesc,
+        (xr.end - xr.start, 8),
+        (yr.end - yr.start, 8),
+    )?;
+    Ok(chart)
+}
+
 fn equal_chart<'a, 'b>(area: &'a Area<'b>, x: (f64, f64), y: (f64, f64), pad: f64) -> DrawResult<Chart<'a, 'b>> {
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(area)

@@ -117,9 +117,9 @@ pub fn load(path: &FsPath) -> Result<Task> {
     load_with(path, &Overrides::default())
 }
 
-/// [`load`] with some of the file's values replaced; the replaced values are checked as the
-/// file's would be (and what depends on them, such as the default `substeps`, follows).
-pub fn load_with(path: &FsPath, overrides: &Overrides) -> Result<Task> {
+/// The file at `path` as text, with its name as given for messages; a missing or unreadable file
+/// is one line naming it.
+pub(crate) fn read_text(path: &FsPath) -> Result<(String, String)> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| {
         let why = match e.kind() {
@@ -128,6 +128,13 @@ pub fn load_with(path: &FsPath, overrides: &Overrides) -> Result<Task> {
         };
         Error::input(&file, "", why)
     })?;
+    Ok((file, text))
+}
+
+/// [`load`] with some of the file's values replaced; the replaced values are checked as the
+/// file's would be (and what depends on them, such as the default `substeps`, follows).
+pub fn load_with(path: &FsPath, overrides: &Overrides) -> Result<Task> {
+    let (file, text) = read_text(path)?;
     let dir = path.parent().map(FsPath::to_path_buf).unwrap_or_default();
     parse_with(&text, &file, &dir, &stem_of(path), overrides)
 }
