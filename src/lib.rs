@@ -62,6 +62,7 @@ pub mod data;
 pub mod error;
 pub mod feasibility;
 pub mod forward_dynamics;
+pub mod grasp;
 pub mod interface_loads;
 pub mod kane;
 pub mod kinematics;

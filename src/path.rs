@@ -9,6 +9,10 @@
 //!   turn the orientation to a target about one fixed axis with the same law.
 //! - `waypoints` and `samples` pass through points with a clamped cubic spline (zero velocity at
 //!   both ends, continuous acceleration), holding the last point afterwards.
+//! - `carried` is a frame rigidly fixed to a moving body (a hand on a payload held with several
+//!   hands, [`crate::grasp`]): with the body's centre of mass at `c`, turned by `R`, and the
+//!   frame at `r` in the body's axes, `p = c + R r`, `v = v_c + w x R r`,
+//!   `a = a_c + alpha x R r + w x (w x R r)`, and the frame turns with the body.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -125,6 +129,14 @@ pub enum Path {
     /// Positions through a spline; `turn`, when given, is a spline of the rotation vector psi
     /// with the target orientation `exp(psi) R0` (R0 the initial orientation).
     Spline { pos: Spline, turn: Option<Spline> },
+    /// A frame carried by a moving body: `body` is the path of the body's centre of mass and its
+    /// orientation, from the body's initial orientation `body_rot0`; `offset` is the frame's
+    /// origin in the body's axes. The frame keeps its initial orientation relative to the body.
+    Carried {
+        body: Box<Path>,
+        body_rot0: Matrix3<f64>,
+        offset: Vector3<f64>,
+    },
 }
 
 /// Minimum-jerk time law on [0, 1]: value, first and second derivative per unit of `u`.
@@ -151,6 +163,7 @@ impl Path {
             Path::Circle { .. } => Vec::new(),
             Path::Line { duration, .. } => vec![0.0, *duration],
             Path::Spline { pos, .. } => pos.times.clone(),
+            Path::Carried { body, .. } => body.breaks(),
         }
     }
 
@@ -228,7 +241,29 @@ impl Path {
                     alpha,
                 }
             }
+            Path::Carried {
+                body,
+                body_rot0,
+                offset,
+            } => carried(&body.at(t, body_rot0), body_rot0, offset, rot0),
         }
+    }
+}
+
+/// The target of a frame at `offset` (body axes) on a body whose centre of mass follows `b`;
+/// the frame's initial orientation `rot0` is kept relative to the body, whose initial
+/// orientation is `body_rot0`: `R_frame = R_body body_rot0^T rot0`.
+#[inline]
+fn carried(b: &Target, body_rot0: &Matrix3<f64>, offset: &Vector3<f64>, rot0: &Matrix3<f64>) -> Target {
+    let r = b.rot * offset;
+    let wr = b.omega.cross(&r);
+    Target {
+        pos: b.pos + r,
+        vel: b.vel + wr,
+        acc: b.acc + b.alpha.cross(&r) + b.omega.cross(&wr),
+        rot: b.rot * body_rot0.tr_mul(rot0),
+        omega: b.omega,
+        alpha: b.alpha,
     }
 }
 
@@ -301,6 +336,8 @@ mod tests {
             )),
         };
         check_derivatives(&spline, &[0.2, 0.99, 1.7, 3.2]);
+        check_carried(&line);
+        check_carried(&spline);
         // Velocity and acceleration are continuous across the knots.
         let r0 = Matrix3::identity();
         for knot in [1.0, 2.5] {
@@ -314,5 +351,34 @@ mod tests {
         let r0 = Matrix3::identity();
         assert!((spline.at(2.5, &r0).pos - Vector3::new(0.3, 0.1, -0.1)).norm() < 1e-12);
         assert!(spline.at(0.0, &r0).vel.norm() < 1e-12 && spline.at(4.0 - 1e-12, &r0).vel.norm() < 1e-9);
+    }
+
+    /// A frame carried by a body on `body`: its derivatives are exact (finite differences of
+    /// its own position and orientation), and it stays at its offset in the body's axes.
+    fn check_carried(body: &Path) {
+        let body_rot0 = crate::spatial::rpy_matrix([0.3, -0.2, 0.5]);
+        let offset = Vector3::new(0.4, -0.3, 0.2);
+        let path = Path::Carried {
+            body: Box::new(body.clone()),
+            body_rot0,
+            offset,
+        };
+        let rot0 = crate::spatial::rpy_matrix([-0.1, 0.7, 0.2]);
+        let h = 1e-5;
+        for t in [0.3, 1.2, 2.7] {
+            let (a, b, c) = (path.at(t - h, &rot0), path.at(t, &rot0), path.at(t + h, &rot0));
+            assert!(((c.pos - a.pos) / (2.0 * h) - b.vel).norm() < 1e-7, "velocity at {t}");
+            assert!(
+                ((c.vel - a.vel) / (2.0 * h) - b.acc).norm() < 1e-6,
+                "acceleration at {t}"
+            );
+            // The angular velocity from the rotation's own difference: (R+ - R-) R^T / 2h.
+            let w = (c.rot - a.rot) * b.rot.transpose() / (2.0 * h);
+            let w = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+            assert!((w - b.omega).norm() < 1e-7, "angular velocity at {t}");
+            let p = body.at(t, &body_rot0);
+            assert!((p.rot.tr_mul(&(b.pos - p.pos)) - offset).norm() < 1e-12);
+            assert!((p.rot.tr_mul(&b.rot) - body_rot0.tr_mul(&rot0)).norm() < 1e-12);
+        }
     }
 }

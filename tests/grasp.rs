@@ -1,0 +1,270 @@
+//! A payload held by several hands (`evasolve::grasp`): the required wrench against the
+//! payload's Newton-Euler balance recomputed from its momentum, the split against an SVD
+//! pseudo-inverse and a Lagrange-multiplier solve, and the torques against the frame Jacobian
+//! and against a URDF that carries the payload as a link.
+
+mod common;
+
+use evasolve::grasp::{split, torques, Payload};
+use evasolve::kane::{inverse_dynamics, Loads};
+use evasolve::kinematics::{self, Data};
+use evasolve::path::{Path, Target};
+use evasolve::spatial::{rpy_matrix, skew};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3, Vector6};
+
+use common::Rng;
+
+fn rvec(r: &mut Rng, lo: f64, hi: f64) -> Vector3<f64> {
+    Vector3::new(r.uniform(lo, hi), r.uniform(lo, hi), r.uniform(lo, hi))
+}
+
+/// A payload turning and moving along a line: 40 kg, a 0.6 x 0.4 x 0.3 m box with its axes
+/// tilted, its centre of mass 0.3 m forward.
+fn moving_payload() -> Payload {
+    let rot0 = rpy_matrix([0.2, -0.3, 0.4]);
+    let com0 = Vector3::new(0.3, 0.0, 0.1);
+    Payload {
+        mass: 40.0,
+        inertia: Payload::box_inertia(40.0, &Vector3::new(0.6, 0.4, 0.3)),
+        com0,
+        rot0,
+        path: Path::Line {
+            start: com0,
+            end: com0 + Vector3::new(0.2, -0.1, 0.15),
+            duration: 2.0,
+            turn: Vector3::new(0.3, -0.5, 0.8),
+        },
+    }
+}
+
+#[test]
+fn the_required_wrench_is_the_payloads_rate_of_momentum() {
+    let p = moving_payload();
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    // Linear and angular momentum about the centre of mass from the motion alone.
+    let momentum = |t: f64| {
+        let m = p.path.at(t, &p.rot0);
+        let inertia = m.rot * p.inertia * m.rot.transpose();
+        (m.vel * p.mass, inertia * m.omega)
+    };
+    let h = 1e-5;
+    for t in [0.3, 0.9, 1.6] {
+        let m = p.path.at(t, &p.rot0);
+        let w = p.required_wrench(&m, &g);
+        let ((l0, h0), (l1, h1)) = (momentum(t - h), momentum(t + h));
+        let force = (l1 - l0) / (2.0 * h) - g * p.mass;
+        let moment = (h1 - h0) / (2.0 * h);
+        let scale = w.norm();
+        assert!(
+            (w.fixed_rows::<3>(0) - force).norm() < 1e-7 * scale,
+            "force at {t}: {w} vs {force}"
+        );
+        assert!(
+            (w.fixed_rows::<3>(3) - moment).norm() < 1e-7 * scale,
+            "moment at {t}: {w} vs {moment}"
+        );
+        assert!(moment.norm() > 1e-2, "the test turns the payload");
+    }
+}
+
+/// The grasp matrix `[G_1 .. G_k]` as a dense 6 x 6k matrix, written from its definition.
+fn grasp_matrix(points: &[Vector3<f64>], c: &Vector3<f64>) -> DMatrix<f64> {
+    let mut g = DMatrix::zeros(6, 6 * points.len());
+    for (i, p) in points.iter().enumerate() {
+        for k in 0..6 {
+            g[(k, 6 * i + k)] = 1.0;
+        }
+        let s = skew(&(p - c));
+        g.view_mut((3, 6 * i), (3, 3)).copy_from(&s);
+    }
+    g
+}
+
+#[test]
+fn the_split_balances_the_payload_and_is_the_pseudo_inverse() {
+    let mut r = Rng::new(15);
+    for hands in 2..=4 {
+        let c = rvec(&mut r, -0.5, 0.5);
+        let points: Vec<Vector3<f64>> = (0..hands).map(|_| c + rvec(&mut r, -0.6, 0.6)).collect();
+        let wrench = Vector6::from_iterator((0..6).map(|_| r.uniform(-300.0, 300.0)));
+        let mut w = vec![Vector6::zeros(); hands];
+        split::split(&points, &c, &wrench, &vec![1.0; hands], &mut w);
+        // The hands' forces sum to the force, their moments about c to the moment.
+        let mut f = Vector3::zeros();
+        let mut n = Vector3::zeros();
+        for (p, w) in points.iter().zip(&w) {
+            let fi = w.fixed_rows::<3>(0).into_owned();
+            f += fi;
+            n += w.fixed_rows::<3>(3) + (p - c).cross(&fi);
+        }
+        assert!((f - wrench.fixed_rows::<3>(0)).norm() < 1e-10);
+        assert!((n - wrench.fixed_rows::<3>(3)).norm() < 1e-10);
+        // Against the SVD pseudo-inverse of the dense grasp matrix.
+        let g = grasp_matrix(&points, &c);
+        let pinv = g.clone().pseudo_inverse(1e-12).unwrap();
+        let expected = &pinv * DVector::from_column_slice(wrench.as_slice());
+        for i in 0..hands {
+            for k in 0..6 {
+                assert!(
+                    (w[i][k] - expected[6 * i + k]).abs() < 1e-9 * wrench.norm(),
+                    "hand {i} row {k}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_weighted_split_is_the_lagrange_solution_and_a_squeeze_changes_no_balance() {
+    let mut r = Rng::new(7);
+    let c = Vector3::new(0.1, 0.2, 0.3);
+    let points = [
+        c + Vector3::new(0.0, 0.4, 0.0),
+        c + Vector3::new(0.1, -0.3, 0.05),
+        c + Vector3::new(0.3, 0.0, 0.2),
+    ];
+    let rho = [1.0, 4.0, 0.5];
+    let wrench = Vector6::from_iterator((0..6).map(|_| r.uniform(-100.0, 100.0)));
+    let mut w = [Vector6::zeros(); 3];
+    split::split(&points, &c, &wrench, &rho, &mut w);
+    // min 1/2 w^T D w subject to G w = W: [D G^T; G 0] [w; -mu] = [0; W].
+    let g = grasp_matrix(&points, &c);
+    let mut kkt = DMatrix::zeros(24, 24);
+    for i in 0..18 {
+        kkt[(i, i)] = rho[i / 6];
+    }
+    kkt.view_mut((0, 18), (18, 6)).copy_from(&g.transpose());
+    kkt.view_mut((18, 0), (6, 18)).copy_from(&g);
+    let mut rhs = DVector::zeros(24);
+    rhs.rows_mut(18, 6)
+        .copy_from(&DVector::from_column_slice(wrench.as_slice()));
+    let sol = kkt.lu().solve(&rhs).unwrap();
+    for i in 0..3 {
+        for k in 0..6 {
+            assert!((w[i][k] - sol[6 * i + k]).abs() < 1e-10 * wrench.norm());
+        }
+    }
+    // A heavier weight takes a smaller share.
+    assert!(w[1].norm() < w[0].norm() && w[0].norm() < w[2].norm());
+    // The squeeze: no net force, no moment about c, and the hands press towards each other.
+    let before = split::resultant(&points, &c, &w);
+    split::add_squeeze(&points[0], &points[1], 25.0, &mut w);
+    let after = split::resultant(&points, &c, &w);
+    assert!((after - before).norm() < 1e-12);
+    let mut plain = [Vector6::zeros(); 3];
+    split::split(&points, &c, &wrench, &rho, &mut plain);
+    let push = (w[0] - plain[0]).fixed_rows::<3>(0).into_owned();
+    let towards = (points[1] - points[0]).normalize();
+    assert!((push - towards * 25.0).norm() < 1e-12);
+}
+
+/// The hand's Jacobian transpose without forming J, against the frame Jacobian.
+#[test]
+fn hand_torques_are_the_frame_jacobian_transpose() {
+    let mut r = Rng::new(3);
+    for seed in 0..6 {
+        let shape = common::Shape {
+            links: 9,
+            tree: true,
+            prismatic: true,
+            fixed: true,
+            mimic: true,
+        };
+        let model = common::random_model(seed, shape);
+        let q = common::random_q(&model, &mut r);
+        let mut data = Data::new(&model);
+        kinematics::positions(&model, &mut data, &q);
+        let f = model.frames.len() - 1;
+        let w = Vector6::from_iterator((0..6).map(|_| r.uniform(-10.0, 10.0)));
+        let mut tau = vec![0.5; model.nv()];
+        torques::add_jacobian_transpose(&model, &data, f, &w, &mut tau);
+        let mut jac = Matrix6xX::zeros(model.nv());
+        kinematics::frame_jacobian(&model, &data, f, &mut jac);
+        let expected = jac.transpose() * w;
+        for j in 0..model.nv() {
+            assert!((tau[j] - 0.5 - expected[j]).abs() < 1e-12, "seed {seed} joint {j}");
+        }
+    }
+}
+
+/// `arm7.urdf` with a 12 kg box fixed to its tool, its centre of mass at `offset` (tool axes),
+/// its axes turned by `rpy`.
+fn arm_with_payload(offset: [f64; 3], rpy: [f64; 3]) -> String {
+    let text = std::fs::read_to_string(common::root().join("robots/arm7.urdf")).unwrap();
+    let box_link = format!(
+        r#"  <link name="held">
+    <inertial><origin xyz="0 0 0" rpy="0 0 0"/><mass value="12"/>
+      <inertia ixx="0.25" ixy="0" ixz="0" iyy="0.16" iyz="0" izz="0.13"/></inertial>
+  </link>
+  <joint name="held_joint" type="fixed">
+    <parent link="tool"/><child link="held"/>
+    <origin xyz="{} {} {}" rpy="{} {} {}"/>
+  </joint>
+</robot>"#,
+        offset[0], offset[1], offset[2], rpy[0], rpy[1], rpy[2]
+    );
+    text.replace("</robot>", &box_link)
+}
+
+/// One hand holding the payload alone: `ID + J^T w` with the payload's required wrench moved
+/// to the hand equals the inverse dynamics of the URDF that carries the payload as a link.
+#[test]
+fn one_hand_torques_equal_the_payload_as_a_link() {
+    let (offset, rpy) = ([0.05, -0.1, 0.2], [0.4, 0.1, -0.6]);
+    let robot = evasolve::urdf::load(&common::root().join("robots/arm7.urdf")).unwrap();
+    let with = evasolve::urdf::parse(&arm_with_payload(offset, rpy), "arm7_held.urdf").unwrap();
+    let tool = robot.frame("tool").unwrap();
+    let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
+    let payload_inertia = Matrix3::from_diagonal(&Vector3::new(0.25, 0.16, 0.13));
+    let mut r = Rng::new(11);
+    for _ in 0..5 {
+        let n = robot.nv();
+        let q = common::random_q(&robot, &mut r);
+        let qd: Vec<f64> = (0..n).map(|_| r.uniform(-1.0, 1.0)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| r.uniform(-2.0, 2.0)).collect();
+        let mut data = Data::new(&robot);
+        let mut tau = vec![0.0; n];
+        inverse_dynamics(&robot, &mut data, &q, &qd, &qdd, &loads, &mut tau);
+        // The payload's motion from the hand's (classical accelerations).
+        let hand = kinematics::frame_pose(&robot, &data, tool);
+        let (v, w) = kinematics::frame_velocity(&robot, &data, tool);
+        let (a, alpha) = kinematics::frame_acceleration(&robot, &data, tool);
+        let rr = hand.rot * Vector3::from(offset);
+        let m = Target {
+            pos: hand.pos + rr,
+            vel: v + w.cross(&rr),
+            acc: a + alpha.cross(&rr) + w.cross(&w.cross(&rr)),
+            rot: hand.rot * rpy_matrix(rpy),
+            omega: w,
+            alpha,
+        };
+        let payload = Payload {
+            mass: 12.0,
+            inertia: payload_inertia,
+            com0: m.pos,
+            rot0: m.rot,
+            path: Path::Line {
+                start: m.pos,
+                end: m.pos,
+                duration: 1.0,
+                turn: Vector3::zeros(),
+            },
+        };
+        let wrench = payload.required_wrench(&m, &loads.gravity);
+        let mut grip = [Vector6::zeros()];
+        split::split(&[hand.pos], &m.pos, &wrench, &[1.0], &mut grip);
+        torques::add_jacobian_transpose(&robot, &data, tool, &grip[0], &mut tau);
+        let mut data2 = Data::new(&with);
+        let mut expected = vec![0.0; n];
+        inverse_dynamics(&with, &mut data2, &q, &qd, &qdd, &loads, &mut expected);
+        let scale = expected.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for j in 0..n {
+            assert!(
+                (tau[j] - expected[j]).abs() < 1e-10 * scale,
+                "joint {j}: {} vs {}",
+                tau[j],
+                expected[j]
+            );
+        }
+    }
+}
