@@ -268,3 +268,277 @@ fn one_hand_torques_equal_the_payload_as_a_link() {
         }
     }
 }
+
+/// Two 6-joint arms on a fixed base, shoulders 0.25 m either side of it, reaching forward
+/// along x (a square 12-row system when both hands hold 6 rows each).
+fn two_arms_urdf() -> String {
+    let mut s = String::from("<robot name=\"two_arms\">\n  <link name=\"base\"/>\n");
+    for (side, y) in [("left", 0.25), ("right", -0.25)] {
+        let joints: [(&str, &str, [f64; 3]); 6] = [
+            ("yaw", "0 0 1", [0.0, y, 0.0]),
+            ("pitch", "0 1 0", [0.0, 0.0, 0.05]),
+            ("elbow", "0 1 0", [0.3, 0.0, 0.0]),
+            ("roll", "1 0 0", [0.28, 0.0, 0.0]),
+            ("wrist", "0 1 0", [0.04, 0.0, 0.0]),
+            ("twist", "1 0 0", [0.04, 0.0, 0.0]),
+        ];
+        let mut parent = "base".to_string();
+        for (k, (name, axis, xyz)) in joints.iter().enumerate() {
+            let link = format!("{side}_{name}_link");
+            let m = [3.0, 2.5, 2.0, 1.0, 0.6, 0.4][k];
+            s += &format!(
+                "  <link name=\"{link}\"><inertial><origin xyz=\"0.1 0.01 -0.01\" rpy=\"0.1 0.2 0.3\"/><mass value=\"{m}\"/>\n    <inertia ixx=\"{a}\" ixy=\"0.001\" ixz=\"0\" iyy=\"{b}\" iyz=\"0\" izz=\"{b}\"/></inertial></link>\n  <joint name=\"{side}_{name}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{link}\"/>\n    <origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/><axis xyz=\"{axis}\"/><limit lower=\"-3\" upper=\"3\" effort=\"300\" velocity=\"5\"/></joint>\n",
+                xyz[0], xyz[1], xyz[2],
+                a = 0.01 * m,
+                b = 0.03 * m,
+            );
+            parent = link;
+        }
+        s += &format!(
+            "  <link name=\"{side}_hand\"/>\n  <joint name=\"{side}_palm\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"{side}_hand\"/><origin xyz=\"0.08 0 0\" rpy=\"0 0 0\"/></joint>\n"
+        );
+    }
+    s + "</robot>\n"
+}
+
+/// The start posture: elbows bent, wrists off their singular straight posture.
+fn two_arms_q0(model: &evasolve::Model) -> Vec<f64> {
+    let mut q = vec![0.0; model.nv()];
+    for (name, v) in [
+        ("left_yaw", -0.35),
+        ("right_yaw", 0.35),
+        ("left_pitch", -0.4),
+        ("right_pitch", -0.4),
+        ("left_elbow", 0.9),
+        ("right_elbow", 0.9),
+        ("left_wrist", -0.6),
+        ("right_wrist", -0.6),
+        ("left_roll", 0.2),
+        ("right_roll", -0.2),
+    ] {
+        q[model.dof(name).unwrap()] = v;
+    }
+    q
+}
+
+/// A 20 kg box between the hands, carried 0.05 m up and 0.1 m back while turning 15 deg
+/// about z, over 1.5 s.
+fn box_grasp(model: &evasolve::Model, q0: &[f64], duration: f64) -> evasolve::grasp::Grasp {
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, q0);
+    let hands = [model.frame("left_hand").unwrap(), model.frame("right_hand").unwrap()];
+    let (a, b) = (
+        kinematics::frame_position(model, &data, hands[0]),
+        kinematics::frame_position(model, &data, hands[1]),
+    );
+    let com0 = (a + b) / 2.0 + Vector3::new(0.05, 0.0, 0.02);
+    let rot0 = Matrix3::identity();
+    let payload = Payload {
+        mass: 20.0,
+        inertia: Payload::box_inertia(20.0, &Vector3::new(0.3, (a - b).norm(), 0.3)),
+        com0,
+        rot0,
+        path: Path::Line {
+            start: com0,
+            end: com0 + Vector3::new(-0.1, 0.0, 0.05),
+            duration,
+            turn: Vector3::new(0.0, 0.0, 15f64.to_radians()),
+        },
+    };
+    evasolve::grasp::Grasp::new(model, q0, payload, &hands)
+}
+
+/// The motion of the two arms holding the box, by a square stacked solve (12 rows, 12 joints):
+/// `qd = J^-1 v` integrated by RK4 on fine steps, `qdd = J^-1 (a - Jd qd)` at the samples,
+/// `tau = ID + sum J_i^T w_i`. Returns (time, q, qd, qdd, tau, grip).
+struct Motion {
+    time: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    grip: Vec<Vector6<f64>>,
+}
+
+fn stacked_motion(
+    model: &evasolve::Model,
+    grasp: &evasolve::grasp::Grasp,
+    q0: &[f64],
+    loads: &Loads,
+    duration: f64,
+    rate: f64,
+) -> Motion {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, q0);
+    let rot0: Vec<Matrix3<f64>> = grasp
+        .hands
+        .iter()
+        .map(|h| kinematics::frame_pose(model, &data, h.frame).rot)
+        .collect();
+    let paths: Vec<Path> = (0..grasp.hands.len()).map(|i| grasp.hand_path(i)).collect();
+    let stacked = |data: &Data| {
+        let mut j = DMatrix::zeros(6 * grasp.hands.len(), n);
+        let mut ji = Matrix6xX::zeros(n);
+        for (i, h) in grasp.hands.iter().enumerate() {
+            kinematics::frame_jacobian(model, data, h.frame, &mut ji);
+            j.view_mut((6 * i, 0), (6, n)).copy_from(&ji);
+        }
+        j
+    };
+    let target = |t: f64, acc: bool| {
+        let mut v = DVector::zeros(6 * paths.len());
+        for (i, p) in paths.iter().enumerate() {
+            let g = p.at(t, &rot0[i]);
+            let (l, a) = if acc { (g.acc, g.alpha) } else { (g.vel, g.omega) };
+            v.rows_mut(6 * i, 3).copy_from(&l);
+            v.rows_mut(6 * i + 3, 3).copy_from(&a);
+        }
+        v
+    };
+    let velocity = |q: &[f64], t: f64, data: &mut Data| -> DVector<f64> {
+        kinematics::positions(model, data, q);
+        stacked(data).lu().solve(&target(t, false)).unwrap()
+    };
+    let samples = (duration * rate).round() as usize + 1;
+    let (dt, sub) = (1.0 / rate, 10);
+    let h = dt / sub as f64;
+    let mut q = DVector::from_column_slice(q0);
+    let mut m = Motion {
+        time: vec![],
+        q: vec![],
+        qd: vec![],
+        qdd: vec![],
+        tau: vec![],
+        grip: vec![],
+    };
+    for k in 0..samples {
+        let t = k as f64 * dt;
+        let qd = velocity(q.as_slice(), t, &mut data);
+        // J qdd = a - Jd qd, the bias from the accelerations at qdd = 0.
+        kinematics::accelerations(model, &mut data, q.as_slice(), qd.as_slice(), &vec![0.0; n]);
+        let mut rhs = target(t, true);
+        for (i, hd) in grasp.hands.iter().enumerate() {
+            let (a, al) = kinematics::frame_acceleration(model, &data, hd.frame);
+            for c in 0..3 {
+                rhs[6 * i + c] -= a[c];
+                rhs[6 * i + 3 + c] -= al[c];
+            }
+        }
+        let qdd = stacked(&data).lu().solve(&rhs).unwrap();
+        let mut tau = vec![0.0; n];
+        inverse_dynamics(
+            model,
+            &mut data,
+            q.as_slice(),
+            qd.as_slice(),
+            qdd.as_slice(),
+            loads,
+            &mut tau,
+        );
+        let mut grip = vec![Vector6::zeros(); grasp.hands.len()];
+        grasp.grip(t, &loads.gravity, &mut grip);
+        grasp.add_torques(model, &data, &grip, &mut tau);
+        m.time.push(t);
+        m.q.extend_from_slice(q.as_slice());
+        m.qd.extend_from_slice(qd.as_slice());
+        m.qdd.extend_from_slice(qdd.as_slice());
+        m.tau.extend_from_slice(&tau);
+        m.grip.extend_from_slice(&grip);
+        for s in 0..sub {
+            let t0 = t + s as f64 * h;
+            let k1 = velocity(q.as_slice(), t0, &mut data);
+            let k2 = velocity((&q + &k1 * (h / 2.0)).as_slice(), t0 + h / 2.0, &mut data);
+            let k3 = velocity((&q + &k2 * (h / 2.0)).as_slice(), t0 + h / 2.0, &mut data);
+            let k4 = velocity((&q + &k3 * h).as_slice(), t0 + h, &mut data);
+            q += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        }
+    }
+    m
+}
+
+/// The constrained replay under the torques of `tau = ID + sum J_i^T w_i`: the payload follows
+/// its path, the grasp stays closed, and the multipliers are the solve's hand wrenches.
+#[test]
+fn the_closed_chain_replay_reproduces_the_carry() {
+    let model = evasolve::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
+    let q0 = two_arms_q0(&model);
+    let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
+    let (duration, rate) = (1.5, 100.0);
+    let grasp = box_grasp(&model, &q0, duration);
+    let m = stacked_motion(&model, &grasp, &q0, &loads, duration + 0.2, rate);
+    let chain = evasolve::verify::closed_chain::ClosedChain {
+        model: &model,
+        loads: &loads,
+        grasp: &grasp,
+    };
+    let solved = evasolve::verify::closed_chain::Solved {
+        time: &m.time,
+        q: &m.q,
+        qd: &m.qd,
+        tau: &m.tau,
+        grip: &m.grip,
+    };
+    let mut data = Data::new(&model);
+    // Restarted at every sample, the multipliers at the solved states are the solve's split.
+    let each = chain.replay(&solved, 1, &mut data).unwrap();
+    assert!(each.grip_error < 1e-9, "{}", each.grip_error);
+    // In windows of 0.5 s (the open-loop motion drifts: about 5e-3 m over the whole 1.7 s).
+    let r = chain.replay(&solved, 50, &mut data).unwrap();
+    eprintln!(
+        "closed-chain replay in 0.5 s windows: payload {:.2e} m {:.2e} rad, loop {:.2e} m {:.2e} rad, grip {:.2e} relative, {} steps",
+        r.payload_position_error, r.payload_orientation_error, r.loop_position_error, r.loop_orientation_error, r.grip_error, r.steps
+    );
+    assert!(r.payload_position_error < 1e-6 && r.payload_orientation_error < 1e-6);
+    assert!(r.loop_position_error < 1e-9 && r.loop_orientation_error < 1e-9);
+    assert!(r.grip_error < 1e-6);
+    // The hands share the weight: each holds about half of m g upwards.
+    let up: Vec<f64> = m.grip[..2].iter().map(|w| w[2]).collect();
+    assert!(
+        up.iter().all(|f| (f - 20.0 * 9.81 / 2.0).abs() < 0.2 * 20.0 * 9.81),
+        "{up:?}"
+    );
+}
+
+/// The replay is not a mirror of the solve: torques that leave out the hands' share (the robot's
+/// inverse dynamics alone) drop the payload.
+#[test]
+fn the_closed_chain_replay_sees_missing_grip_torques() {
+    let model = evasolve::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
+    let q0 = two_arms_q0(&model);
+    let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
+    let grasp = box_grasp(&model, &q0, 1.0);
+    let m = stacked_motion(&model, &grasp, &q0, &loads, 0.5, 100.0);
+    let n = model.nv();
+    let mut tau = m.tau.clone();
+    let mut data = Data::new(&model);
+    for k in 0..m.time.len() {
+        inverse_dynamics(
+            &model,
+            &mut data,
+            &m.q[k * n..(k + 1) * n],
+            &m.qd[k * n..(k + 1) * n],
+            &m.qdd[k * n..(k + 1) * n],
+            &loads,
+            &mut tau[k * n..(k + 1) * n],
+        );
+    }
+    let chain = evasolve::verify::closed_chain::ClosedChain {
+        model: &model,
+        loads: &loads,
+        grasp: &grasp,
+    };
+    let solved = evasolve::verify::closed_chain::Solved {
+        time: &m.time,
+        q: &m.q,
+        qd: &m.qd,
+        tau: &tau,
+        grip: &m.grip,
+    };
+    let r = chain.replay(&solved, m.time.len(), &mut data).unwrap();
+    assert!(r.payload_position_error > 1e-2, "{}", r.payload_position_error);
+    assert!(
+        r.loop_position_error < 1e-5,
+        "the loop stays closed while the payload falls"
+    );
+}

@@ -11,6 +11,7 @@
 //! Every check that can run runs: when forward dynamics is impossible (a moving body with no
 //! mass, a singular mass matrix) the dynamic replay is reported as not run, with the reason.
 
+pub mod closed_chain;
 pub mod dormand_prince;
 pub mod dynamic;
 pub mod growth;
