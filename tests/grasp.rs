@@ -542,3 +542,100 @@ fn the_closed_chain_replay_sees_missing_grip_torques() {
         "the loop stays closed while the payload falls"
     );
 }
+
+/// A task on the two-arm torso whose `grasp` is `grasp` (YAML lines, indented two spaces),
+/// written beside its robot's path; returns the one stderr line of `evasolve solve` with the
+/// file name, after checking the exit code 2.
+fn refused(grasp: &str) -> (String, String) {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("grasp_task.yaml");
+    let robot = common::root().join("robots/twin_arm_torso.urdf");
+    let text = format!(
+        "robot: {}\nend_effector: head_camera\ngravity: [0, 0, -9.81]\nduration: 1\nrate: 50\npath: {{ kind: line, by: [0.01, 0, 0] }}\ntask_space: [x]\ngrasp:\n{grasp}\n",
+        robot.display()
+    );
+    std::fs::write(&file, text).unwrap();
+    let out_dir = tmp.path().join("out");
+    let o = common::evasolve()
+        .args(["solve", file.to_str().unwrap(), "-o", out_dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(!out_dir.exists(), "nothing is written");
+    (stderr.trim().to_string(), file.display().to_string())
+}
+
+const BOX: &str = "  payload: { mass: 10, box: [0.3, 0.4, 0.3], path: { kind: line, by: [0, 0, 0.05] } }";
+
+#[test]
+fn a_hand_not_in_the_robot_is_refused_with_a_suggestion() {
+    let (line, file) = refused(&format!("{BOX}\n  hands: [left_hand, right_hnd]"));
+    assert!(
+        line.starts_with(&format!("error: {file}: line 10, key 'hands': ")),
+        "{line}"
+    );
+    assert!(
+        line.contains("no link 'right_hnd'") && line.contains("did you mean 'right_hand'"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_grasp_needs_two_hands_on_two_links() {
+    let (line, _) = refused(&format!("{BOX}\n  hands: [left_hand]"));
+    assert!(
+        line.contains("key 'hands'") && line.contains("at least two hands (got 1)"),
+        "{line}"
+    );
+    let (line, _) = refused(&format!("{BOX}\n  hands: [left_hand, left_hand]"));
+    assert!(line.contains("hands 1 and 2 are both link 'left_hand'"), "{line}");
+}
+
+#[test]
+fn a_payload_needs_a_mass_and_a_shape() {
+    let (line, _) = refused(
+        "  payload: { box: [0.3, 0.4, 0.3], path: { kind: line, by: [0, 0, 0.05] } }\n  hands: [left_hand, right_hand]",
+    );
+    assert!(
+        line.contains("key 'payload'") && line.contains("needs a 'mass'"),
+        "{line}"
+    );
+    let (line, _) = refused("  payload: { mass: -3, box: [0.3, 0.4, 0.3], path: { kind: line, by: [0, 0, 0.05] } }\n  hands: [left_hand, right_hand]");
+    assert!(line.contains("key 'mass'") && line.contains("positive"), "{line}");
+    let (line, _) =
+        refused("  payload: { mass: 3, path: { kind: line, by: [0, 0, 0.05] } }\n  hands: [left_hand, right_hand]");
+    assert!(line.contains("'box'") && line.contains("'inertia'"), "{line}");
+}
+
+#[test]
+fn degenerate_loops_are_refused_with_the_reason() {
+    // The palm is fixed to the wrist link: one rigid body.
+    let (line, _) = refused(&format!("{BOX}\n  hands: [right_wrist_link, right_hand]"));
+    assert!(line.contains("one rigid body"), "{line}");
+    // The forearm is on the chain to the left hand, one joint (the wrist) between them.
+    let (line, _) = refused(&format!("{BOX}\n  hands: [left_forearm, left_hand]"));
+    assert!(
+        line.contains("hand 'left_forearm' is on the chain to hand 'left_hand' with only 1 joint(s)"),
+        "{line}"
+    );
+    // Two upper arms close a loop of four joints (two per shoulder).
+    let (line, _) = refused(&format!("{BOX}\n  hands: [left_upper_arm, right_upper_arm]"));
+    assert!(
+        line.contains("has only 4 joint(s)") && line.contains("locks those joints"),
+        "{line}"
+    );
+}
+
+#[test]
+fn grasp_weights_name_hands() {
+    let (line, _) = refused(&format!(
+        "{BOX}\n  hands: [left_hand, right_hand]\n  weights: {{ left_hnd: 2 }}"
+    ));
+    assert!(
+        line.contains("key 'weights'") && line.contains("did you mean 'left_hand'"),
+        "{line}"
+    );
+}

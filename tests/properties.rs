@@ -103,6 +103,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         capacity: evasolve::capacity::Capacity::from_efforts(model),
         suit: evasolve::suit::Suit::none(model),
         interfaces: evasolve::interface_loads::Interfaces::new(model, &[]).unwrap(),
+        grasp: None,
         warnings: Vec::new(),
     }
 }

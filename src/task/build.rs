@@ -51,6 +51,10 @@ pub(crate) fn build(
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let options = options(&raw, duration, rate, r)?;
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
+    let grasp = match &raw.grasp {
+        Some(g) => Some(super::grasp::read(g, &model, &q0, duration, r)?),
+        None => None,
+    };
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),
@@ -75,6 +79,7 @@ pub(crate) fn build(
         capacity,
         suit,
         interfaces,
+        grasp,
         warnings,
     })
 }

@@ -276,3 +276,26 @@ pub(crate) fn path_warnings(p: &PathFile, duration: f64, r: &Reader) -> Vec<Stri
     }
     warnings
 }
+
+/// The units of the keys inside `grasp`.
+pub(crate) fn check_grasp_units(g: &super::raw::GraspFile, r: &Reader) -> Result<()> {
+    let each3 = |key: &str, a: &Option<[Quantity; 3]>, want: Dim| -> Result<()> {
+        a.iter().flatten().try_for_each(|q| expect(key, q, want, r))
+    };
+    let p = &g.payload;
+    if let Some(q) = &p.mass {
+        expect("mass", q, Dim::Plain, r)?;
+    }
+    each3("box", &p.sides, Dim::Length)?;
+    each3("offset", &p.offset, Dim::Length)?;
+    each3("rpy", &p.rpy, Dim::Angle)?;
+    each3("orientation", &p.orientation, Dim::Angle)?;
+    each3("rotate", &p.rotate, Dim::Angle)?;
+    if let Some(q) = &g.squeeze {
+        expect("squeeze", q, Dim::Plain, r)?;
+    }
+    for q in g.weights.values() {
+        expect("weights", q, Dim::Plain, r)?;
+    }
+    check_path_units(&p.path, r)
+}

@@ -24,6 +24,7 @@ use crate::path::Path;
 mod build;
 pub mod builder;
 mod checks;
+mod grasp;
 mod paths;
 mod raw;
 mod reader;
@@ -97,6 +98,8 @@ pub struct Task {
     pub suit: crate::suit::Suit,
     /// The base and the joints whose wrenches the trajectory reports.
     pub interfaces: crate::interface_loads::Interfaces,
+    /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
+    pub grasp: Option<crate::grasp::Grasp>,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,

@@ -40,6 +40,8 @@ pub(crate) struct TaskFile {
     /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
     #[serde(default)]
     pub interface_loads: Vec<String>,
+    /// A payload held by several hands.
+    pub grasp: Option<GraspFile>,
 }
 
 /// `path`: one flat mapping for every kind, so that a key of another kind is refused by name
@@ -108,4 +110,35 @@ pub(crate) struct LoadFile {
     pub force: Option<[Quantity; 3]>,
     #[serde(default)]
     pub moment: Option<[Quantity; 3]>,
+}
+
+/// `grasp`: a payload held by several hands.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GraspFile {
+    pub payload: GraspPayloadFile,
+    pub hands: Vec<String>,
+    /// A weight per hand in the split (1 where not given).
+    #[serde(default)]
+    pub weights: BTreeMap<String, Quantity>,
+    /// Internal squeeze between the first two hands (N).
+    pub squeeze: Option<Quantity>,
+}
+
+/// `grasp.payload`: the free rigid body and its motion.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GraspPayloadFile {
+    pub mass: Option<Quantity>,
+    #[serde(rename = "box")]
+    pub sides: Option<[Quantity; 3]>,
+    pub inertia: Option<crate::body::spec::InertiaFile>,
+    /// The centre of mass from the midpoint of the hands at the start (world axes).
+    pub offset: Option<[Quantity; 3]>,
+    /// The payload's axes at the start (roll, pitch, yaw from the world's).
+    pub rpy: Option<[Quantity; 3]>,
+    pub path: PathFile,
+    /// The payload's orientation or turn, for a `line` path (as `path.orientation`/`rotate`).
+    pub orientation: Option<[Quantity; 3]>,
+    pub rotate: Option<[Quantity; 3]>,
 }
