@@ -35,6 +35,9 @@ pub struct Solution {
     pub sigma_min_time: f64,
     /// Largest damping lambda^2 used (damped method).
     pub max_damping: f64,
+    /// With a grasp, each hand's wrench on the payload (force, moment about the hand frame's
+    /// origin, world axes), samples x hands; empty without.
+    pub grip: Vec<nalgebra::Vector6<f64>>,
 }
 
 impl Solution {
@@ -226,6 +229,8 @@ struct State {
     qt: Vec<f64>,
     /// Smallest singular value at the start, for hints.
     start_sigma: f64,
+    /// With a grasp, the hands' wrenches on the payload at the sample.
+    grip: Vec<nalgebra::Vector6<f64>>,
 }
 
 impl State {
@@ -243,6 +248,7 @@ impl State {
             gy: z(),
             qt: z(),
             start_sigma: f64::NAN,
+            grip: vec![nalgebra::Vector6::zeros(); task.grasp.as_ref().map_or(0, |g| g.hands.len())],
         }
     }
 }
@@ -263,6 +269,7 @@ impl Solution {
             sigma_min: f64::INFINITY,
             sigma_min_time: 0.0,
             max_damping: 0.0,
+            grip: Vec::new(),
         }
     }
 
@@ -281,6 +288,7 @@ impl Solution {
         self.target.push(target.pos);
         self.position_error.push(info.position_error);
         self.orientation_error.push(info.orientation_error);
+        self.grip.extend_from_slice(&st.grip);
     }
 
     /// Each joint's share of the integral of qd^2 over the run (what min-norm minimises), the
@@ -377,6 +385,7 @@ pub fn solve_observed(
     check_reach(task, &data, &rot0, samples)?;
     let mut sol = Solution::with_capacity(model.nv(), samples);
     let mut st = State::new(task);
+    sol.grip.reserve_exact(samples * st.grip.len());
     for k in 0..samples {
         let t = k as f64 * dt;
         let target = task.path.at(t, &rot0);
@@ -507,4 +516,13 @@ fn eval(
     stage(task, resolver, data, q, target, qd, qdd)
         .map(|_| ())
         .map_err(|f| failure_error(task, t, f, start_sigma))
+}
+
+/// With a grasp, the hands' wrenches on the payload at time `t` into `st.grip`, and their share
+/// of the torques, `sum_i J_i^T w_i`, added to `st.tau` on the sample's poses in `data`.
+fn grasp_torques(task: &Task, data: &Data, t: f64, st: &mut State) {
+    if let Some(g) = &task.grasp {
+        g.grip(t, &task.loads.gravity, &mut st.grip);
+        g.add_torques(&task.model, data, &st.grip, &mut st.tau);
+    }
 }

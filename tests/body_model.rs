@@ -48,6 +48,7 @@ fn checked_in_urdfs_are_what_their_body_files_generate() {
             "robots/astronaut_whole_body.body.yaml",
             "robots/astronaut_whole_body.urdf",
         ),
+        ("robots/astronaut_two_hand.body.yaml", "robots/astronaut_two_hand.urdf"),
     ] {
         let fresh = generate(body);
         let stored = std::fs::read_to_string(root().join(urdf)).unwrap();

@@ -1,0 +1,28 @@
+# The whole-body suited astronaut of astronaut_whole_body.body.yaml with empty hands, for tasks
+# that hold a payload with both hands (the task's `grasp` carries it as a free body): a 3-D tree
+# with two arms and two legs, rooted at the foot restraint under the right foot. `evasolve model
+# astronaut_two_hand.body.yaml -o astronaut_two_hand.urdf` writes the URDF beside it.
+#
+# The body is de Leva's male reference subject (1.741 m, 73.0 kg; the paper's upper-leg mass,
+# 10.34 kg, is his thigh). The suit adds the PLSS of the paper's Table 1, mounted as in
+# astronaut_emu.body.yaml. The EMU's per-segment mass properties (Yang et al., the paper's
+# Ref. 8) are not available here: put them under suit.segments when known, e.g.
+#   suit: { segments: { upper_arm: { mass: 1.2, com: 0.5, gyration: [0.3, 0.15, 0.3] } } }
+# Joint ranges: the paper's Table 2 where it has the joint; the other joints (abduction,
+# rotation, deviation, inversion) keep +-180 deg until measured suited ranges are given under
+# joint_limits.
+name: astronaut_two_hand
+layout: whole-body
+anthropometry: de-leva-male
+height: 1.741
+mass: 73.0
+notes:
+  - "Whole-body suited astronaut with empty hands: a task's grasp holds the payload with both."
+suit:
+  plss:
+    mass: 66.46
+    inertia: { ixx: 5.04525, iyy: 1.53692, izz: 3.813 }
+    offset: [-0.23, 0.40, 0]
+    source: >-
+      the paper's Table 1 mass and Izz, a uniform box 0.813 x 0.166 x 0.50 m for Ixx and Iyy,
+      mounted 0.23 m behind and 0.40 m above the mid-hip point, as in astronaut_emu.body.yaml
