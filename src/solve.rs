@@ -11,6 +11,7 @@ use crate::error::{Error, Result};
 use crate::kane;
 use crate::kinematics::{self, Data};
 use crate::path::Target;
+use crate::priority::MultiResolver;
 use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};
 use crate::task::{Acceleration, Method, Task};
 
@@ -35,6 +36,22 @@ pub struct Solution {
     pub sigma_min_time: f64,
     /// Largest damping lambda^2 used (damped method).
     pub max_damping: f64,
+    /// With several end-effectors, each one's achieved and commanded positions and errors, in
+    /// the task's order (empty with one). `ee` and `target` above are then the first one's,
+    /// and `position_error` and `orientation_error` those the `max_path_error` stop applies
+    /// to: the worst over all under `redundancy.tasks: stacked`, the first one's under
+    /// `ordered`.
+    pub effectors: Vec<Track>,
+}
+
+/// One end-effector's trace over the samples, when a task has several.
+#[derive(Debug, Clone, Default)]
+pub struct Track {
+    pub link: String,
+    pub ee: Vec<Vector3<f64>>,
+    pub target: Vec<Vector3<f64>>,
+    pub position_error: Vec<f64>,
+    pub orientation_error: Vec<f64>,
 }
 
 impl Solution {
@@ -61,9 +78,9 @@ pub fn sample_count(task: &Task) -> usize {
 
 /// The farthest the controlled frame can be from the first joint of its chain: the sum of the
 /// offsets along the chain plus the prismatic travel. A target beyond it is out of reach.
-fn reach(task: &Task, data: &Data) -> (Vector3<f64>, f64) {
+fn reach(task: &Task, frame: usize, data: &Data) -> (Vector3<f64>, f64) {
     let model = &task.model;
-    let frame = &model.frames[task.frame];
+    let frame = &model.frames[frame];
     let mut total = frame.offset.pos.norm();
     let mut anchor = Vector3::zeros();
     let mut next = frame.body;
@@ -189,12 +206,30 @@ const OBSERVED_BLOCK: usize = 256;
 
 /// Refuses a path that leaves the chain's reach, before any integration.
 fn check_reach(task: &Task, data: &Data, rot0: &Matrix3<f64>, samples: usize) -> Result<()> {
-    let (anchor, radius) = reach(task, data);
+    for (i, e) in task.effectors.iter().enumerate() {
+        // The first end-effector's path is the task's own, held from the solve's `rot0`.
+        let (path, rot0) = if i == 0 { (&task.path, rot0) } else { (&e.path, &e.rot0) };
+        check_reach_of(task, e.frame, path, &e.rows, data, rot0, samples)?;
+    }
+    Ok(())
+}
+
+fn check_reach_of(
+    task: &Task,
+    frame: usize,
+    path: &crate::path::Path,
+    rows: &[usize],
+    data: &Data,
+    rot0: &Matrix3<f64>,
+    samples: usize,
+) -> Result<()> {
+    let (anchor, radius) = reach(task, frame, data);
+    let several = task.effectors.len() > 1;
     for k in 0..samples {
         let t = k as f64 / task.rate;
-        let p = task.path.at(t, rot0).pos;
+        let p = path.at(t, rot0).pos;
         let mut d2 = 0.0;
-        for &r in task.rows.iter().filter(|&&r| r < 3) {
+        for &r in rows.iter().filter(|&&r| r < 3) {
             d2 += (p[r] - anchor[r]) * (p[r] - anchor[r]);
         }
         if d2.sqrt() > radius * (1.0 + 1e-9) {
@@ -204,7 +239,8 @@ fn check_reach(task: &Task, data: &Data, rot0: &Matrix3<f64>, samples: usize) ->
                 distance: d2.sqrt(),
                 reach: radius,
                 msg: format!(
-                    "target [{:.4}, {:.4}, {:.4}] m is out of reach: {:.4} m from the chain's first joint, which reaches {:.4} m at most",
+                    "{}target [{:.4}, {:.4}, {:.4}] m is out of reach: {:.4} m from the chain's first joint, which reaches {:.4} m at most",
+                    if several { format!("'{}': ", task.model.frames[frame].name) } else { String::new() },
                     p.x, p.y, p.z, d2.sqrt(), radius
                 ),
             });
@@ -263,6 +299,7 @@ impl Solution {
             sigma_min: f64::INFINITY,
             sigma_min_time: 0.0,
             max_damping: 0.0,
+            effectors: Vec::new(),
         }
     }
 
@@ -367,36 +404,162 @@ pub fn solve_observed(
     observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>) -> std::ops::ControlFlow<()>,
 ) -> Result<Solution> {
     let model = &task.model;
-    let samples = sample_count(task);
-    let dt = 1.0 / task.rate;
     let mut data = Data::new(model);
-    let mut resolver = Resolver::new(task);
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+    if task.effectors.len() > 1 {
+        let mut many = Many(MultiResolver::new(task));
+        return run(task, &mut many, &mut data, &rot0, observe);
+    }
+    let mut one = One {
+        resolver: Resolver::new(task),
+        target: task.path.at(0.0, &rot0),
+        rot0,
+    };
+    run(task, &mut one, &mut data, &rot0, observe)
+}
+
+/// What the integrator asks of a resolver, at a sample and between samples: one
+/// end-effector's ([`Resolver`], on its path's target) or several's ([`MultiResolver`]).
+trait Stepper {
+    /// Velocities, accelerations (the task's kind) and torques at the sample at `t`.
+    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure>;
+    /// The consistent acceleration at the sample just evaluated, into `st.g0`.
+    fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State);
+    /// Velocities and consistent accelerations at an integration stage.
+    #[allow(clippy::too_many_arguments)]
+    fn stage(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        q: &[f64],
+        t: f64,
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) -> std::result::Result<StepInfo, Failure>;
+    /// Appends the sample just evaluated to `sol`.
+    fn record(&self, task: &Task, data: &Data, t: f64, st: &State, info: &StepInfo, sol: &mut Solution);
+}
+
+/// One end-effector: the resolver and the target of the last sample.
+struct One {
+    resolver: Resolver,
+    rot0: Matrix3<f64>,
+    target: Target,
+}
+
+impl Stepper for One {
+    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure> {
+        self.target = task.path.at(t, &self.rot0);
+        let r = &mut self.resolver;
+        sample(task, r, data, &st.q, &self.target, &mut st.qd, &mut st.qdd, &mut st.tau)
+    }
+
+    fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State) {
+        let (q, qd) = (&st.q, &st.qd);
+        let mode = Acceleration::Consistent;
+        self.resolver.acceleration(&task.model, data, q, qd, &self.target, mode, &mut st.g0);
+    }
+
+    fn stage(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        q: &[f64],
+        t: f64,
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) -> std::result::Result<StepInfo, Failure> {
+        let tg = task.path.at(t, &self.rot0);
+        stage(task, &mut self.resolver, data, q, &tg, qd, qdd)
+    }
+
+    fn record(&self, task: &Task, data: &Data, t: f64, st: &State, info: &StepInfo, sol: &mut Solution) {
+        let ee = kinematics::frame_position(&task.model, data, task.frame);
+        sol.push(t, st, ee, &self.target, info);
+    }
+}
+
+/// Several end-effectors ([`crate::priority`]).
+struct Many(MultiResolver);
+
+impl Stepper for Many {
+    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure> {
+        let model = &task.model;
+        let info = self.0.velocity(model, data, &st.q, t, Evaluation::Sample, &mut st.qd)?;
+        self.0.acceleration(model, data, &st.qd, task.acceleration, &mut st.qdd);
+        kane::inverse_dynamics_at_poses(model, data, &st.qd, &st.qdd, &task.loads, &mut st.tau);
+        Ok(info)
+    }
+
+    fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State) {
+        self.0.acceleration(&task.model, data, &st.qd, Acceleration::Consistent, &mut st.g0);
+    }
+
+    fn stage(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        q: &[f64],
+        t: f64,
+        qd: &mut [f64],
+        qdd: &mut [f64],
+    ) -> std::result::Result<StepInfo, Failure> {
+        let info = self.0.velocity(&task.model, data, q, t, Evaluation::Stage, qd)?;
+        self.0.acceleration(&task.model, data, qd, Acceleration::Consistent, qdd);
+        Ok(info)
+    }
+
+    fn record(&self, task: &Task, data: &Data, t: f64, st: &State, info: &StepInfo, sol: &mut Solution) {
+        let rows = &self.0.rows;
+        let ee = kinematics::frame_position(&task.model, data, task.frame);
+        sol.push(t, st, ee, &rows[0].target, info);
+        if sol.effectors.is_empty() {
+            sol.effectors = rows
+                .iter()
+                .map(|r| Track {
+                    link: r.effector.link.clone(),
+                    ee: Vec::with_capacity(sol.time.capacity()),
+                    target: Vec::with_capacity(sol.time.capacity()),
+                    position_error: Vec::with_capacity(sol.time.capacity()),
+                    orientation_error: Vec::with_capacity(sol.time.capacity()),
+                })
+                .collect();
+        }
+        for (track, (r, (pe, oe))) in sol.effectors.iter_mut().zip(rows.iter().zip(self.0.errors())) {
+            track.ee.push(kinematics::frame_position(&task.model, data, r.effector.frame));
+            track.target.push(r.target.pos);
+            track.position_error.push(pe);
+            track.orientation_error.push(oe);
+        }
+    }
+}
+
+/// The solve's loop over the samples, with any resolver.
+fn run(
+    task: &Task,
+    stepper: &mut dyn Stepper,
+    data: &mut Data,
+    rot0: &Matrix3<f64>,
+    observe: &mut dyn FnMut(&Solution, std::ops::Range<usize>) -> std::ops::ControlFlow<()>,
+) -> Result<Solution> {
+    let model = &task.model;
+    let samples = sample_count(task);
+    let dt = 1.0 / task.rate;
     check_rows(task)?;
-    check_reach(task, &data, &rot0, samples)?;
+    check_reach(task, data, rot0, samples)?;
     let mut sol = Solution::with_capacity(model.nv(), samples);
     let mut st = State::new(task);
     for k in 0..samples {
         let t = k as f64 * dt;
-        let target = task.path.at(t, &rot0);
-        let info = sample(
-            task,
-            &mut resolver,
-            &mut data,
-            &st.q,
-            &target,
-            &mut st.qd,
-            &mut st.qdd,
-            &mut st.tau,
-        )
-        .map_err(|f| failure_error(task, t, f, st.start_sigma))?;
+        let info = stepper
+            .sample(task, data, t, &mut st)
+            .map_err(|f| failure_error(task, t, f, st.start_sigma))?;
         if k == 0 {
             st.start_sigma = info.sigma_min;
         }
-        let ee = kinematics::frame_position(model, &data, task.frame);
         check_sample(task, t, &st, &info)?;
-        sol.push(t, &st, ee, &target, &info);
+        stepper.record(task, data, t, &st, &info, &mut sol);
         if ((k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples)
             && observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1).is_break()
         {
@@ -409,7 +572,7 @@ pub fn solve_observed(
         if k + 1 == samples {
             break;
         }
-        advance(task, &mut resolver, &mut data, &mut st, t, &target, &rot0)?;
+        advance(task, stepper, data, &mut st, t)?;
     }
     Ok(sol)
 }
@@ -419,37 +582,31 @@ pub fn solve_observed(
 /// of qd along the motion),
 ///   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
 /// two evaluations of (f, g) per step where RK4 needs four of f; the first reuses the sample's.
-fn advance(
-    task: &Task,
-    resolver: &mut Resolver,
-    data: &mut Data,
-    st: &mut State,
-    t: f64,
-    target: &Target,
-    rot0: &Matrix3<f64>,
-) -> Result<()> {
-    let model = &task.model;
-    let n = model.nv();
+fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut State, t: f64) -> Result<()> {
+    let n = task.model.nv();
     let h = (1.0 / task.rate) / task.substeps as f64;
     st.f0.copy_from_slice(&st.qd);
     if task.acceleration == Acceleration::Consistent {
         st.g0.copy_from_slice(&st.qdd);
     } else {
         // The output is the paper's acceleration; integration needs the exact one.
-        resolver.acceleration(model, data, &st.q, &st.qd, target, Acceleration::Consistent, &mut st.g0);
+        stepper.consistent(task, data, st);
     }
     let sigma = st.start_sigma;
+    let fail = |t: f64| move |f| failure_error(task, t, f, sigma);
     for s in 0..task.substeps {
         let t0 = t + s as f64 * h;
         if s > 0 {
-            let tg = task.path.at(t0, rot0);
-            eval(task, resolver, data, &st.q, &tg, &mut st.f0, &mut st.g0, t0, sigma)?;
+            stepper
+                .stage(task, data, &st.q, t0, &mut st.f0, &mut st.g0)
+                .map_err(fail(t0))?;
         }
         for j in 0..n {
             st.qt[j] = st.q[j] + 0.5 * h * st.f0[j] + h * h / 8.0 * st.g0[j];
         }
-        let tg = task.path.at(t0 + 0.5 * h, rot0);
-        eval(task, resolver, data, &st.qt, &tg, &mut st.fy, &mut st.gy, t0, sigma)?;
+        stepper
+            .stage(task, data, &st.qt, t0 + 0.5 * h, &mut st.fy, &mut st.gy)
+            .map_err(fail(t0))?;
         for j in 0..n {
             st.q[j] += h * st.f0[j] + h * h / 6.0 * (st.g0[j] + 2.0 * st.gy[j]);
         }
@@ -491,20 +648,4 @@ pub fn stage(
     let info = resolver.velocity(&task.model, data, q, target, Evaluation::Stage, qd)?;
     resolver.acceleration(&task.model, data, q, qd, target, Acceleration::Consistent, qdd);
     Ok(info)
-}
-
-fn eval(
-    task: &Task,
-    resolver: &mut Resolver,
-    data: &mut Data,
-    q: &[f64],
-    target: &Target,
-    qd: &mut [f64],
-    qdd: &mut [f64],
-    t: f64,
-    start_sigma: f64,
-) -> Result<()> {
-    stage(task, resolver, data, q, target, qd, qdd)
-        .map(|_| ())
-        .map_err(|f| failure_error(task, t, f, start_sigma))
 }

@@ -8,9 +8,9 @@ use nalgebra::Vector3;
 
 use super::checks;
 use super::paths::{build_path, vec3, Start};
-use super::raw::{RedundancyFile, TaskFile};
+use super::raw::{PathFile, RedundancyFile, TaskFile};
 use super::reader::Reader;
-use super::{Acceleration, Method, Overrides, Task, ROW_NAMES};
+use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
 use crate::error::{Error, Result};
 use crate::kane::{Loads, Wrench};
 use crate::kinematics::{self, Data};
@@ -25,31 +25,28 @@ pub(crate) fn build(
     stem: &str,
 ) -> Result<Task> {
     let (robot_file, model) = robot(&raw, r, model)?;
-    let frame = end_effector(&model, &raw.end_effector, r)?;
+    let specs = effector_specs(&raw, r)?;
     checks::check_units(&raw, &model, r)?;
     let (duration, rate) = timing(&raw, overrides, r)?;
     let q0 = initial(&raw, &model, r)?;
-    let rows = rows(&raw.task_space, r)?;
-    checks::check_rows_fit_chain(&model, frame, &rows, r)?;
+    let tasks = tasks_of(&raw.redundancy, r)?;
+    let (effectors, warnings) = effectors(&specs, &model, &q0, duration, r)?;
+    if tasks == Tasks::Stacked {
+        checks::check_stacked_rows(&model, &effectors, r)?;
+    }
     let loads = loads(&raw, &model, r)?;
-
-    // The initial pose resolves the path's relative parts.
-    let mut data = Data::new(&model);
-    kinematics::positions(&model, &mut data, &q0);
-    let pose0 = kinematics::frame_pose(&model, &data, frame);
-    let start = Start {
-        pos: pose0.pos,
-        rot: pose0.rot,
-        duration,
-    };
-    let path = build_path(&raw.path, &start, r)?;
-    checks::check_path_finite(&path, &start, r)?;
-    checks::check_path_axes(&path, &raw.path, &start, &rows, r)?;
-    let warnings = checks::path_warnings(&raw.path, duration, r);
+    let first = &effectors[0];
+    let (frame, path, rows) = (first.frame, first.path.clone(), first.rows.clone());
 
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let options = options(&raw, duration, rate, r)?;
+    if tasks == Tasks::Ordered && effectors.len() > 1 && options.acceleration == Acceleration::Paper {
+        return Err(r.bad(
+            "acceleration",
+            "acceleration: paper is Eq. 16 of one task; under redundancy: {tasks: ordered} use acceleration: consistent",
+        ));
+    }
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
@@ -63,6 +60,8 @@ pub(crate) fn build(
         q0,
         path,
         rows,
+        effectors,
+        tasks,
         method,
         weights,
         posture_gain,
@@ -105,21 +104,178 @@ fn robot(raw: &TaskFile, r: &Reader, model: Option<Model>) -> Result<(PathBuf, M
 }
 
 /// The controlled frame: a link that some joint moves.
-fn end_effector(model: &Model, name: &str, r: &Reader) -> Result<usize> {
+fn end_effector(model: &Model, name: &str, key: &str, r: &Reader) -> Result<usize> {
     let frame = model.frame(name).ok_or_else(|| {
         let hint = did_you_mean(model.closest_frame(name));
         r.bad(
-            "end_effector",
+            key,
             format!("robot '{}' has no link '{name}'{hint}", model.name),
         )
     })?;
     if model.frames[frame].body.is_none() {
         return Err(r.bad(
-            "end_effector",
+            key,
             format!("link '{name}' is fixed to the base: no joint moves it"),
         ));
     }
     Ok(frame)
+}
+
+/// One controlled link as the file gives it, from either form.
+struct Spec<'f> {
+    link: &'f str,
+    path: &'f PathFile,
+    task_space: &'f [String],
+    weight: Option<f64>,
+    /// The line of its `link:` (list form, when the text has lines).
+    line: Option<usize>,
+    /// The key that names the link, for messages.
+    key: &'static str,
+}
+
+/// The controlled links: `end_effector` with `path` and `task_space`, or the `end_effectors`
+/// list; exactly one of the two forms.
+fn effector_specs<'f>(raw: &'f TaskFile, r: &Reader) -> Result<Vec<Spec<'f>>> {
+    let list = match (&raw.end_effector, &raw.end_effectors) {
+        (Some(_), Some(_)) => {
+            return Err(r.bad(
+                "end_effectors",
+                "give 'end_effector' (one link, with 'path' and 'task_space') or 'end_effectors' (a list of {link, path, task_space}), not both",
+            ))
+        }
+        (None, None) => {
+            return Err(Error::input(
+                r.file,
+                "",
+                "missing field `end_effector` (the controlled link; or `end_effectors`, a list of {link, path, task_space})",
+            ))
+        }
+        (Some(one), None) => return single_spec(raw, one, r).map(|s| vec![s]),
+        (None, Some(list)) => list,
+    };
+    if list.is_empty() {
+        return Err(r.bad(
+            "end_effectors",
+            "end_effectors is empty: list at least one {link, path, task_space}",
+        ));
+    }
+    for (key, given) in [("path", raw.path.is_some()), ("task_space", raw.task_space.is_some())] {
+        if given {
+            return Err(r.bad(
+                key,
+                format!("with end_effectors, '{key}' goes inside each entry, not at the top level"),
+            ));
+        }
+    }
+    Ok(list
+        .iter()
+        .enumerate()
+        .map(|(k, e)| Spec {
+            link: &e.link,
+            path: &e.path,
+            task_space: &e.task_space,
+            weight: e.weight.map(|q| q.0),
+            line: r.entry_line(k),
+            key: "link",
+        })
+        .collect())
+}
+
+/// The single form: `end_effector` a link name, with `path` and `task_space` at the top level.
+fn single_spec<'f>(raw: &'f TaskFile, one: &'f serde_yaml::Value, r: &Reader) -> Result<Spec<'f>> {
+    let link = match one {
+        serde_yaml::Value::String(s) => s.as_str(),
+        serde_yaml::Value::Sequence(_) => {
+            return Err(r.bad(
+                "end_effector",
+                "end_effector names one link; for several use end_effectors: [{link: left_hand, path: {...}, task_space: [x, y, z]}, {link: right_hand, ...}]",
+            ))
+        }
+        _ => return Err(r.bad("end_effector", "end_effector must be a link name")),
+    };
+    let missing = |key: &str| {
+        Error::input(
+            r.file,
+            "",
+            format!("missing field `{key}` (with end_effector: {link})"),
+        )
+    };
+    Ok(Spec {
+        link,
+        path: raw.path.as_ref().ok_or_else(|| missing("path"))?,
+        task_space: raw.task_space.as_deref().ok_or_else(|| missing("task_space"))?,
+        weight: None,
+        line: None,
+        key: "end_effector",
+    })
+}
+
+/// Each controlled link checked and its path resolved against its own initial pose, with the
+/// paths' warnings.
+fn effectors(
+    specs: &[Spec],
+    model: &Model,
+    q0: &[f64],
+    duration: f64,
+    r: &Reader,
+) -> Result<(Vec<Effector>, Vec<String>)> {
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, q0);
+    let mut out: Vec<Effector> = Vec::with_capacity(specs.len());
+    let mut warnings = Vec::new();
+    for (k, spec) in specs.iter().enumerate() {
+        let r = &r.entry(spec.line);
+        let frame = end_effector(model, spec.link, spec.key, r)?;
+        if let Some(j) = out.iter().position(|e| e.frame == frame) {
+            return Err(r.bad(
+                "link",
+                format!(
+                    "entries {} and {} both control link '{}': give each link once, with all its rows in one task_space",
+                    j + 1,
+                    k + 1,
+                    spec.link
+                ),
+            ));
+        }
+        let weight = spec.weight.unwrap_or(1.0);
+        if !(weight > 0.0 && weight.is_finite()) {
+            return Err(r.bad("weight", format!("weight of '{}' must be positive, not {weight}", spec.link)));
+        }
+        let rows = rows(spec.task_space, r)?;
+        checks::check_rows_fit_chain(model, frame, &rows, r)?;
+        checks::check_path_units(spec.path, r)?;
+        let pose0 = kinematics::frame_pose(model, &data, frame);
+        let start = Start {
+            pos: pose0.pos,
+            rot: pose0.rot,
+            duration,
+        };
+        let path = build_path(spec.path, &start, r)?;
+        checks::check_path_finite(&path, &start, r)?;
+        checks::check_path_axes(&path, spec.path, &start, &rows, r)?;
+        warnings.extend(checks::path_warnings(spec.path, duration, r));
+        out.push(Effector {
+            link: spec.link.to_string(),
+            frame,
+            path,
+            rot0: pose0.rot,
+            rows,
+            weight,
+        });
+    }
+    Ok((out, warnings))
+}
+
+/// `redundancy.tasks`: `stacked` (default) or `ordered`.
+fn tasks_of(red: &RedundancyFile, r: &Reader) -> Result<Tasks> {
+    match red.tasks.as_deref().unwrap_or("stacked") {
+        "stacked" => Ok(Tasks::Stacked),
+        "ordered" => Ok(Tasks::Ordered),
+        other => Err(r.bad(
+            "tasks",
+            format!("unknown redundancy tasks '{other}' (use stacked or ordered)"),
+        )),
+    }
 }
 
 /// `duration` and `rate` (or `--rate`), with the number of samples evasolve writes.

@@ -40,7 +40,11 @@ pub(crate) fn check_units(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(
         ("replay_window", &raw.replay_window, Dim::Time),
         ("max_path_error", &raw.max_path_error, Dim::Length),
     ])?;
-    check_path_units(&raw.path, r)?;
+    for e in raw.end_effectors.iter().flatten() {
+        if let Some(q) = &e.weight {
+            expect("weight", q, Dim::Plain, r)?;
+        }
+    }
     let red = &raw.redundancy;
     each(&[
         ("damping", &red.damping, Dim::Plain),
@@ -59,7 +63,7 @@ pub(crate) fn check_units(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(
 }
 
 /// The units of the keys inside `path`.
-fn check_path_units(p: &PathFile, r: &Reader) -> Result<()> {
+pub(crate) fn check_path_units(p: &PathFile, r: &Reader) -> Result<()> {
     let each3 = |key: &str, a: &Option<[Quantity; 3]>, want: Dim| -> Result<()> {
         a.iter().flatten().try_for_each(|q| expect(key, q, want, r))
     };
@@ -94,6 +98,33 @@ fn expect(key: &str, q: &Quantity, want: Dim, r: &Reader) -> Result<()> {
 
 /// The degrees of freedom that move `frame`: those of the joints on its chain to the root, a
 /// mimic joint counted with the joint it copies.
+/// Under `redundancy.tasks: stacked`, all the end-effectors' rows against the joints that move
+/// any of them: more rows than joints can never all be realised at once.
+pub(crate) fn check_stacked_rows(model: &Model, effectors: &[super::Effector], r: &Reader) -> Result<()> {
+    if effectors.len() < 2 {
+        return Ok(());
+    }
+    let mut dofs: Vec<usize> = effectors.iter().flat_map(|e| chain_dofs(model, e.frame)).collect();
+    dofs.sort_unstable();
+    dofs.dedup();
+    let m: usize = effectors.iter().map(|e| e.rows.len()).sum();
+    if m <= dofs.len() {
+        return Ok(());
+    }
+    let links: Vec<&str> = effectors.iter().map(|e| e.link.as_str()).collect();
+    Err(r.bad(
+        "end_effectors",
+        format!(
+            "the {} end-effectors [{}] have {m} task rows in all, but the chains from the root '{}' to them have {} joints: \
+             stacked rows can never all be met; remove rows, or use redundancy: {{tasks: ordered}} to let the later end-effectors give way",
+            effectors.len(),
+            links.join(", "),
+            model.root,
+            dofs.len()
+        ),
+    ))
+}
+
 pub(crate) fn chain_dofs(model: &Model, frame: usize) -> Vec<usize> {
     let mut dofs = Vec::new();
     let mut body = model.frames[frame].body;

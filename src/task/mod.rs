@@ -57,6 +57,42 @@ pub enum Acceleration {
     Paper,
 }
 
+/// How the rows of several end-effectors are resolved together (`redundancy.tasks`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tasks {
+    /// All rows as one system, solved by the task's [`Method`].
+    #[default]
+    Stacked,
+    /// Strict priority in list order: each end-effector acts in the null space of those before
+    /// it ([`crate::priority`]).
+    Ordered,
+}
+
+/// One controlled link with its own path and rows. A task holds one or more; the solver asks
+/// each for its target through [`Effector::target`], whatever kind its path is.
+#[derive(Debug, Clone)]
+pub struct Effector {
+    /// The link's name, as in the URDF (and in the output columns).
+    pub link: String,
+    /// Its frame index in the model.
+    pub frame: usize,
+    /// Its path, resolved against its own initial pose.
+    pub path: Path,
+    /// Its orientation at t = 0, which rotational rows hold where the path gives none.
+    pub rot0: nalgebra::Matrix3<f64>,
+    /// Its task-space rows, indices into `[x, y, z, rx, ry, rz]`, sorted.
+    pub rows: Vec<usize>,
+    /// Its rows' weight in the stacked least squares (1 unless given).
+    pub weight: f64,
+}
+
+impl Effector {
+    /// The target at time `t`: the one place where a path becomes a target.
+    pub fn target(&self, t: f64) -> crate::path::Target {
+        self.path.at(t, &self.rot0)
+    }
+}
+
 /// A task ready to solve.
 #[derive(Debug, Clone)]
 pub struct Task {
@@ -66,15 +102,20 @@ pub struct Task {
     pub file: String,
     pub robot_file: PathBuf,
     pub model: Model,
-    /// The controlled frame.
+    /// The controlled frame (the first end-effector's).
     pub frame: usize,
     pub loads: Loads,
     pub duration: f64,
     pub rate: f64,
     pub q0: Vec<f64>,
+    /// The first end-effector's path and rows (the only ones of a single `end_effector`).
     pub path: Path,
     /// The task-space rows, indices into `[x, y, z, rx, ry, rz]`.
     pub rows: Vec<usize>,
+    /// Every controlled link, the first being `frame` with `path` and `rows`.
+    pub effectors: Vec<Effector>,
+    /// How several end-effectors' rows are resolved together.
+    pub tasks: Tasks,
     pub method: Method,
     /// Per-joint weights (1 unless `weighted`).
     pub weights: Vec<f64>,

@@ -15,15 +15,24 @@ pub(crate) struct TaskFile {
     /// Required unless the model is given (a task parsed against a loaded model).
     #[serde(default)]
     pub robot: Option<String>,
-    pub end_effector: String,
+    /// The one controlled link (a string; a list is refused with a pointer to
+    /// `end_effectors`). Exactly one of `end_effector` and `end_effectors` is given.
+    #[serde(default)]
+    pub end_effector: Option<serde_yaml::Value>,
+    /// Several controlled links, each with its own path and rows.
+    #[serde(default)]
+    pub end_effectors: Option<Vec<EffectorFile>>,
     pub name: Option<String>,
     pub gravity: Option<[Quantity; 3]>,
     pub duration: Quantity,
     pub rate: Quantity,
     #[serde(default)]
     pub initial: BTreeMap<String, Quantity>,
-    pub path: PathFile,
-    pub task_space: Vec<String>,
+    /// The path and rows of the single `end_effector` form.
+    #[serde(default)]
+    pub path: Option<PathFile>,
+    #[serde(default)]
+    pub task_space: Option<Vec<String>>,
     #[serde(default)]
     pub redundancy: RedundancyFile,
     pub feedback: Option<Quantity>,
@@ -40,6 +49,17 @@ pub(crate) struct TaskFile {
     /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
     #[serde(default)]
     pub interface_loads: Vec<String>,
+}
+
+/// One entry of `end_effectors`: a link with its own path (relative to that link's initial
+/// pose), rows and weight.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct EffectorFile {
+    pub link: String,
+    pub path: PathFile,
+    pub task_space: Vec<String>,
+    pub weight: Option<Quantity>,
 }
 
 /// `path`: one flat mapping for every kind, so that a key of another kind is refused by name
@@ -98,6 +118,8 @@ pub(crate) struct RedundancyFile {
     pub weights: BTreeMap<String, Quantity>,
     pub posture: Option<Quantity>,
     pub joint_limits: Option<Quantity>,
+    /// `stacked` (default) or `ordered`, for several end-effectors.
+    pub tasks: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

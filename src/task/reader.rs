@@ -20,6 +20,8 @@ pub(crate) struct Reader<'a> {
     pub rate_overridden: bool,
     /// The line of `path:`, where keys inside the path are looked up from.
     path_line: usize,
+    /// The line keys are looked up from: 1, or the line of one `end_effectors` entry.
+    scope: usize,
 }
 
 impl<'a> Reader<'a> {
@@ -31,7 +33,31 @@ impl<'a> Reader<'a> {
             dir,
             rate_overridden,
             path_line,
+            scope: 1,
         }
+    }
+
+    /// The reader for the `end_effectors` entry whose `link:` is at `line` (when the text has
+    /// it): its keys and its path's keys are looked up from there.
+    pub fn entry(&self, line: Option<usize>) -> Reader<'a> {
+        let Some(line) = line else {
+            return self.clone();
+        };
+        Reader {
+            path_line: line_of(self.text, "path", line).unwrap_or(line),
+            scope: line,
+            ..self.clone()
+        }
+    }
+
+    /// The line of the `k`-th (0-based) entry of `end_effectors`: its `k`-th `link:` after the
+    /// list's key.
+    pub fn entry_line(&self, k: usize) -> Option<usize> {
+        let mut at = line_of(self.text, "end_effectors", 1)?;
+        for i in 0..=k {
+            at = line_of(self.text, "link", if i == 0 { at } else { at + 1 })?;
+        }
+        Some(at)
     }
 
     /// The place of `key`: `line 4, key 'duration'`, or `key 'duration'` when the line is not
@@ -42,7 +68,10 @@ impl<'a> Reader<'a> {
 
     /// Bad value at the first `key:` of the file.
     pub fn bad(&self, key: &str, msg: impl Into<String>) -> Error {
-        let place = self.place(key, 1).unwrap_or_else(|| format!("key '{key}'"));
+        let place = self
+            .place(key, self.scope)
+            .or_else(|| self.place(key, 1))
+            .unwrap_or_else(|| format!("key '{key}'"));
         Error::input(self.file, place, msg)
     }
 
