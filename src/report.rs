@@ -251,7 +251,17 @@ pub fn csv_header(task: &Task) -> String {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
-    s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
+    if task.effectors.len() > 1 {
+        for e in &task.effectors {
+            let l = &e.link;
+            let _ = write!(
+                s,
+                ",ee.{l}.x,ee.{l}.y,ee.{l}.z,path_error.{l},orientation_error.{l}"
+            );
+        }
+    } else {
+        s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
+    }
     for prefix in ["suit", "effort"] {
         for d in &task.model.dofs {
             let _ = write!(s, ",{prefix}.{}", d.name);
@@ -283,6 +293,8 @@ pub struct RowMaker {
     data: crate::data::Data,
     tau: Vec<f64>,
     wrenches: Vec<crate::interface_loads::Wrench>,
+    /// Number of end-effectors (five columns each).
+    effectors: usize,
 }
 
 impl RowMaker {
@@ -296,12 +308,13 @@ impl RowMaker {
             data: crate::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
             wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
+            effectors: task.effectors.len(),
         }
     }
 
     /// Numbers in one row.
     pub fn width(&self) -> usize {
-        6 * self.model.nv() + 6 + 6 + 6 * self.interfaces.len()
+        6 * self.model.nv() + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len()
     }
 
     /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
@@ -311,8 +324,14 @@ impl RowMaker {
         for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
             out.extend_from_slice(&arr[k * n..(k + 1) * n]);
         }
-        let e = sol.ee[k];
-        out.extend_from_slice(&[e.x, e.y, e.z, sol.position_error[k], sol.orientation_error[k]]);
+        if sol.effectors.is_empty() {
+            let e = sol.ee[k];
+            out.extend_from_slice(&[e.x, e.y, e.z, sol.position_error[k], sol.orientation_error[k]]);
+        }
+        for t in &sol.effectors {
+            let e = t.ee[k];
+            out.extend_from_slice(&[e.x, e.y, e.z, t.position_error[k], t.orientation_error[k]]);
+        }
         let (q, qd, qdd) = (
             &sol.q[k * n..(k + 1) * n],
             &sol.qd[k * n..(k + 1) * n],
@@ -589,6 +608,7 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         "sigma_min": {"value": sol.sigma_min, "time": sol.sigma_min_time},
         "max_damping": sol.max_damping,
         "violations": joints.iter().map(|j| j.violations.len()).sum::<usize>(),
+        "end_effectors": effectors_json(task, sol),
         "joints": list,
         "robot_warnings": model_warnings_json(&task.model),
         "task_warnings": task.warnings,
@@ -601,13 +621,54 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
     })
 }
 
+/// With several end-effectors, each one's rows and largest errors (and whether the
+/// `max_path_error` stop applied to it), with `redundancy.tasks`; `null` with one.
+fn effectors_json(task: &Task, sol: &Solution) -> Value {
+    if sol.effectors.is_empty() {
+        return Value::Null;
+    }
+    let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
+    let ordered = task.tasks == crate::task::Tasks::Ordered;
+    let list: Vec<Value> = sol
+        .effectors
+        .iter()
+        .zip(&task.effectors)
+        .enumerate()
+        .map(|(k, (t, e))| {
+            json!({
+                "link": t.link,
+                "task_space": e.rows.iter().map(|&r| crate::task::ROW_NAMES[r]).collect::<Vec<_>>(),
+                "weight": e.weight,
+                "priority": if ordered { json!(k + 1) } else { Value::Null },
+                "max_path_error": max(&t.position_error),
+                "max_orientation_error": max(&t.orientation_error),
+                "stops_at_max_path_error": !ordered || k == 0,
+            })
+        })
+        .collect();
+    json!({"tasks": if ordered { "ordered" } else { "stacked" }, "list": list})
+}
+
+/// `end-effector 'hand'`, or `end-effectors 'a', 'b' (stacked)`.
+fn effector_words(task: &Task) -> String {
+    if task.effectors.len() < 2 {
+        return format!("end-effector '{}'", task.model.frames[task.frame].name);
+    }
+    let names: Vec<String> = task.effectors.iter().map(|e| format!("'{}'", e.link)).collect();
+    let how = match task.tasks {
+        crate::task::Tasks::Stacked => "stacked",
+        crate::task::Tasks::Ordered => "ordered, first first",
+    };
+    format!("end-effectors {} ({how})", names.join(", "))
+}
+
 /// The table a person reads: angle ranges against limits (Table 2) and torque extremes against
 /// effort limits (Table 3), degrees for revolute joints, each violation flagged.
 pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} on '{}': {} samples over {} s, {} ({} accelerations), end-effector '{}'",
+        "{} on '{}': {} samples over {} s, {} ({} accelerations), {}",
         task.name,
         task.model.name,
         sol.len(),
@@ -617,7 +678,7 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
             Acceleration::Consistent => "consistent",
             Acceleration::Paper => "paper",
         },
-        task.model.frames[task.frame].name
+        effector_words(task)
     );
     let width = task
         .model
@@ -669,6 +730,17 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         sol.sigma_min,
         sol.sigma_min_time
     );
+    for (k, t) in sol.effectors.iter().enumerate() {
+        let lower = task.tasks == crate::task::Tasks::Ordered && k > 0;
+        let _ = writeln!(
+            s,
+            "  {:<20} path error {:.3e} m, orientation error {:.3e} rad{}",
+            format!("'{}'", t.link),
+            max(&t.position_error),
+            max(&t.orientation_error),
+            if lower { format!(" (priority {}: what the tasks above leave)", k + 1) } else { String::new() }
+        );
+    }
     s
 }
 

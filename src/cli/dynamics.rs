@@ -749,6 +749,8 @@ fn is_solve_output(name: &str) -> bool {
         .any(|p| name.starts_with(p))
         || name == "path_error"
         || name == "orientation_error"
+        || name.starts_with("path_error.")
+        || name.starts_with("orientation_error.")
 }
 
 /// What the `dynamics` command read besides the motion: the given `tau.<joint>` columns (to

@@ -126,6 +126,7 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     let (tau_mass_matrix, tau_diff) = torques::mass_matrix_torques(task, sol, &mut data);
     let dynamic = dynamic_check(task, sol, &mut data);
     let mut checks = kinematic_checks(task, &kinematic);
+    checks.extend(kinematic::effector_checks(task, sol, &kinematic));
     checks.push(dynamic.check);
     checks.push(Check::measured(
         "torques: Kane against M(q) qdd + h(q, qd), relative",
@@ -156,6 +157,10 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
 fn kinematic_checks(task: &Task, k: &KinematicReplay) -> Vec<Check> {
     let worst = |v: &[f64], mid: f64| v.iter().fold(mid, |a, &b| a.max(b));
     let mut checks = Vec::new();
+    if task.effectors.len() > 1 {
+        // Each end-effector is checked on its own ([`kinematic::effector_checks`]).
+        return checks;
+    }
     if task.rows.iter().any(|&r| r < 3) {
         checks.push(Check::measured(
             "kinematic replay: end-effector position at samples and midpoints",
