@@ -7,6 +7,7 @@ use super::checks::{self, chain_dofs};
 use super::paths::{build_path, vec3, Start};
 use super::raw::{GraspFile, GraspPayloadFile, PathFile};
 use super::reader::Reader;
+use super::Effector;
 use crate::error::Result;
 use crate::grasp::{split::MAX_HANDS, Grasp, Payload};
 use crate::kinematics::{self, Data};
@@ -216,4 +217,32 @@ fn weights(g: &GraspFile, r: &Reader) -> Result<Vec<f64>> {
         w[k] = q.0;
     }
     Ok(w)
+}
+
+/// The grasp's hands as end-effectors, first in the list: each follows its frame carried by the
+/// payload on all six rows. A hand that is also listed in `end_effectors` is refused.
+pub(crate) fn add_hands(g: &Grasp, model: &Model, q0: &[f64], effectors: &mut Vec<Effector>, r: &Reader) -> Result<()> {
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, q0);
+    let mut hands = Vec::with_capacity(g.hands.len() + effectors.len());
+    for (i, h) in g.hands.iter().enumerate() {
+        let link = &model.frames[h.frame].name;
+        if effectors.iter().any(|e| e.frame == h.frame) {
+            return Err(r.bad(
+                "hands",
+                format!("hand '{link}' is also an end-effector: the grasp moves it with the payload; leave it out of end_effectors"),
+            ));
+        }
+        hands.push(Effector {
+            link: link.clone(),
+            frame: h.frame,
+            path: g.hand_path(i),
+            rot0: kinematics::frame_pose(model, &data, h.frame).rot,
+            rows: (0..6).collect(),
+            weight: 1.0,
+        });
+    }
+    hands.append(effectors);
+    *effectors = hands;
+    Ok(())
 }
