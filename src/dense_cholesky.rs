@@ -13,7 +13,9 @@ pub struct DenseCholesky {
 impl DenseCholesky {
     /// Scratch for `m x m` matrices.
     pub fn new(m: usize) -> DenseCholesky {
-        DenseCholesky { l: DMatrix::zeros(m, m) }
+        DenseCholesky {
+            l: DMatrix::zeros(m, m),
+        }
     }
 
     /// Factors `a` (its lower triangle is read); false when it is not positive definite or a

@@ -161,7 +161,13 @@ impl MultiResolver {
         let mid = model
             .dofs
             .iter()
-            .map(|d| if d.has_position_limits() { 0.5 * (d.lower + d.upper) } else { f64::NAN })
+            .map(|d| {
+                if d.has_position_limits() {
+                    0.5 * (d.lower + d.upper)
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         MultiResolver {
             method: task.method.clone(),

@@ -254,10 +254,7 @@ pub fn csv_header(task: &Task) -> String {
     if task.effectors.len() > 1 {
         for e in &task.effectors {
             let l = &e.link;
-            let _ = write!(
-                s,
-                ",ee.{l}.x,ee.{l}.y,ee.{l}.z,path_error.{l},orientation_error.{l}"
-            );
+            let _ = write!(s, ",ee.{l}.x,ee.{l}.y,ee.{l}.z,path_error.{l},orientation_error.{l}");
         }
     } else {
         s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
@@ -322,7 +319,11 @@ impl RowMaker {
             data: crate::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
             wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
-            hands: task.grasp.iter().flat_map(|g| g.hands.iter().map(|h| h.frame)).collect(),
+            hands: task
+                .grasp
+                .iter()
+                .flat_map(|g| g.hands.iter().map(|h| h.frame))
+                .collect(),
             grip_set: false,
             effectors: task.effectors.len(),
         }
@@ -378,7 +379,11 @@ impl RowMaker {
         if self.hands.is_empty() {
             return;
         }
-        let own = self.loads.external.len().saturating_sub(if self.grip_set { self.hands.len() } else { 0 });
+        let own = self
+            .loads
+            .external
+            .len()
+            .saturating_sub(if self.grip_set { self.hands.len() } else { 0 });
         self.loads.external.truncate(own);
         for (&frame, w) in self.hands.iter().zip(grip) {
             self.loads.external.push(crate::kane::Wrench {
@@ -777,7 +782,11 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
             format!("'{}'", t.link),
             max(&t.position_error),
             max(&t.orientation_error),
-            if lower { format!(" (priority {}: what the tasks above leave)", k + 1) } else { String::new() }
+            if lower {
+                format!(" (priority {}: what the tasks above leave)", k + 1)
+            } else {
+                String::new()
+            }
         );
     }
     s

@@ -26,13 +26,16 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Quaternion, UnitQuaternion,
 use super::dormand_prince::DormandPrince;
 use super::dynamic::Stop;
 use super::interpolation::TorqueSpline;
+use super::{tolerance, Check};
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
 use crate::kane::Loads;
 use crate::kinematics::{self, Data};
 use crate::mass_matrix;
 use crate::model::Model;
+use crate::solve::Solution;
 use crate::spatial::{rotation_log, skew};
+use crate::task::Task;
 
 /// Baumgarte's rate (1/s): a loop error decays as `(1 + beta t) e^(-beta t)`.
 pub const BAUMGARTE: f64 = 20.0;
@@ -54,6 +57,12 @@ pub struct ClosedChainReplay {
     pub com: Vec<Vector3<f64>>,
     /// The replayed hand wrenches (the multipliers) at the samples (samples x hands).
     pub grip: Vec<Vector6<f64>>,
+    /// Joint states and accelerations at the samples (flat, samples x nv), and the first
+    /// hand's position.
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    pub ee: Vec<Vector3<f64>>,
     /// Largest distance of the payload's centre of mass from its path (m), and the largest
     /// angle between its axes and the path's (rad).
     pub payload_position_error: f64,
@@ -285,7 +294,7 @@ impl ClosedChain<'_> {
             }
             spline.at(solved.tau, t, &mut sc.tau);
             self.rates(&x, &mut dx, &mut grip, data, &mut sc).map_err(stop)?;
-            self.record(solved, j, &x, &grip, data, peak, &mut out);
+            self.record(solved, j, &x, &dx, &grip, data, peak, &mut out);
             if j > 0 && j % window == 0 {
                 self.restart(solved, j, &mut x);
             }
@@ -301,12 +310,18 @@ impl ClosedChain<'_> {
         solved: &Solved,
         j: usize,
         x: &[f64],
+        dx: &[f64],
         grip: &[Vector6<f64>],
         data: &Data,
         peak: f64,
         out: &mut ClosedChainReplay,
     ) {
         let (n, k) = (self.model.nv(), self.hands());
+        out.q.extend_from_slice(&x[..n]);
+        out.qd.extend_from_slice(&x[n..2 * n]);
+        out.qdd.extend_from_slice(&dx[n..2 * n]);
+        out.ee
+            .push(kinematics::frame_position(self.model, data, self.grasp.hands[0].frame));
         let p = payload_state(&x[2 * n..]);
         let pay = &self.grasp.payload;
         let m = pay.path.at(solved.time[j], &pay.rot0);
@@ -322,5 +337,81 @@ impl ClosedChain<'_> {
         }
         out.com.push(p.c);
         out.grip.extend_from_slice(grip);
+    }
+}
+
+/// The closed chain's checks on a solved grasp task, in windows of `window` samples: the payload
+/// on its path (position and orientation), the loop closed (each hand on its grasp frame), and
+/// the replayed hand wrenches against the solve's; with the replay's joint trace.
+pub(crate) fn checks(
+    task: &Task,
+    sol: &Solution,
+    window: usize,
+    data: &mut Data,
+) -> std::result::Result<(Vec<Check>, ClosedChainReplay), Stop> {
+    let grasp = task.grasp.as_ref().expect("a grasp task");
+    let chain = ClosedChain {
+        model: &task.model,
+        loads: &task.loads,
+        grasp,
+    };
+    let solved = Solved {
+        time: &sol.time,
+        q: &sol.q,
+        qd: &sol.qd,
+        tau: &sol.tau,
+        grip: &sol.grip,
+    };
+    let r = chain.replay(&solved, window, data)?;
+    let checks = vec![
+        Check::measured(
+            "closed-chain replay: payload centre of mass on its path",
+            r.payload_position_error,
+            tolerance::DYNAMIC_POSITION,
+            "m",
+        ),
+        Check::measured(
+            "closed-chain replay: payload orientation on its path",
+            r.payload_orientation_error,
+            tolerance::PAYLOAD_ORIENTATION,
+            "rad",
+        ),
+        Check::measured(
+            "closed-chain replay: hands on their grasp frames (loop closure), position",
+            r.loop_position_error,
+            tolerance::LOOP_POSITION,
+            "m",
+        ),
+        Check::measured(
+            "closed-chain replay: hands on their grasp frames (loop closure), orientation",
+            r.loop_orientation_error,
+            tolerance::LOOP_ORIENTATION,
+            "rad",
+        ),
+        Check::measured(
+            "closed-chain replay: hand wrenches (multipliers) against the solve's grip, relative",
+            r.grip_error,
+            tolerance::GRIP_RELATIVE,
+            "",
+        ),
+    ];
+    Ok((checks, r))
+}
+
+/// Adds each hand's `J_i^T w_i` to the mass-matrix torques `tau_mm` (flat, samples x nv), with
+/// the frame Jacobian formed explicitly, for the cross-algorithm torque check of a grasp task.
+pub(crate) fn add_grip_torques(task: &Task, sol: &Solution, data: &mut Data, tau_mm: &mut [f64]) {
+    let Some(grasp) = &task.grasp else { return };
+    let (model, n, k) = (&task.model, task.model.nv(), grasp.hands.len());
+    let mut jac = Matrix6xX::zeros(n);
+    for s in 0..sol.len() {
+        kinematics::positions(model, data, sol.q_at(s));
+        for (i, h) in grasp.hands.iter().enumerate() {
+            kinematics::frame_jacobian(model, data, h.frame, &mut jac);
+            let jt = jac.transpose() * sol.grip[s * k + i];
+            for j in 0..n {
+                tau_mm[s * n + j] += jt[j];
+            }
+        }
     }
 }

@@ -79,6 +79,14 @@ pub mod tolerance {
     pub const DYNAMIC_POSITION: f64 = 1e-4;
     /// Kane against M qdd + h, relative to the largest torque.
     pub const TORQUE_RELATIVE: f64 = 1e-9;
+    /// Closed-chain replay of a grasp: the payload's orientation over the whole run (rad).
+    pub const PAYLOAD_ORIENTATION: f64 = 1e-4;
+    /// Closed-chain replay: each hand from its grasp frame, position (m) and orientation (rad).
+    pub const LOOP_POSITION: f64 = 1e-6;
+    pub const LOOP_ORIENTATION: f64 = 1e-6;
+    /// Closed-chain replay: the hand wrenches (multipliers) against the solve's split, relative
+    /// to the largest hand wrench.
+    pub const GRIP_RELATIVE: f64 = 1e-6;
 }
 
 /// Everything the checks found, sample by sample, for the report and the plots.
@@ -124,13 +132,22 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
     let kinematic = kinematic::replay(task, sol, &mut data, &rot0);
-    let (tau_mass_matrix, tau_diff) = torques::mass_matrix_torques(task, sol, &mut data);
+    let (mut tau_mass_matrix, mut tau_diff) = torques::mass_matrix_torques(task, sol, &mut data);
+    if task.grasp.is_some() {
+        closed_chain::add_grip_torques(task, sol, &mut data, &mut tau_mass_matrix);
+        tau_diff = torques::relative_difference(&sol.tau, &tau_mass_matrix);
+    }
     let dynamic = dynamic_check(task, sol, &mut data);
     let mut checks = kinematic_checks(task, &kinematic);
     checks.extend(kinematic::effector_checks(task, sol, &kinematic));
     checks.push(dynamic.check);
+    checks.extend(dynamic.extra);
     checks.push(Check::measured(
-        "torques: Kane against M(q) qdd + h(q, qd), relative",
+        if task.grasp.is_some() {
+            "torques: Kane + sum J_i^T w_i against M(q) qdd + h(q, qd) + sum J_i^T w_i, relative"
+        } else {
+            "torques: Kane against M(q) qdd + h(q, qd), relative"
+        },
         tau_diff,
         tolerance::TORQUE_RELATIVE,
         "",
@@ -187,6 +204,8 @@ struct DynamicCheck {
     replay: Option<dynamic::DynamicReplay>,
     window: Option<Window>,
     hints: Vec<String>,
+    /// A grasp's closed-chain checks beyond the first.
+    extra: Vec<Check>,
 }
 
 fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
@@ -199,6 +218,7 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
         replay: None,
         window,
         hints: Vec::new(),
+        extra: Vec::new(),
     };
     if sol.len() < 2 {
         return not_run("it needs at least two samples (duration x rate >= 1)".into(), None);
@@ -208,6 +228,9 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
         Err(e) => return not_run(format!("forward dynamics is impossible: {e}"), None),
     };
     let window = Window::choose(task, sol.len(), growth, when);
+    if task.grasp.is_some() {
+        return grasp_check(task, sol, window, data);
+    }
     let name = if window.single {
         name.to_string()
     } else {
@@ -229,6 +252,66 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
         replay,
         window: Some(window),
         hints,
+        extra: Vec::new(),
+    }
+}
+
+/// A grasp task's dynamic checks: the closed chain replayed ([`closed_chain`]) in the windows
+/// the robot's own open-loop growth chooses (or `replay_window`).
+fn grasp_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> DynamicCheck {
+    let suffix = if window.single {
+        String::new()
+    } else {
+        format!(" (windows of {:.4} s)", window.seconds)
+    };
+    match closed_chain::checks(task, sol, window.samples, data) {
+        Ok((mut checks, r)) => {
+            for c in &mut checks {
+                c.name.push_str(&suffix);
+            }
+            let check = checks.remove(0);
+            let hints = if checks.iter().chain([&check]).any(Check::failed) {
+                vec![replay_hint(task, sol, &window)]
+            } else {
+                Vec::new()
+            };
+            DynamicCheck {
+                check,
+                replay: Some(dynamic::DynamicReplay {
+                    q: r.q,
+                    qd: r.qd,
+                    qdd: r.qdd,
+                    ee: r.ee,
+                    steps: r.steps,
+                    rejected: r.rejected,
+                }),
+                window: Some(window),
+                hints,
+                extra: checks,
+            }
+        }
+        Err(stop) => {
+            let (why, ran) = match stop {
+                dynamic::Stop::Impossible(why) => (why, false),
+                dynamic::Stop::Diverged(why) => (why, true),
+            };
+            let mut check = Check::measured(
+                format!("closed-chain replay: payload centre of mass on its path{suffix}"),
+                f64::INFINITY,
+                tolerance::DYNAMIC_POSITION,
+                "m",
+            );
+            if !ran {
+                check.not_run = Some(format!("forward dynamics of the closed chain is impossible: {why}"));
+            }
+            DynamicCheck {
+                check,
+                replay: None,
+                window: Some(window),
+                hints: if ran { vec![why] } else { Vec::new() },
+                extra: Vec::new(),
+            }
+        }
     }
 }
 

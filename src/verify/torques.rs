@@ -28,11 +28,13 @@ pub fn mass_matrix_torques(task: &Task, sol: &Solution, data: &mut Data) -> (Vec
             tau_mm.push(s);
         }
     }
-    let scale = sol.tau.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-12);
-    let diff = sol
-        .tau
-        .iter()
-        .zip(&tau_mm)
-        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
-    (tau_mm, diff / scale)
+    let diff = relative_difference(&sol.tau, &tau_mm);
+    (tau_mm, diff)
+}
+
+/// The largest difference between two torque series, relative to the largest of the first.
+pub fn relative_difference(tau: &[f64], other: &[f64]) -> f64 {
+    let scale = tau.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-12);
+    let diff = tau.iter().zip(other).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    diff / scale
 }
