@@ -85,8 +85,9 @@ pub mod tolerance {
     pub const LOOP_POSITION: f64 = 1e-6;
     pub const LOOP_ORIENTATION: f64 = 1e-6;
     /// Closed-chain replay: the hand wrenches (multipliers) against the solve's split, relative
-    /// to the largest hand wrench.
-    pub const GRIP_RELATIVE: f64 = 1e-6;
+    /// to the largest hand wrench (the multipliers follow the replayed state, which drifts by up
+    /// to `DYNAMIC_POSITION`).
+    pub const GRIP_RELATIVE: f64 = 1e-4;
 }
 
 /// Everything the checks found, sample by sample, for the report and the plots.
