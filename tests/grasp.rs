@@ -12,7 +12,11 @@ use evasolve::path::{Path, Target};
 use evasolve::spatial::{rpy_matrix, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3, Vector6};
 
+use common::alloc::allocations;
 use common::Rng;
+
+#[global_allocator]
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 fn rvec(r: &mut Rng, lo: f64, hi: f64) -> Vector3<f64> {
     Vector3::new(r.uniform(lo, hi), r.uniform(lo, hi), r.uniform(lo, hi))
@@ -637,5 +641,192 @@ fn grasp_weights_name_hands() {
     assert!(
         line.contains("key 'weights'") && line.contains("did you mean 'left_hand'"),
         "{line}"
+    );
+}
+
+fn bundled(name: &str) -> evasolve::Task {
+    evasolve::task::load(&common::root().join(format!("tasks/{name}.yaml"))).unwrap()
+}
+
+/// The bundled two-hand tasks solve, and every check of `verify` passes, the closed chain's
+/// among them.
+#[test]
+fn the_bundled_two_hand_tasks_verify() {
+    for name in ["two_hand_box", "two_hand_spartan"] {
+        let task = bundled(name);
+        assert_eq!(
+            task.effectors[0].link,
+            task.model.frames[task.grasp.as_ref().unwrap().hands[0].frame].name
+        );
+        let sol = evasolve::solve::solve(&task).unwrap();
+        let v = evasolve::verify::verify(&task, &sol).unwrap();
+        let names: Vec<&str> = v.checks.iter().map(|c| c.name.as_str()).collect();
+        assert!(v.passed(), "{name}: {:?}", v.checks);
+        assert_eq!(
+            names.iter().filter(|n| n.starts_with("closed-chain replay")).count(),
+            5,
+            "{names:?}"
+        );
+        assert!(v.checks.iter().all(|c| c.ran()), "{name}: {:?}", v.checks);
+    }
+}
+
+/// The solve's torques against `ID(q, qd, qdd) + sum_i J_i^T w_i` with J formed explicitly, its
+/// grips against the payload's momentum balance (finite differences of the payload's momentum
+/// along its path, moments about the centre of mass from the hands where the solve put them),
+/// and the grips against the SVD pseudo-inverse of the grasp matrix at those hand positions.
+#[test]
+fn the_two_hand_solve_has_the_formula_torques_and_the_least_norm_grip() {
+    let task = bundled("two_hand_box");
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let (model, n) = (&task.model, task.model.nv());
+    let grasp = task.grasp.as_ref().unwrap();
+    let k = grasp.hands.len();
+    let pay = &grasp.payload;
+    let g = task.loads.gravity;
+    let mut data = Data::new(model);
+    let mut jac = Matrix6xX::zeros(n);
+    let peak = sol.tau.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let h = 1e-5;
+    for s in (0..sol.len()).step_by(37) {
+        let t = sol.time[s];
+        let (q, qd, qdd) = (sol.q_at(s), &sol.qd[s * n..(s + 1) * n], &sol.qdd[s * n..(s + 1) * n]);
+        let mut tau = vec![0.0; n];
+        inverse_dynamics(model, &mut data, q, qd, qdd, &task.loads, &mut tau);
+        let grip = &sol.grip[s * k..(s + 1) * k];
+        let mut points = Vec::new();
+        for (hand, w) in grasp.hands.iter().zip(grip) {
+            kinematics::frame_jacobian(model, &data, hand.frame, &mut jac);
+            let jt = jac.transpose() * w;
+            for j in 0..n {
+                tau[j] += jt[j];
+            }
+            points.push(kinematics::frame_position(model, &data, hand.frame));
+        }
+        for j in 0..n {
+            assert!((tau[j] - sol.tau[s * n + j]).abs() < 1e-12 * peak, "t = {t}, joint {j}");
+        }
+        // The payload's rate of momentum, by central differences along its path.
+        let momentum = |t: f64| {
+            let m = pay.path.at(t, &pay.rot0);
+            (
+                m.vel * pay.mass,
+                m.rot * pay.inertia * m.rot.transpose() * m.omega,
+                m.pos,
+            )
+        };
+        let ((l0, a0, _), (l1, a1, _), (_, _, c)) = (momentum(t - h), momentum(t + h), momentum(t));
+        let required_force = (l1 - l0) / (2.0 * h) - g * pay.mass;
+        let required_moment = (a1 - a0) / (2.0 * h);
+        let w = split::resultant(&points, &c, grip);
+        let scale = required_force.norm() + required_moment.norm();
+        assert!((w.fixed_rows::<3>(0) - required_force).norm() < 1e-7 * scale, "t = {t}");
+        assert!(
+            (w.fixed_rows::<3>(3) - required_moment).norm() < 1e-7 * scale,
+            "t = {t}"
+        );
+        // Least norm: G^+ W at the hands where the solve has them.
+        let pinv = grasp_matrix(&points, &c).pseudo_inverse(1e-12).unwrap();
+        let expected = pinv * DVector::from_column_slice(w.as_slice());
+        for i in 0..k {
+            for r in 0..6 {
+                assert!(
+                    (grip[i][r] - expected[6 * i + r]).abs() < 1e-9 * scale,
+                    "t = {t}, hand {i}, row {r}"
+                );
+            }
+        }
+    }
+    // The trajectory's grip columns are the solution's.
+    let csv = evasolve::report::trajectory_csv(&task, &sol);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|c| *c == "grip.right_hand.fz").unwrap();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!((last[col] - sol.grip[(sol.len() - 1) * k + 1][2]).abs() < 1e-12 * peak.max(1.0));
+    assert!(header.ends_with(&[
+        "grip.right_hand.fx",
+        "grip.right_hand.fy",
+        "grip.right_hand.fz",
+        "grip.right_hand.mx",
+        "grip.right_hand.my",
+        "grip.right_hand.mz"
+    ]));
+}
+
+/// Holding the Spartan payload with two hands halves the right arm's peak torques of holding it
+/// in the right hand alone, and the left arm takes the other half (the mirror image).
+#[test]
+fn two_hands_share_what_one_hand_carries() {
+    let peaks = |name: &str| {
+        let task = bundled(name);
+        let sol = evasolve::solve::solve(&task).unwrap();
+        let n = task.model.nv();
+        let peak = move |joint: &str| {
+            let j = task.model.dof(joint).unwrap();
+            (0..sol.len()).fold(0.0f64, |a, k| a.max(sol.tau[k * n + j].abs()))
+        };
+        [
+            "right_elbow",
+            "right_shoulder_flexion",
+            "left_elbow",
+            "left_shoulder_flexion",
+        ]
+        .map(peak)
+    };
+    let (two, one) = (peaks("two_hand_spartan"), peaks("two_hand_spartan_one_hand"));
+    for i in 0..2 {
+        let ratio = two[i] / one[i];
+        assert!(
+            (ratio - 0.5).abs() < 0.05,
+            "joint {i}: two hands {} vs one {} (ratio {ratio})",
+            two[i],
+            one[i]
+        );
+        assert!(
+            (two[i + 2] - two[i]).abs() < 0.02 * two[i],
+            "left {} vs right {}",
+            two[i + 2],
+            two[i]
+        );
+        assert!(
+            one[i + 2] < 0.05 * one[i],
+            "the free left arm carries (almost) nothing: {} vs {}",
+            one[i + 2],
+            one[i]
+        );
+    }
+}
+
+/// A streamed two-hand solve allocates a fixed amount on the solving thread however long it
+/// runs: the per-sample work (the stacked resolution, the grip split and `J^T w`, the rows with
+/// their grip columns) allocates nothing.
+#[test]
+fn a_two_hand_solve_allocates_a_fixed_amount_whatever_its_length() {
+    let root = common::root();
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root.join("tasks/two_hand_box.yaml")).unwrap();
+    let text = text.replace("../robots", &root.join("robots").display().to_string());
+    let mut counts = Vec::new();
+    for rate in [200, 2000] {
+        let path = tmp.path().join(format!("box_{rate}.yaml"));
+        std::fs::write(&path, text.replace("rate: 200", &format!("rate: {rate}"))).unwrap();
+        let task = evasolve::task::load(&path).unwrap();
+        let out = tmp.path().join(format!("out_{rate}/trajectory.csv"));
+        let mut writer = evasolve::report::TrajectoryWriter::start(&out, &task).unwrap();
+        let before = allocations();
+        let sol = evasolve::solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows)).unwrap();
+        counts.push(allocations() - before);
+        assert_eq!(sol.len(), 3 * rate + 1);
+        writer.finish().unwrap().commit().unwrap();
+    }
+    assert!(
+        counts[1] <= counts[0] + 20,
+        "allocations at 200 Hz and 2 kHz: {counts:?}"
     );
 }
