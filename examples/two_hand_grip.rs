@@ -29,7 +29,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let pad = 0.08 * (hi - lo).max(1e-9);
         let mut chart = ChartBuilder::on(area)
-            .caption(format!("Each hand's {what} on the box (world axes)"), ("sans-serif", 18))
+            .caption(
+                format!("Each hand's {what} on the box (world axes)"),
+                ("sans-serif", 18),
+            )
             .margin(10)
             .x_label_area_size(36)
             .y_label_area_size(60)

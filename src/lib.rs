@@ -5,7 +5,8 @@
 //! constants); [`Data`] is the scratch one computation writes into; [`kinematics`] gives poses,
 //! Jacobians and their derivatives; [`kane`] the inverse dynamics; [`mass_matrix`] and
 //! [`forward_dynamics`] the equations of motion; [`task`], [`redundancy`] and [`solve`] the
-//! redundant inverse kinematics over time into a [`Solution`]; [`verify`] the replays into a
+//! redundant inverse kinematics over time into a [`Solution`], with [`grasp`] for a payload
+//! held by several hands; [`verify`] the replays into a
 //! [`Verification`]; [`report`] the trajectory columns and the summary. Every failure is an
 //! [`Error`], its numerical kinds typed.
 //!

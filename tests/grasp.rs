@@ -830,3 +830,31 @@ fn a_two_hand_solve_allocates_a_fixed_amount_whatever_its_length() {
         "allocations at 200 Hz and 2 kHz: {counts:?}"
     );
 }
+
+/// The grasp alone on the four-joint arms of the twin-arm torso: 12 rows for 9 joints.
+#[test]
+fn a_grasp_with_more_rows_than_joints_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("grasp_rows.yaml");
+    let robot = common::root().join("robots/twin_arm_torso.urdf");
+    let text = format!(
+        "robot: {}\ngravity: [0, 0, -9.81]\nduration: 1\nrate: 50\ngrasp:\n{BOX}\n  hands: [left_hand, right_hand]\n",
+        robot.display()
+    );
+    std::fs::write(&file, text).unwrap();
+    let o = common::evasolve()
+        .args([
+            "solve",
+            file.to_str().unwrap(),
+            "-o",
+            tmp.path().join("out").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("line 7, key 'hands'") && stderr.contains("12 rows") && stderr.contains("9 joints"),
+        "{stderr}"
+    );
+}

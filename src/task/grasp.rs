@@ -244,5 +244,27 @@ pub(crate) fn add_hands(g: &Grasp, model: &Model, q0: &[f64], effectors: &mut Ve
     }
     hands.append(effectors);
     *effectors = hands;
-    Ok(())
+    check_rows(model, effectors, r)
+}
+
+/// The grasp's rows (six per hand) with the other end-effectors' against the joints that move
+/// any of them: more rows than joints can never all be met.
+fn check_rows(model: &Model, effectors: &[Effector], r: &Reader) -> Result<()> {
+    let mut dofs: Vec<usize> = effectors.iter().flat_map(|e| chain_dofs(model, e.frame)).collect();
+    dofs.sort_unstable();
+    dofs.dedup();
+    let rows: usize = effectors.iter().map(|e| e.rows.len()).sum();
+    if rows <= dofs.len() {
+        return Ok(());
+    }
+    let links: Vec<&str> = effectors.iter().map(|e| e.link.as_str()).collect();
+    Err(r.bad(
+        "hands",
+        format!(
+            "the grasp holds each hand on 6 rows: with the end-effectors [{}] that is {rows} rows, but the chains from the root '{}' to them have {} joints; hold the payload with hands that have more joints above them",
+            links.join(", "),
+            model.root,
+            dofs.len()
+        ),
+    ))
 }
