@@ -3,6 +3,8 @@
 //! pseudo-inverse and a Lagrange-multiplier solve, and the torques against the frame Jacobian
 //! and against a URDF that carries the payload as a link.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use evasolve::grasp::{split, torques, Payload};
