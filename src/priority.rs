@@ -67,6 +67,9 @@ struct Level {
     a: DMatrix<f64>,
     a_dot: DMatrix<f64>,
     factor: DenseCholesky,
+    /// `B` and `B'` (m x n), for the products `B^T C` as `gemm_tr`.
+    b: DMatrix<f64>,
+    b_dot: DMatrix<f64>,
     /// `C = A^-1 B` (m x n) and its derivative.
     c: DMatrix<f64>,
     c_dot: DMatrix<f64>,
@@ -90,6 +93,8 @@ impl Level {
             a: DMatrix::zeros(m, m),
             a_dot: DMatrix::zeros(m, m),
             factor: DenseCholesky::new(m),
+            b: DMatrix::zeros(m, n),
+            b_dot: DMatrix::zeros(m, n),
             c: DMatrix::zeros(m, n),
             c_dot: DMatrix::zeros(m, n),
             v: DVector::zeros(m),
@@ -228,7 +233,8 @@ impl MultiResolver {
             if i == 0 {
                 level.bt.copy_from(&level.jt);
             } else {
-                level.bt.gemm(1.0, &self.p, &level.jt, 0.0);
+                // P is symmetric: P J^T as P^T J^T.
+                level.bt.gemm_tr(1.0, &self.p, &level.jt, 0.0);
             }
             level.a.gemm_tr(1.0, &level.bt, &level.bt, 0.0);
             if i == 0 {
@@ -249,12 +255,13 @@ impl MultiResolver {
             level.factor.solve(level.y.as_mut_slice());
             self.x.gemv(1.0, &level.bt, &level.y, 1.0);
             if i < last {
-                level.c.tr_copy_from(&level.bt);
+                level.b.tr_copy_from(&level.bt);
+                level.c.copy_from(&level.b);
                 level.factor.solve_columns(&mut level.c);
                 if i == 0 {
                     self.p.fill_with_identity();
                 }
-                self.p.gemm(-1.0, &level.bt, &level.c, 1.0);
+                self.p.gemm_tr(-1.0, &level.b, &level.c, 1.0);
             }
         }
         for k in 0..n {
@@ -425,8 +432,9 @@ impl MultiResolver {
         if i == 0 {
             level.bt_dot.copy_from(&level.jt_dot);
         } else {
-            level.bt_dot.gemm(1.0, &self.pd, &level.jt, 0.0);
-            level.bt_dot.gemm(1.0, &self.p, &level.jt_dot, 1.0);
+            // P and P' are symmetric.
+            level.bt_dot.gemm_tr(1.0, &self.pd, &level.jt, 0.0);
+            level.bt_dot.gemm_tr(1.0, &self.p, &level.jt_dot, 1.0);
         }
         // A' = G + G^T with G = B' B^T.
         level.a_dot.gemm_tr(1.0, &level.bt_dot, &level.bt, 0.0);
@@ -459,16 +467,18 @@ impl MultiResolver {
         self.x.gemv(1.0, &level.bt, &level.y, 1.0);
         if more {
             // C' = A^-1 (B' - A' C), P' -= B'^T C + B^T C', P -= B^T C.
-            level.c_dot.tr_copy_from(&level.bt_dot);
-            level.c_dot.gemm(-1.0, &level.a_dot, &level.c, 1.0);
+            // (Products as gemm_tr, on the transposes kept: A' is symmetric.)
+            level.b_dot.tr_copy_from(&level.bt_dot);
+            level.c_dot.copy_from(&level.b_dot);
+            level.c_dot.gemm_tr(-1.0, &level.a_dot, &level.c, 1.0);
             level.factor.solve_columns(&mut level.c_dot);
             if i == 0 {
                 self.p.fill_with_identity();
                 self.pd.fill(0.0);
             }
-            self.pd.gemm(-1.0, &level.bt_dot, &level.c, 1.0);
-            self.pd.gemm(-1.0, &level.bt, &level.c_dot, 1.0);
-            self.p.gemm(-1.0, &level.bt, &level.c, 1.0);
+            self.pd.gemm_tr(-1.0, &level.b_dot, &level.c, 1.0);
+            self.pd.gemm_tr(-1.0, &level.b, &level.c_dot, 1.0);
+            self.p.gemm_tr(-1.0, &level.b, &level.c, 1.0);
         }
     }
 

@@ -96,3 +96,42 @@ fn a_streamed_solve_allocates_a_fixed_amount_whatever_its_length() {
         "allocations at 100 Hz and 5 kHz: {counts:?}"
     );
 }
+
+/// The several-end-effector resolver allocates nothing per sample either: both hands stacked,
+/// ordered, and ordered with the paper's acceleration refused (consistent only).
+#[test]
+fn a_two_hand_sample_allocates_nothing() {
+    use evasolve::priority::MultiResolver;
+    use evasolve::redundancy::Evaluation;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let damped = std::fs::read_to_string(root.join("tasks/two_arm_reach.yaml"))
+        .unwrap()
+        .replace("method: min-norm", "method: damped, damping: 0.1, threshold: 0.5");
+    let tasks = [
+        evasolve::task::load(&root.join("tasks/two_arm_reach.yaml")).unwrap(),
+        evasolve::task::load(&root.join("tasks/two_arm_ordered.yaml")).unwrap(),
+        evasolve::task::parse(&damped, "damped.yaml", &root.join("tasks"), "damped").unwrap(),
+    ];
+    for task in &tasks {
+        let model = &task.model;
+        let n = model.nv();
+        let mut data = Data::new(model);
+        let mut resolver = MultiResolver::new(task);
+        let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut step = |t: f64| {
+            resolver.velocity(model, &mut data, &task.q0, t, Evaluation::Sample, &mut qd).unwrap();
+            resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
+            evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+            resolver.acceleration(model, &mut data, &qd, Acceleration::Paper, &mut qdd);
+            resolver.velocity(model, &mut data, &task.q0, t, Evaluation::Stage, &mut qd).unwrap();
+            resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
+        };
+        step(0.0);
+        let before = allocations();
+        for k in 0..50 {
+            step(k as f64 * task.duration / 50.0);
+        }
+        assert_eq!(allocations() - before, 0, "{}: the per-sample path allocated", task.name);
+        assert!(tau.iter().all(|x| x.is_finite()));
+    }
+}
