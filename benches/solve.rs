@@ -88,5 +88,65 @@ fn solver_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, whole_solve, solver_step);
+/// One output sample of the two-hand task (`tasks/two_arm_reach.yaml`, 9 rows on 13 joints),
+/// stacked and ordered, and of the same robot with its left hand alone (6 rows, the
+/// one-end-effector resolver): the ratio is the cost of the second hand.
+fn two_hand_step(c: &mut Criterion) {
+    use evasolve::priority::MultiResolver;
+    use evasolve::redundancy::Evaluation;
+    use evasolve::task::Acceleration;
+    let mut g = c.benchmark_group("two_hand_step");
+    let file = root().join("tasks/two_arm_reach.yaml");
+    let text = std::fs::read_to_string(&file).expect("task");
+    let dir = root().join("tasks");
+    let one_hand = text.split("end_effectors:").next().expect("head").to_string()
+        + "end_effector: left_hand\npath: { kind: line, by: [0.10, 0.05, 0.08] }\ntask_space: [x, y, z, rx, ry, rz]\n"
+        + "redundancy: { method: min-norm, posture: 0.5 }\n";
+    let task = evasolve::task::parse(&one_hand, "one_hand.yaml", &dir, "one_hand").expect("task");
+    {
+        let model = &task.model;
+        let mut data = Data::new(model);
+        let mut resolver = Resolver::new(&task);
+        kinematics::positions(model, &mut data, &task.q0);
+        let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+        let n = model.nv();
+        let (mut qd, mut qdd, mut tau, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut t = 0.0;
+        g.bench_function("one_hand", |b| {
+            b.iter(|| {
+                t = (t + 1e-3) % task.duration;
+                let target = task.path.at(t, &rot0);
+                let q = &task.q0;
+                sample(&task, &mut resolver, &mut data, q, &target, &mut qd, &mut qdd, &mut tau).expect("sample");
+                stage(&task, &mut resolver, &mut data, q, &target, &mut k, &mut qdd).expect("stage");
+                black_box((tau[0], k[0]))
+            })
+        });
+    }
+    for how in ["stacked", "ordered"] {
+        let text = text.replace("tasks: stacked", &format!("tasks: {how}"));
+        let task = evasolve::task::parse(&text, "two_hands.yaml", &dir, "two_hands").expect("task");
+        let model = &task.model;
+        let mut data = Data::new(model);
+        let mut resolver = MultiResolver::new(&task);
+        let n = model.nv();
+        let (mut qd, mut qdd, mut tau, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut t = 0.0;
+        g.bench_function(format!("two_hands_{how}"), |b| {
+            b.iter(|| {
+                t = (t + 1e-3) % task.duration;
+                let q = &task.q0;
+                resolver.velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd).expect("sample");
+                resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
+                evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+                resolver.velocity(model, &mut data, q, t, Evaluation::Stage, &mut k).expect("stage");
+                resolver.acceleration(model, &mut data, &k, Acceleration::Consistent, &mut qdd);
+                black_box((tau[0], k[0]))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, whole_solve, solver_step, two_hand_step);
 criterion_main!(benches);
