@@ -136,10 +136,14 @@ fn two_hand_step(c: &mut Criterion) {
             b.iter(|| {
                 t = (t + 1e-3) % task.duration;
                 let q = &task.q0;
-                resolver.velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd).expect("sample");
+                resolver
+                    .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
+                    .expect("sample");
                 resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
                 evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
-                resolver.velocity(model, &mut data, q, t, Evaluation::Stage, &mut k).expect("stage");
+                resolver
+                    .velocity(model, &mut data, q, t, Evaluation::Stage, &mut k)
+                    .expect("stage");
                 resolver.acceleration(model, &mut data, &k, Acceleration::Consistent, &mut qdd);
                 black_box((tau[0], k[0]))
             })

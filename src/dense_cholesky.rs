@@ -13,7 +13,9 @@ pub struct DenseCholesky {
 impl DenseCholesky {
     /// Scratch for `m x m` matrices.
     pub fn new(m: usize) -> DenseCholesky {
-        DenseCholesky { l: DMatrix::zeros(m, m) }
+        DenseCholesky {
+            l: DMatrix::zeros(m, m),
+        }
     }
 
     /// Factors `a` (its lower triangle is read); false when it is not positive definite or a
@@ -88,7 +90,7 @@ mod tests {
         for k in 0..4 {
             assert!((b[k] - x[k]).abs() < 1e-12, "{b:?}");
         }
-        let singular = &g.columns(0, 2) * g.columns(0, 2).transpose();
+        let singular = g.columns(0, 2) * g.columns(0, 2).transpose();
         assert!(!c.factor(&singular, 1e-14));
     }
 }

@@ -166,7 +166,13 @@ impl MultiResolver {
         let mid = model
             .dofs
             .iter()
-            .map(|d| if d.has_position_limits() { 0.5 * (d.lower + d.upper) } else { f64::NAN })
+            .map(|d| {
+                if d.has_position_limits() {
+                    0.5 * (d.lower + d.upper)
+                } else {
+                    f64::NAN
+                }
+            })
             .collect();
         MultiResolver {
             method: task.method.clone(),
@@ -374,7 +380,7 @@ impl MultiResolver {
         if !self.sigma_factor.factor(&self.shifted, 0.0) {
             return 0.0;
         }
-        if !(level.eig.norm() > 0.5) {
+        if level.eig.norm().is_nan() || level.eig.norm() <= 0.5 {
             level.eig.fill(1.0 / (m as f64).sqrt());
         }
         for _ in 0..12 {

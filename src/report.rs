@@ -254,10 +254,7 @@ pub fn csv_header(task: &Task) -> String {
     if task.effectors.len() > 1 {
         for e in &task.effectors {
             let l = &e.link;
-            let _ = write!(
-                s,
-                ",ee.{l}.x,ee.{l}.y,ee.{l}.z,path_error.{l},orientation_error.{l}"
-            );
+            let _ = write!(s, ",ee.{l}.x,ee.{l}.y,ee.{l}.z,path_error.{l},orientation_error.{l}");
         }
     } else {
         s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
@@ -738,7 +735,11 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
             format!("'{}'", t.link),
             max(&t.position_error),
             max(&t.orientation_error),
-            if lower { format!(" (priority {}: what the tasks above leave)", k + 1) } else { String::new() }
+            if lower {
+                format!(" (priority {}: what the tasks above leave)", k + 1)
+            } else {
+                String::new()
+            }
         );
     }
     s

@@ -423,7 +423,13 @@ pub fn solve_observed(
 /// end-effector's ([`Resolver`], on its path's target) or several's ([`MultiResolver`]).
 trait Stepper {
     /// Velocities, accelerations (the task's kind) and torques at the sample at `t`.
-    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure>;
+    fn sample(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        t: f64,
+        st: &mut State,
+    ) -> std::result::Result<StepInfo, Failure>;
     /// The consistent acceleration at the sample just evaluated, into `st.g0`.
     fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State);
     /// Velocities and consistent accelerations at an integration stage.
@@ -449,7 +455,13 @@ struct One {
 }
 
 impl Stepper for One {
-    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure> {
+    fn sample(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        t: f64,
+        st: &mut State,
+    ) -> std::result::Result<StepInfo, Failure> {
         self.target = task.path.at(t, &self.rot0);
         let r = &mut self.resolver;
         sample(task, r, data, &st.q, &self.target, &mut st.qd, &mut st.qdd, &mut st.tau)
@@ -458,7 +470,8 @@ impl Stepper for One {
     fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State) {
         let (q, qd) = (&st.q, &st.qd);
         let mode = Acceleration::Consistent;
-        self.resolver.acceleration(&task.model, data, q, qd, &self.target, mode, &mut st.g0);
+        self.resolver
+            .acceleration(&task.model, data, q, qd, &self.target, mode, &mut st.g0);
     }
 
     fn stage(
@@ -484,7 +497,13 @@ impl Stepper for One {
 struct Many(MultiResolver);
 
 impl Stepper for Many {
-    fn sample(&mut self, task: &Task, data: &mut Data, t: f64, st: &mut State) -> std::result::Result<StepInfo, Failure> {
+    fn sample(
+        &mut self,
+        task: &Task,
+        data: &mut Data,
+        t: f64,
+        st: &mut State,
+    ) -> std::result::Result<StepInfo, Failure> {
         let model = &task.model;
         let info = self.0.velocity(model, data, &st.q, t, Evaluation::Sample, &mut st.qd)?;
         self.0.acceleration(model, data, &st.qd, task.acceleration, &mut st.qdd);
@@ -493,7 +512,8 @@ impl Stepper for Many {
     }
 
     fn consistent(&mut self, task: &Task, data: &mut Data, st: &mut State) {
-        self.0.acceleration(&task.model, data, &st.qd, Acceleration::Consistent, &mut st.g0);
+        self.0
+            .acceleration(&task.model, data, &st.qd, Acceleration::Consistent, &mut st.g0);
     }
 
     fn stage(
@@ -506,7 +526,8 @@ impl Stepper for Many {
         qdd: &mut [f64],
     ) -> std::result::Result<StepInfo, Failure> {
         let info = self.0.velocity(&task.model, data, q, t, Evaluation::Stage, qd)?;
-        self.0.acceleration(&task.model, data, qd, Acceleration::Consistent, qdd);
+        self.0
+            .acceleration(&task.model, data, qd, Acceleration::Consistent, qdd);
         Ok(info)
     }
 
@@ -527,7 +548,9 @@ impl Stepper for Many {
                 .collect();
         }
         for (track, (r, (pe, oe))) in sol.effectors.iter_mut().zip(rows.iter().zip(self.0.errors())) {
-            track.ee.push(kinematics::frame_position(&task.model, data, r.effector.frame));
+            track
+                .ee
+                .push(kinematics::frame_position(&task.model, data, r.effector.frame));
             track.target.push(r.target.pos);
             track.position_error.push(pe);
             track.orientation_error.push(oe);

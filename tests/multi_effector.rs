@@ -24,7 +24,11 @@ fn load(name: &str) -> Task {
 /// A posture away from the start, so that the errors, the feedback and the posture goal all
 /// act.
 fn moved(task: &Task) -> Vec<f64> {
-    task.q0.iter().enumerate().map(|(k, q)| q + 0.02 * ((k * 7 % 5) as f64 - 2.0)).collect()
+    task.q0
+        .iter()
+        .enumerate()
+        .map(|(k, q)| q + 0.02 * ((k * 7 % 5) as f64 - 2.0))
+        .collect()
 }
 
 /// The position of each end-effector at `q` (the library's forward kinematics; its Jacobian is
@@ -32,7 +36,10 @@ fn moved(task: &Task) -> Vec<f64> {
 fn positions(task: &Task, q: &[f64]) -> Vec<nalgebra::Vector3<f64>> {
     let mut data = Data::new(&task.model);
     kinematics::positions(&task.model, &mut data, q);
-    task.effectors.iter().map(|e| kinematics::frame_position(&task.model, &data, e.frame)).collect()
+    task.effectors
+        .iter()
+        .map(|e| kinematics::frame_position(&task.model, &data, e.frame))
+        .collect()
 }
 
 /// Effector `i`'s position rows: the finite-difference Jacobian and the commanded velocity
@@ -56,7 +63,9 @@ fn position_rows(task: &Task, i: usize, q: &[f64], t: f64) -> (DMatrix<f64>, DVe
     let p = positions(task, q)[i];
     let v = DVector::from_iterator(
         e.rows.len(),
-        e.rows.iter().map(|&r| target.vel[r] + task.feedback * (target.pos[r] - p[r])),
+        e.rows
+            .iter()
+            .map(|&r| target.vel[r] + task.feedback * (target.pos[r] - p[r])),
     );
     (jac, v)
 }
@@ -78,7 +87,9 @@ fn multi_velocity(task: &Task, q: &[f64], t: f64) -> (Vec<f64>, MultiResolver) {
     let mut resolver = MultiResolver::new(task);
     let mut data = Data::new(&task.model);
     let mut qd = vec![0.0; q.len()];
-    resolver.velocity(&task.model, &mut data, q, t, Evaluation::Sample, &mut qd).unwrap();
+    resolver
+        .velocity(&task.model, &mut data, q, t, Evaluation::Sample, &mut qd)
+        .unwrap();
     (qd, resolver)
 }
 
@@ -92,7 +103,10 @@ fn stacked_velocity_is_the_pseudo_inverse_of_the_stacked_jacobian() {
     ] {
         let text = text
             .replace("task_space: [x, y, z, rx, ry, rz]", "task_space: [x, y, z]")
-            .replace("redundancy: { method: min-norm, posture: 0.5, tasks: stacked }", redundancy);
+            .replace(
+                "redundancy: { method: min-norm, posture: 0.5, tasks: stacked }",
+                redundancy,
+            );
         let task = parse(&text);
         assert_eq!(task.effectors.len(), 2);
         let q = moved(&task);
@@ -105,7 +119,10 @@ fn stacked_velocity_is_the_pseudo_inverse_of_the_stacked_jacobian() {
         let pinv = (&j * &s).svd(true, true).pseudo_inverse(1e-12).unwrap();
         let expected = &z + &s * pinv * (&v - &j * &z);
         let err = (DVector::from_vec(qd.clone()) - &expected).amax();
-        assert!(err < 1e-7 * expected.amax(), "{redundancy}: {err:e}\n{qd:?}\n{expected}");
+        assert!(
+            err < 1e-7 * expected.amax(),
+            "{redundancy}: {err:e}\n{qd:?}\n{expected}"
+        );
         // And the stacked rows are met.
         assert!((&j * DVector::from_vec(qd)).relative_eq(&v, 1e-7, 1e-7));
     }
@@ -166,10 +183,13 @@ fn ordered_first_task_is_exact_and_the_second_does_what_the_null_space_allows() 
     // The first task's commanded velocity, from the resolver's own error (tiny on the path).
     let r0 = &resolver.rows[0];
     let target = task.effectors[0].target(t);
-    let v1 = DVector::from_iterator(6, (0..6).map(|r| {
-        let xi = if r < 3 { target.vel[r] } else { target.omega[r - 3] };
-        xi + task.feedback * r0.e[r]
-    }));
+    let v1 = DVector::from_iterator(
+        6,
+        (0..6).map(|r| {
+            let xi = if r < 3 { target.vel[r] } else { target.omega[r - 3] };
+            xi + task.feedback * r0.e[r]
+        }),
+    );
     assert!(r0.e.norm() < 1e-9, "on the path: {}", r0.e.norm());
     let met = (&j1 * &qd - &v1).norm();
     assert!(met < 1e-6 * v1.norm(), "first task not met: {met:e} of {:e}", v1.norm());
@@ -188,7 +208,11 @@ fn ordered_first_task_is_exact_and_the_second_does_what_the_null_space_allows() 
     let r = &v2 - &j2 * &qd1;
     let best = (&r - &b * b.clone().pseudo_inverse(1e-12).unwrap() * &r).norm();
     let got = (&j2 * &qd - &v2).norm();
-    assert!(best > 1e-3 * v2.norm(), "the tasks do not conflict here: {best:e} of {:e}", v2.norm());
+    assert!(
+        best > 1e-3 * v2.norm(),
+        "the tasks do not conflict here: {best:e} of {:e}",
+        v2.norm()
+    );
     // The lower level's damping (1e-3) leaves a relative excess of order 1e-6 / sigma^2.
     assert!(got <= best * (1.0 + 1e-3) + 1e-9, "second task {got:e}, best {best:e}");
     assert!(got >= best * (1.0 - 1e-9), "below the optimum? {got:e} < {best:e}");
@@ -199,7 +223,10 @@ fn ordered_first_task_is_exact_and_the_second_does_what_the_null_space_allows() 
     // Stacked, the same rows cannot all be met, and the task is refused.
     let stacked = CONFLICT.replace("tasks: ordered", "tasks: stacked");
     let e = evasolve::task::parse(&stacked, "multi.yaml", &common::root().join("tasks"), "multi").unwrap_err();
-    assert!(e.to_string().contains("9 task rows in all") && e.to_string().contains("7 joints"), "{e}");
+    assert!(
+        e.to_string().contains("9 task rows in all") && e.to_string().contains("7 joints"),
+        "{e}"
+    );
 }
 
 /// `qdd` is the time derivative of `qd(q, t)` along the motion: a central difference over
@@ -209,7 +236,12 @@ fn consistent_acceleration_is_the_derivative_of_the_velocity() {
     let damped = std::fs::read_to_string(common::root().join("tasks/two_arm_reach.yaml"))
         .unwrap()
         .replace("method: min-norm", "method: damped, damping: 0.1, threshold: 0.5");
-    let tasks = [load("two_arm_reach"), load("two_arm_ordered"), parse(CONFLICT), parse(&damped)];
+    let tasks = [
+        load("two_arm_reach"),
+        load("two_arm_ordered"),
+        parse(CONFLICT),
+        parse(&damped),
+    ];
     for (name, task) in ["stacked", "ordered", "conflicting", "damped"].iter().zip(&tasks) {
         let q = moved(task);
         let n = q.len();
@@ -217,7 +249,9 @@ fn consistent_acceleration_is_the_derivative_of_the_velocity() {
         let mut resolver = MultiResolver::new(task);
         let mut data = Data::new(&task.model);
         let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
-        let info = resolver.velocity(&task.model, &mut data, &q, t, Evaluation::Sample, &mut qd).unwrap();
+        let info = resolver
+            .velocity(&task.model, &mut data, &q, t, Evaluation::Sample, &mut qd)
+            .unwrap();
         if *name == "damped" {
             // The damping acts here (the smallest singular value is below the threshold).
             assert!(info.damping > 0.0, "the damping does not act: sigma {}", info.sigma_min);
@@ -241,7 +275,12 @@ fn consistent_acceleration_is_the_derivative_of_the_velocity() {
 /// resolver gives: two implementations of Eq. 15 and its derivative agree.
 #[test]
 fn the_new_resolver_agrees_with_the_one_end_effector_resolver() {
-    for name in ["arm7_orientation_held", "arm7_turn_waypoints", "twin_arm_reach", "payload_transfer"] {
+    for name in [
+        "arm7_orientation_held",
+        "arm7_turn_waypoints",
+        "twin_arm_reach",
+        "payload_transfer",
+    ] {
         let task = load(name);
         let model = &task.model;
         let n = model.nv();
@@ -252,11 +291,13 @@ fn the_new_resolver_agrees_with_the_one_end_effector_resolver() {
         let target = task.path.at(t, &kinematics::frame_pose(model, &data, task.frame).rot);
         let mut one = Resolver::new(&task);
         let (mut qd1, mut qdd1) = (vec![0.0; n], vec![0.0; n]);
-        one.velocity(model, &mut data, &q, &target, Evaluation::Sample, &mut qd1).unwrap();
+        one.velocity(model, &mut data, &q, &target, Evaluation::Sample, &mut qd1)
+            .unwrap();
         one.acceleration(model, &mut data, &q, &qd1, &target, Acceleration::Consistent, &mut qdd1);
         let mut many = MultiResolver::new(&task);
         let (mut qd2, mut qdd2) = (vec![0.0; n], vec![0.0; n]);
-        many.velocity(model, &mut data, &q, t, Evaluation::Sample, &mut qd2).unwrap();
+        many.velocity(model, &mut data, &q, t, Evaluation::Sample, &mut qd2)
+            .unwrap();
         many.acceleration(model, &mut data, &qd2, Acceleration::Consistent, &mut qdd2);
         let close = |a: &[f64], b: &[f64]| {
             let s = a.iter().fold(1e-9f64, |m, x| m.max(x.abs()));
@@ -296,15 +337,31 @@ fn two_hand_task_reports_each_hand() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("'right_hand'") && stdout.contains("kinematic replay: 'left_hand' orientation"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("'right_hand'") && stdout.contains("kinematic replay: 'left_hand' orientation"),
+        "{stdout}"
+    );
     let csv = std::fs::read_to_string(tmp.path().join("trajectory.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    for c in ["ee.left_hand.x", "path_error.left_hand", "orientation_error.right_hand", "ee.right_hand.z"] {
+    for c in [
+        "ee.left_hand.x",
+        "path_error.left_hand",
+        "orientation_error.right_hand",
+        "ee.right_hand.z",
+    ] {
         assert!(header.contains(&c), "{c} missing");
     }
     assert!(!header.contains(&"path_error"));
-    let rows: Vec<Vec<f64>> = csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
     assert!(rows.iter().all(|r| r.len() == header.len()));
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     // The right hand draws a circle of 5 cm radius: its trace spans 10 cm in y and z.
@@ -313,7 +370,9 @@ fn two_hand_task_reports_each_hand() {
         v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
     };
     assert!((span(col("ee.right_hand.y")) - 0.1).abs() < 1e-6 && (span(col("ee.right_hand.z")) - 0.1).abs() < 1e-6);
-    assert!(rows.iter().all(|r| r[col("path_error.right_hand")] < 1e-9 && r[col("path_error.left_hand")] < 1e-9));
+    assert!(rows
+        .iter()
+        .all(|r| r[col("path_error.right_hand")] < 1e-9 && r[col("path_error.left_hand")] < 1e-9));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap()).unwrap();
     let list = summary["end_effectors"]["list"].as_array().unwrap();
@@ -327,7 +386,11 @@ fn refused(text: &str) -> String {
     let file = tmp.path().join("bad.yaml");
     let robot = common::root().join("robots/two_arm_torso.urdf");
     std::fs::write(&file, text.replace("ROBOT", &robot.display().to_string())).unwrap();
-    let out = common::evasolve().args(["solve", "--no-animation"]).arg(&file).output().unwrap();
+    let out = common::evasolve()
+        .args(["solve", "--no-animation"])
+        .arg(&file)
+        .output()
+        .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
@@ -343,11 +406,27 @@ fn with(rest: &str) -> String {
 
 #[test]
 fn bad_several_end_effector_input_is_refused_with_its_place() {
-    let entry = |link: &str| format!("  - link: {link}\n    path: {{ kind: line, by: [0.01, 0, 0] }}\n    task_space: [x, y, z]\n");
-    let e = refused(&with(&format!("end_effectors:\n{}{}", entry("left_hand"), entry("left_hand"))));
-    assert!(e.contains("line 8, key 'link'") && e.contains("entries 1 and 2 both control link 'left_hand'"), "{e}");
-    let e = refused(&with(&format!("end_effectors:\n{}{}", entry("left_hand"), entry("rihgt_hand"))));
-    assert!(e.contains("line 8, key 'link'") && e.contains("no link 'rihgt_hand'") && e.contains("right_hand"), "{e}");
+    let entry = |link: &str| {
+        format!("  - link: {link}\n    path: {{ kind: line, by: [0.01, 0, 0] }}\n    task_space: [x, y, z]\n")
+    };
+    let e = refused(&with(&format!(
+        "end_effectors:\n{}{}",
+        entry("left_hand"),
+        entry("left_hand")
+    )));
+    assert!(
+        e.contains("line 8, key 'link'") && e.contains("entries 1 and 2 both control link 'left_hand'"),
+        "{e}"
+    );
+    let e = refused(&with(&format!(
+        "end_effectors:\n{}{}",
+        entry("left_hand"),
+        entry("rihgt_hand")
+    )));
+    assert!(
+        e.contains("line 8, key 'link'") && e.contains("no link 'rihgt_hand'") && e.contains("right_hand"),
+        "{e}"
+    );
     let e = refused(&with("end_effectors: []\n"));
     assert!(e.contains("line 4, key 'end_effectors'") && e.contains("empty"), "{e}");
     let e = refused(&with(&format!(
@@ -358,18 +437,32 @@ fn bad_several_end_effector_input_is_refused_with_its_place() {
     let e = refused(&with(
         "end_effector: [left_hand, right_hand]\npath: { kind: line, by: [0.01, 0, 0] }\ntask_space: [x]\n",
     ));
-    assert!(e.contains("line 4, key 'end_effector'") && e.contains("use end_effectors:"), "{e}");
+    assert!(
+        e.contains("line 4, key 'end_effector'") && e.contains("use end_effectors:"),
+        "{e}"
+    );
     // 6 + 6 rows on one arm (7 joints with the waist), hand and palm: more stacked rows than joints.
     let six = "    path: { kind: line, by: [0.01, 0, 0] }\n    task_space: [x, y, z, rx, ry, rz]\n";
-    let e = refused(&with(&format!("end_effectors:\n  - link: left_hand\n{six}  - link: left_palm\n{six}")));
-    assert!(e.contains("key 'end_effectors'") && e.contains("12 task rows in all") && e.contains("tasks: ordered"), "{e}");
+    let e = refused(&with(&format!(
+        "end_effectors:\n  - link: left_hand\n{six}  - link: left_palm\n{six}"
+    )));
+    assert!(
+        e.contains("key 'end_effectors'") && e.contains("12 task rows in all") && e.contains("tasks: ordered"),
+        "{e}"
+    );
     // A single entry with more rows than its chain's joints names that entry's task_space.
     let e = refused(&with(&format!(
         "end_effectors:\n{}  - link: left_shoulder_a\n    path: {{ kind: line, by: [0.01, 0, 0] }}\n    task_space: [x, y, z]\n",
         entry("right_hand")
     )));
-    assert!(e.contains("line 10, key 'task_space'") && e.contains("left_shoulder_a"), "{e}");
-    let e = refused(&with(&format!("end_effectors:\n{}redundancy: {{ tasks: nested }}\n", entry("left_hand"))));
+    assert!(
+        e.contains("line 10, key 'task_space'") && e.contains("left_shoulder_a"),
+        "{e}"
+    );
+    let e = refused(&with(&format!(
+        "end_effectors:\n{}redundancy: {{ tasks: nested }}\n",
+        entry("left_hand")
+    )));
     assert!(e.contains("key 'tasks'") && e.contains("stacked or ordered"), "{e}");
     let e = refused(&with(&format!(
         "end_effectors:\n  - link: left_hand\n    weight: -1\n    path: {{ kind: line, by: [0.01, 0, 0] }}\n    task_space: [x]\n{}",
@@ -412,7 +505,10 @@ redundancy: {{ posture: 0.5 }}
     }
     let replay = evasolve::verify::verify(&task, &sol).unwrap();
     let names: Vec<&str> = replay.checks.iter().map(|c| c.name.as_str()).collect();
-    assert!(names.iter().any(|n| n.contains("'gripper_right_base_link' position")), "{names:?}");
+    assert!(
+        names.iter().any(|n| n.contains("'gripper_right_base_link' position")),
+        "{names:?}"
+    );
     for c in replay.checks.iter().filter(|c| c.name.starts_with("kinematic")) {
         assert!(c.passed(), "{c:?}");
     }

@@ -119,11 +119,15 @@ fn a_two_hand_sample_allocates_nothing() {
         let mut resolver = MultiResolver::new(task);
         let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut step = |t: f64| {
-            resolver.velocity(model, &mut data, &task.q0, t, Evaluation::Sample, &mut qd).unwrap();
+            resolver
+                .velocity(model, &mut data, &task.q0, t, Evaluation::Sample, &mut qd)
+                .unwrap();
             resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
             evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
             resolver.acceleration(model, &mut data, &qd, Acceleration::Paper, &mut qdd);
-            resolver.velocity(model, &mut data, &task.q0, t, Evaluation::Stage, &mut qd).unwrap();
+            resolver
+                .velocity(model, &mut data, &task.q0, t, Evaluation::Stage, &mut qd)
+                .unwrap();
             resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
         };
         step(0.0);
@@ -131,7 +135,12 @@ fn a_two_hand_sample_allocates_nothing() {
         for k in 0..50 {
             step(k as f64 * task.duration / 50.0);
         }
-        assert_eq!(allocations() - before, 0, "{}: the per-sample path allocated", task.name);
+        assert_eq!(
+            allocations() - before,
+            0,
+            "{}: the per-sample path allocated",
+            task.name
+        );
         assert!(tau.iter().all(|x| x.is_finite()));
     }
 }

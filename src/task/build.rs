@@ -107,16 +107,10 @@ fn robot(raw: &TaskFile, r: &Reader, model: Option<Model>) -> Result<(PathBuf, M
 fn end_effector(model: &Model, name: &str, key: &str, r: &Reader) -> Result<usize> {
     let frame = model.frame(name).ok_or_else(|| {
         let hint = did_you_mean(model.closest_frame(name));
-        r.bad(
-            key,
-            format!("robot '{}' has no link '{name}'{hint}", model.name),
-        )
+        r.bad(key, format!("robot '{}' has no link '{name}'{hint}", model.name))
     })?;
     if model.frames[frame].body.is_none() {
-        return Err(r.bad(
-            key,
-            format!("link '{name}' is fixed to the base: no joint moves it"),
-        ));
+        return Err(r.bad(key, format!("link '{name}' is fixed to the base: no joint moves it")));
     }
     Ok(frame)
 }
@@ -193,13 +187,7 @@ fn single_spec<'f>(raw: &'f TaskFile, one: &'f serde_yaml::Value, r: &Reader) ->
         }
         _ => return Err(r.bad("end_effector", "end_effector must be a link name")),
     };
-    let missing = |key: &str| {
-        Error::input(
-            r.file,
-            "",
-            format!("missing field `{key}` (with end_effector: {link})"),
-        )
-    };
+    let missing = |key: &str| Error::input(r.file, "", format!("missing field `{key}` (with end_effector: {link})"));
     Ok(Spec {
         link,
         path: raw.path.as_ref().ok_or_else(|| missing("path"))?,
@@ -239,7 +227,10 @@ fn effectors(
         }
         let weight = spec.weight.unwrap_or(1.0);
         if !(weight > 0.0 && weight.is_finite()) {
-            return Err(r.bad("weight", format!("weight of '{}' must be positive, not {weight}", spec.link)));
+            return Err(r.bad(
+                "weight",
+                format!("weight of '{}' must be positive, not {weight}", spec.link),
+            ));
         }
         let rows = rows(spec.task_space, r)?;
         checks::check_rows_fit_chain(model, frame, &rows, r)?;

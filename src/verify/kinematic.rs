@@ -180,8 +180,18 @@ pub(super) fn effector_checks(task: &Task, sol: &Solution, k: &KinematicReplay) 
     let mut checks = Vec::new();
     for (i, ((r, e), track)) in k.effectors.iter().zip(&task.effectors).zip(&sol.effectors).enumerate() {
         let kinds = [
-            (e.rows.iter().any(|&r| r < 3), "position", "m", tolerance::KINEMATIC_POSITION),
-            (e.rows.iter().any(|&r| r >= 3), "orientation", "rad", tolerance::KINEMATIC_ORIENTATION),
+            (
+                e.rows.iter().any(|&r| r < 3),
+                "position",
+                "m",
+                tolerance::KINEMATIC_POSITION,
+            ),
+            (
+                e.rows.iter().any(|&r| r >= 3),
+                "orientation",
+                "rad",
+                tolerance::KINEMATIC_ORIENTATION,
+            ),
         ];
         for (present, what, unit, tol) in kinds {
             if !present {
@@ -190,7 +200,11 @@ pub(super) fn effector_checks(task: &Task, sol: &Solution, k: &KinematicReplay) 
             let (replayed, mid, solved) = if what == "position" {
                 (&r.position_error, r.midpoint_position_error, &track.position_error)
             } else {
-                (&r.orientation_error, r.midpoint_orientation_error, &track.orientation_error)
+                (
+                    &r.orientation_error,
+                    r.midpoint_orientation_error,
+                    &track.orientation_error,
+                )
             };
             checks.push(if ordered && i > 0 {
                 Check::measured(
