@@ -305,6 +305,10 @@ fn the_new_resolver_agrees_with_the_one_end_effector_resolver() {
         };
         assert!(close(&qd1, &qd2), "{name} qd\n{qd1:?}\n{qd2:?}");
         assert!(close(&qdd1, &qdd2), "{name} qdd\n{qdd1:?}\n{qdd2:?}");
+        // And the paper's Eq. 16.
+        one.acceleration(model, &mut data, &q, &qd1, &target, Acceleration::Paper, &mut qdd1);
+        many.acceleration(model, &mut data, &qd2, Acceleration::Paper, &mut qdd2);
+        assert!(close(&qdd1, &qdd2), "{name} paper qdd\n{qdd1:?}\n{qdd2:?}");
     }
 }
 
