@@ -90,7 +90,7 @@ mod tests {
         for k in 0..4 {
             assert!((b[k] - x[k]).abs() < 1e-12, "{b:?}");
         }
-        let singular = &g.columns(0, 2) * g.columns(0, 2).transpose();
+        let singular = g.columns(0, 2) * g.columns(0, 2).transpose();
         assert!(!c.factor(&singular, 1e-14));
     }
 }
