@@ -182,7 +182,9 @@ pub fn path_is_sane(path: &evasolve::path::Path, rot0: &nalgebra::Matrix3<f64>) 
                 && knots.iter().all(|&t| small(t) && small(path.at(t, rot0).pos.amax()))
         }
         Path::Carried {
-            body, body_rot0, offset, ..
+            body,
+            body_rot0,
+            offset,
         } => small(offset.amax()) && path_is_sane(body, body_rot0),
     }
 }
