@@ -860,3 +860,26 @@ fn a_grasp_with_more_rows_than_joints_is_refused() {
         "{stderr}"
     );
 }
+
+/// A public humanoid (Talos, `../shared/robots/`) holds a 2 kg box with both grippers and lifts
+/// it: the solve follows both carried frames and every check of `verify` passes.
+#[test]
+fn talos_lifts_a_box_with_both_grippers() {
+    let robot = common::root().join("../shared/robots/talos/talos_reduced.urdf");
+    if !robot.exists() {
+        eprintln!("skipped the Talos grasp: {} does not exist", robot.display());
+        return;
+    }
+    let text = format!(
+        "robot: {}\ngravity: [0, 0, -9.81]\nduration: 2\nrate: 200\ninitial: {{ arm_left_1_joint: 20 deg, arm_left_2_joint: 25 deg, arm_left_4_joint: -100 deg, arm_right_1_joint: -20 deg, arm_right_2_joint: -25 deg, arm_right_4_joint: -100 deg }}\ngrasp:\n  payload: {{ mass: 2, box: [0.2, 0.3, 0.2], path: {{ kind: line, by: [0.03, 0, 0.05] }} }}\n  hands: [gripper_left_base_link, gripper_right_base_link]\nredundancy: {{ method: min-norm, posture: 0.5 }}\n",
+        robot.display()
+    );
+    let task = evasolve::task::parse(&text, "talos_box.yaml", std::path::Path::new("."), "talos_box").unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    assert!(sol.effectors.iter().all(|e| e.position_error.iter().all(|&x| x < 1e-9)));
+    let v = evasolve::verify::verify(&task, &sol).unwrap();
+    assert!(v.passed() && v.checks.iter().all(|c| c.ran()), "{:?}", v.checks);
+    // Each gripper holds half the box's weight at the start (the grip is symmetric).
+    let up = [sol.grip[0][2], sol.grip[1][2]];
+    assert!(up.iter().all(|f| (f - 9.81).abs() < 1e-6), "{up:?}");
+}
