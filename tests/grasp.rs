@@ -883,3 +883,48 @@ fn talos_lifts_a_box_with_both_grippers() {
     let up = [sol.grip[0][2], sol.grip[1][2]];
     assert!(up.iter().all(|f| (f - 9.81).abs() < 1e-6), "{up:?}");
 }
+
+/// `weights` and `squeeze` through the task file: the payload's balance is unchanged, the
+/// heavier-weighted hand takes less, the squeeze is the given force along the line between the
+/// hands, and the constrained replay recovers that internal force from the torques alone.
+#[test]
+fn weights_and_squeeze_change_the_split_not_the_balance() {
+    let text = std::fs::read_to_string(common::root().join("tasks/two_hand_box.yaml")).unwrap();
+    let plain = evasolve::task::parse(&text, "two_hand_box.yaml", &common::root().join("tasks"), "box").unwrap();
+    let text = text.replace(
+        "  hands: [left_hand, right_hand]",
+        "  hands: [left_hand, right_hand]\n  weights: { right_hand: 3 }\n  squeeze: 12",
+    );
+    let task = evasolve::task::parse(&text, "two_hand_box.yaml", &common::root().join("tasks"), "box").unwrap();
+    let g = task.grasp.as_ref().unwrap();
+    assert_eq!((g.weights.clone(), g.squeeze), (vec![1.0, 3.0], 12.0));
+    let (a, b) = (
+        evasolve::solve::solve(&plain).unwrap(),
+        evasolve::solve::solve(&task).unwrap(),
+    );
+    let mut data = Data::new(&task.model);
+    for s in (0..a.len()).step_by(50) {
+        kinematics::positions(&task.model, &mut data, b.q_at(s));
+        let points: Vec<Vector3<f64>> = g
+            .hands
+            .iter()
+            .map(|h| kinematics::frame_position(&task.model, &data, h.frame))
+            .collect();
+        let c = g.payload.path.at(b.time[s], &g.payload.rot0).pos;
+        let (wa, wb) = (&a.grip[2 * s..2 * s + 2], &b.grip[2 * s..2 * s + 2]);
+        let (ra, rb) = (split::resultant(&points, &c, wa), split::resultant(&points, &c, wb));
+        assert!((ra - rb).norm() < 1e-9 * ra.norm(), "the balance at sample {s}");
+        // Without the squeeze, the weighted split: the right hand (weight 3) takes a third of the left's.
+        let mut unsqueezed = [wb[0], wb[1]];
+        split::add_squeeze(&points[0], &points[1], -12.0, &mut unsqueezed);
+        assert!(
+            (unsqueezed[1].norm() - unsqueezed[0].norm() / 3.0).abs() < 0.1 * unsqueezed[0].norm(),
+            "sample {s}: {unsqueezed:?}"
+        );
+        let u = (points[1] - points[0]).normalize();
+        let squeeze = (wb[0] - unsqueezed[0]).fixed_rows::<3>(0).into_owned();
+        assert!((squeeze - u * 12.0).norm() < 1e-12);
+    }
+    let v = evasolve::verify::verify(&task, &b).unwrap();
+    assert!(v.passed(), "{:?}", v.checks);
+}
