@@ -752,10 +752,19 @@ fn the_two_hand_solve_has_the_formula_torques_and_the_least_norm_grip() {
         .collect();
     assert!((last[col] - sol.grip[(sol.len() - 1) * k + 1][2]).abs() < 1e-12 * peak.max(1.0));
     // At the start (at rest, no acceleration) the base carries the robot and the payload.
-    let first: Vec<f64> = csv.lines().nth(1).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
     let fz = first[header.iter().position(|c| *c == "base.fz").unwrap()];
     let weight = (task.model.total_mass() + pay.mass) * 9.81;
-    assert!((fz - weight).abs() < 1e-9 * weight, "base.fz {fz} against the weight {weight}");
+    assert!(
+        (fz - weight).abs() < 1e-9 * weight,
+        "base.fz {fz} against the weight {weight}"
+    );
     assert!(header.ends_with(&[
         "grip.right_hand.fx",
         "grip.right_hand.fy",

@@ -52,8 +52,10 @@ pub struct Grasp {
 }
 
 impl Grasp {
-    /// A grasp of `payload` by the frames `hands`, each attached where it is at `q0`.
+    /// A grasp of `payload` by the frames `hands` (at most [`split::MAX_HANDS`]), each attached
+    /// where it is at `q0`.
     pub fn new(model: &Model, q0: &[f64], payload: Payload, hands: &[usize]) -> Grasp {
+        assert!(hands.len() <= split::MAX_HANDS, "at most {} hands", split::MAX_HANDS);
         let mut data = Data::new(model);
         kinematics::positions(model, &mut data, q0);
         let hands = hands
