@@ -180,34 +180,7 @@ impl ClosedChain<'_> {
             s.rhs[n + 3 + a] = -gyro[a];
         }
         for i in 0..k {
-            let hand = &self.grasp.hands[i];
-            kinematics::frame_jacobian(model, data, hand.frame, &mut s.jac[i]);
-            let row = n + 6 + 6 * i;
-            s.kkt.view_mut((row, 0), (6, n)).copy_from(&s.jac[i]);
-            s.kkt.view_mut((0, row), (n, 6)).copy_from(&s.jac[i].transpose());
-            // -G_i^T in the constraint rows and -G_i in the payload's, G_i = [I 0; [r]x I].
-            let r = p.rot * hand.offset;
-            let sr = skew(&r);
-            for a in 0..6 {
-                s.kkt[(row + a, n + a)] = -1.0;
-                s.kkt[(n + a, row + a)] = -1.0;
-            }
-            for a in 0..3 {
-                for b in 0..3 {
-                    s.kkt[(n + 3 + a, row + b)] = -sr[(a, b)];
-                    s.kkt[(row + b, n + 3 + a)] = -sr[(a, b)];
-                }
-            }
-            let (bias, bias_ang) = kinematics::frame_acceleration(model, data, hand.frame);
-            let (e, ed) = self.loop_error(data, &p, i);
-            let centripetal = p.w.cross(&p.w.cross(&r));
-            for a in 0..3 {
-                s.rhs[row + a] = -bias[a] + centripetal[a];
-                s.rhs[row + 3 + a] = -bias_ang[a];
-            }
-            for a in 0..6 {
-                s.rhs[row + a] -= 2.0 * BAUMGARTE * ed[a] + BAUMGARTE * BAUMGARTE * e[a];
-            }
+            self.constraint_rows(data, &p, i, s);
         }
         let sol = s
             .kkt
@@ -231,6 +204,41 @@ impl ClosedChain<'_> {
             *g = Vector6::from_column_slice(&sol.as_slice()[n + 6 + 6 * i..n + 12 + 6 * i]);
         }
         Ok(())
+    }
+
+    /// Hand `i`'s rows of the system (module documentation) on the kinematics in `data`: its
+    /// Jacobian and `-G_i^T` in the constraint rows, `-G_i` in the payload's columns, and the
+    /// loop's acceleration bias with Baumgarte's terms on the right.
+    fn constraint_rows(&self, data: &Data, p: &PayloadState, i: usize, s: &mut Scratch) {
+        let (model, n) = (self.model, self.model.nv());
+        let hand = &self.grasp.hands[i];
+        kinematics::frame_jacobian(model, data, hand.frame, &mut s.jac[i]);
+        let row = n + 6 + 6 * i;
+        s.kkt.view_mut((row, 0), (6, n)).copy_from(&s.jac[i]);
+        s.kkt.view_mut((0, row), (n, 6)).copy_from(&s.jac[i].transpose());
+        // -G_i^T in the constraint rows and -G_i in the payload's, G_i = [I 0; [r]x I].
+        let r = p.rot * hand.offset;
+        let sr = skew(&r);
+        for a in 0..6 {
+            s.kkt[(row + a, n + a)] = -1.0;
+            s.kkt[(n + a, row + a)] = -1.0;
+        }
+        for a in 0..3 {
+            for b in 0..3 {
+                s.kkt[(n + 3 + a, row + b)] = -sr[(a, b)];
+                s.kkt[(row + b, n + 3 + a)] = -sr[(a, b)];
+            }
+        }
+        let (bias, bias_ang) = kinematics::frame_acceleration(model, data, hand.frame);
+        let (e, ed) = self.loop_error(data, p, i);
+        let centripetal = p.w.cross(&p.w.cross(&r));
+        for a in 0..3 {
+            s.rhs[row + a] = -bias[a] + centripetal[a];
+            s.rhs[row + 3 + a] = -bias_ang[a];
+        }
+        for a in 0..6 {
+            s.rhs[row + a] -= 2.0 * BAUMGARTE * ed[a] + BAUMGARTE * BAUMGARTE * e[a];
+        }
     }
 
     /// The solved state of sample `k` (joints from `solved`, the payload from its path).
