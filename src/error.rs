@@ -1,7 +1,8 @@
 //! Errors that reach the user: one line naming the file, the place and what is wrong.
 //!
 //! Bad input ([`Error::Input`]) and numerical failures of a solve ([`Error::Singular`],
-//! [`Error::OutOfReach`], [`Error::PathDeparture`], [`Error::Diverged`], [`Error::MassMatrix`])
+//! [`Error::OutOfReach`], [`Error::PathDeparture`], [`Error::JointLimit`], [`Error::Diverged`],
+//! [`Error::MassMatrix`])
 //! exit with code 2; a check that ran and failed ([`Error::Check`]) with code 1. The numerical
 //! variants carry their data (time, singular value, joints), so that a sweep can count them and
 //! a Python caller can catch them by kind; every variant prints as one line.
@@ -45,6 +46,15 @@ pub enum Error {
         time: f64,
         position: f64,
         orientation: f64,
+        msg: String,
+    },
+    /// `limits: keep`: the task cannot go on within the joint limits at `time` (s): `joint` is
+    /// held on (or was pushed past) a limit that the other joints cannot relieve.
+    #[error("{}", timed(file, *time, msg))]
+    JointLimit {
+        file: String,
+        time: f64,
+        joint: String,
         msg: String,
     },
     /// A joint value, velocity, acceleration or torque became non-finite at `time` (s).
@@ -91,6 +101,7 @@ impl Error {
             Error::Singular { time, .. }
             | Error::OutOfReach { time, .. }
             | Error::PathDeparture { time, .. }
+            | Error::JointLimit { time, .. }
             | Error::Diverged { time, .. } => Some(*time),
             _ => None,
         }

@@ -63,6 +63,7 @@ pub mod error;
 pub mod feasibility;
 pub mod forward_dynamics;
 pub mod interface_loads;
+pub mod joint_limits;
 pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;

@@ -19,6 +19,12 @@
 //!
 //! which keeps the null-space term `(I - J+ J) J'^T y` that Eq. 16 drops with phi-dot = 0. The
 //! paper's own choice, `J+ (v' - J' qd) + (I - J+ J) z'`, is kept as an option to compare.
+//!
+//! With `limits: keep` ([`crate::joint_limits`]) the inverse weight is `W^-1(q) = F(q) W0^-1`,
+//! F diagonal with the joints' limit factors, and the null-space goal is `z = F z0 + p(q)`, so
+//! that the derivative gains the terms `W^-1' = F'(q) qd W0^-1` in `A'` and in `qdd`, and
+//! `z' = F' qd z0 + F z0' + p'(q) qd`.
+//!
 //! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
 //! size ([`crate::task_cholesky`]), so nothing is allocated per sample.
 
@@ -26,6 +32,7 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 
 use crate::task_cholesky::Factor;
 
+use crate::joint_limits::{LimitMode, Shaping, Zone};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
 use crate::path::Target;
@@ -37,6 +44,9 @@ use crate::task::{Acceleration, Method, Task};
 pub enum Failure {
     /// `J W^-1 J^T` is singular and the method has no damping.
     Singular { sigma: f64 },
+    /// `limits: keep`: `J W^-1 J^T` is singular because the limit factor of `joint` (the most
+    /// held one) has taken it out of the task: the task cannot go on within the limits.
+    JointLimit { joint: usize, value: f64, sigma: f64 },
 }
 
 /// Which velocity evaluation [`Resolver::velocity`] makes.
@@ -73,6 +83,15 @@ pub struct Resolver {
     rows: Vec<usize>,
     method: Method,
     winv: Vec<f64>,
+    /// `limits: keep`: the inverse weights without the limit factors, each joint's zone, its
+    /// factor and push at the last velocity evaluation, the goal before shaping (`z0`), and the
+    /// inverse weights' rate.
+    keep: bool,
+    winv0: Vec<f64>,
+    zones: Vec<Option<Zone>>,
+    shaping: Vec<Shaping>,
+    z0: Vec<f64>,
+    winv_dot: Vec<f64>,
     posture_gain: f64,
     limit_gain: f64,
     feedback: f64,
@@ -133,6 +152,12 @@ impl Resolver {
             rows: task.rows.clone(),
             method: task.method.clone(),
             winv: task.weights.iter().map(|w| 1.0 / w).collect(),
+            keep: task.limits == LimitMode::Keep,
+            winv0: task.weights.iter().map(|w| 1.0 / w).collect(),
+            zones: crate::joint_limits::zones(model),
+            shaping: vec![Shaping::FREE; n],
+            z0: vec![0.0; n],
+            winv_dot: vec![0.0; n],
             posture_gain: task.posture_gain,
             limit_gain: task.limit_gain,
             feedback: task.feedback,
@@ -187,6 +212,9 @@ impl Resolver {
         self.ready = false;
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
         let (xi, e) = self.task_error(model, data, target);
+        if self.keep {
+            self.shape(q);
+        }
         self.null_space_goal(q);
         let jz = self.assemble(n);
         self.damping(want_sigma);
@@ -197,6 +225,13 @@ impl Resolver {
             u[k] = xi[r] + self.feedback * e[r] - jz[k];
         }
         if !self.factor.refactor(&self.a, m, 1e-14) {
+            if let Some((joint, _)) = self.most_held().filter(|_| self.regular_without_limits()) {
+                return Err(Failure::JointLimit {
+                    joint,
+                    value: q[joint],
+                    sigma: self.sigma_min,
+                });
+            }
             return Err(Failure::Singular { sigma: self.sigma_min });
         }
         let y = self.factor.solve(&u);
@@ -256,15 +291,59 @@ impl Resolver {
         (xi, e)
     }
 
-    /// The null-space goal z(q): posture and joint-limit pulls.
+    /// The null-space goal z(q): posture and joint-limit pulls (under `limits: keep`, scaled by
+    /// the joints' limit factors and with their inward pushes added).
     fn null_space_goal(&mut self, q: &[f64]) {
         for (k, z) in self.z.iter_mut().enumerate() {
             let mut v = -self.posture_gain * (q[k] - self.q0[k]);
             if self.mid[k].is_finite() {
                 v -= self.limit_gain * (q[k] - self.mid[k]);
             }
+            if self.keep {
+                self.z0[k] = v;
+                let s = &self.shaping[k];
+                v = s.factor * v + s.push;
+            }
             *z = v;
         }
+    }
+
+    /// `limits: keep`: each joint's limit factor and push at `q`, and the inverse weights.
+    fn shape(&mut self, q: &[f64]) {
+        for (k, zone) in self.zones.iter().enumerate() {
+            let s = zone.map_or(Shaping::FREE, |z| z.shaping(q[k]));
+            self.winv[k] = self.winv0[k] * s.factor;
+            self.shaping[k] = s;
+        }
+    }
+
+    /// Whether `J W0^-1 J^T` (the weights without the limit factors, damping included) has a
+    /// Cholesky factorisation: a singular `J W^-1 J^T` is then the limits' doing.
+    fn regular_without_limits(&self) -> bool {
+        let m = self.m();
+        let mut a0 = Matrix6::zeros();
+        for (c, w) in self.sel.iter().zip(&self.winv0) {
+            a0 += (c * *w) * c.transpose();
+        }
+        for k in 0..m {
+            a0[(k, k)] += self.lambda2;
+        }
+        Factor::new(&a0, m, 1e-14).is_some()
+    }
+
+    /// `limits: keep`: the joint whose limit factor was the smallest below 1 at the last
+    /// velocity evaluation, with that factor (0 on the limit); `None` when every joint was clear
+    /// of its zones, or without `limits: keep`.
+    pub fn most_held(&self) -> Option<(usize, f64)> {
+        if !self.keep {
+            return None;
+        }
+        let (k, s) = self
+            .shaping
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.factor.total_cmp(&b.1.factor))?;
+        (s.factor < 1.0).then_some((k, s.factor))
     }
 
     /// `A = J W^-1 J^T` over the selected rows, as a sum over the joints of `w_k c_k c_k^T` (c_k
@@ -351,6 +430,11 @@ impl Resolver {
             let mut zd = -self.posture_gain * qd[k];
             if self.mid[k].is_finite() {
                 zd -= self.limit_gain * qd[k];
+            }
+            if self.keep {
+                let s = &self.shaping[k];
+                zd = s.factor * zd + (s.factor_dq * self.z0[k] + s.push_dq) * qd[k];
+                self.winv_dot[k] = self.winv0[k] * s.factor_dq * qd[k];
             }
             self.zd[k] = zd;
             jzd += self.sel[k] * zd;
@@ -448,6 +532,17 @@ impl Resolver {
             jdz += c * self.z[k];
         }
         let mut a_dot = g + g.transpose();
+        if self.keep {
+            // The inverse weights' own rate: sum of w_k' c_k c_k^T.
+            for k in 0..n {
+                let (wc, sk) = (self.sel[k] * self.winv_dot[k], &self.sel[k]);
+                for i in 0..m {
+                    for j in 0..m {
+                        a_dot[(i, j)] += wc[i] * sk[j];
+                    }
+                }
+            }
+        }
         if let Method::Damped { max, threshold } = self.method {
             if self.sigma_min < threshold {
                 // sigma^2 is the smallest eigenvalue of J W^-1 J^T: its rate is e^T A0' e.
@@ -467,6 +562,9 @@ impl Resolver {
         for k in 0..n {
             let s = self.sel_dot[k].dot(&self.y) + self.sel[k].dot(&y_dot);
             qdd[k] = self.zd[k] + self.winv[k] * s;
+            if self.keep {
+                qdd[k] += self.winv_dot[k] * self.sel[k].dot(&self.y);
+            }
         }
     }
 }

@@ -117,7 +117,10 @@ pub fn singularity_hint(task: &Task, start_sigma: f64) -> String {
 }
 
 fn failure_error(task: &Task, t: f64, f: Failure, start_sigma: f64) -> Error {
-    let Failure::Singular { sigma } = f;
+    let sigma = match f {
+        Failure::Singular { sigma } => sigma,
+        Failure::JointLimit { joint, value, .. } => return limit_error(task, t, joint, value),
+    };
     let s = if sigma.is_finite() {
         format!(" (smallest singular value {sigma:.2e})")
     } else {
@@ -131,6 +134,51 @@ fn failure_error(task: &Task, t: f64, f: Failure, start_sigma: f64) -> Error {
             "singular posture{s}: the task rows cannot be moved independently; {}",
             singularity_hint(task, start_sigma)
         ),
+    }
+}
+
+/// `limits: keep`: the task cannot go on within the limits at `t`, `joint` being at `value`.
+fn limit_error(task: &Task, t: f64, joint: usize, value: f64) -> Error {
+    let d = &task.model.dofs[joint];
+    let (side, limit) = if (value - d.lower).abs() <= (value - d.upper).abs() {
+        ("lower", d.lower)
+    } else {
+        ("upper", d.upper)
+    };
+    let unit = |x: f64| match d.kind {
+        crate::model::JointKind::Prismatic => format!("{x:.4} m"),
+        _ => format!("{:.3} deg", x.to_degrees()),
+    };
+    Error::JointLimit {
+        file: task.file.clone(),
+        time: t,
+        joint: d.name.clone(),
+        msg: format!(
+            "joint '{}' at {} is held at its {side} limit {} and the other joints cannot carry the task without it: the task cannot be done within the joint limits (limits: keep); change the path or the start posture, or solve with limits: report to see how far past the limit it goes",
+            d.name,
+            unit(value),
+            unit(limit)
+        ),
+    }
+}
+
+/// `limits: keep`: the checks of a solved sample against the limits. A joint past a limit by
+/// more than [`crate::joint_limits::TOLERANCE`] stops the solve, and so does any other failure
+/// of the sample while a joint is held near its limit (factor below 1 %): the limit is the cause.
+fn check_limits(task: &Task, resolver: &Resolver, t: f64, q: &[f64], checked: Result<()>) -> Result<()> {
+    if task.limits != crate::joint_limits::LimitMode::Keep {
+        return checked;
+    }
+    for (k, d) in task.model.dofs.iter().enumerate() {
+        if let Some(z) = crate::joint_limits::Zone::new(d.kind, d.lower, d.upper) {
+            if z.excess(q[k]) > crate::joint_limits::TOLERANCE {
+                return Err(limit_error(task, t, k, q[k]));
+            }
+        }
+    }
+    match (checked, resolver.most_held()) {
+        (Err(_), Some((k, f))) if f < 0.01 => Err(limit_error(task, t, k, q[k])),
+        (c, _) => c,
     }
 }
 
@@ -168,7 +216,7 @@ pub fn start_warning(task: &Task) -> Option<String> {
     let target = task.path.at(0.0, &rot0);
     let sigma = match resolver.velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd) {
         Ok(info) => info.sigma_min,
-        Err(Failure::Singular { sigma }) => sigma,
+        Err(Failure::Singular { sigma } | Failure::JointLimit { sigma, .. }) => sigma,
     };
     (sigma < threshold).then(|| {
         format!(
@@ -395,7 +443,7 @@ pub fn solve_observed(
             st.start_sigma = info.sigma_min;
         }
         let ee = kinematics::frame_position(model, &data, task.frame);
-        check_sample(task, t, &st, &info)?;
+        check_limits(task, &resolver, t, &st.q, check_sample(task, t, &st, &info))?;
         sol.push(t, &st, ee, &target, &info);
         if ((k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples)
             && observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1).is_break()

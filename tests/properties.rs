@@ -95,6 +95,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         weights: vec![1.0; n],
         posture_gain: 0.0,
         limit_gain: 0.0,
+        limits: Default::default(),
         feedback: 0.0,
         acceleration: Acceleration::Consistent,
         substeps: 1,

@@ -49,6 +49,7 @@ pub(crate) fn build(
 
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
+    let limits = limit_mode(&raw.redundancy, r)?;
     let options = options(&raw, duration, rate, r)?;
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
     Ok(Task {
@@ -67,6 +68,7 @@ pub(crate) fn build(
         weights,
         posture_gain,
         limit_gain,
+        limits,
         feedback: options.feedback,
         acceleration: options.acceleration,
         substeps: options.substeps,
@@ -263,6 +265,16 @@ fn null_space_gains(red: &RedundancyFile, r: &Reader) -> Result<(f64, f64)> {
         return Err(r.bad("posture", "null-space gains must be >= 0"));
     }
     Ok((posture_gain, limit_gain))
+}
+
+/// `redundancy.limits`: `report` (the default) or `keep`.
+fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::joint_limits::LimitMode> {
+    use crate::joint_limits::LimitMode;
+    match red.limits.as_deref() {
+        None | Some("report") => Ok(LimitMode::Report),
+        Some("keep") => Ok(LimitMode::Keep),
+        Some(other) => Err(r.bad("limits", format!("unknown limits '{other}' (use keep or report)"))),
+    }
 }
 
 /// The solver's and the replay's settings.

@@ -80,6 +80,8 @@ pub struct Task {
     pub weights: Vec<f64>,
     pub posture_gain: f64,
     pub limit_gain: f64,
+    /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
+    pub limits: crate::joint_limits::LimitMode,
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,

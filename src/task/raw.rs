@@ -98,6 +98,8 @@ pub(crate) struct RedundancyFile {
     pub weights: BTreeMap<String, Quantity>,
     pub posture: Option<Quantity>,
     pub joint_limits: Option<Quantity>,
+    /// `keep` or `report` (the default).
+    pub limits: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
