@@ -85,17 +85,10 @@ fn the_paper_task_stays_within_table_2() {
     assert!(path <= 1e-9, "path error {path:e} m");
 }
 
-/// The consistent acceleration is the time derivative of the velocity that is solved: central
-/// differences of the solved qd at 2 kHz agree with qdd to 1e-6 of its size, over a run where
-/// the elbow and the wrist spend their time inside their limit zones (where the weights move).
-/// The paper's acceleration on the same motion (which drops terms) differs by far more, so the
-/// comparison can tell.
-#[test]
-fn the_acceleration_is_the_derivative_of_the_velocity() {
-    let at_2khz = |t: String| t.replace("rate: 100 ", "rate: 2000 ");
-    let keep = bundled("spartan_circle_keep", at_2khz);
-    let sol = solve(&keep).unwrap();
-    let (n, h) = (sol.nv, 1.0 / keep.rate);
+/// The largest difference between qdd and the central difference of the solved qd, and the
+/// largest |qdd|.
+fn derivative_gap(sol: &Solution, rate: f64) -> (f64, f64) {
+    let (n, h) = (sol.nv, 1.0 / rate);
     let size = sol.qdd.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
     let mut worst = 0.0f64;
     for k in 1..sol.len() - 1 {
@@ -104,8 +97,26 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
             worst = worst.max((fd - sol.qdd[k * n + j]).abs());
         }
     }
-    eprintln!("largest |qdd - central difference of qd| {worst:.3e} rad/s^2, qdd up to {size:.3e}");
+    (worst, size)
+}
+
+/// The consistent acceleration is the time derivative of the velocity that is solved: central
+/// differences of the solved qd at 4 kHz agree with qdd to 1e-6 of its size, over a run where
+/// the elbow and the wrist spend their time inside their limit zones (where the weights move),
+/// and the gap is the differences' own truncation error: it falls about fourfold from 2 kHz to
+/// 4 kHz (h^2). The paper's acceleration on the same motion (which drops terms) differs by far
+/// more, so the comparison can tell.
+#[test]
+fn the_acceleration_is_the_derivative_of_the_velocity() {
+    let at = |rate: u32| move |t: String| t.replace("rate: 100 ", &format!("rate: {rate} "));
+    let coarse = solve(&bundled("spartan_circle_keep", at(2000))).unwrap();
+    let (gap2, _) = derivative_gap(&coarse, 2000.0);
+    let keep = bundled("spartan_circle_keep", at(4000));
+    let sol = solve(&keep).unwrap();
+    let (worst, size) = derivative_gap(&sol, 4000.0);
+    eprintln!("largest |qdd - central difference of qd|: {gap2:.3e} at 2 kHz, {worst:.3e} rad/s^2 at 4 kHz; qdd up to {size:.3e}");
     assert!(worst <= 1e-6 * size, "qdd is not the derivative of qd: {worst:e} against {size:e}");
+    assert!(gap2 / worst > 3.0, "the gap does not fall as h^2: {gap2:e} then {worst:e}");
 
     // The limit terms are active: the wrist sits in its zone for most of the run.
     let w = keep.model.dof("wrist").unwrap();
@@ -114,7 +125,7 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
     assert!(inside > sol.len() / 2, "the wrist was in its zone for {inside} samples only");
 
     let paper = bundled("spartan_circle_keep", |t| {
-        at_2khz(t).replace("task_space: [x, y] ", "acceleration: paper\ntask_space: [x, y] ")
+        at(4000)(t).replace("task_space: [x, y] ", "acceleration: paper\ntask_space: [x, y] ")
     });
     let other = solve(&paper).unwrap();
     assert_eq!(other.qd, sol.qd);
@@ -227,7 +238,7 @@ fn a_task_past_a_limit_without_redundancy_stops_at_the_limit() {
     assert_eq!(joint, "j2");
     assert!((time - t_limit).abs() <= 2e-3, "stopped at {time} s, the limit is reached at {t_limit} s");
     let line = err.to_string();
-    assert!(!line.contains('\n') && line.contains("'j2'") && line.contains("upper limit 90.000 deg"), "{line}");
+    assert!(!line.contains('\n') && line.contains("'j2'") && line.contains("upper limit 90.000 deg (it is at "), "{line}");
     assert_eq!(err.exit_code(), 2);
     assert!(err.is_numerical() && err.time() == Some(*time));
 

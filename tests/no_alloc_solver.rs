@@ -31,6 +31,9 @@ fn a_solver_sample_allocates_nothing() {
         "arm7_orientation_held",
         "arm7_turn_waypoints",
         "twin_arm_reach",
+        // `limits: keep`: the limit factors, pushes and their rates.
+        "spartan_circle_keep",
+        "paper_push_keep",
     ] {
         let task = evasolve::task::load(&root.join(format!("tasks/{name}.yaml"))).unwrap();
         let model = &task.model;
