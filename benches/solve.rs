@@ -1,7 +1,7 @@
 //! Criterion benches of the whole job and of one solver step: the paper's task at 1 kHz output
 //! (20,001 samples) as the `solve` command runs it (read the task and robot, solve, Kane torques,
 //! the CSV written alongside, summary and plots), its parts (parse + solve + CSV in memory; the
-//! solve alone), and one output sample of `solve` per robot.
+//! solve alone), one output sample of `solve` per robot, and one with `limits: report` and `keep`.
 
 use std::path::PathBuf;
 
@@ -88,5 +88,46 @@ fn solver_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, whole_solve, solver_step);
+/// One output sample of the paper's task (as in `solver_step`) with `limits: report` (the
+/// default) and `limits: keep` (the limit factors, pushes and their rates on top), on a posture
+/// with the elbow and the wrist inside their limit zones.
+fn limits_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("limits_step");
+    for name in ["spartan_circle", "spartan_circle_keep"] {
+        let task = evasolve::task::load(&root().join(format!("tasks/{name}.yaml"))).expect("task");
+        let model = &task.model;
+        let mut data = Data::new(model);
+        let mut resolver = Resolver::new(&task);
+        kinematics::positions(model, &mut data, &task.q0);
+        let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+        let n = model.nv();
+        let (mut qd, mut qdd, mut tau, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut q = task.q0.clone();
+        q[model.dof("elbow").expect("elbow")] -= 2f64.to_radians();
+        q[model.dof("wrist").expect("wrist")] += 1f64.to_radians();
+        let mut t = 0.0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                t = (t + 1e-3) % task.duration;
+                let target = task.path.at(t, &rot0);
+                sample(
+                    &task,
+                    &mut resolver,
+                    &mut data,
+                    &q,
+                    &target,
+                    &mut qd,
+                    &mut qdd,
+                    &mut tau,
+                )
+                .expect("sample");
+                stage(&task, &mut resolver, &mut data, &q, &target, &mut k, &mut qdd).expect("stage");
+                black_box((tau[0], k[0]))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, whole_solve, solver_step, limits_step);
 criterion_main!(benches);

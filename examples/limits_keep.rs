@@ -13,9 +13,10 @@ use evasolve::task::Task;
 fn load(name: &str, mode: &str) -> Result<Task, Box<dyn std::error::Error>> {
     let dir = std::path::Path::new("tasks");
     let text = std::fs::read_to_string(dir.join(format!("{name}.yaml")))?;
-    let text = text
-        .replace("limits: keep", &format!("limits: {mode}"))
-        .replace("{ method: min-norm }", &format!("{{ method: min-norm, limits: {mode} }}"));
+    let text = text.replace("limits: keep", &format!("limits: {mode}")).replace(
+        "{ method: min-norm }",
+        &format!("{{ method: min-norm, limits: {mode} }}"),
+    );
     Ok(evasolve::task::parse(&text, &format!("{name}.yaml"), dir, name)?)
 }
 
@@ -25,7 +26,8 @@ fn angles(sol: &Solution, j: usize) -> Vec<f64> {
 }
 
 fn range(v: &[f64]) -> (f64, f64) {
-    v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
+    v.iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)))
 }
 
 fn peak_torque(sol: &Solution, j: usize) -> f64 {
@@ -67,7 +69,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let keep_task = load("spartan_circle_keep", "keep")?;
     let report = evasolve::solve::solve(&report_task)?;
     let keep = evasolve::solve::solve(&keep_task)?;
-    table("The paper's task (tasks/spartan_circle_keep.yaml)", &keep_task, &report, &keep);
+    table(
+        "The paper's task (tasks/spartan_circle_keep.yaml)",
+        &keep_task,
+        &report,
+        &keep,
+    );
     let push_report = load("paper_push_keep", "report")?;
     let push_keep = load("paper_push_keep", "keep")?;
     table(
@@ -98,12 +105,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             y1 = y1.max(hi + 1.0);
         }
         let mut chart = ChartBuilder::on(panel)
-            .caption(format!("{} (deg), range {lo:.1} .. {hi:.1}", d.name), ("sans-serif", 15))
+            .caption(
+                format!("{} (deg), range {lo:.1} .. {hi:.1}", d.name),
+                ("sans-serif", 15),
+            )
             .margin(8)
             .x_label_area_size(28)
             .y_label_area_size(48)
             .build_cartesian_2d(0f64..keep_task.duration, y0..y1)?;
-        chart.configure_mesh().x_desc("time (s)").light_line_style(WHITE).draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .light_line_style(WHITE)
+            .draw()?;
         let shade = RED.mix(0.12).filled();
         let t1 = keep_task.duration;
         if lo > y0 {
@@ -115,10 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let time = &report.time;
         let dashed: Vec<(f64, f64)> = time.iter().cloned().zip(a).collect();
         chart.draw_series(DashedLineSeries::new(dashed, 6, 4, RED.stroke_width(2)))?;
-        chart.draw_series(LineSeries::new(
-            keep.time.iter().cloned().zip(b),
-            BLUE.stroke_width(2),
-        ))?;
+        chart.draw_series(LineSeries::new(keep.time.iter().cloned().zip(b), BLUE.stroke_width(2)))?;
     }
     root.present()?;
     println!("wrote examples/limits_keep.svg");

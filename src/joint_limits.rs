@@ -80,7 +80,10 @@ pub fn smooth_step(t: f64) -> (f64, f64) {
         (1.0, 0.0)
     } else {
         let t2 = t * t;
-        (t2 * t * (10.0 + t * (-15.0 + 6.0 * t)), 30.0 * t2 * (1.0 - t) * (1.0 - t))
+        (
+            t2 * t * (10.0 + t * (-15.0 + 6.0 * t)),
+            30.0 * t2 * (1.0 - t) * (1.0 - t),
+        )
     }
 }
 
@@ -124,11 +127,7 @@ impl Zone {
 
 /// The zones of every degree of freedom of `model` (`None` for the unlimited ones).
 pub fn zones(model: &Model) -> Vec<Option<Zone>> {
-    model
-        .dofs
-        .iter()
-        .map(|d| Zone::new(d.kind, d.lower, d.upper))
-        .collect()
+    model.dofs.iter().map(|d| Zone::new(d.kind, d.lower, d.upper)).collect()
 }
 
 #[cfg(test)]
@@ -146,7 +145,11 @@ mod tests {
             let (s, m, p) = (z.shaping(q), z.shaping(q - h), z.shaping(q + h));
             let fd_f = (p.factor - m.factor) / (2.0 * h);
             let fd_p = (p.push - m.push) / (2.0 * h);
-            assert!((fd_f - s.factor_dq).abs() < 1e-6, "f' at {q}: {fd_f} vs {}", s.factor_dq);
+            assert!(
+                (fd_f - s.factor_dq).abs() < 1e-6,
+                "f' at {q}: {fd_f} vs {}",
+                s.factor_dq
+            );
             assert!((fd_p - s.push_dq).abs() < 1e-6, "p' at {q}: {fd_p} vs {}", s.push_dq);
             q += 0.00731;
         }

@@ -63,7 +63,10 @@ fn the_paper_task_stays_within_table_2() {
     let sol = solve(&report).unwrap();
     let worst = table_2_excess(&report, &sol);
     let elbow = worst.iter().find(|w| w.0 == "elbow").unwrap();
-    assert!(elbow.1 > 0.5, "min-norm was expected to take the elbow past 130 deg: {worst:?}");
+    assert!(
+        elbow.1 > 0.5,
+        "min-norm was expected to take the elbow past 130 deg: {worst:?}"
+    );
 
     let keep = bundled("spartan_circle_keep", |t| t);
     assert_eq!(keep.limits, LimitMode::Keep);
@@ -71,14 +74,21 @@ fn the_paper_task_stays_within_table_2() {
     assert_eq!(sol.len(), 2001);
     for (name, excess, min, max) in table_2_excess(&keep, &sol) {
         // Inside to rounding: the elbow starts exactly on 130 deg.
-        assert!(excess <= 1e-10, "{name} leaves Table 2 by {excess:e} deg ({min} .. {max})");
+        assert!(
+            excess <= 1e-10,
+            "{name} leaves Table 2 by {excess:e} deg ({min} .. {max})"
+        );
     }
     let e = keep.model.dof("elbow").unwrap();
     let elbow: Vec<f64> = (0..sol.len()).map(|k| sol.q_at(k)[e]).collect();
     assert_eq!(elbow[0], 130f64.to_radians());
     // On its limit the elbow moves inward at the push's full size (no posture goal here), and
     // never outward while near the limit.
-    assert!((sol.qd[e] + PUSH_GAIN * REVOLUTE_ZONE).abs() < 1e-12, "qd elbow at t = 0: {}", sol.qd[e]);
+    assert!(
+        (sol.qd[e] + PUSH_GAIN * REVOLUTE_ZONE).abs() < 1e-12,
+        "qd elbow at t = 0: {}",
+        sol.qd[e]
+    );
     assert!(elbow.iter().all(|&a| a <= 130f64.to_radians()));
     assert!(elbow.iter().cloned().fold(f64::INFINITY, f64::min) < 125f64.to_radians());
     let path = largest_path_error(&sol);
@@ -115,14 +125,25 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
     let sol = solve(&keep).unwrap();
     let (worst, size) = derivative_gap(&sol, 4000.0);
     eprintln!("largest |qdd - central difference of qd|: {gap2:.3e} at 2 kHz, {worst:.3e} rad/s^2 at 4 kHz; qdd up to {size:.3e}");
-    assert!(worst <= 1e-6 * size, "qdd is not the derivative of qd: {worst:e} against {size:e}");
-    assert!(gap2 / worst > 3.0, "the gap does not fall as h^2: {gap2:e} then {worst:e}");
+    assert!(
+        worst <= 1e-6 * size,
+        "qdd is not the derivative of qd: {worst:e} against {size:e}"
+    );
+    assert!(
+        gap2 / worst > 3.0,
+        "the gap does not fall as h^2: {gap2:e} then {worst:e}"
+    );
 
     // The limit terms are active: the wrist sits in its zone for most of the run.
     let w = keep.model.dof("wrist").unwrap();
     let lower = keep.model.dofs[w].lower;
-    let inside = (0..sol.len()).filter(|&k| sol.q_at(k)[w] < lower + REVOLUTE_ZONE).count();
-    assert!(inside > sol.len() / 2, "the wrist was in its zone for {inside} samples only");
+    let inside = (0..sol.len())
+        .filter(|&k| sol.q_at(k)[w] < lower + REVOLUTE_ZONE)
+        .count();
+    assert!(
+        inside > sol.len() / 2,
+        "the wrist was in its zone for {inside} samples only"
+    );
 
     let paper = bundled("spartan_circle_keep", |t| {
         at(4000)(t).replace("task_space: [x, y] ", "acceleration: paper\ntask_space: [x, y] ")
@@ -139,13 +160,19 @@ fn the_acceleration_is_the_derivative_of_the_velocity() {
 fn the_push_stays_within_the_limits() {
     let report = bundled("paper_push_keep", |t| t.replace("limits: keep", "limits: report"));
     let sol = solve(&report).unwrap();
-    let wrist = table_2_excess(&report, &sol).into_iter().find(|w| w.0 == "wrist").unwrap();
+    let wrist = table_2_excess(&report, &sol)
+        .into_iter()
+        .find(|w| w.0 == "wrist")
+        .unwrap();
     assert!(wrist.1 > 3.0, "min-norm was expected to take the wrist past: {wrist:?}");
 
     let keep = bundled("paper_push_keep", |t| t);
     let sol = solve(&keep).unwrap();
     for (name, excess, min, max) in table_2_excess(&keep, &sol) {
-        assert!(excess <= 1e-10, "{name} leaves Table 2 by {excess:e} deg ({min} .. {max})");
+        assert!(
+            excess <= 1e-10,
+            "{name} leaves Table 2 by {excess:e} deg ({min} .. {max})"
+        );
     }
     assert!(largest_path_error(&sol) <= 1e-9);
     assert!(sol.orientation_error.iter().all(|&e| e <= 1e-9));
@@ -163,7 +190,11 @@ fn verify_passes_on_both_tasks() {
             .output()
             .unwrap();
         let stdout = String::from_utf8_lossy(&out.stdout);
-        assert!(out.status.success(), "{name}: {stdout}{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{name}: {stdout}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         assert!(stdout.contains("all checks passed"), "{stdout}");
     }
 }
@@ -236,17 +267,29 @@ fn a_task_past_a_limit_without_redundancy_stops_at_the_limit() {
         panic!("expected a joint-limit error, got {err}");
     };
     assert_eq!(joint, "j2");
-    assert!((time - t_limit).abs() <= 2e-3, "stopped at {time} s, the limit is reached at {t_limit} s");
+    assert!(
+        (time - t_limit).abs() <= 2e-3,
+        "stopped at {time} s, the limit is reached at {t_limit} s"
+    );
     let line = err.to_string();
-    assert!(!line.contains('\n') && line.contains("'j2'") && line.contains("upper limit 90.000 deg (it is at "), "{line}");
+    assert!(
+        !line.contains('\n') && line.contains("'j2'") && line.contains("upper limit 90.000 deg (it is at "),
+        "{line}"
+    );
     assert_eq!(err.exit_code(), 2);
     assert!(err.is_numerical() && err.time() == Some(*time));
 
     // `report` goes through the limit at that time.
     let report = inward_task(tmp.path(), &urdf, "j1: 0, j2: 60 deg", hand, 0.3, "report");
     let sol = solve(&report).unwrap();
-    let k = (0..sol.len()).find(|&k| sol.q_at(k)[1] > std::f64::consts::FRAC_PI_2).unwrap();
-    assert!((sol.time[k] - t_limit).abs() <= 1.5e-3, "{} against {t_limit}", sol.time[k]);
+    let k = (0..sol.len())
+        .find(|&k| sol.q_at(k)[1] > std::f64::consts::FRAC_PI_2)
+        .unwrap();
+    assert!(
+        (sol.time[k] - t_limit).abs() <= 1.5e-3,
+        "{} against {t_limit}",
+        sol.time[k]
+    );
 }
 
 /// Three links, two rows, the last two joints within 0 .. 60 deg: within the limits the hand
@@ -259,7 +302,10 @@ fn a_task_past_the_limits_with_redundancy_stops_naming_the_joint() {
     let urdf = planar_urdf(0.3, &[(-3.0, 3.0), (0.0, sixty), (0.0, sixty)]);
     // Both bent 30 deg: the hand at 0.3 (1 + cos 30 + cos 60, sin 30 + sin 60).
     let c = 30f64.to_radians();
-    let hand = [0.3 * (1.0 + c.cos() + (2.0 * c).cos()), 0.3 * (c.sin() + (2.0 * c).sin())];
+    let hand = [
+        0.3 * (1.0 + c.cos() + (2.0 * c).cos()),
+        0.3 * (c.sin() + (2.0 * c).sin()),
+    ];
     let d0 = (hand[0] * hand[0] + hand[1] * hand[1]).sqrt();
     let t_limit = min_jerk_time((d0 - 0.6) / 0.35);
     let keep = inward_task(tmp.path(), &urdf, "j1: 0, j2: 30 deg, j3: 30 deg", hand, 0.35, "keep");
@@ -268,13 +314,18 @@ fn a_task_past_the_limits_with_redundancy_stops_naming_the_joint() {
         panic!("expected a joint-limit error, got {err}");
     };
     assert!(joint == "j2" || joint == "j3", "{err}");
-    assert!(*time <= t_limit + 2e-3 && *time > 0.5 * t_limit, "stopped at {time} s, limit at {t_limit} s: {err}");
+    assert!(
+        *time <= t_limit + 2e-3 && *time > 0.5 * t_limit,
+        "stopped at {time} s, limit at {t_limit} s: {err}"
+    );
     eprintln!("{err}");
 
     // Min-norm takes a joint past 60 deg before that time.
     let report = inward_task(tmp.path(), &urdf, "j1: 0, j2: 30 deg, j3: 30 deg", hand, 0.35, "report");
     let sol = solve(&report).unwrap();
-    let past = (0..sol.len()).find(|&k| sol.q_at(k)[1] > sixty || sol.q_at(k)[2] > sixty).unwrap();
+    let past = (0..sol.len())
+        .find(|&k| sol.q_at(k)[1] > sixty || sol.q_at(k)[2] > sixty)
+        .unwrap();
     assert!(sol.time[past] < *time);
 }
 
@@ -282,15 +333,23 @@ fn a_task_past_the_limits_with_redundancy_stops_naming_the_joint() {
 #[test]
 fn report_is_the_default_and_other_values_are_refused() {
     let plain = solve(&bundled("spartan_circle", |t| t)).unwrap();
-    let report = bundled("spartan_circle", |t| t.replace("{ method: min-norm }", "{ method: min-norm, limits: report }"));
+    let report = bundled("spartan_circle", |t| {
+        t.replace("{ method: min-norm }", "{ method: min-norm, limits: report }")
+    });
     assert_eq!(report.limits, LimitMode::Report);
     let same = solve(&report).unwrap();
-    assert_eq!((plain.q, plain.qd, plain.qdd, plain.tau), (same.q, same.qd, same.qdd, same.tau));
+    assert_eq!(
+        (plain.q, plain.qd, plain.qdd, plain.tau),
+        (same.q, same.qd, same.qdd, same.tau)
+    );
 
     let dir = root().join("tasks");
     let text = std::fs::read_to_string(dir.join("spartan_circle_keep.yaml")).unwrap();
     let err = task::parse(&text.replace("limits: keep", "limits: clamp"), "bad.yaml", &dir, "bad").unwrap_err();
     let line = err.to_string();
-    assert!(line.starts_with("bad.yaml: line ") && line.contains("unknown limits 'clamp' (use keep or report)"), "{line}");
+    assert!(
+        line.starts_with("bad.yaml: line ") && line.contains("unknown limits 'clamp' (use keep or report)"),
+        "{line}"
+    );
     assert_eq!(err.exit_code(), 2);
 }
