@@ -154,7 +154,7 @@ fn limit_error(task: &Task, t: f64, joint: usize, value: f64) -> Error {
         time: t,
         joint: d.name.clone(),
         msg: format!(
-            "joint '{}' has reached its {side} limit {} (it is at {}) and the other joints cannot carry the task without it: the task cannot be done within the joint limits (limits: keep); change the path or the start posture, or solve with limits: report to see how far past the limit it goes",
+            "joint '{}' is held by its {side} limit {} (it is at {}) and the other joints cannot carry the task without it: the task cannot be done within the joint limits (limits: keep); change the path or the start posture, or solve with limits: report to see how far past the limit it goes",
             d.name,
             unit(limit),
             unit(value)

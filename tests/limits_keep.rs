@@ -273,11 +273,34 @@ fn a_task_past_a_limit_without_redundancy_stops_at_the_limit() {
     );
     let line = err.to_string();
     assert!(
-        !line.contains('\n') && line.contains("'j2'") && line.contains("upper limit 90.000 deg (it is at "),
+        !line.contains('\n') && line.contains("'j2'") && line.contains("held by its upper limit 90.000 deg (it is at "),
         "{line}"
     );
     assert_eq!(err.exit_code(), 2);
     assert!(err.is_numerical() && err.time() == Some(*time));
+
+    // Under `damped` the damping lets the hand leave the path instead; the solve stops when it
+    // is max_path_error away, naming the same joint, shortly before the limit would be reached.
+    let damped = inward_task(
+        tmp.path(),
+        &urdf,
+        "j1: 0, j2: 60 deg",
+        hand,
+        0.3,
+        "keep, method: damped",
+    );
+    let err = solve(&damped).unwrap_err();
+    let Error::JointLimit {
+        time: t_damped, joint, ..
+    } = &err
+    else {
+        panic!("expected a joint-limit error, got {err}");
+    };
+    assert_eq!(joint, "j2");
+    assert!(
+        *t_damped > t_limit - 0.1 && *t_damped <= t_limit + 2e-3,
+        "damped stopped at {t_damped} s, limit at {t_limit} s: {err}"
+    );
 
     // `report` goes through the limit at that time.
     let report = inward_task(tmp.path(), &urdf, "j1: 0, j2: 60 deg", hand, 0.3, "report");
@@ -342,6 +365,16 @@ fn report_is_the_default_and_other_values_are_refused() {
         (plain.q, plain.qd, plain.qdd, plain.tau),
         (same.q, same.qd, same.qdd, same.tau)
     );
+
+    // The builder sets the same key.
+    let mut builder = evasolve::task::TaskBuilder::new(&report.model, "hand_com");
+    builder
+        .duration(1.0)
+        .rate(10.0)
+        .task_space(&["x", "y"])
+        .line_by([0.01, 0.0, 0.0], None);
+    assert_eq!(builder.build().unwrap().limits, LimitMode::Report);
+    assert_eq!(builder.limits(LimitMode::Keep).build().unwrap().limits, LimitMode::Keep);
 
     let dir = root().join("tasks");
     let text = std::fs::read_to_string(dir.join("spartan_circle_keep.yaml")).unwrap();

@@ -228,6 +228,15 @@ impl TaskBuilder {
         self.put(&["redundancy", "joint_limits"], k.into())
     }
 
+    /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
+    pub fn limits(&mut self, mode: crate::joint_limits::LimitMode) -> &mut Self {
+        let value = match mode {
+            crate::joint_limits::LimitMode::Keep => "keep",
+            crate::joint_limits::LimitMode::Report => "report",
+        };
+        self.put(&["redundancy", "limits"], value.into())
+    }
+
     /// A constant external wrench on `link` (N, N m; world axes, moment about the link origin).
     pub fn load(&mut self, link: &str, force: [f64; 3], moment: [f64; 3]) -> &mut Self {
         let mut w = Value::Mapping(Mapping::new());
