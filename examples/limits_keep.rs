@@ -1,6 +1,7 @@
 //! Draws `examples/limits_keep.svg`: the paper's task (`tasks/spartan_circle.yaml`, min-norm)
 //! against the same task with `limits: keep` (`tasks/spartan_circle_keep.yaml`), each joint's
-//! angle against time with its Table 2 range, and prints, for it and for the forward push
+//! angle against time with its Table 2 range (and `examples/limits_keep_torques.svg`, the
+//! torques both ways), and prints, for it and for the forward push
 //! (`tasks/paper_push_keep.yaml`), each joint's range and peak torque both ways as a Markdown
 //! table. Run from the repository root: `cargo run --release --example limits_keep`.
 
@@ -133,5 +134,36 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     root.present()?;
     println!("wrote examples/limits_keep.svg");
+    torques(&keep_task, &report, &keep)?;
+    Ok(())
+}
+
+/// `examples/limits_keep_torques.svg`: each joint's torque against time, both ways.
+fn torques(task: &Task, report: &Solution, keep: &Solution) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new("examples/limits_keep_torques.svg", (1000, 760)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (top, body) = root.split_vertically(40);
+    top.titled(
+        "The paper's task: joint torques, min-norm (red, dashed) and limits: keep (blue)",
+        ("sans-serif", 17),
+    )?;
+    for (j, (panel, d)) in body.split_evenly((3, 2)).iter().zip(&task.model.dofs).enumerate() {
+        let series = |sol: &Solution| -> Vec<(f64, f64)> {
+            (0..sol.len()).map(|k| (sol.time[k], sol.tau[k * sol.nv + j])).collect()
+        };
+        let (a, b) = (series(report), series(keep));
+        let peak = a.iter().chain(&b).fold(0.0f64, |m, p| m.max(p.1.abs())) * 1.1;
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("{} torque (N m)", d.name), ("sans-serif", 15))
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(48)
+            .build_cartesian_2d(0f64..task.duration, -peak..peak)?;
+        chart.configure_mesh().x_desc("time (s)").light_line_style(WHITE).draw()?;
+        chart.draw_series(DashedLineSeries::new(a, 6, 4, RED.stroke_width(2)))?;
+        chart.draw_series(LineSeries::new(b, BLUE.stroke_width(2)))?;
+    }
+    root.present()?;
+    println!("wrote examples/limits_keep_torques.svg");
     Ok(())
 }
