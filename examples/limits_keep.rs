@@ -159,7 +159,11 @@ fn torques(task: &Task, report: &Solution, keep: &Solution) -> Result<(), Box<dy
             .x_label_area_size(28)
             .y_label_area_size(48)
             .build_cartesian_2d(0f64..task.duration, -peak..peak)?;
-        chart.configure_mesh().x_desc("time (s)").light_line_style(WHITE).draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .light_line_style(WHITE)
+            .draw()?;
         chart.draw_series(DashedLineSeries::new(a, 6, 4, RED.stroke_width(2)))?;
         chart.draw_series(LineSeries::new(b, BLUE.stroke_width(2)))?;
     }
