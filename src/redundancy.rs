@@ -331,9 +331,10 @@ impl Resolver {
         Factor::new(&a0, m, 1e-14).is_some()
     }
 
-    /// `limits: keep`: the joint whose limit factor was the smallest below 1 at the last
-    /// velocity evaluation, with that factor (0 on the limit); `None` when every joint was clear
-    /// of its zones, or without `limits: keep`.
+    /// `limits: keep`: among the joints that move the task (a non-zero column of J), the one
+    /// whose limit factor was the smallest below 1 at the last velocity evaluation, with that
+    /// factor (0 on the limit); `None` when they were all clear of their zones, or without
+    /// `limits: keep`.
     pub fn most_held(&self) -> Option<(usize, f64)> {
         if !self.keep {
             return None;
@@ -342,6 +343,7 @@ impl Resolver {
             .shaping
             .iter()
             .enumerate()
+            .filter(|(k, _)| self.sel[*k].norm_squared() > 0.0)
             .min_by(|a, b| a.1.factor.total_cmp(&b.1.factor))?;
         (s.factor < 1.0).then_some((k, s.factor))
     }
