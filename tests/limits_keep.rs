@@ -386,3 +386,62 @@ fn report_is_the_default_and_other_values_are_refused() {
     );
     assert_eq!(err.exit_code(), 2);
 }
+
+/// The acceleration against central differences of the velocity field itself,
+/// `(f(q + h qd, t + h) - f(q - h qd, t - h)) / 2h`, at postures inside the limit zones, for every
+/// method with posture and mid-range goals (whose shaping `F z0` has its own derivative terms),
+/// feedback on and the damping active.
+#[test]
+fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
+    use evasolve::kinematics::{self, Data};
+    use evasolve::redundancy::{Evaluation, Resolver};
+    use evasolve::task::Acceleration;
+    for redundancy in [
+        "{ method: min-norm, limits: keep, posture: 0.3, joint_limits: 0.2 }",
+        "{ method: weighted, weights: { hip: 3, wrist: 0.5 }, limits: keep, posture: 0.3 }",
+        "{ method: damped, damping: 0.3, threshold: 2, limits: keep, joint_limits: 0.4 }",
+    ] {
+        let task = bundled("spartan_circle", |t| {
+            t.replace("{ method: min-norm }", redundancy)
+                .replace("task_space: [x, y] ", "task_space: [x, y, rz] ")
+        });
+        let model = &task.model;
+        let n = model.nv();
+        let mut data = Data::new(model);
+        let mut resolver = Resolver::new(&task);
+        kinematics::positions(model, &mut data, &task.q0);
+        let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+        // The elbow 2 deg and the wrist 1.5 deg inside their limits, off the path a little.
+        let mut q = task.q0.clone();
+        q[model.dof("elbow").unwrap()] -= 2f64.to_radians();
+        q[model.dof("wrist").unwrap()] += 1.2f64.to_radians();
+        for t in [0.5, 3.0, 7.5] {
+            let target = task.path.at(t, &rot0);
+            let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+            resolver
+                .velocity(model, &mut data, &q, &target, Evaluation::Sample, &mut qd)
+                .unwrap();
+            resolver.acceleration(model, &mut data, &q, &qd, &target, Acceleration::Consistent, &mut qdd);
+            let h = 1e-6;
+            let mut side = |s: f64| {
+                let qs: Vec<f64> = (0..n).map(|k| q[k] + s * h * qd[k]).collect();
+                let mut out = vec![0.0; n];
+                let tg = task.path.at(t + s * h, &rot0);
+                resolver
+                    .velocity(model, &mut data, &qs, &tg, Evaluation::Sample, &mut out)
+                    .unwrap();
+                out
+            };
+            let (plus, minus) = (side(1.0), side(-1.0));
+            let size = qdd.iter().fold(1e-3f64, |a, &b| a.max(b.abs()));
+            for k in 0..n {
+                let fd = (plus[k] - minus[k]) / (2.0 * h);
+                assert!(
+                    (fd - qdd[k]).abs() <= 1e-6 * size,
+                    "{redundancy} at t = {t}: joint {k}: qdd {} against {fd} (size {size})",
+                    qdd[k]
+                );
+            }
+        }
+    }
+}
