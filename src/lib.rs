@@ -69,6 +69,7 @@ pub mod mass_matrix;
 pub mod model;
 pub mod output;
 pub mod path;
+pub mod payload;
 pub mod pose;
 pub mod reach;
 pub mod redundancy;

@@ -224,6 +224,9 @@ pub struct Model {
     /// (non-physical inertia, limits that look like degrees, joints held fixed, mimics of
     /// nothing), in file order.
     pub warnings: Vec<ModelWarning>,
+    /// The payloads set on top of the robot file (a task's `payload`), in the order applied;
+    /// empty for a model as the file gives it. See [`crate::payload`].
+    pub payloads: Vec<crate::payload::AppliedPayload>,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -315,6 +318,7 @@ impl Model {
             massless,
             structure,
             warnings: Vec::new(),
+            payloads: Vec::new(),
         }
     }
 

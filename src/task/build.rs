@@ -25,6 +25,8 @@ pub(crate) fn build(
     stem: &str,
 ) -> Result<Task> {
     let (robot_file, model) = robot(&raw, r, model)?;
+    let mut payload_warnings = Vec::new();
+    let model = super::payload::apply(raw.payload.as_ref(), model, r, &mut payload_warnings)?;
     let frame = end_effector(&model, &raw.end_effector, r)?;
     checks::check_units(&raw, &model, r)?;
     let (duration, rate) = timing(&raw, overrides, r)?;
@@ -45,7 +47,8 @@ pub(crate) fn build(
     let path = build_path(&raw.path, &start, r)?;
     checks::check_path_finite(&path, &start, r)?;
     checks::check_path_axes(&path, &raw.path, &start, &rows, r)?;
-    let warnings = checks::path_warnings(&raw.path, duration, r);
+    let mut warnings = checks::path_warnings(&raw.path, duration, r);
+    warnings.extend(payload_warnings);
 
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;

@@ -308,8 +308,9 @@ fn put(doc: &mut Value, keys: &[&str], value: Value) {
 }
 
 /// Sets the dotted key `key` (`path.radius`, `initial.knee`) of a task document to `value`,
-/// making the mappings on the way; refused when a part of the key is empty or the way passes
-/// through a value that is not a mapping (`duration.x`).
+/// making the mappings on the way; a number indexes a list (`payload.1.mass`). Refused when a
+/// part of the key is empty, the way passes through a value that is neither (`duration.x`), or
+/// an index is past the list's end.
 pub fn set_key(doc: &mut Value, key: &str, value: Value) -> Result<()> {
     let parts: Vec<&str> = key.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
@@ -319,20 +320,37 @@ pub fn set_key(doc: &mut Value, key: &str, value: Value) -> Result<()> {
             "a dotted key needs a name between dots",
         ));
     }
-    let mut at: &Value = doc;
-    for (i, p) in parts[..parts.len() - 1].iter().enumerate() {
-        match at.get(*p) {
-            Some(v) if v.is_mapping() => at = v,
-            None => break,
-            Some(_) => {
-                return Err(Error::input(
-                    "",
-                    format!("key '{key}'"),
-                    format!("'{}' is not a mapping", parts[..=i].join(".")),
-                ))
+    let bad = |msg: String| Error::input("", format!("key '{key}'"), msg);
+    let mut at: &mut Value = doc;
+    let mut rest: &[&str] = &parts;
+    // Walk the mappings and lists there are; what is left is made by `put`.
+    while let Some((p, tail)) = rest.split_first() {
+        let done = parts.len() - rest.len();
+        if let Value::Sequence(seq) = at {
+            let so_far = parts[..done].join(".");
+            let Ok(i) = p.parse::<usize>() else {
+                return Err(bad(format!("'{so_far}' is a list: index it by number ('{so_far}.0')")));
+            };
+            let n = seq.len();
+            let Some(item) = seq.get_mut(i) else {
+                return Err(bad(format!("'{so_far}' has {n} entries, numbered from 0: there is no {i}")));
+            };
+            if tail.is_empty() {
+                *item = value;
+                return Ok(());
+            }
+            at = item;
+        } else if tail.is_empty() || !at.is_mapping() {
+            break;
+        } else {
+            match at.get(*p) {
+                Some(v) if v.is_mapping() || v.is_sequence() => at = at.get_mut(*p).expect("present"),
+                Some(_) => return Err(bad(format!("'{}' is not a mapping", parts[..=done].join(".")))),
+                None => break,
             }
         }
+        rest = tail;
     }
-    put(doc, &parts, value);
+    put(at, rest, value);
     Ok(())
 }

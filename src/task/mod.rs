@@ -12,6 +12,7 @@
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
 //! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
+//! - `payload`: the `payload` key, applied to the model ([`crate::payload`]);
 //! - [`builder`]: tasks in memory.
 
 use std::path::{Path as FsPath, PathBuf};
@@ -25,6 +26,7 @@ mod build;
 pub mod builder;
 mod checks;
 mod paths;
+mod payload;
 mod raw;
 mod reader;
 mod samples;

@@ -40,6 +40,8 @@ pub(crate) struct TaskFile {
     /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
     #[serde(default)]
     pub interface_loads: Vec<String>,
+    /// Payloads set on top of the robot file: one mapping or a list of them.
+    pub payload: Option<Payloads>,
 }
 
 /// `path`: one flat mapping for every kind, so that a key of another kind is refused by name
@@ -108,4 +110,70 @@ pub(crate) struct LoadFile {
     pub force: Option<[Quantity; 3]>,
     #[serde(default)]
     pub moment: Option<[Quantity; 3]>,
+}
+
+/// One `payload` mapping: `link` (replace that link's inertial) or `attach` with `name` (a new
+/// link fixed there at `offset`/`rpy`); the mass with `box` or `inertia`, centred at `com` along
+/// the axes `axes` in the link frame.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PayloadFile {
+    pub link: Option<String>,
+    pub attach: Option<String>,
+    pub name: Option<String>,
+    pub mass: Quantity,
+    #[serde(rename = "box")]
+    pub size: Option<[Quantity; 3]>,
+    pub inertia: Option<InertiaFile>,
+    pub com: Option<[Quantity; 3]>,
+    pub axes: Option<[Quantity; 3]>,
+    pub offset: Option<[Quantity; 3]>,
+    pub rpy: Option<[Quantity; 3]>,
+}
+
+/// `inertia: {ixx, iyy, izz, ixy, ixz, iyz}` about the centre of mass (kg m^2); products of
+/// inertia default to 0.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct InertiaFile {
+    pub ixx: Quantity,
+    pub iyy: Quantity,
+    pub izz: Quantity,
+    pub ixy: Option<Quantity>,
+    pub ixz: Option<Quantity>,
+    pub iyz: Option<Quantity>,
+}
+
+/// `payload`: one mapping, or a list of them (read as it streams, so that a bad value inside
+/// keeps its line and key).
+#[derive(Debug, Clone)]
+pub(crate) struct Payloads {
+    pub entries: Vec<PayloadFile>,
+    /// Given as a list (its keys are then `payload.0.mass`...).
+    pub listed: bool,
+}
+
+impl<'de> Deserialize<'de> for Payloads {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Payloads;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a payload mapping (link or attach, mass, box or inertia) or a list of them")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> std::result::Result<Payloads, A::Error> {
+                let one = PayloadFile::deserialize(MapAccessDeserializer::new(map))?;
+                Ok(Payloads {
+                    entries: vec![one],
+                    listed: false,
+                })
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> std::result::Result<Payloads, A::Error> {
+                let entries = Vec::<PayloadFile>::deserialize(SeqAccessDeserializer::new(seq))?;
+                Ok(Payloads { entries, listed: true })
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
