@@ -515,6 +515,45 @@ pub fn model_warnings_json(model: &crate::model::Model) -> Value {
         .collect()
 }
 
+/// The payloads the task set on top of the robot file (its `payload` key), as JSON objects:
+/// link, the link it is fixed to (`null` when it replaced a link's inertial), mass (kg), centre
+/// of mass (m) and inertia about it (kg m^2) in the link frame, box sides (m, `null` without a
+/// box) and the mass it replaced (kg).
+pub fn payloads_json(model: &crate::model::Model) -> Value {
+    model
+        .payloads
+        .iter()
+        .map(|p| {
+            let (c, t) = (p.inertia.com, p.inertia.tensor);
+            json!({
+                "link": p.link, "attached_to": p.attached_to, "mass": p.inertia.mass, "com": [c.x, c.y, c.z],
+                "inertia": {"ixx": t[(0, 0)], "iyy": t[(1, 1)], "izz": t[(2, 2)], "ixy": t[(0, 1)], "ixz": t[(0, 2)], "iyz": t[(1, 2)]},
+                "box": p.size, "replaced_mass": p.replaced_mass(),
+            })
+        })
+        .collect()
+}
+
+/// One line per task payload for the table: `payload 'payload': 300 kg, box 1 x 0.8 x 0.9 m,
+/// in place of the robot file's 1201.4 kg`.
+fn payload_lines(model: &crate::model::Model, s: &mut String) {
+    for p in &model.payloads {
+        let shape = match p.size {
+            Some([a, b, c]) => format!("box {a} x {b} x {c} m"),
+            None => {
+                let t = p.inertia.tensor;
+                format!("inertia diag {:.4} {:.4} {:.4} kg m^2", t[(0, 0)], t[(1, 1)], t[(2, 2)])
+            }
+        };
+        let how = match (&p.attached_to, p.replaced_mass()) {
+            (Some(parent), _) => format!("a new link fixed to '{parent}'"),
+            (None, Some(m)) => format!("in place of the robot file's {m} kg"),
+            (None, None) => String::new(),
+        };
+        let _ = writeln!(s, "payload '{}' (task): {} kg, {shape}, {how}", p.link, p.inertia.mass);
+    }
+}
+
 fn method_name(m: &Method) -> &'static str {
     match m {
         Method::MinNorm => "min-norm",
@@ -575,6 +614,7 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         "task_file": task.file,
         "robot": task.model.name,
         "robot_file": task.robot_file.display().to_string(),
+        "payloads": payloads_json(&task.model),
         "end_effector": task.model.frames[task.frame].name,
         "task_space": rows,
         "method": method_name(&task.method),
@@ -619,6 +659,7 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         },
         task.model.frames[task.frame].name
     );
+    payload_lines(&task.model, &mut s);
     let width = task
         .model
         .dofs

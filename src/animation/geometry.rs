@@ -30,8 +30,8 @@ pub fn payload_boxes(task: &Task) -> Vec<BoxData> {
 }
 
 /// A payload link's box: its sides (m), its centre and axes in the link's frame, and where it
-/// comes from (`collision`, `visual`, or `inertia`: the uniform box of the link's mass and
-/// inertia).
+/// comes from (`collision`, `visual`, `inertia`: the uniform box of the link's mass and
+/// inertia, or `task`: the task's `payload`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PayloadBox {
     pub link: String,
@@ -41,8 +41,36 @@ pub struct PayloadBox {
     pub source: &'static str,
 }
 
-/// The boxes of the links whose name contains `payload` ([`PayloadBox`]).
+/// The boxes of the links whose name contains `payload` ([`PayloadBox`]), and of the task's
+/// payloads ([`task_box`]), which take the place of the robot file's box of the same link.
 pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
+    let mut boxes = file_boxes(task);
+    boxes.retain(|b| !task.model.payloads.iter().any(|p| p.frame == b.frame));
+    boxes.extend(task.model.payloads.iter().filter_map(task_box));
+    boxes
+}
+
+/// A task payload's box (source `task`): the box it gives, else the uniform box of its mass
+/// and inertia.
+fn task_box(p: &crate::payload::AppliedPayload) -> Option<PayloadBox> {
+    let (size, local) = match p.size {
+        Some(size) => (size, p.box_frame),
+        None => {
+            let (size, axes) = inertia_box(p.inertia.mass, &p.inertia.tensor)?;
+            (size, Pose { rot: axes, pos: p.inertia.com })
+        }
+    };
+    Some(PayloadBox {
+        link: p.link.clone(),
+        frame: p.frame,
+        size,
+        local,
+        source: "task",
+    })
+}
+
+/// The boxes the robot file gives its links whose name contains `payload`.
+fn file_boxes(task: &Task) -> Vec<PayloadBox> {
     let Ok(robot) = urdf_rs::read_file(&task.robot_file) else {
         return Vec::new();
     };
