@@ -166,18 +166,25 @@ pub fn apply(model: &Model, payloads: &[Payload]) -> Result<Model, PayloadError>
                 if matches!(p.shape, Shape::Scaled { .. }) {
                     return Err(bad(
                         "mass",
-                        "a new link needs 'box' or 'inertia' with its mass (an inertia of zeros for a point mass)".into(),
+                        "a new link needs 'box' or 'inertia' with its mass (an inertia of zeros for a point mass)"
+                            .into(),
                     ));
                 }
                 let Some(at) = find(&frames, parent) else {
                     return Err(bad("attach", unknown_link(model, &frames, parent)));
                 };
                 if find(&frames, &p.link).is_some() {
-                    return Err(bad("name", format!("robot '{}' already has a link '{}'", model.name, p.link)));
+                    return Err(bad(
+                        "name",
+                        format!("robot '{}' already has a link '{}'", model.name, p.link),
+                    ));
                 }
                 let joint = format!("{}_mount", p.link);
                 if joints.iter().any(|j| j.name == joint) {
-                    return Err(bad("name", format!("robot '{}' already has a joint '{joint}'", model.name)));
+                    return Err(bad(
+                        "name",
+                        format!("robot '{}' already has a joint '{joint}'", model.name),
+                    ));
                 }
                 frames.push(Frame {
                     name: p.link.clone(),
@@ -245,7 +252,10 @@ pub fn removed(model: &Model) -> Model {
 /// rigid body can have.
 fn check_values(p: &Payload) -> Result<(), (&'static str, String)> {
     if !(p.mass.is_finite() && p.mass > 0.0) {
-        return Err(("mass", format!("payload mass must be a positive number of kg, not {}", p.mass)));
+        return Err((
+            "mass",
+            format!("payload mass must be a positive number of kg, not {}", p.mass),
+        ));
     }
     match &p.shape {
         Shape::Box { size, .. } => {

@@ -23,7 +23,10 @@ fn emu_text() -> String {
 fn circle_task(robot: &Path, extra: &str) -> String {
     let text = std::fs::read_to_string(root().join("tasks/spartan_circle.yaml")).unwrap();
     let text = text
-        .replace("robot: ../robots/astronaut_emu.urdf", &format!("robot: {}", robot.display()))
+        .replace(
+            "robot: ../robots/astronaut_emu.urdf",
+            &format!("robot: {}", robot.display()),
+        )
         .replace("rate: 100", "rate: 20");
     assert!(text.contains(&format!("robot: {}", robot.display())));
     format!("{text}\n{extra}")
@@ -73,7 +76,11 @@ fn relative_torque_difference(a: &Task, b: &Task) -> f64 {
     assert_eq!(sa.tau.len(), sb.tau.len());
     let scale = sb.tau.iter().fold(0.0f64, |m, t| m.max(t.abs()));
     assert!(scale > 0.1, "torques too small to compare: {scale}");
-    let diff = sa.tau.iter().zip(&sb.tau).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let diff = sa
+        .tau
+        .iter()
+        .zip(&sb.tau)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     diff / scale
 }
 
@@ -82,9 +89,24 @@ fn assert_same_model(a: &Model, b: &Model) {
     assert_eq!(a.bodies.len(), b.bodies.len());
     let close = |x: &evasolve::model::Inertia, y: &evasolve::model::Inertia, what: &str| {
         let s = 1.0 + y.mass + y.tensor.norm();
-        assert!((x.mass - y.mass).abs() <= 1e-12 * s, "{what}: mass {} vs {}", x.mass, y.mass);
-        assert!((x.com - y.com).norm() <= 1e-12 * (1.0 + y.com.norm()), "{what}: com {} vs {}", x.com, y.com);
-        assert!((x.tensor - y.tensor).norm() <= 1e-12 * s, "{what}: {} vs {}", x.tensor, y.tensor);
+        assert!(
+            (x.mass - y.mass).abs() <= 1e-12 * s,
+            "{what}: mass {} vs {}",
+            x.mass,
+            y.mass
+        );
+        assert!(
+            (x.com - y.com).norm() <= 1e-12 * (1.0 + y.com.norm()),
+            "{what}: com {} vs {}",
+            x.com,
+            y.com
+        );
+        assert!(
+            (x.tensor - y.tensor).norm() <= 1e-12 * s,
+            "{what}: {} vs {}",
+            x.tensor,
+            y.tensor
+        );
     };
     for (x, y) in a.bodies.iter().zip(&b.bodies) {
         assert_eq!(x.link, y.link);
@@ -98,7 +120,12 @@ fn assert_same_model(a: &Model, b: &Model) {
         assert!((x.offset.rot - y.offset.rot).norm() < 1e-12, "frame {}", x.name);
         close(&x.inertia, &y.inertia, &x.name);
     }
-    let joints = |m: &Model| m.joints.iter().map(|j| (j.name.clone(), j.parent.clone(), j.child.clone())).collect::<Vec<_>>();
+    let joints = |m: &Model| {
+        m.joints
+            .iter()
+            .map(|j| (j.name.clone(), j.parent.clone(), j.child.clone()))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(joints(a), joints(b));
     assert_eq!(a.massless, b.massless);
     assert_eq!(a.structure, b.structure);
@@ -153,7 +180,10 @@ fn the_attach_form_equals_a_urdf_with_the_extra_fixed_link() {
         let from_task = parse(&circle_task(&root().join("robots/astronaut_emu.urdf"), &key));
         assert_same_model(&from_task.model, &from_urdf.model);
         let d = relative_torque_difference(&from_task, &from_urdf);
-        assert!(d < 1e-12, "attached to {parent}: torques differ by {d:e} of their largest");
+        assert!(
+            d < 1e-12,
+            "attached to {parent}: torques differ by {d:e} of their largest"
+        );
     }
 }
 
@@ -204,7 +234,13 @@ fn applying_a_payload_equals_reading_it_from_the_urdf_on_every_robot() {
 /// The inertia of a box of point masses on an n x n x n grid, about its centre of mass, in the
 /// frame where the box is centred at `centre` with axes `rot`: the midpoint sums give each
 /// `sum x^2` as `a^2 (1 - 1/n^2) / 12` of the exact integral.
-fn grid_inertia(m: f64, size: [f64; 3], centre: Vector3<f64>, rot: Matrix3<f64>, n: usize) -> (Vector3<f64>, Matrix3<f64>) {
+fn grid_inertia(
+    m: f64,
+    size: [f64; 3],
+    centre: Vector3<f64>,
+    rot: Matrix3<f64>,
+    n: usize,
+) -> (Vector3<f64>, Matrix3<f64>) {
     let dm = m / (n * n * n) as f64;
     let at = |k: usize, side: f64| ((k as f64 + 0.5) / n as f64 - 0.5) * side;
     let mut first = Vector3::zeros();
@@ -234,7 +270,10 @@ fn the_box_inertia_is_the_sum_of_its_point_masses() {
     // The grid's moments fall short of the box's by 1/n^2 of them.
     let tol = 1.5 / (n * n) as f64;
     assert!((tensor - t).norm() <= tol * t.norm(), "{tensor} vs {t}");
-    assert!((tensor - t).norm() > 0.1 * tol * t.norm(), "the grid should differ by its 1/n^2");
+    assert!(
+        (tensor - t).norm() > 0.1 * tol * t.norm(),
+        "the grid should differ by its 1/n^2"
+    );
     // Turned and moved: the payload's inertia in the link frame.
     let frame = Pose::from_xyz_rpy([0.1, -0.05, 0.2], [0.1, 0.2, -0.3]);
     let p = Payload {
@@ -246,7 +285,11 @@ fn the_box_inertia_is_the_sum_of_its_point_masses() {
     let got = p.inertia(&evasolve::model::Inertia::ZERO);
     let (com, tensor) = grid_inertia(m, size, frame.pos, frame.rot, n);
     assert!((got.com - com).norm() < 1e-12);
-    assert!((got.tensor - tensor).norm() <= tol * t.norm(), "{} vs {tensor}", got.tensor);
+    assert!(
+        (got.tensor - tensor).norm() <= tol * t.norm(),
+        "{} vs {tensor}",
+        got.tensor
+    );
     assert!(got.tensor[(0, 1)].abs() > 1.0, "the turned box has products of inertia");
 }
 
@@ -292,8 +335,11 @@ fn a_list_of_payloads_and_set_key_by_index() {
     let e = evasolve::task::builder::set_key(&mut doc, "payload.mass", 1.0.into()).unwrap_err();
     assert!(e.to_string().contains("'payload' is a list"), "{e}");
     // One mapping: `payload.mass`.
-    let mut one: serde_yaml::Value =
-        serde_yaml::from_str(&circle_task(&robot, "payload: { link: payload, mass: 300, box: [1, 0.8, 0.9] }")).unwrap();
+    let mut one: serde_yaml::Value = serde_yaml::from_str(&circle_task(
+        &robot,
+        "payload: { link: payload, mass: 300, box: [1, 0.8, 0.9] }",
+    ))
+    .unwrap();
     evasolve::task::builder::set_key(&mut one, "payload.mass", 150.0.into()).unwrap();
     let t = evasolve::task::from_value(&one, "payload_task", &dir, Some(&task.model)).unwrap();
     assert_eq!(t.model.payloads.len(), 1);
@@ -311,12 +357,18 @@ fn the_summary_table_and_posture_box_use_the_task_payload() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success() || o.status.code() == Some(1), "{stdout} {}", String::from_utf8_lossy(&o.stderr));
     assert!(
-        stdout.contains("payload 'payload' (task): 300 kg, box 1 x 0.8 x 0.9 m, in place of the robot file's 1201.4 kg"),
+        o.status.success() || o.status.code() == Some(1),
+        "{stdout} {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        stdout
+            .contains("payload 'payload' (task): 300 kg, box 1 x 0.8 x 0.9 m, in place of the robot file's 1201.4 kg"),
         "{stdout}"
     );
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let p = &summary["payloads"][0];
     assert_eq!(p["link"], "payload");
     assert_eq!(p["mass"], 300.0);
@@ -328,12 +380,18 @@ fn the_summary_table_and_posture_box_use_the_task_payload() {
     let task = evasolve::task::load(&root().join("tasks/spartan_circle_300kg.yaml")).unwrap();
     let boxes = evasolve::animation::geometry::payload_box_poses(&task);
     assert_eq!(boxes.len(), 1, "{boxes:?}");
-    assert_eq!((boxes[0].link.as_str(), boxes[0].size, boxes[0].source), ("payload", [1.0, 0.8, 0.9], "task"));
+    assert_eq!(
+        (boxes[0].link.as_str(), boxes[0].size, boxes[0].source),
+        ("payload", [1.0, 0.8, 0.9], "task")
+    );
     // Without the key, the file's box (from its inertia) is drawn.
     let file = evasolve::task::load(&root().join("tasks/spartan_circle.yaml")).unwrap();
     let boxes = evasolve::animation::geometry::payload_box_poses(&file);
     assert_eq!(boxes.len(), 1);
-    assert!((boxes[0].size.iter().product::<f64>() - 1.344 * 1.241 * 1.309).abs() < 1e-3, "{boxes:?}");
+    assert!(
+        (boxes[0].size.iter().product::<f64>() - 1.344 * 1.241 * 1.309).abs() < 1e-3,
+        "{boxes:?}"
+    );
 }
 
 /// Runs `evasolve solve` on the circle task with `key` appended: exit 2, one line, nothing
@@ -349,8 +407,15 @@ fn refused(key: &str) -> String {
     assert!(!stderr.contains("panicked"), "{stderr}");
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{key}: not one line: {stderr}");
-    assert!(lines[0].starts_with(&format!("error: {}: ", task.display())), "{stderr}");
-    assert!(files_under(tmp.path()).iter().all(|f| f == &task), "{key}: wrote {:?}", files_under(tmp.path()));
+    assert!(
+        lines[0].starts_with(&format!("error: {}: ", task.display())),
+        "{stderr}"
+    );
+    assert!(
+        files_under(tmp.path()).iter().all(|f| f == &task),
+        "{key}: wrote {:?}",
+        files_under(tmp.path())
+    );
     lines[0].to_string()
 }
 
@@ -419,7 +484,10 @@ fn bad_payloads_are_refused_with_file_key_and_line() {
     ];
     for (key, place, what) in cases {
         let got = refused(key);
-        assert!(got.contains(&format!(": {place}")), "{key}\n  expected place '{place}' in\n  {got}");
+        assert!(
+            got.contains(&format!(": {place}")),
+            "{key}\n  expected place '{place}' in\n  {got}"
+        );
         assert!(got.contains(what), "{key}\n  expected '{what}' in\n  {got}");
     }
 }
@@ -433,15 +501,24 @@ fn a_new_link_needs_its_shape_and_a_replaced_link_keeps_its_joint() {
             .to_string()
     };
     let e = err("payload: { attach: trunk, name: bag, mass: 3 }");
-    assert!(e.contains("key 'payload.mass'") && e.contains("needs 'box' or 'inertia'"), "{e}");
+    assert!(
+        e.contains("key 'payload.mass'") && e.contains("needs 'box' or 'inertia'"),
+        "{e}"
+    );
     let e = err("payload: { link: payload, mass: 3, box: [1, 1, 1], offset: [0, 0, 1] }");
-    assert!(e.contains("key 'payload.offset'") && e.contains("belongs to a payload that attaches"), "{e}");
+    assert!(
+        e.contains("key 'payload.offset'") && e.contains("belongs to a payload that attaches"),
+        "{e}"
+    );
     let e = err("payload: { attach: trunk, mass: 3, box: [1, 1, 1] }");
     assert!(e.contains("'attach' needs 'name'"), "{e}");
     let e = err("payload: { link: hand_com, mass: 3 }");
     assert!(e.contains("no mass in the robot file to scale"), "{e}");
     let e = err("payload: [{ link: payload, mass: 3 }, { link: payload, mass: 4 }]");
-    assert!(e.contains("key 'payload.1.link'") && e.contains("given two payloads"), "{e}");
+    assert!(
+        e.contains("key 'payload.1.link'") && e.contains("given two payloads"),
+        "{e}"
+    );
     // A point mass is an inertia of zeros.
     let t = parse(&circle_task(
         &robot,

@@ -57,7 +57,13 @@ fn task_box(p: &crate::payload::AppliedPayload) -> Option<PayloadBox> {
         Some(size) => (size, p.box_frame),
         None => {
             let (size, axes) = inertia_box(p.inertia.mass, &p.inertia.tensor)?;
-            (size, Pose { rot: axes, pos: p.inertia.com })
+            (
+                size,
+                Pose {
+                    rot: axes,
+                    pos: p.inertia.com,
+                },
+            )
         }
     };
     Some(PayloadBox {

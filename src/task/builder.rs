@@ -333,7 +333,9 @@ pub fn set_key(doc: &mut Value, key: &str, value: Value) -> Result<()> {
             };
             let n = seq.len();
             let Some(item) = seq.get_mut(i) else {
-                return Err(bad(format!("'{so_far}' has {n} entries, numbered from 0: there is no {i}")));
+                return Err(bad(format!(
+                    "'{so_far}' has {n} entries, numbered from 0: there is no {i}"
+                )));
             };
             if tail.is_empty() {
                 *item = value;

@@ -57,7 +57,10 @@ fn read(p: &PayloadFile, bad: &dyn Fn(&str, String) -> Error) -> Result<Payload>
             None => Ok(()),
             Some(q) => {
                 let got = if want == Dim::Plain { "a unit" } else { q.1.noun() };
-                Err(bad(key, format!("'{key}' is given with {got}; it takes {}", want.takes())))
+                Err(bad(
+                    key,
+                    format!("'{key}' is given with {got}; it takes {}", want.takes()),
+                ))
             }
         }
     };
@@ -118,7 +121,11 @@ fn read(p: &PayloadFile, bad: &dyn Fn(&str, String) -> Error) -> Result<Payload>
         (Some(size), None) => Shape::Box { size, frame },
         (None, Some(i)) => {
             let all = [Some(i.ixx), Some(i.iyy), Some(i.izz), i.ixy, i.ixz, i.iyz];
-            unit("inertia", &all.iter().flatten().copied().collect::<Vec<_>>(), Dim::Plain)?;
+            unit(
+                "inertia",
+                &all.iter().flatten().copied().collect::<Vec<_>>(),
+                Dim::Plain,
+            )?;
             let v = |q: Option<Quantity>| q.map_or(0.0, |q| q.0);
             let (xy, xz, yz) = (v(i.ixy), v(i.ixz), v(i.iyz));
             let tensor = Matrix3::new(i.ixx.0, xy, xz, xy, i.iyy.0, yz, xz, yz, i.izz.0);
@@ -126,7 +133,10 @@ fn read(p: &PayloadFile, bad: &dyn Fn(&str, String) -> Error) -> Result<Payload>
         }
         (None, None) => {
             if axes.is_some() {
-                return Err(bad("axes", "'axes' turns a 'box' or an 'inertia': give one of them".into()));
+                return Err(bad(
+                    "axes",
+                    "'axes' turns a 'box' or an 'inertia': give one of them".into(),
+                ));
             }
             Shape::Scaled {
                 com: com.map(Vector3::from),
@@ -190,7 +200,11 @@ impl<'a> Places<'a> {
 
     /// `payload.key`, or `payload.k.key` for entry `k` of a list; `payload`/`payload.k` for no key.
     fn key(&self, k: usize, key: &str) -> String {
-        let entry = if self.listed { format!("payload.{k}") } else { "payload".into() };
+        let entry = if self.listed {
+            format!("payload.{k}")
+        } else {
+            "payload".into()
+        };
         if key.is_empty() {
             entry
         } else {
