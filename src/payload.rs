@@ -126,99 +126,121 @@ impl Payload {
 /// `model` with `payloads` applied in order (a payload may attach to a link an earlier one
 /// added), as loading the robot file with them written in would give.
 pub fn apply(model: &Model, payloads: &[Payload]) -> Result<Model, PayloadError> {
-    let mut frames = model.frames.clone();
-    let mut joints = model.joints.clone();
-    let mut applied = model.payloads.clone();
-    let mut warnings = model.warnings.clone();
+    let mut edit = Edit {
+        model,
+        frames: model.frames.clone(),
+        joints: model.joints.clone(),
+        applied: model.payloads.clone(),
+        warnings: model.warnings.clone(),
+    };
     for (index, p) in payloads.iter().enumerate() {
-        let bad = |key, message: String| PayloadError { index, key, message };
-        check_values(p).map_err(|(key, m)| bad(key, m))?;
-        let find = |frames: &[Frame], name: &str| frames.iter().position(|f| f.name == name);
-        let mut dropped = Vec::new();
-        let (frame, replaced) = match &p.mount {
-            Mount::Replace => {
-                let Some(f) = find(&frames, &p.link) else {
-                    return Err(bad("link", unknown_link(model, &frames, &p.link)));
-                };
-                if applied.iter().any(|a| a.frame == f) {
-                    return Err(bad("link", format!("link '{}' is given two payloads", p.link)));
-                }
-                let previous = frames[f].inertia;
-                if matches!(p.shape, Shape::Scaled { .. }) && previous.mass <= 0.0 {
-                    return Err(bad(
-                        "mass",
-                        format!(
-                            "link '{}' has no mass in the robot file to scale: give 'box' or 'inertia' as well",
-                            p.link
-                        ),
-                    ));
-                }
-                frames[f].inertia = p.inertia(&previous);
-                // A replaced inertia no longer holds what the file's warning was about.
-                let about = |w: &ModelWarning| {
-                    w.kind == WarningKind::NonPhysicalInertia && w.element == "link" && w.name == p.link
-                };
-                dropped = warnings.iter().filter(|w| about(w)).cloned().collect();
-                warnings.retain(|w| !about(w));
-                (f, Some(previous))
-            }
-            Mount::Attach { parent, origin } => {
-                if matches!(p.shape, Shape::Scaled { .. }) {
-                    return Err(bad(
-                        "mass",
-                        "a new link needs 'box' or 'inertia' with its mass (an inertia of zeros for a point mass)"
-                            .into(),
-                    ));
-                }
-                let Some(at) = find(&frames, parent) else {
-                    return Err(bad("attach", unknown_link(model, &frames, parent)));
-                };
-                if find(&frames, &p.link).is_some() {
-                    return Err(bad(
-                        "name",
-                        format!("robot '{}' already has a link '{}'", model.name, p.link),
-                    ));
-                }
-                let joint = format!("{}_mount", p.link);
-                if joints.iter().any(|j| j.name == joint) {
-                    return Err(bad(
-                        "name",
-                        format!("robot '{}' already has a joint '{joint}'", model.name),
-                    ));
-                }
-                frames.push(Frame {
-                    name: p.link.clone(),
-                    body: frames[at].body,
-                    offset: frames[at].offset.compose(origin),
-                    inertia: p.inertia(&Inertia::ZERO),
-                });
-                let k = after_subtree(&joints, parent);
-                joints.insert(k, mount_joint(joint, parent, &p.link));
-                (frames.len() - 1, None)
-            }
+        let bad = |(key, message)| PayloadError { index, key, message };
+        check_values(p).map_err(bad)?;
+        let (frame, replaced, dropped) = match &p.mount {
+            Mount::Replace => edit.replace(p).map_err(bad)?,
+            Mount::Attach { parent, origin } => (edit.attach(p, parent, origin).map_err(bad)?, None, Vec::new()),
         };
         let (size, box_frame) = match &p.shape {
             Shape::Box { size, frame } => (Some(*size), *frame),
             _ => (None, Pose::IDENTITY),
         };
-        applied.push(AppliedPayload {
+        edit.applied.push(AppliedPayload {
             link: p.link.clone(),
             attached_to: match &p.mount {
                 Mount::Attach { parent, .. } => Some(parent.clone()),
                 Mount::Replace => None,
             },
             frame,
-            inertia: frames[frame].inertia,
+            inertia: edit.frames[frame].inertia,
             size,
             box_frame,
             replaced,
             dropped_warnings: dropped,
         });
     }
-    let mut out = relumped(model, frames, joints);
-    out.warnings = warnings;
-    out.payloads = applied;
+    let mut out = relumped(model, edit.frames, edit.joints);
+    out.warnings = edit.warnings;
+    out.payloads = edit.applied;
     Ok(out)
+}
+
+/// What a payload refuses: the key at fault and the message.
+type Refusal = (&'static str, String);
+
+/// The model's parts while payloads are applied.
+struct Edit<'a> {
+    model: &'a Model,
+    frames: Vec<Frame>,
+    joints: Vec<JointInfo>,
+    applied: Vec<AppliedPayload>,
+    warnings: Vec<ModelWarning>,
+}
+
+impl Edit<'_> {
+    fn find(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// `robot 'r' has no link 'x' (did you mean 'y'?)`.
+    fn unknown_link(&self, name: &str) -> String {
+        let near = crate::model::closest(name, self.frames.iter().map(|f| f.name.as_str()));
+        let hint = crate::model::did_you_mean(near);
+        format!("robot '{}' has no link '{name}'{hint}", self.model.name)
+    }
+
+    /// Replaces the inertia of link `p.link`: its frame, the inertia it had, and the file's
+    /// warnings about that inertia, which no longer hold.
+    fn replace(&mut self, p: &Payload) -> Result<(usize, Option<Inertia>, Vec<ModelWarning>), Refusal> {
+        let Some(f) = self.find(&p.link) else {
+            return Err(("link", self.unknown_link(&p.link)));
+        };
+        if self.applied.iter().any(|a| a.frame == f) {
+            return Err(("link", format!("link '{}' is given two payloads", p.link)));
+        }
+        let previous = self.frames[f].inertia;
+        if matches!(p.shape, Shape::Scaled { .. }) && previous.mass <= 0.0 {
+            let why = format!(
+                "link '{}' has no mass in the robot file to scale: give 'box' or 'inertia' as well",
+                p.link
+            );
+            return Err(("mass", why));
+        }
+        self.frames[f].inertia = p.inertia(&previous);
+        let about =
+            |w: &ModelWarning| w.kind == WarningKind::NonPhysicalInertia && w.element == "link" && w.name == p.link;
+        let dropped = self.warnings.iter().filter(|w| about(w)).cloned().collect();
+        self.warnings.retain(|w| !about(w));
+        Ok((f, Some(previous), dropped))
+    }
+
+    /// Adds link `p.link` fixed to `parent` at `origin`, with its joint where a joint appended
+    /// to the robot file would fall in the depth-first order; returns its frame.
+    fn attach(&mut self, p: &Payload, parent: &str, origin: &Pose) -> Result<usize, Refusal> {
+        if matches!(p.shape, Shape::Scaled { .. }) {
+            let why = "a new link needs 'box' or 'inertia' with its mass (an inertia of zeros for a point mass)";
+            return Err(("mass", why.into()));
+        }
+        let Some(at) = self.find(parent) else {
+            return Err(("attach", self.unknown_link(parent)));
+        };
+        let robot = &self.model.name;
+        if self.find(&p.link).is_some() {
+            return Err(("name", format!("robot '{robot}' already has a link '{}'", p.link)));
+        }
+        let joint = format!("{}_mount", p.link);
+        if self.joints.iter().any(|j| j.name == joint) {
+            return Err(("name", format!("robot '{robot}' already has a joint '{joint}'")));
+        }
+        self.frames.push(Frame {
+            name: p.link.clone(),
+            body: self.frames[at].body,
+            offset: self.frames[at].offset.compose(origin),
+            inertia: p.inertia(&Inertia::ZERO),
+        });
+        let k = after_subtree(&self.joints, parent);
+        self.joints.insert(k, mount_joint(joint, parent, &p.link));
+        Ok(self.frames.len() - 1)
+    }
 }
 
 /// `model` as its robot file gives it: the payloads [`apply`] set, taken off again (new links
@@ -250,7 +272,7 @@ pub fn removed(model: &Model) -> Model {
 
 /// The values a payload must have: a positive finite mass, box sides positive, a tensor some
 /// rigid body can have.
-fn check_values(p: &Payload) -> Result<(), (&'static str, String)> {
+fn check_values(p: &Payload) -> Result<(), Refusal> {
     if !(p.mass.is_finite() && p.mass > 0.0) {
         return Err((
             "mass",
@@ -272,12 +294,6 @@ fn check_values(p: &Payload) -> Result<(), (&'static str, String)> {
         Shape::Scaled { .. } => {}
     }
     Ok(())
-}
-
-/// `robot 'r' has no link 'x' (did you mean 'y'?)`.
-fn unknown_link(model: &Model, frames: &[Frame], name: &str) -> String {
-    let hint = crate::model::did_you_mean(crate::model::closest(name, frames.iter().map(|f| f.name.as_str())));
-    format!("robot '{}' has no link '{name}'{hint}", model.name)
 }
 
 /// The fixed joint of an attached payload.

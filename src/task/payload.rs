@@ -50,105 +50,107 @@ pub(crate) fn apply(raw: Option<&Payloads>, model: Model, r: &Reader, warnings: 
     payload::apply(&model, &payloads).map_err(|e| places.bad(e.index, e.key, e.message))
 }
 
+/// Refuses a unit of another kind than `want` among `qs`, naming `key`.
+fn unit(key: &str, qs: &[Quantity], want: Dim, bad: Bad) -> Result<()> {
+    match qs.iter().find(|q| q.1 != Dim::Plain && q.1 != want) {
+        None => Ok(()),
+        Some(q) => {
+            let got = if want == Dim::Plain { "a unit" } else { q.1.noun() };
+            Err(bad(
+                key,
+                format!("'{key}' is given with {got}; it takes {}", want.takes()),
+            ))
+        }
+    }
+}
+
+/// The message for a key of the entry being read.
+type Bad<'a> = &'a dyn Fn(&str, String) -> Error;
+
+/// A triple in SI units, its units checked.
+fn triple(key: &str, v: &Option<[Quantity; 3]>, want: Dim, bad: Bad) -> Result<Option<[f64; 3]>> {
+    v.as_ref().map_or(Ok(None), |v| {
+        unit(key, v, want, bad)?;
+        Ok(Some(v.map(|q| q.0)))
+    })
+}
+
 /// One entry as a [`Payload`], its units and key combinations checked.
-fn read(p: &PayloadFile, bad: &dyn Fn(&str, String) -> Error) -> Result<Payload> {
-    let unit = |key: &str, qs: &[Quantity], want: Dim| -> Result<()> {
-        match qs.iter().find(|q| q.1 != Dim::Plain && q.1 != want) {
-            None => Ok(()),
-            Some(q) => {
-                let got = if want == Dim::Plain { "a unit" } else { q.1.noun() };
-                Err(bad(
-                    key,
-                    format!("'{key}' is given with {got}; it takes {}", want.takes()),
-                ))
-            }
-        }
-    };
-    let triple = |key: &str, v: &Option<[Quantity; 3]>, want: Dim| -> Result<Option<[f64; 3]>> {
-        v.as_ref().map_or(Ok(None), |v| {
-            unit(key, v, want)?;
-            Ok(Some(v.map(|q| q.0)))
-        })
-    };
-    unit("mass", &[p.mass], Dim::Plain)?;
-    let size = triple("box", &p.size, Dim::Length)?;
-    let com = triple("com", &p.com, Dim::Length)?;
-    let axes = triple("axes", &p.axes, Dim::Angle)?;
-    let offset = triple("offset", &p.offset, Dim::Length)?;
-    let rpy = triple("rpy", &p.rpy, Dim::Angle)?;
-    let (link, mount) = match (&p.link, &p.attach) {
-        (Some(_), Some(_)) => {
-            return Err(bad(
-                "attach",
-                "a payload has 'link' (replace that link's inertial) or 'attach' (a new link fixed there), not both".into(),
-            ))
-        }
-        (None, None) => {
-            return Err(bad(
-                "",
-                "a payload needs 'link' (a link of the robot whose inertial it replaces) or 'attach' with 'name' (a new link fixed to that link)".into(),
-            ))
-        }
+fn read(p: &PayloadFile, bad: Bad) -> Result<Payload> {
+    unit("mass", &[p.mass], Dim::Plain, bad)?;
+    let (link, mount) = mount(p, bad)?;
+    Ok(Payload {
+        link,
+        mount,
+        mass: p.mass.0,
+        shape: shape(p, bad)?,
+    })
+}
+
+/// `link` (replace) or `attach` with `name`, `offset` and `rpy` (a new link).
+fn mount(p: &PayloadFile, bad: Bad) -> Result<(String, Mount)> {
+    let offset = triple("offset", &p.offset, Dim::Length, bad)?;
+    let rpy = triple("rpy", &p.rpy, Dim::Angle, bad)?;
+    match (&p.link, &p.attach) {
+        (Some(_), Some(_)) => Err(bad(
+            "attach",
+            "a payload has 'link' (replace that link's inertial) or 'attach' (a new link fixed there), not both".into(),
+        )),
+        (None, None) => Err(bad(
+            "",
+            "a payload needs 'link' (a link of the robot whose inertial it replaces) or 'attach' with 'name' (a new link fixed to that link)".into(),
+        )),
         (Some(link), None) => {
-            if let Some(key) = [("name", p.name.is_some()), ("offset", offset.is_some()), ("rpy", rpy.is_some())]
-                .iter()
-                .find_map(|(k, given)| given.then_some(*k))
-            {
+            let given = [("name", p.name.is_some()), ("offset", offset.is_some()), ("rpy", rpy.is_some())];
+            if let Some((key, _)) = given.iter().find(|(_, g)| *g) {
                 return Err(bad(
                     key,
                     format!("'{key}' belongs to a payload that attaches a new link ('attach'), not to one that replaces link '{link}'"),
                 ));
             }
-            (link.clone(), Mount::Replace)
+            Ok((link.clone(), Mount::Replace))
         }
         (None, Some(parent)) => {
             let Some(name) = &p.name else {
                 return Err(bad("attach", "'attach' needs 'name', the new link's name".into()));
             };
             let origin = Pose::from_xyz_rpy(offset.unwrap_or_default(), rpy.unwrap_or_default());
-            (
-                name.clone(),
-                Mount::Attach {
-                    parent: parent.clone(),
-                    origin,
-                },
-            )
+            let parent = parent.clone();
+            Ok((name.clone(), Mount::Attach { parent, origin }))
         }
-    };
+    }
+}
+
+/// `box` or `inertia` at `com` along `axes`, or the file's inertia scaled (neither given).
+fn shape(p: &PayloadFile, bad: Bad) -> Result<Shape> {
+    let size = triple("box", &p.size, Dim::Length, bad)?;
+    let com = triple("com", &p.com, Dim::Length, bad)?;
+    let axes = triple("axes", &p.axes, Dim::Angle, bad)?;
     let frame = Pose::from_xyz_rpy(com.unwrap_or_default(), axes.unwrap_or_default());
-    let shape = match (size, &p.inertia) {
-        (Some(_), Some(_)) => return Err(bad("inertia", "give 'box' or 'inertia', not both".into())),
-        (Some(size), None) => Shape::Box { size, frame },
+    match (size, &p.inertia) {
+        (Some(_), Some(_)) => Err(bad("inertia", "give 'box' or 'inertia', not both".into())),
+        (Some(size), None) => Ok(Shape::Box { size, frame }),
         (None, Some(i)) => {
             let all = [Some(i.ixx), Some(i.iyy), Some(i.izz), i.ixy, i.ixz, i.iyz];
             unit(
                 "inertia",
                 &all.iter().flatten().copied().collect::<Vec<_>>(),
                 Dim::Plain,
+                bad,
             )?;
             let v = |q: Option<Quantity>| q.map_or(0.0, |q| q.0);
             let (xy, xz, yz) = (v(i.ixy), v(i.ixz), v(i.iyz));
             let tensor = Matrix3::new(i.ixx.0, xy, xz, xy, i.iyy.0, yz, xz, yz, i.izz.0);
-            Shape::Tensor { tensor, frame }
+            Ok(Shape::Tensor { tensor, frame })
         }
-        (None, None) => {
-            if axes.is_some() {
-                return Err(bad(
-                    "axes",
-                    "'axes' turns a 'box' or an 'inertia': give one of them".into(),
-                ));
-            }
-            Shape::Scaled {
-                com: com.map(Vector3::from),
-            }
-        }
-    };
-    Ok(Payload {
-        link,
-        mount,
-        mass: p.mass.0,
-        shape,
-    })
+        (None, None) if axes.is_some() => Err(bad(
+            "axes",
+            "'axes' turns a 'box' or an 'inertia': give one of them".into(),
+        )),
+        (None, None) => Ok(Shape::Scaled {
+            com: com.map(Vector3::from),
+        }),
+    }
 }
 
 /// Where each entry's keys are, for messages.
