@@ -97,7 +97,8 @@ class Task:
         the working directory."""
     def with_values(self, values: dict[str, Any]) -> Task:
         """A copy with some keys set, dotted for nested ones
-        (`{"path.radius": 0.1, "initial.knee": "50 deg"}`), checked as a task file would be."""
+        (`{"path.radius": 0.1, "initial.knee": "50 deg", "payload.mass": 300}`), checked as a
+        task file would be."""
     def solve(self) -> Solution:
         """Solves the task over its duration (without the GIL); raises SolveError at a singular
         posture, a target out of reach or a path error beyond `max_path_error`."""
