@@ -206,8 +206,11 @@ impl Edit<'_> {
             return Err(("mass", why));
         }
         self.frames[f].inertia = p.inertia(&previous);
-        let about =
-            |w: &ModelWarning| w.kind == WarningKind::NonPhysicalInertia && w.element == "link" && w.name == p.link;
+        // A scaled tensor keeps what the file's warning said; a new one does not.
+        let scaled = matches!(p.shape, Shape::Scaled { .. });
+        let about = |w: &ModelWarning| {
+            !scaled && w.kind == WarningKind::NonPhysicalInertia && w.element == "link" && w.name == p.link
+        };
         let dropped = self.warnings.iter().filter(|w| about(w)).cloned().collect();
         self.warnings.retain(|w| !about(w));
         Ok((f, Some(previous), dropped))

@@ -4,7 +4,6 @@
 
 mod common;
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use evasolve::model::Model;
@@ -524,7 +523,40 @@ fn a_new_link_needs_its_shape_and_a_replaced_link_keeps_its_joint() {
         &robot,
         "payload: { attach: hand_com, name: bag, mass: 3, inertia: { ixx: 0, iyy: 0, izz: 0 } }",
     ));
-    let mut out = String::new();
-    let _ = write!(out, "{}", t.model.total_mass());
-    assert!(t.model.frame("bag").is_some(), "{out}");
+    let f = t.model.frame("bag").expect("the new link is a frame");
+    assert_eq!(t.model.frames[f].inertia.mass, 3.0);
+    assert_eq!(t.model.frames[f].inertia.tensor, Matrix3::zeros());
+    let base = parse(&circle_task(&robot, ""));
+    assert!((t.model.total_mass() - base.model.total_mass() - 3.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_replaced_inertia_takes_the_file_warning_about_it_along() {
+    // The payload link's inertia breaks the triangle inequality: a warning on the file.
+    let bad = "<inertial><mass value=\"5\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial>";
+    let text = with_payload_inertial(&emu_text(), bad);
+    let model = evasolve::urdf::parse(&text, "bad_payload.urdf").unwrap();
+    let about_payload = |m: &Model| m.warnings.iter().filter(|w| w.name == "payload").count();
+    assert_eq!(about_payload(&model), 1, "{:?}", model.warnings);
+    let p = Payload {
+        link: "payload".into(),
+        mount: Mount::Replace,
+        mass: 5.0,
+        shape: Shape::Box {
+            size: [1.0, 1.0, 1.0],
+            frame: Pose::IDENTITY,
+        },
+    };
+    let applied = payload::apply(&model, &[p.clone()]).unwrap();
+    assert_eq!(about_payload(&applied), 0, "{:?}", applied.warnings);
+    // A mass alone keeps the file's (scaled) tensor, and with it the warning.
+    let scaled = Payload {
+        shape: Shape::Scaled { com: None },
+        ..p
+    };
+    let kept = payload::apply(&model, &[scaled]).unwrap();
+    assert_eq!(about_payload(&kept), 1, "{:?}", kept.warnings);
+    // Taken off, the file's warnings are back.
+    assert_eq!(payload::removed(&applied).warnings, model.warnings);
+    assert_eq!(payload::removed(&kept).warnings, model.warnings);
 }
