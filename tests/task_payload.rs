@@ -547,7 +547,7 @@ fn a_replaced_inertia_takes_the_file_warning_about_it_along() {
             frame: Pose::IDENTITY,
         },
     };
-    let applied = payload::apply(&model, &[p.clone()]).unwrap();
+    let applied = payload::apply(&model, std::slice::from_ref(&p)).unwrap();
     assert_eq!(about_payload(&applied), 0, "{:?}", applied.warnings);
     // A mass alone keeps the file's (scaled) tensor, and with it the warning.
     let scaled = Payload {
