@@ -72,6 +72,7 @@ pub mod mass_matrix;
 pub mod model;
 pub mod output;
 pub mod path;
+pub mod payload;
 pub mod pose;
 pub mod priority;
 pub mod reach;

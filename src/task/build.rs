@@ -25,12 +25,15 @@ pub(crate) fn build(
     stem: &str,
 ) -> Result<Task> {
     let (robot_file, model) = robot(&raw, r, model)?;
+    let mut payload_warnings = Vec::new();
+    let model = super::payload::apply(raw.payload.as_ref(), model, r, &mut payload_warnings)?;
     let specs = effector_specs(&raw, r)?;
     checks::check_units(&raw, &model, r)?;
     let (duration, rate) = timing(&raw, overrides, r)?;
     let q0 = initial(&raw, &model, r)?;
     let tasks = tasks_of(&raw.redundancy, r)?;
-    let (effectors, warnings) = effectors(&specs, &model, &q0, duration, r)?;
+    let (effectors, mut warnings) = effectors(&specs, &model, &q0, duration, r)?;
+    warnings.extend(payload_warnings);
     if tasks == Tasks::Stacked {
         checks::check_stacked_rows(&model, &effectors, r)?;
     }
