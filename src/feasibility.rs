@@ -20,6 +20,7 @@ use crate::interface_loads::Wrench;
 use crate::model::Model;
 use crate::solve::Solution;
 use crate::suit::Suit;
+use crate::task::Task;
 
 /// Where a series `beyond[k]` (positive: outside) is outside: the first crossing time, the
 /// total time outside and the worst sample, with the series linear between samples. `None`
@@ -88,8 +89,12 @@ pub struct JointMargins {
     /// Distance to the nearer position limit at the worst instant (rad or m).
     pub angle: Option<f64>,
     pub angle_time: f64,
-    /// Velocity limit minus the largest |qd| (rad/s or m/s).
+    /// Velocity limit minus the largest |qd| (rad/s or m/s), and when.
     pub velocity: Option<f64>,
+    pub velocity_time: f64,
+    /// Where the capacity comes from: `capacity` (task or crew file), `effort` (the URDF), or
+    /// `None` (no limit).
+    pub capacity_source: Option<&'static str>,
 }
 
 /// An item that fails, with when and for how long.
@@ -117,6 +122,41 @@ pub struct Verdict {
     pub limiting: Vec<Limiting>,
     /// The smallest effort margin (%) over the joints that have a capacity.
     pub min_effort_margin_pct: Option<f64>,
+    /// The base reaction's peaks and margins, when it was computed.
+    pub base: Option<BaseMargins>,
+}
+
+/// The base reaction's largest force and moment magnitudes over the run, when they occur, and
+/// the margins against the foot restraint's limits (%, `None` without a limit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaseMargins {
+    pub force: f64,
+    pub force_time: f64,
+    pub moment: f64,
+    pub moment_time: f64,
+    pub force_pct: Option<f64>,
+    pub moment_pct: Option<f64>,
+}
+
+impl BaseMargins {
+    fn of(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> BaseMargins {
+        let peak = |pick: fn(&Wrench) -> f64| {
+            base.iter()
+                .enumerate()
+                .map(|(k, w)| (pick(w), sol.time[k]))
+                .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+        };
+        let (force, force_time) = peak(|w| w.force.norm());
+        let (moment, moment_time) = peak(|w| w.moment.norm());
+        BaseMargins {
+            force,
+            force_time,
+            moment,
+            moment_time,
+            force_pct: capacity.base_force.map(|l| 100.0 * (1.0 - force / l)),
+            moment_pct: capacity.base_moment.map(|l| 100.0 * (1.0 - moment / l)),
+        }
+    }
 }
 
 /// Assesses `sol` with the `effort` from [`efforts`], the capacity, and the base reaction per
@@ -137,6 +177,8 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
             angle: None,
             angle_time: 0.0,
             velocity: None,
+            velocity_time: 0.0,
+            capacity_source: capacity.joints[d].as_ref().map(|c| c.source),
         };
         if capacity.joints[d].is_some() {
             limiting.extend(effort_margin(model, sol, d, &q, &column(effort, d), capacity, &mut m));
@@ -158,6 +200,7 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
         joints,
         limiting,
         min_effort_margin_pct,
+        base: base.map(|b| BaseMargins::of(sol, b, capacity)),
     }
 }
 
@@ -223,21 +266,31 @@ fn angle_margin(model: &Model, sol: &Solution, d: usize, q: &[f64], m: &mut Join
     (m.angle, m.angle_time) = (Some(dist[k]), sol.time[k]);
     let beyond: Vec<f64> = dist.iter().map(|x| -x).collect();
     let x = excursion(&beyond, &sol.time, 1e-9)?;
-    let (value, unit) = if dof.kind.is_rotational() {
-        (dist[x.worst].to_degrees(), "deg")
+    let w = x.worst;
+    let (side, limit) = if q[w] > dof.upper {
+        ("upper", dof.upper)
     } else {
-        (dist[x.worst], "m")
+        ("lower", dof.lower)
+    };
+    let show = |v: f64| {
+        if dof.kind.is_rotational() {
+            format!("{} deg", crate::output::significant(v.to_degrees()))
+        } else {
+            format!("{} m", crate::output::significant(v))
+        }
     };
     Some(Limiting {
         item: dof.name.clone(),
         quantity: "angle",
-        margin: dist[x.worst],
+        margin: dist[w],
         first_time: x.first_time,
         duration: x.time_outside,
         message: format!(
-            "{} is {} {unit} outside its range from t = {:.2} s for {:.2} s",
+            "{} angle {} is {} beyond its {side} limit {} from t = {:.2} s for {:.2} s",
             dof.name,
-            crate::output::significant(-value),
+            show(q[w]),
+            show(-dist[w]),
+            show(limit),
             x.first_time,
             x.time_outside
         ),
@@ -257,7 +310,13 @@ fn velocity_margin(
     let dof = &model.dofs[d];
     let over: Vec<f64> = qd.iter().map(|v| v.abs() - limit).collect();
     m.velocity = Some(-over.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
+    m.velocity_time = sol.time[(0..over.len()).max_by(|&a, &b| over[a].total_cmp(&over[b])).unwrap_or(0)];
     let x = excursion(&over, &sol.time, 1e-9 * limit.max(1.0))?;
+    let (scale, unit) = if dof.kind.is_rotational() {
+        (180.0 / std::f64::consts::PI, "deg/s")
+    } else {
+        (1.0, "m/s")
+    };
     Some(Limiting {
         item: dof.name.clone(),
         quantity: "velocity",
@@ -265,9 +324,10 @@ fn velocity_margin(
         first_time: x.first_time,
         duration: x.time_outside,
         message: format!(
-            "{} velocity {:.3} is above its limit {limit} from t = {:.2} s for {:.2} s",
+            "{} velocity {} {unit} is above its limit {} {unit} from t = {:.2} s for {:.2} s",
             dof.name,
-            qd[x.worst].abs(),
+            crate::output::significant(qd[x.worst].abs() * scale),
+            crate::output::significant(limit * scale),
             x.first_time,
             x.time_outside
         ),
@@ -307,6 +367,63 @@ fn base_margins(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> Vec<Lim
         }
     }
     out
+}
+
+/// Everything a run's verdict rests on, per sample, with the verdict.
+#[derive(Debug, Clone)]
+pub struct Assessment {
+    /// The suit's torques (the URDF's joint dynamics included), samples x nv.
+    pub suit: Vec<f64>,
+    /// The muscles' efforts `tau + suit`, samples x nv.
+    pub effort: Vec<f64>,
+    /// The base reaction at every sample (world axes, moment about the root link's origin).
+    pub base: Vec<Wrench>,
+    pub verdict: Verdict,
+}
+
+/// The verdict on `task`'s solution `sol`: the efforts with the task's suit against its
+/// capacity, the angles and rates against the URDF limits, and the base reaction (`base`, one
+/// per sample, when already computed, e.g. by [`crate::report::RowMaker`]; otherwise
+/// [`base_reactions`] computes it) against the capacity's base limits.
+pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> Assessment {
+    let base = match base {
+        Some(b) if b.len() == sol.len() => b,
+        _ => base_reactions(task, sol),
+    };
+    let (suit, effort) = efforts(sol, &task.suit);
+    let verdict = assess(&task.model, sol, &effort, &task.capacity, Some(&base));
+    Assessment {
+        suit,
+        effort,
+        base,
+        verdict,
+    }
+}
+
+/// The wrench the world exerts on the root link at every sample of `sol`: Kane's pass at the
+/// sample's state under the task's loads, summed over the base
+/// ([`crate::interface_loads::Interfaces`]).
+pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
+    let model = &task.model;
+    let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
+    let mut data = crate::data::Data::new(model);
+    let mut tau = vec![0.0; sol.nv];
+    let nv = sol.nv;
+    (0..sol.len())
+        .map(|k| {
+            let rows = k * nv..(k + 1) * nv;
+            crate::kane::inverse_dynamics(
+                model,
+                &mut data,
+                &sol.q[rows.clone()],
+                &sol.qd[rows.clone()],
+                &sol.qdd[rows],
+                &task.loads,
+                &mut tau,
+            );
+            interfaces.compute(model, &data, &task.loads, &mut [])
+        })
+        .collect()
 }
 
 impl Verdict {

@@ -128,6 +128,10 @@ pub struct Dof {
     pub effort: Option<f64>,
     /// Velocity limit (rad/s or m/s); `None` when the URDF gives 0.
     pub velocity: Option<f64>,
+    /// URDF `<dynamics damping>`: viscous coefficient (N m s/rad or N s/m), 0 without one.
+    pub damping: f64,
+    /// URDF `<dynamics friction>`: Coulomb friction torque (N m) or force (N), 0 without one.
+    pub friction: f64,
 }
 
 impl Dof {

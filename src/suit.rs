@@ -15,6 +15,14 @@
 //! torque-angle curves are not public as numbers: fill a table from joint-torque tests of the
 //! suit at its operating pressure (torque needed to hold each angle), taking the mean of the
 //! loading and unloading branches where the data show hysteresis.
+//!
+//! The URDF's `<dynamics damping friction>` of each joint add to the suit's part, whether or not
+//! the suit names the joint: `damping * qd` and a Coulomb friction that opposes the motion.
+//! `friction * sign(qd)` jumps at rest, which no smooth motion's effort can follow sample by
+//! sample, so it is regularised as `friction * tanh(qd / v0)` with `v0 =`
+//! [`FRICTION_SPEED`] (0.01 rad/s, or m/s for a prismatic joint): 76 % of the friction at
+//! 0.01 rad/s, 99.9 % above 0.04 rad/s, and 0 at rest (a held joint is not charged its
+//! friction).
 
 use serde_yaml::Value;
 
@@ -31,18 +39,31 @@ pub struct JointSuit {
     pub damping: f64,
 }
 
-/// The suit's resistance at every degree of freedom (`None`: none).
+/// The speed (rad/s for a rotational joint, m/s for a prismatic one) of the friction's
+/// regularisation `friction * tanh(qd / FRICTION_SPEED)`.
+pub const FRICTION_SPEED: f64 = 0.01;
+
+/// The suit's resistance at every degree of freedom (`None`: none), and the URDF's joint
+/// dynamics.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Suit {
     pub joints: Vec<Option<JointSuit>>,
+    /// The URDF's `<dynamics>` per degree of freedom: `(damping, friction)`, zero without one.
+    pub urdf: Vec<(f64, f64)>,
 }
 
 impl Suit {
-    /// No resistance anywhere.
+    /// No suit: the URDF's joint dynamics alone.
     pub fn none(model: &Model) -> Suit {
         Suit {
             joints: vec![None; model.nv()],
+            urdf: model.dofs.iter().map(|d| (d.damping, d.friction)).collect(),
         }
+    }
+
+    /// True when no joint resists at all (no suit entry, no URDF damping or friction).
+    pub fn is_empty(&self) -> bool {
+        self.joints.iter().all(Option::is_none) && self.urdf.iter().all(|&(c, f)| c == 0.0 && f == 0.0)
     }
 
     /// A suit mapping (a task's `suit:` value or a suit file's content); `file` and `text` name
@@ -79,11 +100,14 @@ impl Suit {
     }
 
     /// The torque the muscles must add at degree of freedom `d` for joint value `q` and rate
-    /// `qd`.
+    /// `qd`: the suit's elastic and viscous parts and the URDF's damping and regularised
+    /// friction.
     pub fn torque(&self, d: usize, q: f64, qd: f64) -> f64 {
-        self.joints[d]
+        let suit = self.joints[d]
             .as_ref()
-            .map_or(0.0, |j| j.elastic.at(q) + j.damping * qd)
+            .map_or(0.0, |j| j.elastic.at(q) + j.damping * qd);
+        let (damping, friction) = self.urdf.get(d).copied().unwrap_or_default();
+        suit + damping * qd + friction * (qd / FRICTION_SPEED).tanh()
     }
 }
 

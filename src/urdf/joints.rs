@@ -64,6 +64,7 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         check_position_limits(r, j, kind, &place)?;
     }
     check_rate_limits(r, j, &place)?;
+    check_dynamics(r, j, &place)?;
     if kind == JointKind::Revolute {
         let (lo, hi) = (j.limit.lower, j.limit.upper);
         if looks_like_degrees(lo, hi) {
@@ -176,6 +177,22 @@ fn check_rate_limits(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> 
         }
         if v < 0.0 {
             return Err(Error::input(r.file, place, format!("<limit> {what} {v} is negative")));
+        }
+    }
+    Ok(())
+}
+
+/// `<dynamics damping friction>`, when given, are not negative (their finiteness is checked
+/// with the other numbers of the element).
+fn check_dynamics(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> {
+    let Some(d) = &j.dynamics else { return Ok(()) };
+    for (what, v) in [("damping", d.damping), ("friction", d.friction)] {
+        if v < 0.0 {
+            return Err(Error::input(
+                r.file,
+                place,
+                format!("<dynamics> {what} {v} is negative: it opposes motion, give its size"),
+            ));
         }
     }
     Ok(())

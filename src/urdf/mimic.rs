@@ -79,6 +79,8 @@ pub(super) fn dofs(
             upper: if limited { j.limit.upper } else { f64::INFINITY },
             effort: positive(j.limit.effort),
             velocity: positive(j.limit.velocity),
+            damping: j.dynamics.as_ref().map_or(0.0, |d| d.damping),
+            friction: j.dynamics.as_ref().map_or(0.0, |d| d.friction),
         });
     }
     (dofs, dof_of_joint)

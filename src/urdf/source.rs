@@ -2,7 +2,7 @@
 //! the elements that matter to dynamics handed to urdf-rs.
 //!
 //! Only `<link>` (its name and `<inertial>`) and `<joint>` (`<origin>`, `<parent>`, `<child>`,
-//! `<axis>`, `<limit>`, `<mimic>`) reach urdf-rs, one element at a time, so that geometry,
+//! `<axis>`, `<limit>`, `<mimic>`, `<dynamics>`) reach urdf-rs, one element at a time, so that geometry,
 //! materials, textures, `<gazebo>`, `<transmission>` and extension elements never stop a model,
 //! and every error urdf-rs still makes is put on its element's line.
 
@@ -32,7 +32,7 @@ pub(super) struct ElementInfo {
 }
 
 /// The children of a `<joint>` that evasolve uses; every other child is ignored.
-const JOINT_CHILDREN: [&str; 6] = ["origin", "parent", "child", "axis", "limit", "mimic"];
+const JOINT_CHILDREN: [&str; 7] = ["origin", "parent", "child", "axis", "limit", "mimic", "dynamics"];
 
 /// The attributes read as numbers, by element, with how many numbers each holds.
 const NUMBERS: &[(&str, &[(&str, usize)])] = &[
@@ -45,6 +45,7 @@ const NUMBERS: &[(&str, &[(&str, usize)])] = &[
     ),
     ("limit", &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)]),
     ("mimic", &[("multiplier", 1), ("offset", 1)]),
+    ("dynamics", &[("damping", 1), ("friction", 1)]),
 ];
 
 /// Attributes that cannot be done without, by element.
