@@ -5,6 +5,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+use crate::feasibility::Verdict;
 use crate::model::{Dof, JointKind};
 use crate::solve::Solution;
 use crate::task::{Acceleration, Method, Task};
@@ -59,7 +60,8 @@ pub enum Limited {
     Lower,
     /// The joint velocity's magnitude above the velocity limit.
     Velocity,
-    /// The torque's magnitude above the effort limit.
+    /// The effort (`tau + suit`) beyond the joint's capacity on the side used (the URDF
+    /// effort limit, symmetric, when the task gives no capacity).
     Effort,
 }
 
@@ -82,7 +84,8 @@ pub struct Violation {
     pub limited: Limited,
     /// The limit (rad or m; rad/s or m/s; N m or N).
     pub limit: f64,
-    /// The value at its worst (signed for the position limits, a magnitude otherwise).
+    /// The value at its worst (signed for the position limits and the effort, a magnitude for
+    /// the velocity).
     pub worst: f64,
     pub worst_time: f64,
     /// When the limit was first crossed (s).
@@ -109,6 +112,8 @@ pub struct JointSummary {
     pub qd: Extremes,
     pub qdd: Extremes,
     pub tau: Extremes,
+    /// The efforts `tau + suit` the muscles supply.
+    pub effort: Extremes,
     pub violations: Vec<Violation>,
     pub unchecked: Vec<Unchecked>,
 }
@@ -118,6 +123,7 @@ const LIMIT_SLACK: f64 = 1e-9;
 
 /// Extremes and limit checks of every joint.
 pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
+    let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
     task.model
         .dofs
         .iter()
@@ -128,6 +134,7 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
             let qd = Extremes::of(&sol.qd, sol.nv, j, &sol.time);
             let qdd = Extremes::of(&sol.qdd, sol.nv, j, &sol.time);
             let tau = Extremes::of(&sol.tau, sol.nv, j, &sol.time);
+            let efforts = Extremes::of(&effort, sol.nv, j, &sol.time);
             let mut violations = Vec::new();
             let mut unchecked = Vec::new();
             if d.has_position_limits() {
@@ -151,11 +158,11 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
                     reason: "the URDF gives no velocity limit (velocity 0 or none)",
                 }),
             }
-            match d.effort {
-                Some(limit) => violations.extend(crossing(d, Limited::Effort, limit, &column(&sol.tau), &sol.time)),
+            match &task.capacity.joints[j] {
+                Some(_) => violations.extend(effort_crossing(task, j, &column(&effort), &column(&sol.q), &sol.time)),
                 None => unchecked.push(Unchecked {
                     limited: Limited::Effort,
-                    reason: "the URDF gives no effort limit (effort 0 or none)",
+                    reason: "no capacity given and the URDF gives no effort limit (effort 0 or none)",
                 }),
             }
             JointSummary {
@@ -165,6 +172,7 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
                 qd,
                 qdd,
                 tau,
+                effort: efforts,
                 violations,
                 unchecked,
             }
@@ -229,6 +237,40 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
     })
 }
 
+/// The violation of joint `j`'s capacity by its efforts `e` (at joint values `q`), if any: how
+/// far each effort is beyond the bound of its side (N m or N).
+fn effort_crossing(task: &Task, j: usize, e: &[f64], q: &[f64], time: &[f64]) -> Option<Violation> {
+    let d = &task.model.dofs[j];
+    let bounds: Vec<(f64, f64)> = q.iter().map(|&v| task.capacity.at(j, v).expect("a capacity")).collect();
+    let series: Vec<f64> = e.iter().zip(&bounds).map(|(&v, &(lo, hi))| (v - hi).max(lo - v)).collect();
+    let scale = bounds.iter().fold(1.0f64, |a, &(lo, hi)| a.max(lo.abs()).max(hi.abs()));
+    let x = crate::feasibility::excursion(&series, time, LIMIT_SLACK * scale)?;
+    let k = x.worst;
+    let limit = if e[k] >= 0.0 { bounds[k].1 } else { bounds[k].0 };
+    let source = match task.capacity.joints[j].as_ref().map(|c| c.source) {
+        Some("effort") => "effort limit",
+        _ => "capacity",
+    };
+    let message = format!(
+        "effort beyond its {source} {} by {} at worst ({} at t = {:.3} s); first at t = {:.3} s, {:.3} s beyond it in all",
+        show(d.kind, Limited::Effort, limit),
+        show(d.kind, Limited::Effort, series[k]),
+        show(d.kind, Limited::Effort, e[k]),
+        time[k],
+        x.first_time,
+        x.time_outside
+    );
+    Some(Violation {
+        limited: Limited::Effort,
+        limit,
+        worst: e[k],
+        worst_time: time[k],
+        first_time: x.first_time,
+        time_outside: x.time_outside,
+        message,
+    })
+}
+
 /// The trajectory as CSV: time, q, qd, qdd, tau per joint, achieved end-effector position, path
 /// errors, then the suit's torques, the efforts, the base reaction and the named interface loads
 /// (README: "trajectory.csv"). Radians, metres, seconds, N m, N.
@@ -283,6 +325,9 @@ pub struct RowMaker {
     data: crate::data::Data,
     tau: Vec<f64>,
     wrenches: Vec<crate::interface_loads::Wrench>,
+    /// The base reaction of every row made, kept for the verdict, the plots and the animation
+    /// (reserved for the task's samples, so the streamed solve does not grow it).
+    base: Vec<crate::interface_loads::Wrench>,
 }
 
 impl RowMaker {
@@ -296,7 +341,13 @@ impl RowMaker {
             data: crate::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
             wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
+            base: Vec::with_capacity(crate::solve::sample_count(task).min(1 << 22)),
         }
+    }
+
+    /// The base reactions of the rows made so far, in order (taken: the maker keeps none).
+    pub fn take_base(&mut self) -> Vec<crate::interface_loads::Wrench> {
+        std::mem::take(&mut self.base)
     }
 
     /// Numbers in one row.
@@ -330,6 +381,7 @@ impl RowMaker {
         for w in std::iter::once(&base).chain(&self.wrenches) {
             out.extend_from_slice(&[w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z]);
         }
+        self.base.push(base);
     }
 }
 
@@ -432,6 +484,12 @@ impl TrajectoryWriter {
         }
     }
 
+    /// The base reactions of the rows pushed so far ([`RowMaker::take_base`]), so that the
+    /// verdict, the plots and the animation need no Kane pass of their own.
+    pub fn take_base(&mut self) -> Vec<crate::interface_loads::Wrench> {
+        self.rows.take_base()
+    }
+
     /// Writes what is queued and returns the complete file, not yet renamed into place.
     pub fn finish(mut self) -> crate::Result<crate::output::AtomicFile> {
         if !self.block.is_empty() {
@@ -486,25 +544,6 @@ fn limit_notes(joints: &[JointSummary], s: &mut String) {
     }
 }
 
-/// The check column: `LIMIT` when a limit is broken, `ok` when every limit holds, and which
-/// limits a joint has none of (so nothing was checked there).
-fn check_word(j: &JointSummary) -> String {
-    if !j.violations.is_empty() {
-        return "LIMIT".into();
-    }
-    let missing: Vec<&str> = j
-        .unchecked
-        .iter()
-        .filter(|u| u.limited != Limited::Upper)
-        .map(|u| u.limited.name())
-        .collect();
-    if missing.is_empty() {
-        "ok".into()
-    } else {
-        format!("ok; no {} limit", missing.join(" or "))
-    }
-}
-
 /// The robot file's warnings (non-physical inertia, limits that look like degrees, ...) as JSON
 /// objects: kind, element, name, line and message.
 pub fn model_warnings_json(model: &crate::model::Model) -> Value {
@@ -523,14 +562,23 @@ fn method_name(m: &Method) -> &'static str {
     }
 }
 
-/// The summary as JSON: run facts, per-joint extremes with their times, limits and margins.
+/// The summary as JSON: run facts, the verdict, per-joint extremes with their times, limits and
+/// margins. Computes the verdict (with a Kane pass per sample for the base reaction); a caller
+/// that has it uses [`summary_json_with`].
 pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Value {
+    let assessment = crate::feasibility::assess_task(task, sol, None);
+    summary_json_with(task, sol, joints, &assessment.verdict)
+}
+
+/// [`summary_json`] with the verdict given.
+pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict: &Verdict) -> Value {
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let rows: Vec<&str> = task.rows.iter().map(|&r| crate::task::ROW_NAMES[r]).collect();
     let list: Vec<Value> = joints
         .iter()
         .zip(&task.model.dofs)
-        .map(|(j, d)| {
+        .enumerate()
+        .map(|(i, (j, d))| {
             let lim = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
             let violations: Vec<Value> = j
                 .violations
@@ -556,13 +604,15 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
             json!({
                 "name": j.name,
                 "type": j.kind.urdf_name(),
-                "units": {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "time": "s"},
+                "units": {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "effort": tau, "time": "s"},
                 "q": j.q.json(), "qd": j.qd.json(), "qdd": j.qdd.json(), "tau": j.tau.json(),
+                "effort": j.effort.json(),
                 "limits": {"lower": lim(d.lower), "upper": lim(d.upper), "effort": d.effort, "velocity": d.velocity},
+                "capacity": capacity_json(task, i),
                 "margins": {
                     "lower": if d.has_position_limits() { json!(j.q.min - d.lower) } else { Value::Null },
                     "upper": if d.has_position_limits() { json!(d.upper - j.q.max) } else { Value::Null },
-                    "effort": d.effort.map(|e| e - j.tau.peak()),
+                    "effort": effort_distance(task, sol, i),
                     "velocity": d.velocity.map(|v| v - j.qd.peak()),
                 },
                 "violations": violations,
@@ -589,6 +639,11 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
         "sigma_min": {"value": sol.sigma_min, "time": sol.sigma_min_time},
         "max_damping": sol.max_damping,
         "violations": joints.iter().map(|j| j.violations.len()).sum::<usize>(),
+        "feasible": verdict.feasible,
+        "verdict": verdict.headline(),
+        "limiting": limiting_json(task, verdict),
+        "joint_margins": joint_margins_json(task, verdict),
+        "base": base_json(task, verdict),
         "joints": list,
         "robot_warnings": model_warnings_json(&task.model),
         "task_warnings": task.warnings,
@@ -597,14 +652,117 @@ pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Val
             "max_orientation_error": "rad", "sigma_min": "m/rad (position rows) or 1 (rotation rows), per unit joint rate",
             "sigma_min_time": "s", "max_damping": "same as sigma_min, squared",
             "joints": "per joint, in joints[].units",
+            "limiting": "each item's unit in limiting[].unit", "joint_margins": "each margin's unit beside it",
+            "base": "in base.units",
         },
     })
 }
 
-/// The table a person reads: angle ranges against limits (Table 2) and torque extremes against
-/// effort limits (Table 3), degrees for revolute joints, each violation flagged.
+/// The units of joint `d`'s values, rates and torques: (`rad`, `rad/s`, `N m`) or (`m`, `m/s`, `N`).
+fn units_of(task: &Task, d: usize) -> (&'static str, &'static str, &'static str) {
+    if task.model.dofs[d].kind.is_rotational() {
+        ("rad", "rad/s", "N m")
+    } else {
+        ("m", "m/s", "N")
+    }
+}
+
+/// Joint `d`'s capacity as JSON: `{lower, upper, source, unit}` (numbers, or `{angle, value}`
+/// tables), null without one.
+fn capacity_json(task: &Task, d: usize) -> Value {
+    let Some(c) = &task.capacity.joints[d] else {
+        return Value::Null;
+    };
+    let bound = |b: &crate::capacity::Bound| match b {
+        crate::capacity::Bound::Constant(v) => json!(v),
+        crate::capacity::Bound::Table { angle, value } => json!({"angle": angle, "value": value}),
+    };
+    json!({"lower": bound(&c.lower), "upper": bound(&c.upper), "source": c.source, "unit": units_of(task, d).2})
+}
+
+/// The smallest distance of joint `d`'s effort to its capacity over the run, on the side used
+/// (N m or N; negative: beyond), null without a capacity.
+fn effort_distance(task: &Task, sol: &Solution, d: usize) -> Value {
+    task.capacity.joints[d].as_ref().map_or(Value::Null, |_| {
+        let n = sol.nv;
+        let m = (0..sol.len())
+            .map(|k| {
+                let e = sol.tau[k * n + d] + task.suit.torque(d, sol.q[k * n + d], sol.qd[k * n + d]);
+                let (lo, hi) = task.capacity.at(d, sol.q[k * n + d]).expect("a capacity");
+                (hi - e).min(e - lo)
+            })
+            .fold(f64::INFINITY, f64::min);
+        json!(m)
+    })
+}
+
+/// The verdict's failing items with their units.
+fn limiting_json(task: &Task, verdict: &Verdict) -> Value {
+    verdict
+        .limiting
+        .iter()
+        .map(|l| {
+            let dof = task.model.dof(&l.item);
+            let unit = match (l.quantity, dof) {
+                ("angle", Some(d)) => units_of(task, d).0,
+                ("velocity", Some(d)) => units_of(task, d).1,
+                _ => "%",
+            };
+            json!({
+                "item": l.item, "kind": if dof.is_some() { "joint" } else { "interface" },
+                "quantity": l.quantity, "margin": l.margin, "unit": unit,
+                "first_time": l.first_time, "duration": l.duration, "time_unit": "s", "message": l.message,
+            })
+        })
+        .collect()
+}
+
+/// Per joint: the effort margin (% of the capacity on the side used, with the effort and the
+/// capacity at the worst instant), the angle margin to the nearer limit and the velocity
+/// margin, each at its worst instant; null where the joint has no such limit.
+fn joint_margins_json(task: &Task, verdict: &Verdict) -> Value {
+    verdict
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(d, m)| {
+            let (q, qd, tau) = units_of(task, d);
+            let effort = m.effort_pct.map(|p| {
+                json!({"margin": p, "unit": "%", "effort": m.effort_worst, "capacity": m.capacity_worst,
+                       "torque_unit": tau, "time": m.effort_time, "source": m.capacity_source})
+            });
+            let angle = m.angle.map(|a| json!({"margin": a, "unit": q, "time": m.angle_time}));
+            let velocity = m.velocity.map(|v| json!({"margin": v, "unit": qd, "time": m.velocity_time}));
+            json!({"joint": m.name, "effort": effort, "angle": angle, "velocity": velocity})
+        })
+        .collect()
+}
+
+/// The base reaction's peaks, limits and margins.
+fn base_json(task: &Task, verdict: &Verdict) -> Value {
+    let Some(b) = &verdict.base else {
+        return Value::Null;
+    };
+    json!({
+        "force": {"peak": b.force, "time": b.force_time, "limit": task.capacity.base_force, "margin": b.force_pct},
+        "moment": {"peak": b.moment, "time": b.moment_time, "limit": task.capacity.base_moment, "margin": b.moment_pct},
+        "units": {"force": "N", "moment": "N m (about the root link's origin)", "time": "s", "margin": "%"},
+    })
+}
+
+/// The table a person reads: the verdict on its first line, angle ranges against limits (Table
+/// 2), torques and efforts against the capacities (Table 3), each joint's margins, and the base
+/// reaction; degrees for revolute joints. Computes the verdict; a caller that has it uses
+/// [`table_with`].
 pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
+    let assessment = crate::feasibility::assess_task(task, sol, None);
+    table_with(task, sol, joints, &assessment.verdict)
+}
+
+/// [`table`] with the verdict given.
+pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict: &Verdict) -> String {
     let mut s = String::new();
+    let _ = writeln!(s, "{}", verdict.headline());
     let _ = writeln!(
         s,
         "{} on '{}': {} samples over {} s, {} ({} accelerations), end-effector '{}'",
@@ -627,39 +785,10 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         .max()
         .unwrap_or(0)
         .max(16);
-    let _ = writeln!(
-        s,
-        "\n{:<width$} {:>10} {:>10} {:>10} {:>10}  {:>11} {:>11} {:>9}  check",
-        "joint", "min", "max", "lower", "upper", "torque min", "torque max", "effort"
-    );
-    for (j, d) in joints.iter().zip(&task.model.dofs) {
-        let (conv, unit) = if d.kind.is_rotational() {
-            (180.0 / std::f64::consts::PI, "deg")
-        } else {
-            (1.0, "m")
-        };
-        let lim = |x: f64| {
-            if x.is_finite() {
-                format!("{:.2}", x * conv)
-            } else {
-                "-".into()
-            }
-        };
-        let _ = writeln!(
-            s,
-            "{:<width$} {:>10.2} {:>10.2} {:>10} {:>10}  {:>11.3} {:>11.3} {:>9}  {}",
-            format!("{} ({unit})", j.name),
-            j.q.min * conv,
-            j.q.max * conv,
-            lim(d.lower),
-            lim(d.upper),
-            j.tau.min,
-            j.tau.max,
-            d.effort.map_or("no limit".into(), |e| format!("{e:.1}")),
-            check_word(j)
-        );
-    }
+    ranges_table(task, joints, width, &mut s);
     limit_notes(joints, &mut s);
+    margins_block(task, verdict, width, &mut s);
+    base_line(task, verdict, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
         s,
@@ -670,6 +799,131 @@ pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
         sol.sigma_min_time
     );
     s
+}
+
+/// Degrees (and `deg`) for a rotational joint, metres otherwise.
+fn angle_scale(d: &Dof) -> (f64, &'static str) {
+    if d.kind.is_rotational() {
+        (180.0 / std::f64::consts::PI, "deg")
+    } else {
+        (1.0, "m")
+    }
+}
+
+/// The capacity cell: `lower / upper`, `+-effort URDF` for the symmetric fallback, `by angle`
+/// for a table, `no limit`.
+fn capacity_cell(task: &Task, d: usize) -> String {
+    use crate::capacity::Bound;
+    match &task.capacity.joints[d] {
+        None => "no limit".into(),
+        Some(c) => match (&c.lower, &c.upper) {
+            (Bound::Constant(l), Bound::Constant(u)) if c.source == "effort" => format!("{l:.1} / {u:.1} URDF"),
+            (Bound::Constant(l), Bound::Constant(u)) => format!("{l:.1} / {u:.1}"),
+            _ => "by angle".into(),
+        },
+    }
+}
+
+/// The joints' angle ranges against their limits and their torques (and efforts, when the suit
+/// adds anything) against their capacities.
+fn ranges_table(task: &Task, joints: &[JointSummary], width: usize, s: &mut String) {
+    let suit = !task.suit.is_empty();
+    let efforts = if suit {
+        format!(" {:>11} {:>11}", "effort min", "effort max")
+    } else {
+        String::new()
+    };
+    let _ = writeln!(
+        s,
+        "\n{:<width$} {:>10} {:>10} {:>10} {:>10}  {:>11} {:>11}{efforts}  capacity",
+        "joint", "min", "max", "lower", "upper", "torque min", "torque max"
+    );
+    for (i, (j, d)) in joints.iter().zip(&task.model.dofs).enumerate() {
+        let (conv, unit) = angle_scale(d);
+        let lim = |x: f64| {
+            if x.is_finite() {
+                format!("{:.2}", x * conv)
+            } else {
+                "-".into()
+            }
+        };
+        let efforts = if suit {
+            format!(" {:>11.3} {:>11.3}", j.effort.min, j.effort.max)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "{:<width$} {:>10.2} {:>10.2} {:>10} {:>10}  {:>11.3} {:>11.3}{efforts}  {}",
+            format!("{} ({unit})", j.name),
+            j.q.min * conv,
+            j.q.max * conv,
+            lim(d.lower),
+            lim(d.upper),
+            j.tau.min,
+            j.tau.max,
+            capacity_cell(task, i)
+        );
+    }
+}
+
+/// Each joint's margins at its worst instant: effort in % of the capacity on the side used
+/// (with that effort and capacity), the angle to the nearer limit, the velocity; `no limit`
+/// where the joint has none, `LIMIT` at the end of a row with a failing item.
+fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
+    let _ = writeln!(
+        s,
+        "\nmargins at the worst instant (negative: beyond; effort in % of the capacity on the side used)\n{:<width$} {:>10} {:>10} {:>11} {:>8}  {:>12} {:>8}  {:>14}",
+        "joint", "effort", "effort", "capacity", "at t (s)", "angle", "at t (s)", "velocity"
+    );
+    for (m, d) in verdict.joints.iter().zip(&task.model.dofs) {
+        let torque = if d.kind.is_rotational() { "N m" } else { "N" };
+        let (conv, unit) = angle_scale(d);
+        let effort = match m.effort_pct {
+            Some(p) => format!(
+                "{:>8.1} % {:>10} {:>11} {:>8.2}",
+                p,
+                format!("{:.2}", m.effort_worst),
+                format!("{:.1} {torque}", m.capacity_worst),
+                m.effort_time
+            ),
+            None => format!("{:>10} {:>10} {:>11} {:>8}", "no limit", "", "", ""),
+        };
+        let angle = match m.angle {
+            Some(a) => format!("{:>12} {:>8.2}", format!("{} {unit}", crate::output::significant(a * conv)), m.angle_time),
+            None => format!("{:>12} {:>8}", "no limit", ""),
+        };
+        let velocity = match m.velocity {
+            Some(v) => format!("{} {unit}/s", crate::output::significant(v * conv)),
+            None => "no limit".into(),
+        };
+        let flag = if verdict.limiting.iter().any(|l| l.item == m.name) {
+            "  LIMIT"
+        } else {
+            ""
+        };
+        let _ = writeln!(s, "{:<width$} {effort}  {angle}  {velocity:>14}{flag}", m.name);
+    }
+}
+
+/// The base reaction's peaks (and margins against the foot restraint's limits, when given).
+fn base_line(task: &Task, verdict: &Verdict, s: &mut String) {
+    let Some(b) = &verdict.base else { return };
+    let margin = |pct: Option<f64>, limit: Option<f64>, unit: &str| match (pct, limit) {
+        (Some(p), Some(l)) => format!(" (limit {l} {unit}, margin {p:.1} %)"),
+        _ => " (no limit)".into(),
+    };
+    let _ = writeln!(
+        s,
+        "base reaction (world on '{}'): peak force {:.3} N at t = {:.2} s{}, peak moment {:.3} N m at t = {:.2} s{}",
+        task.model.root,
+        b.force,
+        b.force_time,
+        margin(b.force_pct, task.capacity.base_force, "N"),
+        b.moment,
+        b.moment_time,
+        margin(b.moment_pct, task.capacity.base_moment, "N m"),
+    );
 }
 
 #[cfg(test)]

@@ -30,6 +30,17 @@ pub const DATA_ID: &str = "evasolve-data";
 
 /// The data block of a solved task (and of its verification, when there is one).
 pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
+    data_with_base(task, sol, replay, &base_forces(task, sol))
+}
+
+/// [`data`] with the base force of every sample given (world axes, N), as the run already has
+/// it from the trajectory's rows.
+pub fn data_with_base(
+    task: &Task,
+    sol: &Solution,
+    replay: Option<&Replay>,
+    base_force: &[nalgebra::Vector3<f64>],
+) -> AnimationData {
     let model = &task.model;
     let n = sol.len();
     let nv = sol.nv;
@@ -101,7 +112,7 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
         },
         optional: OptionalData {
             replayed_ee: replay.filter(|r| r.dynamic_ran).map(|r| Series::points(&r.ee)),
-            base_force: Some(Series::points(&base_forces(task, sol))),
+            base_force: Some(Series::points(base_force)),
             capacity: Some(capacity_series(&task.capacity, sol)),
         },
     }
@@ -111,25 +122,9 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
 /// world axes (N): Kane's pass at the sample's state under the task's loads, summed over the
 /// base by [`crate::interface_loads::Interfaces`].
 pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
-    let model = &task.model;
-    let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
-    let mut data = crate::data::Data::new(model);
-    let mut tau = vec![0.0; sol.nv];
-    let nv = sol.nv;
-    (0..sol.len())
-        .map(|k| {
-            let rows = k * nv..(k + 1) * nv;
-            crate::kane::inverse_dynamics(
-                model,
-                &mut data,
-                &sol.q[rows.clone()],
-                &sol.qd[rows.clone()],
-                &sol.qdd[rows],
-                &task.loads,
-                &mut tau,
-            );
-            interfaces.compute(model, &data, &task.loads, &mut []).force
-        })
+    crate::feasibility::base_reactions(task, sol)
+        .iter()
+        .map(|w| w.force)
         .collect()
 }
 
@@ -210,4 +205,15 @@ pub fn data_block(page: &str) -> Option<&str> {
 /// run's other files ([`crate::output::Batch`]).
 pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>) -> Result<AtomicFile> {
     crate::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
+}
+
+/// [`prepare`] with the base force of every sample given ([`data_with_base`]).
+pub fn prepare_with_base(
+    path: &Path,
+    task: &Task,
+    sol: &Solution,
+    replay: Option<&Replay>,
+    base_force: &[nalgebra::Vector3<f64>],
+) -> Result<AtomicFile> {
+    crate::output::prepare(path, page(&data_with_base(task, sol, replay, base_force)).as_bytes())
 }

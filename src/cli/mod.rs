@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod inspect;
 pub mod opensim;
 pub mod plot;
+pub mod plot_feasibility;
 pub mod run;
 
 use std::path::{Path, PathBuf};
@@ -135,9 +136,8 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
     if let Some(not_run) = outcome.checks_not_run().filter(|_| strict) {
         return Err(Error::Check(not_run));
     }
-    let broken = outcome.violations();
-    if strict && broken > 0 {
-        return Err(Error::Check(format!("{broken} joint limit violation(s) (--strict)")));
+    if let Some(verdict) = outcome.not_feasible().filter(|_| strict) {
+        return Err(Error::Check(format!("{verdict} (--strict)")));
     }
     Ok(())
 }

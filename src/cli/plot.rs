@@ -30,33 +30,33 @@ use crate::solve::Solution;
 use crate::task::{Task, ROW_NAMES};
 use crate::verify::Replay;
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
-type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
-type DrawResult<T = ()> = std::result::Result<T, DrawingAreaErrorKind<std::io::Error>>;
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub(super) type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(super) type DrawResult<T = ()> = std::result::Result<T, DrawingAreaErrorKind<std::io::Error>>;
 
 /// Size of a one-panel plot (px).
-const WIDTH: u32 = 900;
-const HEIGHT: u32 = 560;
+pub(super) const WIDTH: u32 = 900;
+pub(super) const HEIGHT: u32 = 560;
 /// Height of a plot with a second panel for prismatic joints (px).
 const TWO_PANEL_HEIGHT: u32 = 860;
 /// Width of the legend column at the right (px).
-const LEGEND_WIDTH: u32 = 240;
-const FONT: &str = "sans-serif";
+pub(super) const LEGEND_WIDTH: u32 = 240;
+pub(super) const FONT: &str = "sans-serif";
 /// Font sizes as plotters takes them (it draws text at 1/1.24 of the size given).
-const TITLE_SIZE: i32 = 26;
-const DESC_SIZE: i32 = 20;
+pub(super) const TITLE_SIZE: i32 = 26;
+pub(super) const DESC_SIZE: i32 = 20;
 const TICK_SIZE: i32 = 18;
 const LEGEND_SIZE: i32 = 18;
-const NOTE_SIZE: i32 = 16;
+pub(super) const NOTE_SIZE: i32 = 16;
 /// Every length is drawn at this many backend pixels per displayed pixel: plotters rounds
 /// coordinates to whole backend pixels, and the finer grid keeps slow curves from looking stepped.
-const S: i32 = 4;
+pub(super) const S: i32 = 4;
 /// Number of replayed markers drawn along each curve.
 const MARKERS: usize = 40;
 /// Number of instants of the posture plot.
 const INSTANTS: usize = 5;
 /// Distinct colours for the joints (Tableau 10); beyond ten joints they repeat, dashed.
-const PALETTE: [RGBColor; 10] = [
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -158,7 +158,7 @@ pub fn verify_plots(dir: &Path, task: &Task, sol: &Solution, replay: &Replay) ->
 }
 
 /// Renders one SVG in memory with `draw` and writes it under a temporary name for `path`.
-fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawResult) -> Result<AtomicFile> {
+pub(super) fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawResult) -> Result<AtomicFile> {
     let fail = |msg: String| Error::input(path.display().to_string(), "", msg);
     let (w, h) = size;
     let (sw, sh) = (w * S as u32, h * S as u32);
@@ -183,7 +183,7 @@ fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>) -> DrawRes
 }
 
 /// Backend pixels for `v` displayed pixels.
-fn z(v: i32) -> i32 {
+pub(super) fn z(v: i32) -> i32 {
     v * S
 }
 
@@ -401,7 +401,7 @@ fn joint_style(j: usize) -> (RGBColor, bool) {
     (PALETTE[j % PALETTE.len()], (j / PALETTE.len()) % 2 == 1)
 }
 
-fn time_range(time: &[f64]) -> (f64, f64) {
+pub(super) fn time_range(time: &[f64]) -> (f64, f64) {
     let t0 = time.first().copied().filter(|t| t.is_finite()).unwrap_or(0.0);
     let t1 = time.last().copied().filter(|t| t.is_finite()).unwrap_or(1.0);
     if t1 > t0 {
@@ -961,7 +961,7 @@ fn equal_chart<'a, 'b>(area: &'a Area<'b>, x: (f64, f64), y: (f64, f64), pad: f6
     build(cx - hw..cx + hw, cy - hh..cy + hh)
 }
 
-fn draw_mesh(
+pub(super) fn draw_mesh(
     chart: &mut Chart<'_, '_>,
     xdesc: &str,
     ydesc: &str,
@@ -989,7 +989,7 @@ fn draw_mesh(
 /// At most about 700 buckets of a long curve (more than one per displayed pixel of a chart about
 /// 560 pixels wide), each kept as its first, lowest, highest and last point in order: far fewer
 /// points than a 20,001-sample run, the same picture (no peak lost).
-fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+pub(super) fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     const BUCKETS: usize = 700;
     if points.len() <= 4 * BUCKETS {
         return points;
@@ -1021,7 +1021,7 @@ fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 }
 
 /// Draws a curve, broken where a value is missing.
-fn draw_curve(
+pub(super) fn draw_curve(
     chart: &mut Chart<'_, '_>,
     points: impl Iterator<Item = (f64, Option<f64>)>,
     colour: RGBColor,
@@ -1051,7 +1051,7 @@ fn draw_curve(
 
 /// How a legend entry is drawn.
 #[derive(Debug, Clone, Copy)]
-enum Swatch {
+pub(super) enum Swatch {
     Line(RGBColor, u32),
     Dashed(RGBColor),
     /// A wide, light line (a reference under a thin one).
@@ -1084,13 +1084,13 @@ impl Swatch {
     }
 }
 
-struct Entry {
-    label: String,
-    swatch: Swatch,
+pub(super) struct Entry {
+    pub(super) label: String,
+    pub(super) swatch: Swatch,
 }
 
 /// A legend box at the top of `area`, `top` displayed pixels down, with notes below it.
-fn legend(area: &Area<'_>, top: i32, entries: &[Entry], notes: &[String]) -> DrawResult {
+pub(super) fn legend(area: &Area<'_>, top: i32, entries: &[Entry], notes: &[String]) -> DrawResult {
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as i32 / S, h as i32 / S);
     let pad = 8;
@@ -1156,7 +1156,7 @@ fn truncate(s: &str, max: usize) -> String {
 }
 
 /// A padded range around `lo..hi`; a flat or empty range is widened so that it can be drawn.
-fn padded(lo: f64, hi: f64, frac: f64) -> (f64, f64) {
+pub(super) fn padded(lo: f64, hi: f64, frac: f64) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) || lo > hi {
         return (-1.0, 1.0);
     }

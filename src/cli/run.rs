@@ -17,6 +17,8 @@ pub struct Outcome {
     pub solution: Solution,
     pub joints: Vec<JointSummary>,
     pub replay: Option<Replay>,
+    /// The feasibility verdict: efforts against capacities, angles, rates, the base reaction.
+    pub assessment: crate::feasibility::Assessment,
     pub dir: PathBuf,
     /// The text to print.
     pub text: String,
@@ -26,6 +28,12 @@ impl Outcome {
     /// Number of joint limit violations.
     pub fn violations(&self) -> usize {
         self.joints.iter().map(|j| j.violations.len()).sum()
+    }
+
+    /// `NOT FEASIBLE: ...` (the verdict's headline) when the task is not feasible.
+    pub fn not_feasible(&self) -> Option<String> {
+        let v = &self.assessment.verdict;
+        (!v.feasible).then(|| v.headline())
     }
 
     /// A one-line description of the failed verification checks, if any failed.
@@ -117,6 +125,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     }
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
     let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
+    let base = writer.take_base();
     let trajectory = writer.finish()?;
     let solution = solved?;
     let replay = if verify {
@@ -125,14 +134,17 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         None
     };
     let joints = report::summarise(&task, &solution);
-    let summary =
-        serde_json::to_string_pretty(&report::summary_json(&task, &solution, &joints)).expect("JSON of plain values");
+    let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let verdict = &assessment.verdict;
+    let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
+        .expect("JSON of plain values");
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
-    let mut text = report::table(&task, &solution, &joints);
+    files.extend(crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment)?);
+    let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
@@ -148,7 +160,14 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         text.push_str(&verify::text(&task, &solution, r));
     }
     if !options.no_animation {
-        let page = crate::animation::prepare(&dir.join("animation.html"), &task, &solution, replay.as_ref())?;
+        let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
+        let page = crate::animation::prepare_with_base(
+            &dir.join("animation.html"),
+            &task,
+            &solution,
+            replay.as_ref(),
+            &forces,
+        )?;
         files.push(page);
     }
     files.commit()?;
@@ -158,6 +177,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         solution,
         joints,
         replay,
+        assessment,
         dir,
         text,
     })
