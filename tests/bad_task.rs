@@ -397,3 +397,73 @@ fn a_failed_solve_leaves_earlier_results_alone() {
     assert_eq!(std::fs::read_to_string(&json).unwrap(), "{\"earlier\": true}\n");
     assert_eq!(files_under(tmp.path()).len(), 2);
 }
+
+#[test]
+fn capacity_for_an_unknown_joint() {
+    let name = "task_capacity_unknown_joint.yaml";
+    let line = refused(name);
+    at(&line, name, "line 11, key 'kneee'");
+    assert!(
+        line.ends_with("capacity for 'kneee', which is not a degree of freedom of 'astronaut_emu' (did you mean 'knee'?)"),
+        "{line}"
+    );
+}
+
+#[test]
+fn capacity_in_a_crew_file_for_an_unknown_joint_names_the_crew_file() {
+    let line = refused("task_crew_file_unknown_joint.yaml");
+    assert!(
+        line.starts_with("tests/bad_inputs/crew_unknown_joint.yaml: line 3, key 'shoulder_pitch': "),
+        "{line}"
+    );
+    assert!(line.contains("(did you mean 'shoulder'?)"), "{line}");
+}
+
+#[test]
+fn capacity_with_the_lower_bound_above_the_upper() {
+    let name = "task_capacity_lower_above_upper.yaml";
+    let line = refused(name);
+    at(&line, name, "line 11, key 'knee'");
+    assert!(
+        line.ends_with("joint 'knee': lower bound 65.1 N m is above the upper bound -41.5 N m"),
+        "{line}"
+    );
+}
+
+#[test]
+fn capacity_angles_that_do_not_increase() {
+    let name = "task_capacity_angles_not_increasing.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'elbow'");
+    assert!(
+        line.ends_with("joint 'elbow': angles must increase: entry 3 is not above entry 2"),
+        "{line}"
+    );
+}
+
+#[test]
+fn capacity_that_is_not_finite() {
+    let name = "task_capacity_not_finite.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'wrist'");
+    assert!(line.ends_with("joint 'wrist': a bound is not finite"), "{line}");
+}
+
+#[test]
+fn suit_table_of_the_wrong_length() {
+    let name = "task_suit_table_wrong_length.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'knee'");
+    assert!(
+        line.ends_with("joint 'knee': the torque table has 2 torques for 3 angles; give one per angle"),
+        "{line}"
+    );
+}
+
+#[test]
+fn suit_damping_that_is_not_finite() {
+    let name = "task_suit_not_finite.yaml";
+    let line = refused(name);
+    at(&line, name, "line 10, key 'elbow'");
+    assert!(line.ends_with("joint 'elbow': damping is not finite"), "{line}");
+}

@@ -57,7 +57,9 @@ fn the_paper_task_is_strong_enough_but_leaves_the_range() {
     assert!(elbow.margin < 0.0 && elbow.duration > 0.0 && elbow.duration < task.duration);
     let head = verdict.headline();
     assert!(
-        head.starts_with("NOT FEASIBLE: elbow is 0.643 deg outside its range from t = "),
+        head.starts_with(
+            "NOT FEASIBLE: elbow angle 130.64 deg is 0.643 deg beyond its upper limit 130.00 deg from t = "
+        ),
         "{head}"
     );
     // A weaker crew: a 5 N m knee fails on effort, with its first crossing.

@@ -1124,13 +1124,26 @@ fn cli_writes_the_trajectory_and_the_summary() {
         assert_eq!(&cells[2..6], want, "{l}");
     }
     let elbow = line("elbow");
-    assert!(elbow.contains(" 130.00 ") && elbow.ends_with("LIMIT"), "{elbow}");
-    assert!(line("knee").ends_with("ok"));
+    assert!(elbow.contains(" 130.00 "), "{elbow}");
+    // The margins block: the elbow flagged, the knee not, and never `ok`.
+    let margin_line = |name: &str| {
+        stdout
+            .lines()
+            .skip_while(|l| !l.starts_with("margins at the worst instant"))
+            .find(|l| l.starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("no {name} margins in\n{stdout}"))
+            .to_string()
+    };
+    assert!(margin_line("elbow").ends_with("LIMIT"), "{stdout}");
+    assert!(!margin_line("knee").contains("LIMIT"), "{stdout}");
+    assert!(!stdout.contains(" ok"), "{stdout}");
+    assert!(stdout.starts_with("NOT FEASIBLE: elbow angle 130.64 deg"), "{stdout}");
     assert!(stdout.contains("! elbow above its upper limit 130.00 deg"), "{stdout}");
-    // The hip and ankle have no effort limit: said, never `ok` alone.
+    // The hip and ankle have no effort limit: said, never `ok`.
     for name in ["hip", "ankle"] {
         let l = line(name);
-        assert!(l.contains(" no limit ") && l.ends_with("ok; no effort limit"), "{l}");
+        assert!(l.ends_with(" no limit"), "{l}");
+        assert!(margin_line(name).contains(" no limit "), "{stdout}");
         let js = summary["joints"]
             .as_array()
             .unwrap()
@@ -1148,7 +1161,7 @@ fn cli_writes_the_trajectory_and_the_summary() {
     }
     assert!(stdout.contains("no effort limit, not checked: ankle, hip"), "{stdout}");
 
-    // --strict: the same run, exit 1 for the limit violations.
+    // --strict: the same run, exit 1: not feasible.
     let strict_out = dir.path().join("strict");
     let o = run(&[
         "solve",
@@ -1162,7 +1175,7 @@ fn cli_writes_the_trajectory_and_the_summary() {
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{stderr}");
     assert!(
-        lines[0].starts_with("error: ") && lines[0].contains("2 joint limit violation"),
+        lines[0].starts_with("error: NOT FEASIBLE: elbow angle") && lines[0].ends_with("(--strict)"),
         "{stderr}"
     );
     assert!(!stderr.contains("panicked"));

@@ -282,7 +282,7 @@ fn base_panel(
         (lo, hi) = (lo.min(-0.0), hi.max(l));
     }
     let caption = match (&peak, limit) {
-        (Some(p), Some(l)) => format!("{p}, limit {} ", significant(l)),
+        (Some(p), Some(l)) => format!("{p}, limit {}", significant(l)),
         (Some(p), None) => format!("{p}, no limit"),
         _ => String::new(),
     };

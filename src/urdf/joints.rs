@@ -182,11 +182,17 @@ fn check_rate_limits(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> 
     Ok(())
 }
 
-/// `<dynamics damping friction>`, when given, are not negative (their finiteness is checked
-/// with the other numbers of the element).
+/// `<dynamics damping friction>`, when given, are finite and not negative.
 fn check_dynamics(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> {
     let Some(d) = &j.dynamics else { return Ok(()) };
     for (what, v) in [("damping", d.damping), ("friction", d.friction)] {
+        if !v.is_finite() {
+            return Err(Error::input(
+                r.file,
+                place,
+                format!("<dynamics> {what} is {v}, not a finite number"),
+            ));
+        }
         if v < 0.0 {
             return Err(Error::input(
                 r.file,
