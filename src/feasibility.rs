@@ -310,7 +310,9 @@ fn velocity_margin(
     let dof = &model.dofs[d];
     let over: Vec<f64> = qd.iter().map(|v| v.abs() - limit).collect();
     m.velocity = Some(-over.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b)));
-    m.velocity_time = sol.time[(0..over.len()).max_by(|&a, &b| over[a].total_cmp(&over[b])).unwrap_or(0)];
+    m.velocity_time = sol.time[(0..over.len())
+        .max_by(|&a, &b| over[a].total_cmp(&over[b]))
+        .unwrap_or(0)];
     let x = excursion(&over, &sol.time, 1e-9 * limit.max(1.0))?;
     let (scale, unit) = if dof.kind.is_rotational() {
         (180.0 / std::f64::consts::PI, "deg/s")

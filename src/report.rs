@@ -242,7 +242,11 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
 fn effort_crossing(task: &Task, j: usize, e: &[f64], q: &[f64], time: &[f64]) -> Option<Violation> {
     let d = &task.model.dofs[j];
     let bounds: Vec<(f64, f64)> = q.iter().map(|&v| task.capacity.at(j, v).expect("a capacity")).collect();
-    let series: Vec<f64> = e.iter().zip(&bounds).map(|(&v, &(lo, hi))| (v - hi).max(lo - v)).collect();
+    let series: Vec<f64> = e
+        .iter()
+        .zip(&bounds)
+        .map(|(&v, &(lo, hi))| (v - hi).max(lo - v))
+        .collect();
     let scale = bounds.iter().fold(1.0f64, |a, &(lo, hi)| a.max(lo.abs()).max(hi.abs()));
     let x = crate::feasibility::excursion(&series, time, LIMIT_SLACK * scale)?;
     let k = x.worst;
@@ -732,7 +736,9 @@ fn joint_margins_json(task: &Task, verdict: &Verdict) -> Value {
                        "torque_unit": tau, "time": m.effort_time, "source": m.capacity_source})
             });
             let angle = m.angle.map(|a| json!({"margin": a, "unit": q, "time": m.angle_time}));
-            let velocity = m.velocity.map(|v| json!({"margin": v, "unit": qd, "time": m.velocity_time}));
+            let velocity = m
+                .velocity
+                .map(|v| json!({"margin": v, "unit": qd, "time": m.velocity_time}));
             json!({"joint": m.name, "effort": effort, "angle": angle, "velocity": velocity})
         })
         .collect()
@@ -890,7 +896,11 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
             None => format!("{:>10} {:>10} {:>11} {:>8}", "no limit", "", "", ""),
         };
         let angle = match m.angle {
-            Some(a) => format!("{:>12} {:>8.2}", format!("{} {unit}", crate::output::significant(a * conv)), m.angle_time),
+            Some(a) => format!(
+                "{:>12} {:>8.2}",
+                format!("{} {unit}", crate::output::significant(a * conv)),
+                m.angle_time
+            ),
             None => format!("{:>12} {:>8}", "no limit", ""),
         };
         let velocity = match m.velocity {

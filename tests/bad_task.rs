@@ -404,7 +404,9 @@ fn capacity_for_an_unknown_joint() {
     let line = refused(name);
     at(&line, name, "line 11, key 'kneee'");
     assert!(
-        line.ends_with("capacity for 'kneee', which is not a degree of freedom of 'astronaut_emu' (did you mean 'knee'?)"),
+        line.ends_with(
+            "capacity for 'kneee', which is not a degree of freedom of 'astronaut_emu' (did you mean 'knee'?)"
+        ),
         "{line}"
     );
 }

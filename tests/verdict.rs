@@ -131,7 +131,9 @@ fn the_paper_task_against_the_crew_file_with_margins_recomputed_from_the_traject
         .iter()
         .map(|j| j["limits"]["velocity"].as_f64().unwrap())
         .collect();
-    let mut table_lines = stdout.lines().skip_while(|l| !l.starts_with("margins at the worst instant"));
+    let mut table_lines = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("margins at the worst instant"));
     // The block's title, then its column heads.
     assert!(table_lines.next().is_some() && table_lines.next().unwrap().starts_with("joint "));
     let mut angle = Vec::new();
@@ -204,10 +206,17 @@ fn the_paper_task_against_the_crew_file_with_margins_recomputed_from_the_traject
         assert_eq!(l["unit"], "rad");
         assert!((l["margin"].as_f64().unwrap() - dist[*ka]).abs() < 1e-9, "{l}");
         // A limit 1e-10 rad off moves a crossing by that over the joint's rate there.
-        assert!((l["first_time"].as_f64().unwrap() - first).abs() < 1e-6, "{l} vs {first}");
+        assert!(
+            (l["first_time"].as_f64().unwrap() - first).abs() < 1e-6,
+            "{l} vs {first}"
+        );
         assert!((l["duration"].as_f64().unwrap() - total).abs() < 2e-6, "{l} vs {total}");
         let q = csv.col(&format!("q.{name}"))[*ka].to_degrees();
-        let (side, limit) = if q > *hi_deg { ("upper", hi_deg) } else { ("lower", lo_deg) };
+        let (side, limit) = if q > *hi_deg {
+            ("upper", hi_deg)
+        } else {
+            ("lower", lo_deg)
+        };
         if i > 0 {
             headline.push_str("; ");
         }
@@ -227,7 +236,10 @@ fn the_paper_task_against_the_crew_file_with_margins_recomputed_from_the_traject
         .collect();
     let kf = (0..force.len()).max_by(|&a, &b| force[a].total_cmp(&force[b])).unwrap();
     let base = &summary["base"]["force"];
-    assert!((base["peak"].as_f64().unwrap() - force[kf]).abs() < 1e-9 * force[kf], "{base}");
+    assert!(
+        (base["peak"].as_f64().unwrap() - force[kf]).abs() < 1e-9 * force[kf],
+        "{base}"
+    );
     assert_eq!(base["time"].as_f64().unwrap(), time[kf]);
     assert!(base["limit"].is_null() && base["margin"].is_null());
 }
@@ -248,7 +260,11 @@ fn a_weak_knee_is_limiting_with_its_crossing_and_strict_exits_1() {
     let out = tmp.path().join("run");
     let o = solve(&task, &out, &[]);
     let stdout = String::from_utf8_lossy(&o.stdout).to_string();
-    assert_eq!(o.status.code(), Some(0), "without --strict the verdict is reported, not an error");
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "without --strict the verdict is reported, not an error"
+    );
     let csv = Csv::read(&out.join("trajectory.csv"));
     let time = csv.col("time");
     let e = csv.col("effort.knee");
@@ -262,7 +278,10 @@ fn a_weak_knee_is_limiting_with_its_crossing_and_strict_exits_1() {
     );
     assert!(e[w] < -10.0, "the knee pushes beyond -10 N m: {}", e[w]);
     let head = stdout.lines().next().unwrap();
-    assert!(head.starts_with("NOT FEASIBLE: ") && head.contains(&message), "{head}\n{message}");
+    assert!(
+        head.starts_with("NOT FEASIBLE: ") && head.contains(&message),
+        "{head}\n{message}"
+    );
     let summary = json(&out.join("summary.json"));
     let knee = summary["limiting"]
         .as_array()
@@ -355,7 +374,11 @@ fn suit_and_urdf_dynamics_add_to_the_effort() {
         // regularised as 0.3 tanh(qd / 0.01).
         let v = qd[0][k];
         let want = 0.1 * v + 0.7 * v + 0.3 * (v / 0.01).tanh();
-        assert!((suit[0][k] - want).abs() < 1e-12, "shoulder at {k}: {} vs {want}", suit[0][k]);
+        assert!(
+            (suit[0][k] - want).abs() < 1e-12,
+            "shoulder at {k}: {} vs {want}",
+            suit[0][k]
+        );
         if v.abs() > 0.04 {
             // Beyond four regularisation speeds the friction is Coulomb's to 2e-4 N m.
             let coulomb = 0.8 * v + 0.3 * v.signum();
@@ -370,7 +393,10 @@ fn suit_and_urdf_dynamics_add_to_the_effort() {
             assert!((effort[j][k] - (tau[j][k] + suit[j][k])).abs() < 1e-12);
         }
     }
-    assert!(moving_fast > 100, "the shoulder moves faster than 0.04 rad/s for a while");
+    assert!(
+        moving_fast > 100,
+        "the shoulder moves faster than 0.04 rad/s for a while"
+    );
     // The summary's effort extremes are those of the effort column.
     let summary = json(&out.join("summary.json"));
     let shoulder = &summary["joints"][0];
@@ -432,7 +458,9 @@ fn the_feasibility_plots_hold_the_bands_values() {
     let lower: Vec<f64> = q.iter().map(|&v| interp(v, -40.0, -50.0)).collect();
     let upper: Vec<f64> = q.iter().map(|&v| interp(v, 30.0, 45.0)).collect();
     let span = |v: &[f64]| {
-        let (a, b) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        let (a, b) = v
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
         format!("{} .. {}", significant(a), significant(b))
     };
     let pct = effort_margins(&e, |k| (lower[k], upper[k]));
@@ -463,7 +491,9 @@ fn the_feasibility_plots_hold_the_bands_values() {
     let moment: Vec<f64> = (0..time.len())
         .map(|k| (mx[k] * mx[k] + my[k] * my[k] + mz[k] * mz[k]).sqrt())
         .collect();
-    let k = (0..moment.len()).max_by(|&a, &b| moment[a].total_cmp(&moment[b])).unwrap();
+    let k = (0..moment.len())
+        .max_by(|&a, &b| moment[a].total_cmp(&moment[b]))
+        .unwrap();
     let base = read("base_reaction.svg");
     let caption = format!(
         "peak {} N m at t = {} s, limit 12.00",
@@ -472,7 +502,10 @@ fn the_feasibility_plots_hold_the_bands_values() {
     );
     assert!(base.contains(&caption), "no '{caption}' in base_reaction.svg");
     for label in ["fx", "fy", "fz", "|f|", "mx", "my", "mz", "|m|", "force (N)"] {
-        assert!(base.contains(&format!(">\n{label}\n<")) || base.contains(label), "{label}");
+        assert!(
+            base.contains(&format!(">\n{label}\n<")) || base.contains(label),
+            "{label}"
+        );
     }
     // The verdict lists the base moment, its margin from the base.m* columns.
     let summary = json(&out.join("summary.json"));
@@ -492,7 +525,11 @@ fn the_feasibility_plots_hold_the_bands_values() {
     assert!((item["first_time"].as_f64().unwrap() - first).abs() < 1e-9, "{item}");
     assert!((item["duration"].as_f64().unwrap() - total).abs() < 1e-9, "{item}");
     assert!(
-        !summary["limiting"].as_array().unwrap().iter().any(|l| l["quantity"] == "base force"),
+        !summary["limiting"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| l["quantity"] == "base force"),
         "the force stays below 20 N"
     );
 }

@@ -46,11 +46,15 @@ pub fn plots(dir: &Path, task: &Task, sol: &Solution, assessment: &Assessment) -
     let mut files = Vec::with_capacity(3);
     files.push(render(&dir.join("efforts.svg"), joints_size, |root| {
         let title = format!("Joint efforts against capacity — {}", task.name);
-        panels(root, &title, nv, cols, |area, d| effort_panel(area, task, sol, assessment, d))
+        panels(root, &title, nv, cols, |area, d| {
+            effort_panel(area, task, sol, assessment, d)
+        })
     })?);
     files.push(render(&dir.join("angle_limits.svg"), joints_size, |root| {
         let title = format!("Joint angles against their limits — {}", task.name);
-        panels(root, &title, nv, cols, |area, d| angle_panel(area, task, sol, assessment, d))
+        panels(root, &title, nv, cols, |area, d| {
+            angle_panel(area, task, sol, assessment, d)
+        })
     })?);
     files.push(render(&dir.join("base_reaction.svg"), (WIDTH, BASE_HEIGHT), |root| {
         base_plot(root, task, sol, assessment)
@@ -201,7 +205,11 @@ fn angle_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d: 
         Some(m) => {
             let (lower, upper) = (dof.lower * scale, dof.upper * scale);
             // The view holds the motion and the nearer limit, so the margin shows.
-            let nearer = if (lo - lower).abs() < (upper - hi).abs() { lower } else { upper };
+            let nearer = if (lo - lower).abs() < (upper - hi).abs() {
+                lower
+            } else {
+                upper
+            };
             let caption = format!(
                 "{}: limits {} / {} {unit}, margin {} {unit}",
                 dof.name,
@@ -273,7 +281,10 @@ fn base_panel(
     limit: Option<f64>,
 ) -> DrawResult {
     let (chart_area, legend_area) = area.split_horizontally(z((WIDTH - LEGEND_WIDTH) as i32));
-    let norm: Vec<f64> = values.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).collect();
+    let norm: Vec<f64> = values
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .collect();
     let comps: Vec<Vec<f64>> = (0..3).map(|c| values.iter().map(|v| v[c]).collect()).collect();
     let mut all: Vec<&[f64]> = comps.iter().map(Vec::as_slice).collect();
     all.push(&norm);

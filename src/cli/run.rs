@@ -143,7 +143,12 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
     files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
-    files.extend(crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment)?);
+    files.extend(crate::cli::plot_feasibility::plots(
+        &dir.join("plots"),
+        &task,
+        &solution,
+        &assessment,
+    )?);
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
