@@ -124,6 +124,11 @@ const LIMIT_SLACK: f64 = 1e-9;
 /// Extremes and limit checks of every joint.
 pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
     let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
+    summarise_with(task, sol, &effort)
+}
+
+/// [`summarise`] with the efforts (`tau + suit`, samples x nv) given, as the verdict has them.
+pub fn summarise_with(task: &Task, sol: &Solution, effort: &[f64]) -> Vec<JointSummary> {
     task.model
         .dofs
         .iter()
@@ -134,7 +139,7 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
             let qd = Extremes::of(&sol.qd, sol.nv, j, &sol.time);
             let qdd = Extremes::of(&sol.qdd, sol.nv, j, &sol.time);
             let tau = Extremes::of(&sol.tau, sol.nv, j, &sol.time);
-            let efforts = Extremes::of(&effort, sol.nv, j, &sol.time);
+            let efforts = Extremes::of(effort, sol.nv, j, &sol.time);
             let mut violations = Vec::new();
             let mut unchecked = Vec::new();
             if d.has_position_limits() {
@@ -159,7 +164,7 @@ pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
                 }),
             }
             match &task.capacity.joints[j] {
-                Some(_) => violations.extend(effort_crossing(task, j, &column(&effort), &column(&sol.q), &sol.time)),
+                Some(_) => violations.extend(effort_crossing(task, j, &column(effort), &column(&sol.q), &sol.time)),
                 None => unchecked.push(Unchecked {
                     limited: Limited::Effort,
                     reason: "no capacity given and the URDF gives no effort limit (effort 0 or none)",

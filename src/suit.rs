@@ -107,7 +107,12 @@ impl Suit {
             .as_ref()
             .map_or(0.0, |j| j.elastic.at(q) + j.damping * qd);
         let (damping, friction) = self.urdf.get(d).copied().unwrap_or_default();
-        suit + damping * qd + friction * (qd / FRICTION_SPEED).tanh()
+        let coulomb = if friction == 0.0 {
+            0.0
+        } else {
+            friction * (qd / FRICTION_SPEED).tanh()
+        };
+        suit + damping * qd + coulomb
     }
 }
 

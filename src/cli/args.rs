@@ -53,8 +53,9 @@ pub enum Command {
     Solve {
         #[command(flatten)]
         args: TaskArgs,
-        /// Exit with code 1 when any joint limit is broken (with --verify, also when a check
-        /// could not run).
+        /// Exit with code 1 when the task is not feasible (a joint outside its range, beyond its
+        /// velocity limit or its capacity, the base beyond its limits); with --verify, also
+        /// when a check could not run.
         #[arg(long)]
         strict: bool,
         /// Also verify the solution (as `evasolve verify`).
@@ -65,7 +66,8 @@ pub enum Command {
     Verify {
         #[command(flatten)]
         args: TaskArgs,
-        /// Exit with code 1 when a check could not run (e.g. no forward dynamics).
+        /// Exit with code 1 when a check could not run (e.g. no forward dynamics) or the task
+        /// is not feasible.
         #[arg(long)]
         strict: bool,
     },

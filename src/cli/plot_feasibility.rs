@@ -108,10 +108,19 @@ fn chart<'a, 'b>(
     Ok(chart)
 }
 
+/// `points` without the inner points of runs at one value (a constant bound is two points).
+fn without_flat_runs(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let n = points.len();
+    (0..n)
+        .filter(|&i| i == 0 || i + 1 == n || points[i - 1].1 != points[i].1 || points[i + 1].1 != points[i].1)
+        .map(|i| points[i])
+        .collect()
+}
+
 /// A shaded band between `lower` and `upper` over `time` (each thinned like a curve).
 fn band(chart: &mut super::plot::Chart<'_, '_>, time: &[f64], lower: &[f64], upper: &[f64]) -> DrawResult {
-    let up = thin(time.iter().copied().zip(upper.iter().copied()).collect());
-    let down = thin(time.iter().copied().zip(lower.iter().copied()).collect());
+    let edge = |v: &[f64]| without_flat_runs(thin(time.iter().copied().zip(v.iter().copied()).collect()));
+    let (up, down) = (edge(upper), edge(lower));
     let outline: Vec<(f64, f64)> = up.iter().copied().chain(down.iter().rev().copied()).collect();
     chart.draw_series(std::iter::once(Polygon::new(outline, BAND.mix(0.22).filled())))?;
     for edge in [up, down] {

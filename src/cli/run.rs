@@ -133,8 +133,8 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let joints = report::summarise(&task, &solution);
     let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let joints = report::summarise_with(&task, &solution, &assessment.effort);
     let verdict = &assessment.verdict;
     let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
         .expect("JSON of plain values");
@@ -142,39 +142,19 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
-    files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
-    files.extend(crate::cli::plot_feasibility::plots(
-        &dir.join("plots"),
-        &task,
-        &solution,
-        &assessment,
-    )?);
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
-    if let Some(r) = &replay {
-        let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
-        files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
-        let csv = verify::replay_csv(&task, &solution, r);
-        files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
-        if r.dynamic_ran {
-            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
-        }
-        text.push('\n');
-        text.push_str(&verify::text(&task, &solution, r));
-    }
-    if !options.no_animation {
-        let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
-        let page = crate::animation::prepare_with_base(
-            &dir.join("animation.html"),
-            &task,
-            &solution,
-            replay.as_ref(),
-            &forces,
-        )?;
-        files.push(page);
-    }
+    // The feasibility plots draw on a thread of their own while the other files are prepared.
+    let (plots, others) = std::thread::scope(|scope| {
+        let plots =
+            scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+        let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
+        (plots.join().expect("plotting does not panic"), others)
+    });
+    files.extend(plots?);
+    files.extend(others?);
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
     Ok(Outcome {
@@ -186,4 +166,35 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         dir,
         text,
     })
+}
+
+/// The OpenSim files, the verification's files and plots (their text appended to `text`) and
+/// the animation page, each under a temporary name.
+fn other_files(
+    dir: &Path,
+    task: &Task,
+    solution: &Solution,
+    replay: Option<&Replay>,
+    assessment: &crate::feasibility::Assessment,
+    options: &RunOptions,
+    text: &mut String,
+) -> Result<Vec<output::AtomicFile>> {
+    let mut files = crate::cli::opensim::prepare(dir, task, solution)?;
+    if let Some(r) = replay {
+        let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
+        files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
+        let csv = verify::replay_csv(task, solution, r);
+        files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
+        if r.dynamic_ran {
+            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), task, solution, r)?);
+        }
+        text.push('\n');
+        text.push_str(&verify::text(task, solution, r));
+    }
+    if !options.no_animation {
+        let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
+        let page = crate::animation::prepare_with_base(&dir.join("animation.html"), task, solution, replay, &forces)?;
+        files.push(page);
+    }
+    Ok(files)
 }
