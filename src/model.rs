@@ -256,17 +256,21 @@ pub enum WarningKind {
     JointHeldFixed,
     /// A `<mimic>` of a joint that does not exist or is fixed: the joint moves on its own.
     MimicIgnored,
+    /// A joint `<dynamics>` whose values are not numbers: its damping and friction are not
+    /// counted.
+    DynamicsIgnored,
 }
 
 impl WarningKind {
     /// A stable name for JSON: `non_physical_inertia`, `limit_looks_like_degrees`,
-    /// `joint_held_fixed`, `mimic_ignored`.
+    /// `joint_held_fixed`, `mimic_ignored`, `dynamics_ignored`.
     pub fn name(self) -> &'static str {
         match self {
             WarningKind::NonPhysicalInertia => "non_physical_inertia",
             WarningKind::LimitLooksLikeDegrees => "limit_looks_like_degrees",
             WarningKind::JointHeldFixed => "joint_held_fixed",
             WarningKind::MimicIgnored => "mimic_ignored",
+            WarningKind::DynamicsIgnored => "dynamics_ignored",
         }
     }
 }

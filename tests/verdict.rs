@@ -417,6 +417,17 @@ fn negative_urdf_damping_is_refused_with_the_joint() {
         stderr.contains("arm.urdf: joint 'shoulder' (line ") && stderr.contains("<dynamics> damping -0.7 is negative"),
         "{stderr}"
     );
+    // A xacro leftover: the <dynamics> is left out with a warning, and --strict refuses it.
+    std::fs::write(&path, ARM.replace("damping=\"0.7\"", "damping=\"${d}\"")).unwrap();
+    let o = evasolve().arg("inspect").arg(&path).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(
+        stderr.contains("joint 'shoulder' (line ") && stderr.contains("<dynamics> is left out"),
+        "{stderr}"
+    );
+    let o = evasolve().arg("inspect").arg(&path).arg("--strict").output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
     std::fs::write(&path, ARM.replace("friction=\"0.3\"", "friction=\"nan\"")).unwrap();
     let o = evasolve().arg("inspect").arg(&path).output().unwrap();
     assert_eq!(o.status.code(), Some(2));

@@ -26,6 +26,12 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         line: r.src.line("joint", &j.name),
         message,
     };
+    if let Some(problem) = r.src.joints.get(&j.name).and_then(|i| i.dynamics_problem.as_ref()) {
+        warnings.push(warn(
+            WarningKind::DynamicsIgnored,
+            format!("{problem}: the joint's <dynamics> is left out (no damping or friction in its suit torque)"),
+        ));
+    }
     let kind = match j.joint_type {
         urdf_rs::JointType::Fixed => return Ok(None),
         urdf_rs::JointType::Revolute => JointKind::Revolute,

@@ -29,6 +29,9 @@ pub(super) struct ElementInfo {
     pub(super) has_inertial: bool,
     /// Which of `lower`, `upper`, `effort`, `velocity` the `<limit>` gives.
     pub(super) limit_given: [bool; 4],
+    /// A joint's `<dynamics>` with a value that is not a number (a xacro leftover): what is
+    /// wrong. The element is then left out, with a warning.
+    pub(super) dynamics_problem: Option<String>,
 }
 
 /// The children of a `<joint>` that evasolve uses; every other child is ignored.
@@ -45,7 +48,6 @@ const NUMBERS: &[(&str, &[(&str, usize)])] = &[
     ),
     ("limit", &[("lower", 1), ("upper", 1), ("effort", 1), ("velocity", 1)]),
     ("mimic", &[("multiplier", 1), ("offset", 1)]),
-    ("dynamics", &[("damping", 1), ("friction", 1)]),
 ];
 
 /// Attributes that cannot be done without, by element.
@@ -196,6 +198,20 @@ fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
         }
     }
     kept
+}
+
+/// What is wrong with the `<dynamics>` among `used`, if one of its values is not a number.
+fn dynamics_problem(doc: &Document, used: &[Node]) -> Option<String> {
+    let d = used.iter().find(|c| c.has_tag_name("dynamics"))?;
+    ["damping", "friction"].iter().find_map(|attr| {
+        let value = d.attribute(*attr)?;
+        number_problem(value, 1).map(|why| {
+            format!(
+                "<dynamics> {attr}=\"{value}\" on line {} {why}",
+                doc.text_pos_at(d.range().start).row
+            )
+        })
+    })
 }
 
 /// Writes `node` with its attributes, the given `children`, and below them every element in
@@ -364,7 +380,11 @@ impl Source {
             ));
         };
         let place = format!("{tag} '{name}' (line {line})");
-        let used = used_children(node);
+        let mut used = used_children(node);
+        let dynamics_problem = dynamics_problem(doc, &used);
+        if dynamics_problem.is_some() {
+            used.retain(|c| !c.has_tag_name("dynamics"));
+        }
         check_element(doc, node, &used, &place, file)?;
         let limit = used.iter().find(|c| c.has_tag_name("limit"));
         if let Some(limit) = limit {
@@ -385,6 +405,7 @@ impl Source {
             has_limit: limit.is_some(),
             has_inertial: used.iter().any(|c| c.has_tag_name("inertial")),
             limit_given: [given("lower"), given("upper"), given("effort"), given("velocity")],
+            dynamics_problem,
         };
         let map = if tag == "link" {
             &mut self.links
