@@ -990,12 +990,16 @@ pub(super) fn draw_mesh(
 /// 560 pixels wide), each kept as its first, lowest, highest and last point in order: far fewer
 /// points than a 20,001-sample run, the same picture (no peak lost).
 pub(super) fn thin(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
-    const BUCKETS: usize = 700;
-    if points.len() <= 4 * BUCKETS {
+    thin_to(points, 700)
+}
+
+/// [`thin`] to at most about `buckets` buckets (a narrower chart needs fewer).
+pub(super) fn thin_to(points: Vec<(f64, f64)>, buckets: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 4 * buckets {
         return points;
     }
-    let size = points.len().div_ceil(BUCKETS);
-    let mut out = Vec::with_capacity(4 * BUCKETS + 1);
+    let size = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(4 * buckets + 1);
     for chunk in points.chunks(size) {
         let lo = chunk
             .iter()

@@ -17,7 +17,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::plot::{
-    draw_curve, draw_mesh, legend, padded, render, thin, time_range, z, Area, DrawResult, Entry, Swatch, FONT,
+    draw_curve, draw_mesh, legend, padded, render, thin_to, time_range, z, Area, DrawResult, Entry, Swatch, FONT,
     LEGEND_WIDTH, PALETTE, TITLE_SIZE, WIDTH,
 };
 use crate::error::Result;
@@ -25,6 +25,19 @@ use crate::feasibility::Assessment;
 use crate::output::{significant, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;
+
+/// Buckets a curve of a half-width panel is thinned to (about one per displayed pixel of its
+/// chart, first, lowest, highest and last point of each kept).
+const PANEL_BUCKETS: usize = 400;
+
+/// `time` against `values`, thinned for a half-width panel.
+fn curve(time: &[f64], values: &[f64]) -> Vec<(f64, Option<f64>)> {
+    let points = time.iter().copied().zip(values.iter().copied()).collect();
+    thin_to(points, PANEL_BUCKETS)
+        .into_iter()
+        .map(|(t, v)| (t, Some(v)))
+        .collect()
+}
 
 /// Height of one row of joint panels (displayed px).
 const ROW_HEIGHT: u32 = 300;
@@ -119,7 +132,12 @@ fn without_flat_runs(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 
 /// A shaded band between `lower` and `upper` over `time` (each thinned like a curve).
 fn band(chart: &mut super::plot::Chart<'_, '_>, time: &[f64], lower: &[f64], upper: &[f64]) -> DrawResult {
-    let edge = |v: &[f64]| without_flat_runs(thin(time.iter().copied().zip(v.iter().copied()).collect()));
+    let edge = |v: &[f64]| {
+        without_flat_runs(thin_to(
+            time.iter().copied().zip(v.iter().copied()).collect(),
+            PANEL_BUCKETS,
+        ))
+    };
     let (up, down) = (edge(upper), edge(lower));
     let outline: Vec<(f64, f64)> = up.iter().copied().chain(down.iter().rev().copied()).collect();
     chart.draw_series(std::iter::once(Polygon::new(outline, BAND.mix(0.22).filled())))?;
@@ -191,11 +209,15 @@ fn effort_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d:
         band(&mut chart, &sol.time, lo, hi)?;
     }
     if suit {
-        let points = sol.time.iter().zip(&tau).map(|(&t, &v)| (t, Some(v)));
-        draw_curve(&mut chart, points, RIGID, 1, true)?;
+        draw_curve(&mut chart, curve(&sol.time, &tau).into_iter(), RIGID, 1, true)?;
     }
-    let points = sol.time.iter().zip(&effort).map(|(&t, &v)| (t, Some(v)));
-    draw_curve(&mut chart, points, PALETTE[d % PALETTE.len()], 2, false)?;
+    draw_curve(
+        &mut chart,
+        curve(&sol.time, &effort).into_iter(),
+        PALETTE[d % PALETTE.len()],
+        2,
+        false,
+    )?;
     Ok(())
 }
 
@@ -248,8 +270,13 @@ fn angle_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d: 
             ))?;
         }
     }
-    let points = sol.time.iter().zip(&q).map(|(&t, &v)| (t, Some(v)));
-    draw_curve(&mut chart, points, PALETTE[d % PALETTE.len()], 2, false)?;
+    draw_curve(
+        &mut chart,
+        curve(&sol.time, &q).into_iter(),
+        PALETTE[d % PALETTE.len()],
+        2,
+        false,
+    )?;
     Ok(())
 }
 
