@@ -118,7 +118,7 @@ pub struct Limiting {
 pub struct Verdict {
     pub feasible: bool,
     pub joints: Vec<JointMargins>,
-    /// Failing items, worst margin first within each quantity.
+    /// Failing items in the joints' order (effort, angle, velocity of each), then the base.
     pub limiting: Vec<Limiting>,
     /// The smallest effort margin (%) over the joints that have a capacity.
     pub min_effort_margin_pct: Option<f64>,
