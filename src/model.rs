@@ -128,6 +128,10 @@ pub struct Dof {
     pub effort: Option<f64>,
     /// Velocity limit (rad/s or m/s); `None` when the URDF gives 0.
     pub velocity: Option<f64>,
+    /// URDF `<dynamics damping>`: viscous coefficient (N m s/rad or N s/m), 0 without one.
+    pub damping: f64,
+    /// URDF `<dynamics friction>`: Coulomb friction torque (N m) or force (N), 0 without one.
+    pub friction: f64,
 }
 
 impl Dof {
@@ -255,17 +259,21 @@ pub enum WarningKind {
     JointHeldFixed,
     /// A `<mimic>` of a joint that does not exist or is fixed: the joint moves on its own.
     MimicIgnored,
+    /// A joint `<dynamics>` whose values are not numbers: its damping and friction are not
+    /// counted.
+    DynamicsIgnored,
 }
 
 impl WarningKind {
     /// A stable name for JSON: `non_physical_inertia`, `limit_looks_like_degrees`,
-    /// `joint_held_fixed`, `mimic_ignored`.
+    /// `joint_held_fixed`, `mimic_ignored`, `dynamics_ignored`.
     pub fn name(self) -> &'static str {
         match self {
             WarningKind::NonPhysicalInertia => "non_physical_inertia",
             WarningKind::LimitLooksLikeDegrees => "limit_looks_like_degrees",
             WarningKind::JointHeldFixed => "joint_held_fixed",
             WarningKind::MimicIgnored => "mimic_ignored",
+            WarningKind::DynamicsIgnored => "dynamics_ignored",
         }
     }
 }

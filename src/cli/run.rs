@@ -17,6 +17,8 @@ pub struct Outcome {
     pub solution: Solution,
     pub joints: Vec<JointSummary>,
     pub replay: Option<Replay>,
+    /// The feasibility verdict: efforts against capacities, angles, rates, the base reaction.
+    pub assessment: crate::feasibility::Assessment,
     pub dir: PathBuf,
     /// The text to print.
     pub text: String,
@@ -26,6 +28,12 @@ impl Outcome {
     /// Number of joint limit violations.
     pub fn violations(&self) -> usize {
         self.joints.iter().map(|j| j.violations.len()).sum()
+    }
+
+    /// `NOT FEASIBLE: ...` (the verdict's headline) when the task is not feasible.
+    pub fn not_feasible(&self) -> Option<String> {
+        let v = &self.assessment.verdict;
+        (!v.feasible).then(|| v.headline())
     }
 
     /// A one-line description of the failed verification checks, if any failed.
@@ -117,6 +125,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     }
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
     let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
+    let base = writer.take_base();
     let trajectory = writer.finish()?;
     let solution = solved?;
     let replay = if verify {
@@ -124,33 +133,28 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let joints = report::summarise(&task, &solution);
-    let summary =
-        serde_json::to_string_pretty(&report::summary_json(&task, &solution, &joints)).expect("JSON of plain values");
+    let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let joints = report::summarise_with(&task, &solution, &assessment.effort);
+    let verdict = &assessment.verdict;
+    let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
+        .expect("JSON of plain values");
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
     files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
-    files.extend(crate::cli::opensim::prepare(&dir, &task, &solution)?);
-    let mut text = report::table(&task, &solution, &joints);
+    let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
-    if let Some(r) = &replay {
-        let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
-        files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
-        let csv = verify::replay_csv(&task, &solution, r);
-        files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
-        if r.dynamic_ran {
-            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), &task, &solution, r)?);
-        }
-        text.push('\n');
-        text.push_str(&verify::text(&task, &solution, r));
-    }
-    if !options.no_animation {
-        let page = crate::animation::prepare(&dir.join("animation.html"), &task, &solution, replay.as_ref())?;
-        files.push(page);
-    }
+    // The feasibility plots draw on a thread of their own while the other files are prepared.
+    let (plots, others) = std::thread::scope(|scope| {
+        let plots =
+            scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+        let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
+        (plots.join().expect("plotting does not panic"), others)
+    });
+    files.extend(plots?);
+    files.extend(others?);
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
     Ok(Outcome {
@@ -158,7 +162,39 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         solution,
         joints,
         replay,
+        assessment,
         dir,
         text,
     })
+}
+
+/// The OpenSim files, the verification's files and plots (their text appended to `text`) and
+/// the animation page, each under a temporary name.
+fn other_files(
+    dir: &Path,
+    task: &Task,
+    solution: &Solution,
+    replay: Option<&Replay>,
+    assessment: &crate::feasibility::Assessment,
+    options: &RunOptions,
+    text: &mut String,
+) -> Result<Vec<output::AtomicFile>> {
+    let mut files = crate::cli::opensim::prepare(dir, task, solution)?;
+    if let Some(r) = replay {
+        let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
+        files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
+        let csv = verify::replay_csv(task, solution, r);
+        files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
+        if r.dynamic_ran {
+            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), task, solution, r)?);
+        }
+        text.push('\n');
+        text.push_str(&verify::text(task, solution, r));
+    }
+    if !options.no_animation {
+        let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
+        let page = crate::animation::prepare_with_base(&dir.join("animation.html"), task, solution, replay, &forces)?;
+        files.push(page);
+    }
+    Ok(files)
 }

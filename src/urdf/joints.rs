@@ -26,6 +26,12 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         line: r.src.line("joint", &j.name),
         message,
     };
+    if let Some(problem) = r.src.joints.get(&j.name).and_then(|i| i.dynamics_problem.as_ref()) {
+        warnings.push(warn(
+            WarningKind::DynamicsIgnored,
+            format!("{problem}: the joint's <dynamics> is left out (no damping or friction in its suit torque)"),
+        ));
+    }
     let kind = match j.joint_type {
         urdf_rs::JointType::Fixed => return Ok(None),
         urdf_rs::JointType::Revolute => JointKind::Revolute,
@@ -64,6 +70,7 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         check_position_limits(r, j, kind, &place)?;
     }
     check_rate_limits(r, j, &place)?;
+    check_dynamics(r, j, &place)?;
     if kind == JointKind::Revolute {
         let (lo, hi) = (j.limit.lower, j.limit.upper);
         if looks_like_degrees(lo, hi) {
@@ -176,6 +183,28 @@ fn check_rate_limits(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> 
         }
         if v < 0.0 {
             return Err(Error::input(r.file, place, format!("<limit> {what} {v} is negative")));
+        }
+    }
+    Ok(())
+}
+
+/// `<dynamics damping friction>`, when given, are finite and not negative.
+fn check_dynamics(r: &Reader, j: &urdf_rs::Joint, place: &str) -> Result<()> {
+    let Some(d) = &j.dynamics else { return Ok(()) };
+    for (what, v) in [("damping", d.damping), ("friction", d.friction)] {
+        if !v.is_finite() {
+            return Err(Error::input(
+                r.file,
+                place,
+                format!("<dynamics> {what} is {v}, not a finite number"),
+            ));
+        }
+        if v < 0.0 {
+            return Err(Error::input(
+                r.file,
+                place,
+                format!("<dynamics> {what} {v} is negative: it opposes motion, give its size"),
+            ));
         }
     }
     Ok(())

@@ -2,7 +2,7 @@
 //! the elements that matter to dynamics handed to urdf-rs.
 //!
 //! Only `<link>` (its name and `<inertial>`) and `<joint>` (`<origin>`, `<parent>`, `<child>`,
-//! `<axis>`, `<limit>`, `<mimic>`) reach urdf-rs, one element at a time, so that geometry,
+//! `<axis>`, `<limit>`, `<mimic>`, `<dynamics>`) reach urdf-rs, one element at a time, so that geometry,
 //! materials, textures, `<gazebo>`, `<transmission>` and extension elements never stop a model,
 //! and every error urdf-rs still makes is put on its element's line.
 
@@ -29,10 +29,13 @@ pub(super) struct ElementInfo {
     pub(super) has_inertial: bool,
     /// Which of `lower`, `upper`, `effort`, `velocity` the `<limit>` gives.
     pub(super) limit_given: [bool; 4],
+    /// A joint's `<dynamics>` with a value that is not a number (a xacro leftover): what is
+    /// wrong. The element is then left out, with a warning.
+    pub(super) dynamics_problem: Option<String>,
 }
 
 /// The children of a `<joint>` that evasolve uses; every other child is ignored.
-const JOINT_CHILDREN: [&str; 6] = ["origin", "parent", "child", "axis", "limit", "mimic"];
+const JOINT_CHILDREN: [&str; 7] = ["origin", "parent", "child", "axis", "limit", "mimic", "dynamics"];
 
 /// The attributes read as numbers, by element, with how many numbers each holds.
 const NUMBERS: &[(&str, &[(&str, usize)])] = &[
@@ -195,6 +198,20 @@ fn used_children<'a, 'i>(node: Node<'a, 'i>) -> Vec<Node<'a, 'i>> {
         }
     }
     kept
+}
+
+/// What is wrong with the `<dynamics>` among `used`, if one of its values is not a number.
+fn dynamics_problem(doc: &Document, used: &[Node]) -> Option<String> {
+    let d = used.iter().find(|c| c.has_tag_name("dynamics"))?;
+    ["damping", "friction"].iter().find_map(|attr| {
+        let value = d.attribute(*attr)?;
+        number_problem(value, 1).map(|why| {
+            format!(
+                "<dynamics> {attr}=\"{value}\" on line {} {why}",
+                doc.text_pos_at(d.range().start).row
+            )
+        })
+    })
 }
 
 /// Writes `node` with its attributes, the given `children`, and below them every element in
@@ -363,7 +380,11 @@ impl Source {
             ));
         };
         let place = format!("{tag} '{name}' (line {line})");
-        let used = used_children(node);
+        let mut used = used_children(node);
+        let dynamics_problem = dynamics_problem(doc, &used);
+        if dynamics_problem.is_some() {
+            used.retain(|c| !c.has_tag_name("dynamics"));
+        }
         check_element(doc, node, &used, &place, file)?;
         let limit = used.iter().find(|c| c.has_tag_name("limit"));
         if let Some(limit) = limit {
@@ -384,6 +405,7 @@ impl Source {
             has_limit: limit.is_some(),
             has_inertial: used.iter().any(|c| c.has_tag_name("inertial")),
             limit_given: [given("lower"), given("upper"), given("effort"), given("velocity")],
+            dynamics_problem,
         };
         let map = if tag == "link" {
             &mut self.links
