@@ -77,6 +77,7 @@ pub mod sampling;
 pub mod solve;
 pub mod spatial;
 pub mod suit;
+pub mod sweep;
 pub mod task;
 mod task_cholesky;
 mod tree_cholesky;

@@ -128,6 +128,40 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Solve many variants of a task (a grid of values of its keys) on every core, or bisect
+    /// one key for the feasibility boundary.
+    Sweep {
+        /// The task file (YAML).
+        task: PathBuf,
+        /// A key and its values: KEY=a..b:n, KEY=a..b:n:log or KEY=a,b,c (units as the task
+        /// takes them, e.g. initial.knee=40deg..50deg:11); several make the full grid.
+        #[arg(long = "vary", value_name = "KEY=RANGE", allow_hyphen_values = true)]
+        vary: Vec<String>,
+        /// Bisect KEY between a and b for the feasibility boundary; writes DIR/find.json.
+        #[arg(long, value_name = "KEY=a..b", conflicts_with_all = ["vary", "shard"], allow_hyphen_values = true)]
+        find: Option<String>,
+        /// Width of the interval --find stops at (default a thousandth of the range).
+        #[arg(long, value_name = "STEP", requires = "find")]
+        tolerance: Option<String>,
+        /// Output folder; default results/<task name>-sweep.
+        #[arg(short = 'o', long, value_name = "DIR")]
+        output: Option<PathBuf>,
+        /// Threads (0: one per core).
+        #[arg(long, default_value_t = 0, value_name = "N")]
+        jobs: usize,
+        /// Solve only the variants whose index is K modulo N (a job array's task K of N).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+    },
+    /// Join the folders of a sharded sweep into the files the unsharded sweep writes.
+    SweepMerge {
+        /// The shards' folders (each with sweep.csv and sweep.json).
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(short = 'o', long, value_name = "DIR")]
+        output: PathBuf,
+    },
     /// Inverse dynamics of a motion: joint torques for every row of a CSV of q, qd, qdd.
     Dynamics {
         /// The URDF file.

@@ -11,6 +11,7 @@ pub mod inspect;
 pub mod opensim;
 pub mod plot;
 pub mod run;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -41,6 +42,26 @@ pub fn execute(cli: Cli) -> Result<()> {
             strict,
         } => dynamics_command(&robot, &motion, gravity.as_deref(), output, strict),
         Command::Model { body, output } => model_command(&body, &output),
+        Command::Sweep {
+            task,
+            vary,
+            find,
+            tolerance,
+            output,
+            jobs,
+            shard,
+        } => sweep::sweep_command(
+            &task,
+            &sweep::SweepOptions {
+                vary,
+                find,
+                tolerance,
+                output,
+                jobs,
+                shard,
+            },
+        ),
+        Command::SweepMerge { dirs, output } => sweep::merge_command(&dirs, &output),
         Command::Pose { robot, set, json } => pose_command(&robot, set.as_deref(), json),
         Command::Reach {
             robot,

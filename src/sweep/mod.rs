@@ -1,0 +1,73 @@
+//! Sweeps: many variants of one task at once, on every core and across machines.
+//!
+//! A sweep varies numeric values of a task file (dotted keys such as `path.period`,
+//! `initial.knee`, `gravity.1`) over ranges ([`range`]), solves each variant exactly as
+//! `evasolve solve` would and judges it by the feasibility verdict, one row per variant
+//! ([`Row`], written as `sweep.csv` by [`table`]). The task, its robot and its crew and suit
+//! files are read once ([`Study`]); each thread keeps its own copy of the task document and
+//! scratch, and rows are collected by variant index, so the results do not depend on the number
+//! of threads. A sweep may be split into shards (variant index modulo N) run on several machines
+//! and joined again ([`table::merge`]), checked by a hash of the task and the ranges. [`find`]
+//! bisects one key for the feasibility boundary; [`pictures`] draws the 1-D and 2-D results.
+
+pub mod find;
+pub mod keys;
+pub mod pictures;
+pub mod range;
+pub mod study;
+pub mod table;
+
+use rayon::prelude::*;
+
+pub use keys::Key;
+pub use range::{parse_range, Axis, Grid, Shard};
+pub use study::{Metrics, Row, Study};
+
+use crate::error::{Error, Result};
+
+/// Solves the variants of `grid` that `shard` holds on `jobs` threads (0: one per core),
+/// calling `progress` after each; the rows come back in variant order, whatever `jobs`.
+pub fn run(
+    study: &Study,
+    grid: &Grid,
+    keys: &[Key],
+    shard: Shard,
+    jobs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Row>> {
+    let total = grid.len();
+    let count = shard.variants(total).count();
+    let pool = thread_pool(jobs)?;
+    Ok(pool.install(|| {
+        (0..count)
+            .into_par_iter()
+            .map_init(
+                || study.scratch(),
+                |scratch, j| {
+                    let i = shard.index + j * shard.count;
+                    let row = study.evaluate(scratch, keys, i, &grid.point(i));
+                    progress();
+                    row
+                },
+            )
+            .collect()
+    }))
+}
+
+/// A pool of `jobs` threads (0: as many as the machine has cores).
+pub fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("evasolve-sweep-{i}"))
+        .build()
+        .map_err(|e| Error::input("", "--jobs", format!("cannot start the threads ({e})")))
+}
+
+/// Number of threads `jobs` means (0: one per core).
+pub fn threads(jobs: usize) -> usize {
+    if jobs > 0 {
+        jobs
+    } else {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+}

@@ -1,0 +1,292 @@
+//! One task and what a sweep of it reads once: the task text and its document, the robot, the
+//! crew and suit files (put in the document in place of their names, so no variant reads a
+//! file), and the base's interfaces. Each variant is the document with its keys set, built
+//! through [`task::from_value`] against the loaded robot, solved as `solve` solves it, and
+//! judged by the feasibility verdict ([`feasibility::assess`]).
+
+use std::path::{Path, PathBuf};
+
+use serde_yaml::Value;
+
+use super::keys::{self, Key};
+use super::range::Grid;
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::feasibility::{self, Verdict};
+use crate::interface_loads::{Interfaces, Wrench};
+use crate::model::Model;
+use crate::solve::Solution;
+use crate::task::{self, Task};
+use crate::units::{dim_of_key, Dim};
+
+/// A task file ready to be swept.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The task file as named, for messages.
+    pub file: String,
+    /// Its text, for the sweep's hash.
+    pub text: String,
+    /// Its folder, where its relative paths start.
+    pub dir: PathBuf,
+    /// The robot, read once.
+    pub model: Model,
+    /// The robot file's text, for the sweep's hash (empty when it cannot be read again).
+    pub robot_text: String,
+    /// The task as given (checked: it builds).
+    pub task: Task,
+    /// The task document, crew and suit files in place of their names.
+    doc: Value,
+    /// The document with the files in place, as YAML, for the sweep's hash.
+    pub doc_text: String,
+    /// The task's original document, for the keys' checks (a key into a file is named so).
+    original: Value,
+    base: Interfaces,
+}
+
+/// What one variant gave: its numbers, or the one line of its error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    pub feasible: bool,
+    /// The failing items, `joint quantity` (`knee effort`, `base force`), worst first.
+    pub limiting: Vec<String>,
+    /// The item with the smallest margin, feasible or not (`knee effort`).
+    pub tightest: Option<String>,
+    /// The smallest margin over every item checked, in % ([`margin_pct`]).
+    pub min_margin_pct: Option<f64>,
+    /// Per joint: the largest |tau| over time (N m or N).
+    pub peak_tau: Vec<f64>,
+    /// Per joint: the largest |tau + suit| over time.
+    pub peak_effort: Vec<f64>,
+    /// Per joint: the capacity's magnitude on the side and at the angle of the peak effort.
+    pub peak_capacity: Vec<Option<f64>>,
+    /// Per joint: the effort margin (%) at its worst instant.
+    pub effort_margin_pct: Vec<Option<f64>>,
+    /// The largest position error over the run (m).
+    pub max_path_error: f64,
+}
+
+/// One row of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub variant: usize,
+    pub values: Vec<f64>,
+    pub outcome: std::result::Result<Metrics, String>,
+}
+
+/// A thread's own copy of the document and its scratch for the base reaction.
+#[derive(Debug, Clone)]
+pub struct Scratch {
+    doc: Value,
+    data: Data,
+    tau: Vec<f64>,
+    base: Vec<Wrench>,
+}
+
+impl Study {
+    /// Reads the task file at `path` and its robot (and crew and suit files) once, and checks
+    /// that the task builds as it is.
+    pub fn load(path: &Path) -> Result<Study> {
+        let task = task::load(path)?;
+        let (file, text) = task::read_text(path)?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let original: Value = serde_yaml::from_str(&text)
+            .map_err(|e| Error::input(&file, "", format!("cannot be read as YAML ({e})")))?;
+        let mut doc = original.clone();
+        for key in ["capacity", "suit"] {
+            if let Some(Value::String(name)) = doc.get(key) {
+                let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
+                doc[key] = value;
+            }
+        }
+        let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
+        let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
+        let base = Interfaces::new(&task.model, &[]).map_err(|m| Error::input(&file, "", m))?;
+        Ok(Study {
+            file,
+            text,
+            dir,
+            model: task.model.clone(),
+            robot_text,
+            task,
+            doc,
+            doc_text,
+            original,
+            base,
+        })
+    }
+
+    /// Checks the key `name` against the task.
+    pub fn key(&self, name: &str) -> Result<Key> {
+        keys::resolve(&self.original, name, &self.file)?;
+        keys::resolve(&self.doc, name, &self.file)
+    }
+
+    /// The keys of `grid`, checked.
+    pub fn keys(&self, grid: &Grid) -> Result<Vec<Key>> {
+        grid.axes.iter().map(|a| self.key(&a.key)).collect()
+    }
+
+    /// The unit kind of `key`'s values: as the range was written (`given`), else as the task
+    /// writes the key, else by the key's name (`period` a time, `initial.<joint>` the joint's).
+    pub fn dim_of(&self, key: &Key, given: Dim) -> Dim {
+        if given != Dim::Plain {
+            return given;
+        }
+        if key.dim != Dim::Plain {
+            return key.dim;
+        }
+        let parts: Vec<&str> = key.name.split('.').collect();
+        if let ["initial", joint] = parts.as_slice() {
+            if let Some(d) = self.model.dof(joint) {
+                return if self.model.dofs[d].kind.is_rotational() {
+                    Dim::Angle
+                } else {
+                    Dim::Length
+                };
+            }
+        }
+        parts
+            .iter()
+            .rev()
+            .find(|p| p.parse::<usize>().is_err())
+            .and_then(|p| dim_of_key(p))
+            .unwrap_or(Dim::Plain)
+    }
+
+    /// The joints' names, in the model's order.
+    pub fn joints(&self) -> Vec<String> {
+        self.model.dofs.iter().map(|d| d.name.clone()).collect()
+    }
+
+    /// A scratch for one thread.
+    pub fn scratch(&self) -> Scratch {
+        Scratch {
+            doc: self.doc.clone(),
+            data: Data::new(&self.model),
+            tau: vec![0.0; self.model.nv()],
+            base: Vec::new(),
+        }
+    }
+
+    /// The task with `keys` set to `values`, built as a task file with those values would be.
+    pub fn variant_task(&self, scratch: &mut Scratch, keys: &[Key], values: &[f64]) -> Result<Task> {
+        for (k, &v) in keys.iter().zip(values) {
+            k.set(&mut scratch.doc, v);
+        }
+        task::from_value(&scratch.doc, &self.file, &self.dir, Some(&self.model))
+    }
+
+    /// Solves and judges one variant.
+    pub fn evaluate(&self, scratch: &mut Scratch, keys: &[Key], variant: usize, values: &[f64]) -> Row {
+        let outcome = self
+            .variant_task(scratch, keys, values)
+            .and_then(|task| {
+                let sol = crate::solve::solve(&task)?;
+                Ok(self.metrics(scratch, &task, &sol))
+            })
+            .map_err(|e| e.to_string());
+        Row {
+            variant,
+            values: values.to_vec(),
+            outcome,
+        }
+    }
+
+    /// The base reaction at every sample (moment about the root link's origin), when the
+    /// capacity limits the base.
+    fn base_reaction(&self, scratch: &mut Scratch, task: &Task, sol: &Solution) -> Option<Vec<Wrench>> {
+        let cap = &task.capacity;
+        if cap.base_force.is_none() && cap.base_moment.is_none() {
+            return None;
+        }
+        let n = sol.nv;
+        let mut out = Vec::with_capacity(sol.len());
+        for k in 0..sol.len() {
+            let r = k * n..(k + 1) * n;
+            crate::kane::inverse_dynamics(
+                &task.model,
+                &mut scratch.data,
+                &sol.q[r.clone()],
+                &sol.qd[r.clone()],
+                &sol.qdd[r],
+                &task.loads,
+                &mut scratch.tau,
+            );
+            out.push(self.base.compute(&task.model, &scratch.data, &task.loads, &mut scratch.base));
+        }
+        Some(out)
+    }
+
+    /// The row's numbers from a solution.
+    fn metrics(&self, scratch: &mut Scratch, task: &Task, sol: &Solution) -> Metrics {
+        let (_, effort) = feasibility::efforts(sol, &task.suit);
+        let base = self.base_reaction(scratch, task, sol);
+        let verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
+        let n = sol.nv;
+        let peak = |v: &[f64], d: usize| (0..sol.len()).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
+        let mut peak_capacity = Vec::with_capacity(n);
+        for d in 0..n {
+            let k = (0..sol.len())
+                .max_by(|&a, &b| effort[a * n + d].abs().total_cmp(&effort[b * n + d].abs()))
+                .unwrap_or(0);
+            let e = effort[k * n + d];
+            peak_capacity.push(
+                task.capacity
+                    .at(d, sol.q[k * n + d])
+                    .map(|(lo, hi)| if e >= 0.0 { hi.abs() } else { lo.abs() }),
+            );
+        }
+        let margins = margin_pct(task, &verdict, base.as_deref());
+        let tightest = margins
+            .iter()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(item, _)| item.clone());
+        Metrics {
+            feasible: verdict.feasible,
+            limiting: verdict
+                .limiting
+                .iter()
+                .map(|l| format!("{} {}", l.item, l.quantity))
+                .collect(),
+            tightest,
+            min_margin_pct: margins.iter().map(|m| m.1).reduce(f64::min),
+            peak_tau: (0..n).map(|d| peak(&sol.tau, d)).collect(),
+            peak_effort: (0..n).map(|d| peak(&effort, d)).collect(),
+            peak_capacity,
+            effort_margin_pct: verdict.joints.iter().map(|j| j.effort_pct).collect(),
+            max_path_error: sol.position_error.iter().copied().fold(0.0, f64::max),
+        }
+    }
+}
+
+/// Every item's margin in %, so that one number says how close the motion is and its sign
+/// says whether it is feasible: effort `100 (1 - |effort| / capacity)`; angle the distance to
+/// the nearer limit over half the range; velocity `100 (1 - |qd| / limit)`; base force and
+/// moment `100 (1 - |f| / F)`. Each is negative exactly when the verdict fails the item.
+pub fn margin_pct(task: &Task, verdict: &Verdict, base: Option<&[Wrench]>) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for (j, dof) in verdict.joints.iter().zip(&task.model.dofs) {
+        if let Some(p) = j.effort_pct {
+            out.push((format!("{} effort", j.name), p));
+        }
+        if let Some(a) = j.angle {
+            let half = 0.5 * (dof.upper - dof.lower);
+            if half > 0.0 {
+                out.push((format!("{} angle", j.name), 100.0 * a / half));
+            }
+        }
+        if let (Some(v), Some(limit)) = (j.velocity, dof.velocity) {
+            out.push((format!("{} velocity", j.name), 100.0 * v / limit));
+        }
+    }
+    if let Some(base) = base {
+        let largest = |f: fn(&Wrench) -> f64| base.iter().map(f).fold(0.0, f64::max);
+        if let Some(limit) = task.capacity.base_force {
+            out.push(("base force".into(), 100.0 * (1.0 - largest(|w| w.force.norm()) / limit)));
+        }
+        if let Some(limit) = task.capacity.base_moment {
+            out.push(("base moment".into(), 100.0 * (1.0 - largest(|w| w.moment.norm()) / limit)));
+        }
+    }
+    out
+}
