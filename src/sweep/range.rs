@@ -66,6 +66,9 @@ pub fn parse_range(key: &str, range: &str) -> Result<Axis> {
         return Err(bad("no values after '=' (write a..b:n, a..b:n:log or a,b,c)".into()));
     }
     let Some((from, rest)) = range.split_once("..") else {
+        if range.contains(':') {
+            return Err(bad(format!("'{range}' is not a range: write a..b:n, a..b:n:log or a,b,c")));
+        }
         let parsed = range
             .split(',')
             .map(|v| quantity(v, flag, key))

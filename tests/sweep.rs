@@ -1,0 +1,257 @@
+//! Sweeps: the rows against separate solves of the same variants (each built from task text with
+//! the key edited, as a user would), the files against the number of threads and against shards
+//! merged, the `--find` boundary against independent solves either side, and every bad input
+//! the command refuses.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use evasolve::sweep::{self, table, Grid, Shard, Study};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The envelope task (the paper's circle from inside every joint range, against the crew's
+/// strength) at 20 samples per second, with absolute paths, written into `dir`.
+fn envelope_task(dir: &Path) -> (PathBuf, String) {
+    let text = std::fs::read_to_string(root().join("tasks/spartan_circle_envelope.yaml")).unwrap();
+    let robots = root().join("robots").display().to_string();
+    let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
+    assert!(text.contains("rate: 20") && text.contains("period: 20"));
+    let path = dir.join("envelope.yaml");
+    std::fs::write(&path, &text).unwrap();
+    (path, text)
+}
+
+fn evasolve(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_evasolve")).args(args).output().unwrap()
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = evasolve(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{args:?} failed: {err}");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Runs a command that must refuse its input: exit 2 and one line on stderr, which is returned.
+fn run_bad(args: &[&str]) -> String {
+    let out = evasolve(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    lines[0].to_string()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A variant solved the ordinary way: the task text with `edits` made, parsed, solved, judged.
+fn solve_text(text: &str, dir: &Path, edits: &[(&str, String)]) -> (evasolve::Task, evasolve::Solution) {
+    let mut text = text.to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    let task = evasolve::task::parse(&text, "envelope.yaml", dir, "envelope").unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    (task, sol)
+}
+
+#[test]
+fn rows_equal_separate_solves_of_the_same_variants() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = envelope_task(tmp.path());
+    let study = Study::load(&path).unwrap();
+    let grid = Grid::new(vec![
+        sweep::parse_range("path.period", "9,14,20").unwrap(),
+        sweep::parse_range("initial.knee", "40 deg..50 deg:2").unwrap(),
+    ])
+    .unwrap();
+    let keys = study.keys(&grid).unwrap();
+    let rows = sweep::run(&study, &grid, &keys, Shard::whole(), 2, &|| {}).unwrap();
+    assert_eq!(rows.len(), 6);
+    let mut feasible = 0;
+    for (i, row) in rows.iter().enumerate() {
+        assert_eq!(row.variant, i);
+        let (period, knee) = (row.values[0], row.values[1]);
+        let (task, sol) = solve_text(
+            &text,
+            tmp.path(),
+            &[("period: 20", format!("period: {period}")), ("knee: 47 deg", format!("knee: {knee}"))],
+        );
+        let m = row.outcome.as_ref().unwrap();
+        let n = sol.nv;
+        for d in 0..n {
+            let peak = (0..sol.len()).map(|k| sol.tau[k * n + d].abs()).fold(0.0, f64::max);
+            assert_eq!(m.peak_tau[d], peak, "variant {i} joint {d}");
+            // No suit: the effort is the torque.
+            assert_eq!(m.peak_effort[d], peak);
+        }
+        let max_err = sol.position_error.iter().copied().fold(0.0, f64::max);
+        assert_eq!(m.max_path_error, max_err);
+        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        assert_eq!(m.feasible, verdict.feasible, "variant {i}");
+        let effort_pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
+        assert_eq!(m.effort_margin_pct, effort_pct);
+        // The smallest margin's sign is the verdict.
+        assert_eq!(m.min_margin_pct.unwrap() >= 0.0, verdict.feasible, "variant {i}");
+        feasible += verdict.feasible as usize;
+    }
+    // The grid spans the boundary: the 9 s circles are too fast for the wrist, the 20 s ones not.
+    assert!(feasible > 0 && feasible < rows.len(), "{feasible} feasible");
+}
+
+#[test]
+fn files_do_not_depend_on_the_number_of_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, _) = envelope_task(tmp.path());
+    let mut files = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = tmp.path().join(format!("jobs{jobs}"));
+        run_ok(&[
+            "sweep",
+            s(&path),
+            "--vary",
+            "path.period=8..20:5",
+            "--vary",
+            "path.radius=0.05,0.1,6",
+            "--jobs",
+            jobs,
+            "-o",
+            s(&out),
+        ]);
+        let csv = std::fs::read(out.join("sweep.csv")).unwrap();
+        let json = std::fs::read(out.join("sweep.json")).unwrap();
+        let svg = std::fs::read(out.join("sweep_margin.svg")).unwrap();
+        files.push((csv, json, svg));
+    }
+    assert!(files[0] == files[1], "--jobs 1 and --jobs 2 wrote different files");
+    // The 6 m circles are out of reach: their rows are errors, and the sweep went on.
+    let csv = String::from_utf8(files[0].0.clone()).unwrap();
+    let errors: Vec<&str> = csv.lines().filter(|l| l.contains(",error,")).collect();
+    assert_eq!(errors.len(), 5, "{csv}");
+    assert!(errors.iter().all(|l| l.contains("out of reach")), "{errors:?}");
+    assert_eq!(csv.lines().filter(|l| l.contains(",ok,")).count(), 10);
+}
+
+#[test]
+fn merged_shards_equal_the_unsharded_sweep() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, _) = envelope_task(tmp.path());
+    let vary = ["--vary", "path.period=10..20:4", "--vary", "path.radius=0.05,0.1,6"];
+    let whole = tmp.path().join("whole");
+    let mut args = vec!["sweep", s(&path)];
+    args.extend(vary);
+    run_ok(&[args.clone(), vec!["-o", s(&whole)]].concat());
+    let mut shards = Vec::new();
+    for k in 0..3 {
+        let dir = tmp.path().join(format!("shard{k}"));
+        let spec = format!("{k}/3");
+        run_ok(&[args.clone(), vec!["--shard", &spec, "-o", s(&dir)]].concat());
+        shards.push(dir);
+    }
+    let merged = tmp.path().join("merged");
+    // Any order of the shards.
+    run_ok(&["sweep-merge", s(&shards[2]), s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
+    for f in ["sweep.csv", "sweep.json", "sweep_margin.svg"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(merged.join(f)).unwrap();
+        assert!(a == b, "{f} of the merged shards differs from the unsharded sweep's");
+    }
+    // The library reads back what it wrote, error rows included.
+    let (meta, rows) = table::read(&merged).unwrap();
+    assert_eq!(rows.len(), 12);
+    assert_eq!(table::csv(&meta.keys, &meta.joints, &rows).as_bytes(), std::fs::read(merged.join("sweep.csv")).unwrap());
+
+    // A shard missing, one given twice, and a shard of another sweep.
+    let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
+    assert!(msg.contains("shard 2/3 is missing"), "{msg}");
+    let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
+    assert!(msg.contains("given twice"), "{msg}");
+    let other = tmp.path().join("other");
+    run_ok(&["sweep", s(&path), "--vary", "path.period=10..20:5", "--vary", "path.radius=0.05,0.1,6", "--shard", "2/3", "-o", s(&other)]);
+    let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[1]), s(&other), "-o", s(&merged)]);
+    assert!(msg.contains("another sweep") && msg.contains("hash"), "{msg}");
+}
+
+/// Whether `value` of `path.period` is feasible, solved on its own from the edited task text.
+fn period_feasible(text: &str, dir: &Path, value: f64) -> bool {
+    let (task, sol) = solve_text(text, dir, &[("period: 20", format!("period: {value}"))]);
+    let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
+    evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None).feasible
+}
+
+#[test]
+fn find_brackets_the_boundary_within_the_tolerance() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = envelope_task(tmp.path());
+    let out = tmp.path().join("find");
+    let printed = run_ok(&["sweep", s(&path), "--find", "path.period=5..20", "--tolerance", "0.01", "-o", s(&out)]);
+    assert!(printed.contains("boundary of path.period"), "{printed}");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("find.json")).unwrap()).unwrap();
+    assert_eq!(json["key"], "path.period");
+    let good = json["feasible_value"].as_f64().unwrap();
+    let bad = json["infeasible_value"].as_f64().unwrap();
+    assert!((good - bad).abs() <= 0.01, "{good} {bad}");
+    assert!(good > bad, "a longer period is the easier one");
+    assert!(period_feasible(&text, tmp.path(), good), "{good} is not feasible");
+    assert!(!period_feasible(&text, tmp.path(), bad), "{bad} is feasible");
+    let limiting = json["limiting"].as_array().unwrap();
+    assert!(!limiting.is_empty() && limiting.iter().all(|l| l.as_str().unwrap().ends_with("effort")), "{limiting:?}");
+
+    // Both ends feasible: refused, with both verdicts.
+    let msg = run_bad(&["sweep", s(&path), "--find", "path.period=18..20", "-o", s(&out)]);
+    assert!(msg.contains("same verdict") && msg.matches("FEASIBLE").count() == 2, "{msg}");
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, _) = envelope_task(tmp.path());
+    let out = tmp.path().join("out");
+    let o = s(&out);
+    let t = s(&path);
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["--vary", "path.perod=10..20:3"], &["path.perod", "did you mean 'path.period'"]),
+        (&["--vary", "path.kind=1,2"], &["path.kind", "not a number"]),
+        (&["--vary", "path=1,2"], &["is a mapping", "path.radius"]),
+        (&["--vary", "path.period=10..20"], &["no number of values"]),
+        (&["--vary", "path.period=10..20:0"], &["at least 1"]),
+        (&["--vary", "path.period=10:20:3"], &["not a range", "a..b:n"]),
+        (&["--vary", "path.period=10,x"], &["'x' is not a number"]),
+        (&["--vary", "path.period"], &["not KEY=RANGE"]),
+        (&["--vary", "gravity.1=-1..1:3:log"], &["log range", "zero"]),
+        (&["--vary", "gravity.5=1,2"], &["no index 5"]),
+        (&["--vary", "initial.knee=10 mm,20 mm"], &["a length", "an angle"]),
+        (&["--vary", "capacity.knee.1=40,50"], &["from the file", "astronaut_emu.crew.yaml"]),
+        (&["--vary", "path.period=10..20:4000", "--vary", "path.radius=0.05..0.1:4000"], &["more than 10000000 variants"]),
+        (&["--vary", "path.period=10..20:3", "--shard", "3/3"], &["shard 3 of 3 does not exist"]),
+        (&["--vary", "path.period=10..20:3", "--shard", "1-3"], &["not K/N"]),
+        (&["--vary", "path.period=10,20", "--vary", "path.period=5,6"], &["varied twice"]),
+        (&["--find", "path.period=10"], &["not a..b"]),
+        (&[], &["nothing to vary"]),
+    ];
+    for (args, words) in cases {
+        let mut all = vec!["sweep", t, "-o", o];
+        all.extend_from_slice(args);
+        let msg = run_bad(&all);
+        for w in *words {
+            assert!(msg.contains(w), "{args:?}: '{w}' not in: {msg}");
+        }
+    }
+    assert!(!out.exists(), "a refused sweep wrote {}", out.display());
+    // The task's own errors are the task's messages.
+    let broken = tmp.path().join("broken.yaml");
+    std::fs::write(&broken, std::fs::read_to_string(&path).unwrap().replace("duration: 20", "duration: -1")).unwrap();
+    let msg = run_bad(&["sweep", s(&broken), "--vary", "path.period=10,20", "-o", o]);
+    assert!(msg.contains("duration must be positive"), "{msg}");
+    // A folder that is not a sweep's.
+    let msg = run_bad(&["sweep-merge", s(tmp.path()), "-o", o]);
+    assert!(msg.contains("sweep.json") && msg.contains("no such file"), "{msg}");
+}
