@@ -108,6 +108,47 @@ fn rows_equal_separate_solves_of_the_same_variants() {
 }
 
 #[test]
+fn a_swept_strength_judges_the_same_motion_as_separate_solves() {
+    // The capacity does not change the motion: variants that differ only in it share one solve
+    // within a thread. Their rows must still be those of separate solves.
+    let tmp = tempfile::tempdir().unwrap();
+    let (_, text) = envelope_task(tmp.path());
+    let crew = text.lines().find(|l| l.starts_with("capacity:")).unwrap().to_string();
+    let text = text.replace(&crew, "capacity: { wrist: [-17.2, 13.1], knee: [-41.5, 65.1] }");
+    let path = tmp.path().join("inline.yaml");
+    std::fs::write(&path, &text).unwrap();
+    let study = Study::load(&path).unwrap();
+    let grid = Grid::new(vec![
+        sweep::parse_range("path.period", "10,20").unwrap(),
+        sweep::parse_range("capacity.wrist.1", "5,13.1,30").unwrap(),
+    ])
+    .unwrap();
+    let keys = study.keys(&grid).unwrap();
+    let rows = sweep::run(&study, &grid, &keys, Shard::whole(), 1, &|| {}).unwrap();
+    let mut verdicts = Vec::new();
+    for row in &rows {
+        let (period, upper) = (row.values[0], row.values[1]);
+        let (task, sol) = solve_text(
+            &text,
+            tmp.path(),
+            &[("period: 20", format!("period: {period}")), ("wrist: [-17.2, 13.1]", format!("wrist: [-17.2, {upper}]"))],
+        );
+        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        let m = row.outcome.as_ref().unwrap();
+        assert_eq!(m.feasible, verdict.feasible, "{:?}", row.values);
+        let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
+        assert_eq!(m.effort_margin_pct, pct, "{:?}", row.values);
+        let wrist = task.model.dof("wrist").unwrap();
+        let peak = (0..sol.len()).map(|k| sol.tau[k * sol.nv + wrist].abs()).fold(0.0, f64::max);
+        assert_eq!(m.peak_tau[wrist], peak);
+        verdicts.push(verdict.feasible);
+    }
+    // A weaker wrist fails where a stronger one does not.
+    assert_ne!(verdicts[3], verdicts[5], "{verdicts:?}");
+}
+
+#[test]
 fn files_do_not_depend_on_the_number_of_threads() {
     let tmp = tempfile::tempdir().unwrap();
     let (path, _) = envelope_task(tmp.path());

@@ -187,6 +187,11 @@ fn not_in_task(doc: &Value, name: &str, file: &str) -> Error {
 }
 
 impl Key {
+    /// True for a key of `capacity` or `suit`, which judge the motion but do not change it.
+    pub fn judges_only(&self) -> bool {
+        matches!(self.steps.first(), Some(Step::Key(k)) if FROM_FILES.contains(&k.as_str()))
+    }
+
     /// Sets this key of `doc` (a copy of the document it was resolved in) to `value` (SI).
     pub fn set(&self, doc: &mut Value, value: f64) {
         let mut at = doc;

@@ -186,10 +186,10 @@ fn edges(centres: &[f64]) -> Vec<f64> {
     e
 }
 
-/// The colour of margin `m` on a scale of `limit` either side of zero: red below, blue above,
-/// white at zero.
-fn shade(m: f64, limit: f64) -> RGBColor {
-    let t = (m / limit).clamp(-1.0, 1.0);
+/// The colour of margin `m` on a scale from `limit.0` (< 0) to `limit.1` (> 0): red below zero,
+/// blue above, white at zero, each side full at its end.
+fn shade(m: f64, limit: (f64, f64)) -> RGBColor {
+    let t = if m < 0.0 { -m / limit.0 } else { m / limit.1 }.clamp(-1.0, 1.0);
     let (c, t) = if t < 0.0 { (NEGATIVE, -t) } else { (POSITIVE, t) };
     let mix = |a: u8| (255.0 + (a as f64 - 255.0) * t).round() as u8;
     RGBColor(mix(c.0), mix(c.1), mix(c.2))
@@ -216,7 +216,11 @@ fn margin_map(root: &Area<'_>, meta: &Meta, rows: &[Row]) -> DrawResult {
             solved[r.variant] = r.outcome.is_ok();
         }
     }
-    let limit = grid.iter().flatten().fold(1e-9f64, |a, m| a.max(m.abs())).min(100.0);
+    // Each side's scale ends at its largest margin, at most 100 % (an effort far beyond its
+    // capacity is as red as one twice it).
+    let below = grid.iter().flatten().fold(-1e-9f64, |a, &m| a.min(m)).max(-100.0);
+    let above = grid.iter().flatten().fold(1e-9f64, |a, &m| a.max(m)).min(100.0);
+    let limit = (below, above);
     let (xe, ye) = (sorted_edges(&xv), sorted_edges(&yv));
     let root = root.titled(
         "smallest margin (%) over every joint and the base; black line: the feasibility boundary (margin 0)",
@@ -279,13 +283,13 @@ fn sorted_edges(v: &[f64]) -> Vec<f64> {
 }
 
 /// The colour scale beside the map.
-fn colour_bar(area: &Area<'_>, limit: f64) -> DrawResult {
+fn colour_bar(area: &Area<'_>, limit: (f64, f64)) -> DrawResult {
     let mut chart = ChartBuilder::on(area)
         .margin_top(60)
         .margin_bottom(60)
         .margin_right(10)
         .y_label_area_size(48)
-        .build_cartesian_2d(0.0..1.0, -limit..limit)?;
+        .build_cartesian_2d(0.0..1.0, limit.0..limit.1)?;
     chart
         .configure_mesh()
         .disable_mesh()
@@ -295,8 +299,8 @@ fn colour_bar(area: &Area<'_>, limit: f64) -> DrawResult {
         .draw()?;
     let steps = 60;
     for s in 0..steps {
-        let a = -limit + 2.0 * limit * s as f64 / steps as f64;
-        let b = -limit + 2.0 * limit * (s + 1) as f64 / steps as f64;
+        let a = limit.0 + (limit.1 - limit.0) * s as f64 / steps as f64;
+        let b = limit.0 + (limit.1 - limit.0) * (s + 1) as f64 / steps as f64;
         chart.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], shade(0.5 * (a + b), limit).filled())))?;
     }
     chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.0), (1.0, 0.0)], BLACK.stroke_width(2))))?;

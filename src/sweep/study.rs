@@ -73,13 +73,15 @@ pub struct Row {
     pub outcome: std::result::Result<Metrics, String>,
 }
 
-/// A thread's own copy of the document and its scratch for the base reaction.
+/// A thread's own copy of the document, its scratch for the base reaction, and the last
+/// solution with the values of the keys that decide it (see [`Study::evaluate`]).
 #[derive(Debug, Clone)]
 pub struct Scratch {
     doc: Value,
     data: Data,
     tau: Vec<f64>,
     base: Vec<Wrench>,
+    last: Option<(Vec<u64>, Solution)>,
 }
 
 impl Study {
@@ -165,6 +167,7 @@ impl Study {
             data: Data::new(&self.model),
             tau: vec![0.0; self.model.nv()],
             base: Vec::new(),
+            last: None,
         }
     }
 
@@ -176,13 +179,27 @@ impl Study {
         task::from_value(&scratch.doc, &self.file, &self.dir, Some(&self.model))
     }
 
-    /// Solves and judges one variant.
+    /// Solves and judges one variant. The capacity and the suit judge a motion without
+    /// changing it, so a variant whose other keys have the values of the thread's previous one
+    /// (a strength swept fastest, the last `--vary`) takes that variant's solution, which is
+    /// the one its own solve would give.
     pub fn evaluate(&self, scratch: &mut Scratch, keys: &[Key], variant: usize, values: &[f64]) -> Row {
+        let motion: Vec<u64> = keys
+            .iter()
+            .zip(values)
+            .filter(|(k, _)| !k.judges_only())
+            .map(|(_, v)| v.to_bits())
+            .collect();
         let outcome = self
             .variant_task(scratch, keys, values)
             .and_then(|task| {
-                let sol = crate::solve::solve(&task)?;
-                Ok(self.metrics(scratch, &task, &sol))
+                let sol = match scratch.last.take() {
+                    Some((m, sol)) if m == motion => sol,
+                    _ => crate::solve::solve(&task)?,
+                };
+                let metrics = self.metrics(scratch, &task, &sol);
+                scratch.last = Some((motion, sol));
+                Ok(metrics)
             })
             .map_err(|e| e.to_string());
         Row {
