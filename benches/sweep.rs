@@ -30,15 +30,23 @@ fn sweeps(c: &mut Criterion) {
     let path = paper_task();
     let study = Study::load(&path).expect("task");
     let variants = 40;
-    let grid = Grid::new(vec![sweep::parse_range("path.period", &format!("15..25:{variants}")).expect("range")])
-        .expect("grid");
+    let grid = Grid::new(vec![
+        sweep::parse_range("path.period", &format!("15..25:{variants}")).expect("range")
+    ])
+    .expect("grid");
     let keys = study.keys(&grid).expect("keys");
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     g.throughput(Throughput::Elements(variants as u64));
     for jobs in [1, 2] {
         g.bench_function(format!("spartan_circle_100hz_period_{jobs}_threads"), |b| {
-            b.iter(|| black_box(sweep::run(&study, &grid, &keys, Shard::whole(), jobs, &|| {}).expect("sweep").len()))
+            b.iter(|| {
+                black_box(
+                    sweep::run(&study, &grid, &keys, Shard::whole(), jobs, &|| {})
+                        .expect("sweep")
+                        .len(),
+                )
+            })
         });
     }
     // One variant the old way: the solve command as a process, with its files and plots.
@@ -47,7 +55,12 @@ fn sweeps(c: &mut Criterion) {
     g.bench_function("spartan_circle_100hz_solve_command_per_variant", |b| {
         b.iter(|| {
             let status = Command::new(env!("CARGO_BIN_EXE_evasolve"))
-                .args(["solve", path.to_str().expect("utf-8 path"), "-o", out.to_str().expect("utf-8 path")])
+                .args([
+                    "solve",
+                    path.to_str().expect("utf-8 path"),
+                    "-o",
+                    out.to_str().expect("utf-8 path"),
+                ])
                 .stdout(std::process::Stdio::null())
                 .stderr(std::process::Stdio::null())
                 .status()

@@ -25,7 +25,10 @@ fn envelope_task(dir: &Path) -> (PathBuf, String) {
 }
 
 fn evasolve(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_evasolve")).args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn run_ok(args: &[&str]) -> String {
@@ -82,7 +85,10 @@ fn rows_equal_separate_solves_of_the_same_variants() {
         let (task, sol) = solve_text(
             &text,
             tmp.path(),
-            &[("period: 20", format!("period: {period}")), ("knee: 47 deg", format!("knee: {knee}"))],
+            &[
+                ("period: 20", format!("period: {period}")),
+                ("knee: 47 deg", format!("knee: {knee}")),
+            ],
         );
         let m = row.outcome.as_ref().unwrap();
         let n = sol.nv;
@@ -131,7 +137,10 @@ fn a_swept_strength_judges_the_same_motion_as_separate_solves() {
         let (task, sol) = solve_text(
             &text,
             tmp.path(),
-            &[("period: 20", format!("period: {period}")), ("wrist: [-17.2, 13.1]", format!("wrist: [-17.2, {upper}]"))],
+            &[
+                ("period: 20", format!("period: {period}")),
+                ("wrist: [-17.2, 13.1]", format!("wrist: [-17.2, {upper}]")),
+            ],
         );
         let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
         let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
@@ -140,7 +149,9 @@ fn a_swept_strength_judges_the_same_motion_as_separate_solves() {
         let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
         assert_eq!(m.effort_margin_pct, pct, "{:?}", row.values);
         let wrist = task.model.dof("wrist").unwrap();
-        let peak = (0..sol.len()).map(|k| sol.tau[k * sol.nv + wrist].abs()).fold(0.0, f64::max);
+        let peak = (0..sol.len())
+            .map(|k| sol.tau[k * sol.nv + wrist].abs())
+            .fold(0.0, f64::max);
         assert_eq!(m.peak_tau[wrist], peak);
         verdicts.push(verdict.feasible);
     }
@@ -199,7 +210,14 @@ fn merged_shards_equal_the_unsharded_sweep() {
     }
     let merged = tmp.path().join("merged");
     // Any order of the shards.
-    run_ok(&["sweep-merge", s(&shards[2]), s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
+    run_ok(&[
+        "sweep-merge",
+        s(&shards[2]),
+        s(&shards[0]),
+        s(&shards[1]),
+        "-o",
+        s(&merged),
+    ]);
     for f in ["sweep.csv", "sweep.json", "sweep_margin.svg"] {
         let a = std::fs::read(whole.join(f)).unwrap();
         let b = std::fs::read(merged.join(f)).unwrap();
@@ -208,15 +226,36 @@ fn merged_shards_equal_the_unsharded_sweep() {
     // The library reads back what it wrote, error rows included.
     let (meta, rows) = table::read(&merged).unwrap();
     assert_eq!(rows.len(), 12);
-    assert_eq!(table::csv(&meta.keys, &meta.joints, &rows).as_bytes(), std::fs::read(merged.join("sweep.csv")).unwrap());
+    assert_eq!(
+        table::csv(&meta.keys, &meta.joints, &rows).as_bytes(),
+        std::fs::read(merged.join("sweep.csv")).unwrap()
+    );
 
     // A shard missing, one given twice, and a shard of another sweep.
     let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
     assert!(msg.contains("shard 2/3 is missing"), "{msg}");
-    let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[0]), s(&shards[1]), "-o", s(&merged)]);
+    let msg = run_bad(&[
+        "sweep-merge",
+        s(&shards[0]),
+        s(&shards[0]),
+        s(&shards[1]),
+        "-o",
+        s(&merged),
+    ]);
     assert!(msg.contains("given twice"), "{msg}");
     let other = tmp.path().join("other");
-    run_ok(&["sweep", s(&path), "--vary", "path.period=10..20:5", "--vary", "path.radius=0.05,0.1,6", "--shard", "2/3", "-o", s(&other)]);
+    run_ok(&[
+        "sweep",
+        s(&path),
+        "--vary",
+        "path.period=10..20:5",
+        "--vary",
+        "path.radius=0.05,0.1,6",
+        "--shard",
+        "2/3",
+        "-o",
+        s(&other),
+    ]);
     let msg = run_bad(&["sweep-merge", s(&shards[0]), s(&shards[1]), s(&other), "-o", s(&merged)]);
     assert!(msg.contains("another sweep") && msg.contains("hash"), "{msg}");
 }
@@ -233,9 +272,19 @@ fn find_brackets_the_boundary_within_the_tolerance() {
     let tmp = tempfile::tempdir().unwrap();
     let (path, text) = envelope_task(tmp.path());
     let out = tmp.path().join("find");
-    let printed = run_ok(&["sweep", s(&path), "--find", "path.period=5..20", "--tolerance", "0.01", "-o", s(&out)]);
+    let printed = run_ok(&[
+        "sweep",
+        s(&path),
+        "--find",
+        "path.period=5..20",
+        "--tolerance",
+        "0.01",
+        "-o",
+        s(&out),
+    ]);
     assert!(printed.contains("boundary of path.period"), "{printed}");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("find.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("find.json")).unwrap()).unwrap();
     assert_eq!(json["key"], "path.period");
     let good = json["feasible_value"].as_f64().unwrap();
     let bad = json["infeasible_value"].as_f64().unwrap();
@@ -244,11 +293,17 @@ fn find_brackets_the_boundary_within_the_tolerance() {
     assert!(period_feasible(&text, tmp.path(), good), "{good} is not feasible");
     assert!(!period_feasible(&text, tmp.path(), bad), "{bad} is feasible");
     let limiting = json["limiting"].as_array().unwrap();
-    assert!(!limiting.is_empty() && limiting.iter().all(|l| l.as_str().unwrap().ends_with("effort")), "{limiting:?}");
+    assert!(
+        !limiting.is_empty() && limiting.iter().all(|l| l.as_str().unwrap().ends_with("effort")),
+        "{limiting:?}"
+    );
 
     // Both ends feasible: refused, with both verdicts.
     let msg = run_bad(&["sweep", s(&path), "--find", "path.period=18..20", "-o", s(&out)]);
-    assert!(msg.contains("same verdict") && msg.matches("FEASIBLE").count() == 2, "{msg}");
+    assert!(
+        msg.contains("same verdict") && msg.matches("FEASIBLE").count() == 2,
+        "{msg}"
+    );
 }
 
 #[test]
@@ -259,7 +314,10 @@ fn bad_input_is_one_line_and_exit_2() {
     let o = s(&out);
     let t = s(&path);
     let cases: &[(&[&str], &[&str])] = &[
-        (&["--vary", "path.perod=10..20:3"], &["path.perod", "did you mean 'path.period'"]),
+        (
+            &["--vary", "path.perod=10..20:3"],
+            &["path.perod", "did you mean 'path.period'"],
+        ),
         (&["--vary", "path.kind=1,2"], &["path.kind", "not a number"]),
         (&["--vary", "path=1,2"], &["is a mapping", "path.radius"]),
         (&["--vary", "path.period=10..20"], &["no number of values"]),
@@ -270,11 +328,28 @@ fn bad_input_is_one_line_and_exit_2() {
         (&["--vary", "gravity.1=-1..1:3:log"], &["log range", "zero"]),
         (&["--vary", "gravity.5=1,2"], &["no index 5"]),
         (&["--vary", "initial.knee=10 mm,20 mm"], &["a length", "an angle"]),
-        (&["--vary", "capacity.knee.1=40,50"], &["from the file", "astronaut_emu.crew.yaml"]),
-        (&["--vary", "path.period=10..20:4000", "--vary", "path.radius=0.05..0.1:4000"], &["more than 10000000 variants"]),
-        (&["--vary", "path.period=10..20:3", "--shard", "3/3"], &["shard 3 of 3 does not exist"]),
+        (
+            &["--vary", "capacity.knee.1=40,50"],
+            &["from the file", "astronaut_emu.crew.yaml"],
+        ),
+        (
+            &[
+                "--vary",
+                "path.period=10..20:4000",
+                "--vary",
+                "path.radius=0.05..0.1:4000",
+            ],
+            &["more than 10000000 variants"],
+        ),
+        (
+            &["--vary", "path.period=10..20:3", "--shard", "3/3"],
+            &["shard 3 of 3 does not exist"],
+        ),
         (&["--vary", "path.period=10..20:3", "--shard", "1-3"], &["not K/N"]),
-        (&["--vary", "path.period=10,20", "--vary", "path.period=5,6"], &["varied twice"]),
+        (
+            &["--vary", "path.period=10,20", "--vary", "path.period=5,6"],
+            &["varied twice"],
+        ),
         (&["--find", "path.period=10"], &["not a..b"]),
         (&[], &["nothing to vary"]),
     ];
@@ -289,7 +364,13 @@ fn bad_input_is_one_line_and_exit_2() {
     assert!(!out.exists(), "a refused sweep wrote {}", out.display());
     // The task's own errors are the task's messages.
     let broken = tmp.path().join("broken.yaml");
-    std::fs::write(&broken, std::fs::read_to_string(&path).unwrap().replace("duration: 20", "duration: -1")).unwrap();
+    std::fs::write(
+        &broken,
+        std::fs::read_to_string(&path)
+            .unwrap()
+            .replace("duration: 20", "duration: -1"),
+    )
+    .unwrap();
     let msg = run_bad(&["sweep", s(&broken), "--vary", "path.period=10,20", "-o", o]);
     assert!(msg.contains("duration must be positive"), "{msg}");
     // A folder that is not a sweep's.

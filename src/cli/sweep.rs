@@ -92,7 +92,11 @@ fn check_units(study: &Study, axis: &sweep::Axis, key: &sweep::Key) -> Result<Di
         return Err(Error::input(
             "",
             format!("--vary {}", key.name),
-            format!("the values are {}, but the key takes {}", axis.dim.noun(), takes.takes()),
+            format!(
+                "the values are {}, but the key takes {}",
+                axis.dim.noun(),
+                takes.takes()
+            ),
         ));
     }
     if axis.dim == Dim::Plain && key.dim != Dim::Plain {
@@ -111,10 +115,9 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(count as u64);
-    let style = indicatif::ProgressStyle::with_template(
-        "{bar:40.cyan/blue} {pos}/{len} variants, {per_sec}, {eta} left",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style =
+        indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} variants, {per_sec}, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar
 }
@@ -124,7 +127,10 @@ fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     let mut files = Batch::default();
     let csv = table::csv(&meta.keys, &meta.joints, rows);
     files.push(crate::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(crate::output::prepare(&dir.join("sweep.json"), table::meta_json(meta, rows).as_bytes())?);
+    files.push(crate::output::prepare(
+        &dir.join("sweep.json"),
+        table::meta_json(meta, rows).as_bytes(),
+    )?);
     if meta.shard.is_none() {
         for (name, svg) in pictures::draw(meta, rows)? {
             files.push(crate::output::prepare(&dir.join(name), svg.as_bytes())?);

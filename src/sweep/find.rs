@@ -61,14 +61,22 @@ pub fn verdict_text(row: &Row) -> String {
         Ok(m) if m.feasible => {
             let margin = m
                 .min_margin_pct
-                .map(|p| format!(" (smallest margin {} %{})", crate::output::significant(p), m.tightest.as_ref().map(|t| format!(", {t}")).unwrap_or_default()))
+                .map(|p| {
+                    format!(
+                        " (smallest margin {} %{})",
+                        crate::output::significant(p),
+                        m.tightest.as_ref().map(|t| format!(", {t}")).unwrap_or_default()
+                    )
+                })
                 .unwrap_or_default();
             format!("FEASIBLE{margin}")
         }
         Ok(m) => format!(
             "NOT FEASIBLE ({}{})",
             m.limiting.join(", "),
-            m.min_margin_pct.map(|p| format!("; smallest margin {} %", crate::output::significant(p))).unwrap_or_default()
+            m.min_margin_pct
+                .map(|p| format!("; smallest margin {} %", crate::output::significant(p)))
+                .unwrap_or_default()
         ),
     }
 }

@@ -126,12 +126,10 @@ pub fn resolve(doc: &Value, name: &str, file: &str) -> Result<Key> {
                     )))
                 }
             },
-            Value::String(f) if i == 1 && FROM_FILES.contains(&parts[0]) => {
-                return Err(bad(format!(
-                    "the task takes '{}' from the file '{f}': give it in the task itself (a mapping) to vary its values",
-                    parts[0]
-                )))
-            }
+            Value::String(f) if i == 1 && FROM_FILES.contains(&parts[0]) => return Err(bad(format!(
+                "the task takes '{}' from the file '{f}': give it in the task itself (a mapping) to vary its values",
+                parts[0]
+            ))),
             other => {
                 return Err(bad(format!(
                     "'{so_far}' is {}, which has no '{part}' inside",
@@ -148,11 +146,19 @@ pub fn resolve(doc: &Value, name: &str, file: &str) -> Result<Key> {
     let Some((base, dim)) = number(at) else {
         let hint = match at {
             Value::Mapping(_) | Value::Sequence(_) => {
-                let inside: Vec<String> = numeric_leaves(at).into_iter().take(4).map(|l| format!("{name}.{l}")).collect();
+                let inside: Vec<String> = numeric_leaves(at)
+                    .into_iter()
+                    .take(4)
+                    .map(|l| format!("{name}.{l}"))
+                    .collect();
                 if inside.is_empty() {
                     String::new()
                 } else {
-                    format!(": name one of its numbers ({}{})", inside.join(", "), if inside.len() == 4 { ", ..." } else { "" })
+                    format!(
+                        ": name one of its numbers ({}{})",
+                        inside.join(", "),
+                        if inside.len() == 4 { ", ..." } else { "" }
+                    )
                 }
             }
             _ => String::new(),
@@ -237,7 +243,16 @@ mod tests {
         assert_eq!(d["substeps"].as_i64(), Some(3));
         assert_eq!(
             numeric_leaves(&doc()),
-            ["duration", "gravity.0", "gravity.1", "gravity.2", "initial.knee", "path.radius", "path.period", "substeps"]
+            [
+                "duration",
+                "gravity.0",
+                "gravity.1",
+                "gravity.2",
+                "initial.knee",
+                "path.radius",
+                "path.period",
+                "substeps"
+            ]
         );
     }
 
@@ -245,7 +260,11 @@ mod tests {
     fn bad_keys_say_why() {
         let d = doc();
         let msg = |k: &str| resolve(&d, k, "t.yaml").unwrap_err().to_string();
-        assert!(msg("path.perod").contains("did you mean 'path.period'"), "{}", msg("path.perod"));
+        assert!(
+            msg("path.perod").contains("did you mean 'path.period'"),
+            "{}",
+            msg("path.perod")
+        );
         assert!(msg("path.kind").contains("not a number"));
         assert!(msg("path").contains("path.radius"));
         assert!(msg("gravity.3").contains("no index 3"));

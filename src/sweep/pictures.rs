@@ -69,9 +69,15 @@ pub fn draw(meta: &Meta, rows: &[Row]) -> Result<Vec<(&'static str, String)>> {
             let cols = meta.joints.len().clamp(1, 3);
             let lines = meta.joints.len().div_ceil(cols).max(1);
             let size = (360 * cols as u32 + 40, 300 * lines as u32 + 60);
-            vec![("sweep_efforts.svg", render(size, |root| efforts(root, meta, rows, cols)).map_err(fail)?)]
+            vec![(
+                "sweep_efforts.svg",
+                render(size, |root| efforts(root, meta, rows, cols)).map_err(fail)?,
+            )]
         }
-        2 => vec![("sweep_margin.svg", render((900, 640), |root| margin_map(root, meta, rows)).map_err(fail)?)],
+        2 => vec![(
+            "sweep_margin.svg",
+            render((900, 640), |root| margin_map(root, meta, rows)).map_err(fail)?,
+        )],
         _ => Vec::new(),
     })
 }
@@ -114,7 +120,10 @@ fn span(values: impl Iterator<Item = f64>, from_zero: bool) -> (f64, f64) {
 fn efforts(root: &Area<'_>, meta: &Meta, rows: &[Row], cols: usize) -> DrawResult {
     let (title, scale) = axis_title(meta, 0);
     let root = root.titled(
-        &format!("peak effort |tau + suit| (solid) and the capacity it meets (dashed) against {}", meta.keys[0]),
+        &format!(
+            "peak effort |tau + suit| (solid) and the capacity it meets (dashed) against {}",
+            meta.keys[0]
+        ),
         (FONT, 18),
     )?;
     let lines = meta.joints.len().div_ceil(cols).max(1);
@@ -141,7 +150,10 @@ fn efforts(root: &Area<'_>, meta: &Meta, rows: &[Row], cols: usize) -> DrawResul
             .y_labels(6)
             .light_line_style(RGBColor(244, 244, 244))
             .draw()?;
-        for (series, colour, dashed) in [(&effort as &dyn Fn(&Row) -> Option<f64>, EFFORT, false), (&capacity, CAPACITY, true)] {
+        for (series, colour, dashed) in [
+            (&effort as &dyn Fn(&Row) -> Option<f64>, EFFORT, false),
+            (&capacity, CAPACITY, true),
+        ] {
             for run in runs(rows.iter().zip(&xs).map(|(r, &x)| (x, series(r)))) {
                 let style = colour.stroke_width(2);
                 if dashed {
@@ -197,7 +209,11 @@ fn shade(m: f64, limit: (f64, f64)) -> RGBColor {
 
 /// The margin of row `r`, when it was solved and has one.
 fn margin(r: &Row) -> Option<f64> {
-    r.outcome.as_ref().ok().and_then(|m| m.min_margin_pct).filter(|m| m.is_finite())
+    r.outcome
+        .as_ref()
+        .ok()
+        .and_then(|m| m.min_margin_pct)
+        .filter(|m| m.is_finite())
 }
 
 /// The heat map of the smallest margin with its zero contour.
@@ -227,8 +243,14 @@ fn margin_map(root: &Area<'_>, meta: &Meta, rows: &[Row]) -> DrawResult {
         (FONT, 16),
     )?;
     let (map, bar) = root.split_horizontally(800);
-    let (xa, xb) = (xe.iter().copied().fold(f64::INFINITY, f64::min), xe.iter().copied().fold(f64::NEG_INFINITY, f64::max));
-    let (ya, yb) = (ye.iter().copied().fold(f64::INFINITY, f64::min), ye.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    let (xa, xb) = (
+        xe.iter().copied().fold(f64::INFINITY, f64::min),
+        xe.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (ya, yb) = (
+        ye.iter().copied().fold(f64::INFINITY, f64::min),
+        ye.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
     let mut chart = ChartBuilder::on(&map)
         .margin(12)
         .x_label_area_size(48)
@@ -301,9 +323,15 @@ fn colour_bar(area: &Area<'_>, limit: (f64, f64)) -> DrawResult {
     for s in 0..steps {
         let a = limit.0 + (limit.1 - limit.0) * s as f64 / steps as f64;
         let b = limit.0 + (limit.1 - limit.0) * (s + 1) as f64 / steps as f64;
-        chart.draw_series(std::iter::once(Rectangle::new([(0.0, a), (1.0, b)], shade(0.5 * (a + b), limit).filled())))?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            shade(0.5 * (a + b), limit).filled(),
+        )))?;
     }
-    chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.0), (1.0, 0.0)], BLACK.stroke_width(2))))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(0.0, 0.0), (1.0, 0.0)],
+        BLACK.stroke_width(2),
+    )))?;
     Ok(())
 }
 
@@ -319,7 +347,12 @@ pub fn zero_contour(x: &[f64], y: &[f64], m: &[Option<f64>]) -> Vec<[(f64, f64);
                 continue;
             };
             // Corners counter-clockwise from (i, j), and the crossings on the edges between them.
-            let corners = [(x[i], y[j], a), (x[i + 1], y[j], b), (x[i + 1], y[j + 1], c), (x[i], y[j + 1], d)];
+            let corners = [
+                (x[i], y[j], a),
+                (x[i + 1], y[j], b),
+                (x[i + 1], y[j + 1], c),
+                (x[i], y[j + 1], d),
+            ];
             let mut cross = Vec::with_capacity(4);
             for e in 0..4 {
                 let (p, q) = (corners[e], corners[(e + 1) % 4]);
@@ -356,7 +389,10 @@ mod tests {
     fn the_zero_contour_of_a_plane_is_its_zero_line() {
         // m = x + y - 1 on a 3 x 3 grid: the contour lies on x + y = 1.
         let v = [0.0, 0.5, 1.0];
-        let m: Vec<Option<f64>> = v.iter().flat_map(|&x| v.iter().map(move |&y| Some(x + y - 1.0))).collect();
+        let m: Vec<Option<f64>> = v
+            .iter()
+            .flat_map(|&x| v.iter().map(move |&y| Some(x + y - 1.0)))
+            .collect();
         let segs = zero_contour(&v, &v, &m);
         assert!(!segs.is_empty());
         for s in &segs {

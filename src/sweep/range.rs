@@ -67,7 +67,9 @@ pub fn parse_range(key: &str, range: &str) -> Result<Axis> {
     }
     let Some((from, rest)) = range.split_once("..") else {
         if range.contains(':') {
-            return Err(bad(format!("'{range}' is not a range: write a..b:n, a..b:n:log or a,b,c")));
+            return Err(bad(format!(
+                "'{range}' is not a range: write a..b:n, a..b:n:log or a,b,c"
+            )));
         }
         let parsed = range
             .split(',')
@@ -103,9 +105,7 @@ pub fn parse_range(key: &str, range: &str) -> Result<Axis> {
         return Err(bad(format!("n must be at least 1, not {n}, in '{range}'")));
     }
     if n as u64 > MAX_VARIANTS as u64 {
-        return Err(bad(format!(
-            "{n} values is more than a sweep takes ({MAX_VARIANTS})"
-        )));
+        return Err(bad(format!("{n} values is more than a sweep takes ({MAX_VARIANTS})")));
     }
     let (a, da) = quantity(from, flag, key)?;
     let (b, db) = quantity(to, flag, key)?;
@@ -308,7 +308,16 @@ mod tests {
         assert!((a.values[1] - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
         let a = parse_range("gravity.1", "-9.81..0:2").unwrap();
         assert_eq!(a.values, vec![-9.81, 0.0]);
-        for bad in ["1..2", "1..2:0", "1..2:x", "-1..1:3:log", "0..1:3:log", "1..2:3:lin", "a,b", "1 deg..2 s:2"] {
+        for bad in [
+            "1..2",
+            "1..2:0",
+            "1..2:x",
+            "-1..1:3:log",
+            "0..1:3:log",
+            "1..2:3:lin",
+            "a,b",
+            "1 deg..2 s:2",
+        ] {
             assert!(parse_range("k", bad).is_err(), "{bad}");
         }
     }
@@ -324,7 +333,9 @@ mod tests {
         assert_eq!(g.point(0), vec![1.0, 10.0]);
         assert_eq!(g.point(1), vec![1.0, 20.0]);
         assert_eq!(g.point(3), vec![2.0, 10.0]);
-        let mut seen: Vec<usize> = (0..4).flat_map(|k| Shard { index: k, count: 4 }.variants(6).collect::<Vec<_>>()).collect();
+        let mut seen: Vec<usize> = (0..4)
+            .flat_map(|k| Shard { index: k, count: 4 }.variants(6).collect::<Vec<_>>())
+            .collect();
         seen.sort_unstable();
         assert_eq!(seen, (0..6).collect::<Vec<_>>());
         assert!(Shard::parse("4/4").is_err());

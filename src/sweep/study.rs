@@ -229,7 +229,10 @@ impl Study {
                 &task.loads,
                 &mut scratch.tau,
             );
-            out.push(self.base.compute(&task.model, &scratch.data, &task.loads, &mut scratch.base));
+            out.push(
+                self.base
+                    .compute(&task.model, &scratch.data, &task.loads, &mut scratch.base),
+            );
         }
         Some(out)
     }
@@ -302,7 +305,10 @@ pub fn margin_pct(task: &Task, verdict: &Verdict, base: Option<&[Wrench]>) -> Ve
             out.push(("base force".into(), 100.0 * (1.0 - largest(|w| w.force.norm()) / limit)));
         }
         if let Some(limit) = task.capacity.base_moment {
-            out.push(("base moment".into(), 100.0 * (1.0 - largest(|w| w.moment.norm()) / limit)));
+            out.push((
+                "base moment".into(),
+                100.0 * (1.0 - largest(|w| w.moment.norm()) / limit),
+            ));
         }
     }
     out

@@ -149,17 +149,26 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
             .map_err(|_| format!("field {} ('{t}') is not a number", i + 1))
     };
     let need = |i: usize| num(i)?.ok_or_else(|| format!("field {} is empty", i + 1));
-    let variant = r[0].parse().map_err(|_| format!("variant '{}' is not a whole number", &r[0]))?;
+    let variant = r[0]
+        .parse()
+        .map_err(|_| format!("variant '{}' is not a whole number", &r[0]))?;
     let values = (1..=nk).map(need).collect::<std::result::Result<Vec<_>, _>>()?;
     let at = 1 + nk;
     let outcome = match &r[at] {
         "error" => Err(r[at + 1].to_string()),
         "ok" => {
-            let list = |t: &str| -> Vec<String> {
-                t.split(';').filter(|s| !s.is_empty()).map(str::to_string).collect()
+            let list =
+                |t: &str| -> Vec<String> { t.split(';').filter(|s| !s.is_empty()).map(str::to_string).collect() };
+            let group = |g: usize| {
+                (0..nj)
+                    .map(|j| num(at + 6 + g * nj + j))
+                    .collect::<std::result::Result<Vec<_>, _>>()
             };
-            let group = |g: usize| (0..nj).map(|j| num(at + 6 + g * nj + j)).collect::<std::result::Result<Vec<_>, _>>();
-            let required = |v: Vec<Option<f64>>| v.into_iter().map(|x| x.ok_or("a peak is empty")).collect::<std::result::Result<Vec<_>, _>>();
+            let required = |v: Vec<Option<f64>>| {
+                v.into_iter()
+                    .map(|x| x.ok_or("a peak is empty"))
+                    .collect::<std::result::Result<Vec<_>, _>>()
+            };
             Ok(Metrics {
                 feasible: &r[at + 2] == "true",
                 limiting: list(&r[at + 3]),
@@ -255,7 +264,11 @@ fn parse_meta(v: &Value) -> std::result::Result<Meta, String> {
         v[k].as_array()
             .ok_or(format!("'{k}' is not a list"))?
             .iter()
-            .map(|s| s.as_str().map(str::to_string).ok_or(format!("'{k}' holds a value that is not text")))
+            .map(|s| {
+                s.as_str()
+                    .map(str::to_string)
+                    .ok_or(format!("'{k}' holds a value that is not text"))
+            })
             .collect()
     };
     let values = v["values"]
@@ -294,7 +307,8 @@ pub fn read(dir: &Path) -> Result<(Meta, Vec<Row>)> {
     let meta = read_meta(dir)?;
     let path = dir.join("sweep.csv");
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::input(&file, "", format!("cannot read the file ({e})")))?;
+    let text =
+        std::fs::read_to_string(&path).map_err(|e| Error::input(&file, "", format!("cannot read the file ({e})")))?;
     let rows = read_csv(&text, &file, &meta)?;
     Ok((meta, rows))
 }
@@ -324,10 +338,19 @@ pub fn merge(dirs: &[&Path]) -> Result<(Meta, Vec<Row>)> {
         }
         let shard = meta.shard.unwrap_or(Shard::whole());
         if shard.count != count {
-            return Err(bad(format!("shard {}/{} against {count} shards in {}", shard.index, shard.count, first.display())));
+            return Err(bad(format!(
+                "shard {}/{} against {count} shards in {}",
+                shard.index,
+                shard.count,
+                first.display()
+            )));
         }
         if let Some(other) = seen[shard.index] {
-            return Err(bad(format!("shard {}/{count} is given twice (also in {})", shard.index, other.display())));
+            return Err(bad(format!(
+                "shard {}/{count} is given twice (also in {})",
+                shard.index,
+                other.display()
+            )));
         }
         seen[shard.index] = Some(dir);
         let expected: Vec<usize> = shard.variants(meta.variants).collect();
