@@ -170,3 +170,12 @@ class Solution:
         with `name`, `value`, `tolerance`, `unit`, `passed` each."""
     def to_pandas(self) -> Any:
         """The columns as a pandas DataFrame; ImportError without pandas."""
+
+def sweep(task: StrPath, vary: dict[str, Union[str, Sequence[float]]], jobs: int = 0) -> dict[str, Any]:
+    """Solves every variant of the task file over the grid of `vary` (dotted keys to ranges such
+    as "15..25:11", "40deg..50deg:3", "1..100:5:log", "0.05,0.1", or sequences of SI numbers; the
+    last key varies fastest) on `jobs` threads (0: one per core), without the GIL, as
+    `evasolve sweep` does. Returns `keys`, `joints`, `variant`, `values` (key -> array), `ok`,
+    `feasible`, `message` (None where solved), `limiting`, `min_margin_pct`, `max_path_error`, and
+    `peak_tau`, `peak_effort`, `peak_capacity`, `effort_margin_pct` (variants x joints), NaN where a
+    variant failed or has no value."""

@@ -6,6 +6,7 @@ mod arrays;
 mod errors;
 mod model;
 mod solution;
+mod sweep;
 mod task;
 
 use pyo3::prelude::*;
@@ -17,6 +18,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<task::PyTask>()?;
     m.add_class::<solution::PySolution>()?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add("SolveError", py.get_type::<errors::SolveError>())?;

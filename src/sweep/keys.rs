@@ -126,10 +126,12 @@ pub fn resolve(doc: &Value, name: &str, file: &str) -> Result<Key> {
                     )))
                 }
             },
-            Value::String(f) if i == 1 && FROM_FILES.contains(&parts[0]) => return Err(bad(format!(
+            Value::String(f) if i == 1 && FROM_FILES.contains(&parts[0]) => {
+                return Err(bad(format!(
                 "the task takes '{}' from the file '{f}': give it in the task itself (a mapping) to vary its values",
                 parts[0]
-            ))),
+            )))
+            }
             other => {
                 return Err(bad(format!(
                     "'{so_far}' is {}, which has no '{part}' inside",

@@ -127,34 +127,31 @@ pub fn parse_range(key: &str, range: &str) -> Result<Axis> {
     })
 }
 
-/// `n` values from `a` to `b`, evenly spaced, the ends exact. Each inner value is the one of
-/// three roundings of the same expression with the shortest decimal text, so that
-/// `0.05..0.15:6` gives 0.11 rather than 0.10999999999999999.
+/// `n` values from `a` to `b`, evenly spaced, the ends exact. Each inner value is the number
+/// with the fewest significant digits within a few rounding errors of `a + (b - a) i / (n - 1)`,
+/// so that `0.05..0.15:6` gives 0.11 rather than 0.10999999999999999.
 pub fn linear(a: f64, b: f64, n: usize) -> Vec<f64> {
     if n == 1 {
         return vec![a];
     }
     let last = (n - 1) as f64;
-    let mut buf = zmij::Buffer::new();
-    let mut digits = |v: f64| buf.format(v).len();
+    let tolerance = 8.0 * f64::EPSILON * a.abs().max(b.abs());
     (0..n)
         .map(|i| match i {
             0 => a,
             _ if i == n - 1 => b,
-            _ => {
-                let k = i as f64;
-                let candidates = [
-                    a + (b - a) * (k / last),
-                    a + k * ((b - a) / last),
-                    (a * (last - k) + b * k) / last,
-                ];
-                candidates
-                    .into_iter()
-                    .min_by_key(|&v| digits(v))
-                    .expect("three candidates")
-            }
+            _ => tidy(a + (b - a) * (i as f64 / last), tolerance),
         })
         .collect()
+}
+
+/// The number with the fewest significant digits within `tolerance` of `v` (`v` itself when
+/// none is shorter).
+fn tidy(v: f64, tolerance: f64) -> f64 {
+    (1..17)
+        .filter_map(|digits| format!("{v:.*e}", digits - 1).parse::<f64>().ok())
+        .find(|r| (r - v).abs() <= tolerance)
+        .unwrap_or(v)
 }
 
 /// `n` values from `a` to `b` (same sign, non-zero), evenly spaced in the logarithm.
