@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use evasolve::sweep::{self, Axis, Grid, Row, Shard, Study};
+use evasolve::sweep::{parse_range, run, Axis, Grid, Metrics, Row, Shard, Study};
 use evasolve::units::Dim;
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::prelude::*;
@@ -17,7 +17,7 @@ use crate::errors::{bad_argument, to_py, Stage};
 fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
     if value.is_instance_of::<PyString>() {
         let text: String = value.extract()?;
-        return sweep::parse_range(key, &text).map_err(|e| to_py(e, Stage::Read));
+        return parse_range(key, &text).map_err(|e| to_py(e, Stage::Read));
     }
     let values: Vec<f64> = value.extract().map_err(|_| {
         bad_argument(
@@ -42,7 +42,7 @@ fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
 }
 
 /// A per-variant column, NaN where the variant failed or the value is missing.
-fn column(rows: &[Row], f: impl Fn(&sweep::Metrics) -> Option<f64>) -> Vec<f64> {
+fn column(rows: &[Row], f: impl Fn(&Metrics) -> Option<f64>) -> Vec<f64> {
     rows.iter()
         .map(|r| r.outcome.as_ref().ok().and_then(&f).unwrap_or(f64::NAN))
         .collect()
@@ -53,7 +53,7 @@ fn table<'py>(
     py: Python<'py>,
     rows: &[Row],
     nv: usize,
-    f: impl Fn(&sweep::Metrics, usize) -> Option<f64>,
+    f: impl Fn(&Metrics, usize) -> Option<f64>,
 ) -> Bound<'py, PyArrayDyn<f64>> {
     let mut v = Vec::with_capacity(rows.len() * nv);
     for r in rows {
@@ -70,7 +70,12 @@ fn table<'py>(
 /// dictionary of arrays (NaN where a variant failed).
 #[pyfunction]
 #[pyo3(signature = (task, vary, jobs = 0))]
-pub fn sweep<'py>(py: Python<'py>, task: PathBuf, vary: &Bound<'py, PyDict>, jobs: usize) -> PyResult<Bound<'py, PyDict>> {
+pub fn sweep<'py>(
+    py: Python<'py>,
+    task: PathBuf,
+    vary: &Bound<'py, PyDict>,
+    jobs: usize,
+) -> PyResult<Bound<'py, PyDict>> {
     let study = py.detach(|| Study::load(&task)).map_err(|e| to_py(e, Stage::Read))?;
     let mut axes = Vec::with_capacity(vary.len());
     for (k, v) in vary.iter() {
@@ -85,30 +90,51 @@ pub fn sweep<'py>(py: Python<'py>, task: PathBuf, vary: &Bound<'py, PyDict>, job
     let grid = Grid::new(axes).map_err(|e| to_py(e, Stage::Read))?;
     let keys = study.keys(&grid).map_err(|e| to_py(e, Stage::Read))?;
     let rows = py
-        .detach(|| sweep::run(&study, &grid, &keys, Shard::whole(), jobs, &|| {}))
+        .detach(|| run(&study, &grid, &keys, Shard::whole(), jobs, &|| {}))
         .map_err(|e| to_py(e, Stage::Read))?;
     let nv = study.model.nv();
     let out = PyDict::new(py);
     out.set_item("keys", grid.keys())?;
     out.set_item("joints", study.joints())?;
-    out.set_item("variant", PyArray1::from_vec(py, rows.iter().map(|r| r.variant as i64).collect()))?;
+    out.set_item(
+        "variant",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.variant as i64).collect()),
+    )?;
     let values = PyDict::new(py);
     for (k, name) in grid.keys().iter().enumerate() {
-        values.set_item(*name, PyArray1::from_vec(py, rows.iter().map(|r| r.values[k]).collect()))?;
+        values.set_item(
+            *name,
+            PyArray1::from_vec(py, rows.iter().map(|r| r.values[k]).collect()),
+        )?;
     }
     out.set_item("values", values)?;
-    out.set_item("ok", PyArray1::from_vec(py, rows.iter().map(|r| r.outcome.is_ok()).collect()))?;
-    let feasible: Vec<bool> = rows.iter().map(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible)).collect();
+    out.set_item(
+        "ok",
+        PyArray1::from_vec(py, rows.iter().map(|r| r.outcome.is_ok()).collect()),
+    )?;
+    let feasible: Vec<bool> = rows
+        .iter()
+        .map(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible))
+        .collect();
     out.set_item("feasible", PyArray1::from_vec(py, feasible))?;
-    let messages: Vec<Option<&str>> = rows.iter().map(|r| r.outcome.as_ref().err().map(String::as_str)).collect();
+    let messages: Vec<Option<&str>> = rows
+        .iter()
+        .map(|r| r.outcome.as_ref().err().map(String::as_str))
+        .collect();
     out.set_item("message", PyList::new(py, messages)?)?;
     let limiting: Vec<Vec<String>> = rows
         .iter()
         .map(|r| r.outcome.as_ref().map(|m| m.limiting.clone()).unwrap_or_default())
         .collect();
     out.set_item("limiting", limiting)?;
-    out.set_item("min_margin_pct", PyArray1::from_vec(py, column(&rows, |m| m.min_margin_pct)))?;
-    out.set_item("max_path_error", PyArray1::from_vec(py, column(&rows, |m| Some(m.max_path_error))))?;
+    out.set_item(
+        "min_margin_pct",
+        PyArray1::from_vec(py, column(&rows, |m| m.min_margin_pct)),
+    )?;
+    out.set_item(
+        "max_path_error",
+        PyArray1::from_vec(py, column(&rows, |m| Some(m.max_path_error))),
+    )?;
     out.set_item("peak_tau", table(py, &rows, nv, |m, d| Some(m.peak_tau[d])))?;
     out.set_item("peak_effort", table(py, &rows, nv, |m, d| Some(m.peak_effort[d])))?;
     out.set_item("peak_capacity", table(py, &rows, nv, |m, d| m.peak_capacity[d]))?;
