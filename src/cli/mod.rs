@@ -10,7 +10,9 @@ pub mod dynamics;
 pub mod inspect;
 pub mod opensim;
 pub mod plot;
+pub mod plot_feasibility;
 pub mod run;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -41,6 +43,26 @@ pub fn execute(cli: Cli) -> Result<()> {
             strict,
         } => dynamics_command(&robot, &motion, gravity.as_deref(), output, strict),
         Command::Model { body, output } => model_command(&body, &output),
+        Command::Sweep {
+            task,
+            vary,
+            find,
+            tolerance,
+            output,
+            jobs,
+            shard,
+        } => sweep::sweep_command(
+            &task,
+            &sweep::SweepOptions {
+                vary,
+                find,
+                tolerance,
+                output,
+                jobs,
+                shard,
+            },
+        ),
+        Command::SweepMerge { dirs, output } => sweep::merge_command(&dirs, &output),
         Command::Pose { robot, set, json } => pose_command(&robot, set.as_deref(), json),
         Command::Reach {
             robot,
@@ -135,9 +157,8 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
     if let Some(not_run) = outcome.checks_not_run().filter(|_| strict) {
         return Err(Error::Check(not_run));
     }
-    let broken = outcome.violations();
-    if strict && broken > 0 {
-        return Err(Error::Check(format!("{broken} joint limit violation(s) (--strict)")));
+    if let Some(verdict) = outcome.not_feasible().filter(|_| strict) {
+        return Err(Error::Check(format!("{verdict} (--strict)")));
     }
     Ok(())
 }

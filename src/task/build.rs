@@ -25,12 +25,15 @@ pub(crate) fn build(
     stem: &str,
 ) -> Result<Task> {
     let (robot_file, model) = robot(&raw, r, model)?;
+    let mut payload_warnings = Vec::new();
+    let model = super::payload::apply(raw.payload.as_ref(), model, r, &mut payload_warnings)?;
     let specs = effector_specs(&raw, r)?;
     checks::check_units(&raw, &model, r)?;
     let (duration, rate) = timing(&raw, overrides, r)?;
     let q0 = initial(&raw, &model, r)?;
     let tasks = tasks_of(&raw.redundancy, r)?;
-    let (mut effectors, warnings) = effectors(&specs, &model, &q0, duration, r)?;
+    let (mut effectors, mut warnings) = effectors(&specs, &model, &q0, duration, r)?;
+    warnings.extend(payload_warnings);
     let grasp = match &raw.grasp {
         Some(g) => Some(super::grasp::read(g, &model, &q0, duration, r)?),
         None => None,
@@ -47,6 +50,13 @@ pub(crate) fn build(
 
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
+    let limits = limit_mode(&raw.redundancy, r)?;
+    if limits == crate::joint_limits::LimitMode::Keep && effectors.len() > 1 {
+        return Err(r.bad(
+            "limits",
+            "limits: keep works with one end_effector for now; with several end_effectors use limits: report",
+        ));
+    }
     let options = options(&raw, duration, rate, r)?;
     if tasks == Tasks::Ordered && effectors.len() > 1 && options.acceleration == Acceleration::Paper {
         return Err(r.bad(
@@ -73,6 +83,7 @@ pub(crate) fn build(
         weights,
         posture_gain,
         limit_gain,
+        limits,
         feedback: options.feedback,
         acceleration: options.acceleration,
         substeps: options.substeps,
@@ -419,6 +430,16 @@ fn null_space_gains(red: &RedundancyFile, r: &Reader) -> Result<(f64, f64)> {
         return Err(r.bad("posture", "null-space gains must be >= 0"));
     }
     Ok((posture_gain, limit_gain))
+}
+
+/// `redundancy.limits`: `report` (the default) or `keep`.
+fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::joint_limits::LimitMode> {
+    use crate::joint_limits::LimitMode;
+    match red.limits.as_deref() {
+        None | Some("report") => Ok(LimitMode::Report),
+        Some("keep") => Ok(LimitMode::Keep),
+        Some(other) => Err(r.bad("limits", format!("unknown limits '{other}' (use keep or report)"))),
+    }
 }
 
 /// The solver's and the replay's settings.

@@ -12,6 +12,7 @@
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
 //! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
+//! - `payload`: the `payload` key, applied to the model ([`crate::payload`]);
 //! - [`builder`]: tasks in memory.
 
 use std::path::{Path as FsPath, PathBuf};
@@ -26,6 +27,7 @@ pub mod builder;
 mod checks;
 mod grasp;
 mod paths;
+mod payload;
 mod raw;
 mod reader;
 mod samples;
@@ -122,6 +124,8 @@ pub struct Task {
     pub weights: Vec<f64>,
     pub posture_gain: f64,
     pub limit_gain: f64,
+    /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
+    pub limits: crate::joint_limits::LimitMode,
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,
