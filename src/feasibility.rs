@@ -403,27 +403,31 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
 }
 
 /// The wrench the world exerts on the root link at every sample of `sol`: Kane's pass at the
-/// sample's state under the task's loads, summed over the base
+/// sample's state under the task's loads (with a grasp, and the payload's push on the hands),
+/// summed over the base
 /// ([`crate::interface_loads::Interfaces`]).
 pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
     let model = &task.model;
     let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
     let mut data = crate::data::Data::new(model);
+    let mut loads = crate::grasp::GripLoads::new(task);
     let mut tau = vec![0.0; sol.nv];
     let nv = sol.nv;
     (0..sol.len())
         .map(|k| {
             let rows = k * nv..(k + 1) * nv;
+            let grip = loads.grip_of(sol, k);
+            let loads = loads.set(grip);
             crate::kane::inverse_dynamics(
                 model,
                 &mut data,
                 &sol.q[rows.clone()],
                 &sol.qd[rows.clone()],
                 &sol.qdd[rows],
-                &task.loads,
+                loads,
                 &mut tau,
             );
-            interfaces.compute(model, &data, &task.loads, &mut [])
+            interfaces.compute(model, &data, loads, &mut [])
         })
         .collect()
 }

@@ -341,17 +341,13 @@ pub fn csv_header(task: &Task) -> String {
 #[derive(Debug, Clone)]
 pub struct RowMaker {
     model: crate::model::Model,
-    loads: crate::kane::Loads,
+    /// The task's loads and the payload's push back on the hands.
+    loads: crate::grasp::GripLoads,
     suit: crate::suit::Suit,
     interfaces: crate::interface_loads::Interfaces,
     data: crate::data::Data,
     tau: Vec<f64>,
     wrenches: Vec<crate::interface_loads::Wrench>,
-    /// With a grasp, the hands' frames: the payload's push on each (minus its grip) joins the
-    /// loads of the pass behind the base reaction and the interface loads.
-    hands: Vec<usize>,
-    /// Whether `loads.external` ends with the hands' loads of the last row.
-    grip_set: bool,
     /// The base reaction of every row made, kept for the verdict, the plots and the animation
     /// (reserved for the task's samples, so the streamed solve does not grow it).
     base: Vec<crate::interface_loads::Wrench>,
@@ -362,23 +358,14 @@ pub struct RowMaker {
 impl RowMaker {
     /// Rows of `task`'s trajectory.
     pub fn new(task: &Task) -> RowMaker {
-        let hands = task.grasp.as_ref().map_or(0, |g| g.hands.len());
-        let mut loads = task.loads.clone();
-        loads.external.reserve_exact(hands);
         RowMaker {
             model: task.model.clone(),
-            loads,
+            loads: crate::grasp::GripLoads::new(task),
             suit: task.suit.clone(),
             interfaces: task.interfaces.clone(),
             data: crate::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
             wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
-            hands: task
-                .grasp
-                .iter()
-                .flat_map(|g| g.hands.iter().map(|h| h.frame))
-                .collect(),
-            grip_set: false,
             base: Vec::with_capacity(crate::solve::sample_count(task).min(1 << 22)),
             effectors: task.effectors.len(),
         }
@@ -391,7 +378,7 @@ impl RowMaker {
 
     /// Numbers in one row.
     pub fn width(&self) -> usize {
-        6 * self.model.nv() + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.hands.len()
+        6 * self.model.nv() + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands()
     }
 
     /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
@@ -419,12 +406,12 @@ impl RowMaker {
         for d in 0..n {
             out.push(sol.tau[k * n + d] + out[start + d]);
         }
-        let grip = &sol.grip[k * self.hands.len()..(k + 1) * self.hands.len()];
-        self.set_grip_loads(grip);
-        crate::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, &self.loads, &mut self.tau);
+        let grip = self.loads.grip_of(sol, k);
+        let loads = self.loads.set(grip);
+        crate::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, loads, &mut self.tau);
         let base = self
             .interfaces
-            .compute(&self.model, &self.data, &self.loads, &mut self.wrenches);
+            .compute(&self.model, &self.data, loads, &mut self.wrenches);
         for w in std::iter::once(&base).chain(&self.wrenches) {
             out.extend_from_slice(&[w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z]);
         }
@@ -432,28 +419,6 @@ impl RowMaker {
         for w in grip {
             out.extend_from_slice(w.as_slice());
         }
-    }
-
-    /// The payload's push on each hand, `-w_i`, as the last external loads (in place, so that no
-    /// row allocates once the first has made room).
-    fn set_grip_loads(&mut self, grip: &[nalgebra::Vector6<f64>]) {
-        if self.hands.is_empty() {
-            return;
-        }
-        let own = self
-            .loads
-            .external
-            .len()
-            .saturating_sub(if self.grip_set { self.hands.len() } else { 0 });
-        self.loads.external.truncate(own);
-        for (&frame, w) in self.hands.iter().zip(grip) {
-            self.loads.external.push(crate::kane::Wrench {
-                frame,
-                force: -w.fixed_rows::<3>(0).into_owned(),
-                moment: -w.fixed_rows::<3>(3).into_owned(),
-            });
-        }
-        self.grip_set = true;
     }
 }
 

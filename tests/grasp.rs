@@ -765,6 +765,21 @@ fn the_two_hand_solve_has_the_formula_torques_and_the_least_norm_grip() {
         (fz - weight).abs() < 1e-9 * weight,
         "base.fz {fz} against the weight {weight}"
     );
+    // The verdict's base reaction (the summary, sweeps, Python) is the trajectory's, payload
+    // included, at every sample.
+    let base = evasolve::feasibility::base_reactions(&task, &sol);
+    let fx = header.iter().position(|c| *c == "base.fx").unwrap();
+    for (line, w) in csv.lines().skip(1).zip(&base) {
+        let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let csv_w = [w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z];
+        for (c, v) in csv_w.iter().enumerate() {
+            assert!(
+                (row[fx + c] - v).abs() < 1e-12 * weight,
+                "base column {c} at t = {}",
+                row[0]
+            );
+        }
+    }
     assert!(header.ends_with(&[
         "grip.right_hand.fx",
         "grip.right_hand.fy",

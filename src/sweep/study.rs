@@ -1,6 +1,6 @@
 //! One task and what a sweep of it reads once: the task text and its document, the robot, the
 //! crew and suit files (put in the document in place of their names, so no variant reads a
-//! file), and the base's interfaces. Each variant is the document with its keys set, built
+//! file). Each variant is the document with its keys set, built
 //! through [`task::from_value`] against the loaded robot, solved as `solve` solves it, and
 //! judged by the feasibility verdict ([`feasibility::assess`]).
 
@@ -10,10 +10,9 @@ use serde_yaml::Value;
 
 use super::keys::{self, Key};
 use super::range::Grid;
-use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::feasibility::{self, Verdict};
-use crate::interface_loads::{Interfaces, Wrench};
+use crate::interface_loads::Wrench;
 use crate::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};
@@ -40,7 +39,6 @@ pub struct Study {
     pub doc_text: String,
     /// The task's original document, for the keys' checks (a key into a file is named so).
     original: Value,
-    base: Interfaces,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -73,14 +71,10 @@ pub struct Row {
     pub outcome: std::result::Result<Metrics, String>,
 }
 
-/// A thread's own copy of the document, its scratch for the base reaction, and the last
-/// solution with the values of the keys that decide it (see [`Study::evaluate`]).
+/// A thread's own copy of the document and the last solution with the values of the keys that decide it (see [`Study::evaluate`]).
 #[derive(Debug, Clone)]
 pub struct Scratch {
     doc: Value,
-    data: Data,
-    tau: Vec<f64>,
-    base: Vec<Wrench>,
     last: Option<(Vec<u64>, Solution)>,
 }
 
@@ -102,7 +96,6 @@ impl Study {
         }
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
-        let base = Interfaces::new(&task.model, &[]).map_err(|m| Error::input(&file, "", m))?;
         Ok(Study {
             file,
             text,
@@ -113,7 +106,6 @@ impl Study {
             doc,
             doc_text,
             original,
-            base,
         })
     }
 
@@ -164,9 +156,6 @@ impl Study {
     pub fn scratch(&self) -> Scratch {
         Scratch {
             doc: self.doc.clone(),
-            data: Data::new(&self.model),
-            tau: vec![0.0; self.model.nv()],
-            base: Vec::new(),
             last: None,
         }
     }
@@ -197,7 +186,7 @@ impl Study {
                     Some((m, sol)) if m == motion => sol,
                     _ => crate::solve::solve(&task)?,
                 };
-                let metrics = self.metrics(scratch, &task, &sol);
+                let metrics = self.metrics(&task, &sol);
                 scratch.last = Some((motion, sol));
                 Ok(metrics)
             })
@@ -211,36 +200,18 @@ impl Study {
 
     /// The base reaction at every sample (moment about the root link's origin), when the
     /// capacity limits the base.
-    fn base_reaction(&self, scratch: &mut Scratch, task: &Task, sol: &Solution) -> Option<Vec<Wrench>> {
+    fn base_reaction(&self, task: &Task, sol: &Solution) -> Option<Vec<Wrench>> {
         let cap = &task.capacity;
         if cap.base_force.is_none() && cap.base_moment.is_none() {
             return None;
         }
-        let n = sol.nv;
-        let mut out = Vec::with_capacity(sol.len());
-        for k in 0..sol.len() {
-            let r = k * n..(k + 1) * n;
-            crate::kane::inverse_dynamics(
-                &task.model,
-                &mut scratch.data,
-                &sol.q[r.clone()],
-                &sol.qd[r.clone()],
-                &sol.qdd[r],
-                &task.loads,
-                &mut scratch.tau,
-            );
-            out.push(
-                self.base
-                    .compute(&task.model, &scratch.data, &task.loads, &mut scratch.base),
-            );
-        }
-        Some(out)
+        Some(crate::feasibility::base_reactions(task, sol))
     }
 
     /// The row's numbers from a solution.
-    fn metrics(&self, scratch: &mut Scratch, task: &Task, sol: &Solution) -> Metrics {
+    fn metrics(&self, task: &Task, sol: &Solution) -> Metrics {
         let (_, effort) = feasibility::efforts(sol, &task.suit);
-        let base = self.base_reaction(scratch, task, sol);
+        let base = self.base_reaction(task, sol);
         let verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
         let n = sol.nv;
         let peak = |v: &[f64], d: usize| (0..sol.len()).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
