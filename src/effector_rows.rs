@@ -9,8 +9,7 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
 use crate::path::Target;
-use crate::redundancy::inv_left_jacobian_rate;
-use crate::spatial::{inv_left_jacobian, rotation_log, skew};
+use crate::spatial::{inv_left_jacobian, rotation_log};
 use crate::task::Effector;
 
 /// One end-effector's rows and their scratch, allocated once.
@@ -104,44 +103,19 @@ impl EffectorRows {
     /// The derivatives of the rows, the velocity and the error along the motion at joint rates
     /// `qd`, on the velocities in `data` (of the frame's chain at least). For the rotational
     /// rows `M J_w` with `M = J_l^-1(e) E`: `M' J_w + M J_w'`, where
-    /// `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E` ([`crate::redundancy`]).
+    /// `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E` (`redundancy::RowRates`).
     pub fn rate(&mut self, model: &Model, data: &Data, qd: &[f64]) {
         kinematics::frame_jacobian_dot(model, data, self.effector.frame, &mut self.jdot);
-        let n = qd.len();
-        let mut v = Vector3::zeros();
-        for k in 0..n {
-            v += self.jac.fixed_view::<3, 1>(0, k) * qd[k];
+        let (xi_dot, e_dot) = crate::redundancy::RowRates {
+            jac: &self.jac,
+            jw: &self.jw,
+            rel: &self.rel,
+            jinv: &self.jinv,
+            e_rot: &self.e_rot,
+            rotation_rows: self.rotation_rows,
         }
-        let target = &self.target;
-        let e_pos_dot = target.vel - v;
-        let (e_rot_dot, xi_rot_dot) = if self.rotation_rows {
-            let mut w = Vector3::zeros();
-            for k in 0..n {
-                w += self.jw.column(k) * qd[k];
-            }
-            let turn = target.omega - self.rel * w;
-            let e_rot_dot = self.jinv * turn;
-            let d = inv_left_jacobian_rate(&self.e_rot, &e_rot_dot);
-            let map = self.jinv * self.rel;
-            let map_dot = d * self.rel + self.jinv * skew(&turn) * self.rel;
-            for k in 0..n {
-                let wd = Vector3::new(self.jdot[(3, k)], self.jdot[(4, k)], self.jdot[(5, k)]);
-                let row = map_dot * self.jw.column(k) + map * wd;
-                self.jdot.fixed_view_mut::<3, 1>(3, k).copy_from(&row);
-            }
-            (e_rot_dot, d * target.omega + self.jinv * target.alpha)
-        } else {
-            (Vector3::zeros(), target.alpha)
-        };
-        let a = &target.acc;
-        self.xi_dot = Vector6::new(a.x, a.y, a.z, xi_rot_dot.x, xi_rot_dot.y, xi_rot_dot.z);
-        self.e_dot = Vector6::new(
-            e_pos_dot.x,
-            e_pos_dot.y,
-            e_pos_dot.z,
-            e_rot_dot.x,
-            e_rot_dot.y,
-            e_rot_dot.z,
-        );
+        .rates(&mut self.jdot, qd, &self.target);
+        self.xi_dot = xi_dot;
+        self.e_dot = e_dot;
     }
 }

@@ -163,17 +163,7 @@ impl MultiResolver {
             .collect();
         chain.sort_unstable();
         chain.dedup();
-        let mid = model
-            .dofs
-            .iter()
-            .map(|d| {
-                if d.has_position_limits() {
-                    0.5 * (d.lower + d.upper)
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect();
+        let mid = crate::redundancy::mid_range(model);
         MultiResolver {
             method: task.method.clone(),
             tasks: task.tasks,

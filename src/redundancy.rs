@@ -137,17 +137,7 @@ impl Resolver {
     pub fn new(task: &Task) -> Resolver {
         let model = &task.model;
         let n = model.nv();
-        let mid = model
-            .dofs
-            .iter()
-            .map(|d| {
-                if d.has_position_limits() {
-                    0.5 * (d.lower + d.upper)
-                } else {
-                    f64::NAN
-                }
-            })
-            .collect();
+        let mid = mid_range(model);
         Resolver {
             rows: task.rows.clone(),
             method: task.method.clone(),
@@ -465,48 +455,15 @@ impl Resolver {
     /// `M = J_l^-1(e) E`, `M' J_w + M J_w'`, where `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E`
     /// and `D(e)[e']` is the directional derivative of `J_l^-1` (see [`Resolver::task_error`]).
     fn task_error_rate(&mut self, qd: &[f64], target: &Target) -> (Vector6<f64>, Vector6<f64>) {
-        let n = qd.len();
-        let mut v = Vector3::zeros();
-        for k in 0..n {
-            v += self.jac.fixed_view::<3, 1>(0, k) * qd[k];
+        RowRates {
+            jac: &self.jac,
+            jw: &self.jw,
+            rel: &self.rel,
+            jinv: &self.jinv,
+            e_rot: &self.e_rot,
+            rotation_rows: self.rotation_rows,
         }
-        let e_pos_dot = target.vel - v;
-        let (e_rot_dot, xi_rot_dot) = if self.rotation_rows {
-            let mut w = Vector3::zeros();
-            for k in 0..n {
-                w += self.jw.column(k) * qd[k];
-            }
-            let turn = target.omega - self.rel * w;
-            let e_rot_dot = self.jinv * turn;
-            let d = inv_left_jacobian_rate(&self.e_rot, &e_rot_dot);
-            let map = self.jinv * self.rel;
-            let map_dot = d * self.rel + self.jinv * skew(&turn) * self.rel;
-            for k in 0..n {
-                let wd = Vector3::new(self.jdot[(3, k)], self.jdot[(4, k)], self.jdot[(5, k)]);
-                let row = map_dot * self.jw.column(k) + map * wd;
-                self.jdot.fixed_view_mut::<3, 1>(3, k).copy_from(&row);
-            }
-            (e_rot_dot, d * target.omega + self.jinv * target.alpha)
-        } else {
-            (Vector3::zeros(), target.alpha)
-        };
-        let xi_dot = Vector6::new(
-            target.acc.x,
-            target.acc.y,
-            target.acc.z,
-            xi_rot_dot.x,
-            xi_rot_dot.y,
-            xi_rot_dot.z,
-        );
-        let e_dot = Vector6::new(
-            e_pos_dot.x,
-            e_pos_dot.y,
-            e_pos_dot.z,
-            e_rot_dot.x,
-            e_rot_dot.y,
-            e_rot_dot.z,
-        );
-        (xi_dot, e_dot)
+        .rates(&mut self.jdot, qd, target)
     }
 
     /// The consistent acceleration `qdd = z' + W^-1 (J'^T y + J^T y')` with
@@ -594,6 +551,85 @@ pub fn inv_left_jacobian_rate(phi: &Vector3<f64>, d: &Vector3<f64>) -> Matrix3<f
         (c, c_prime / a)
     };
     kd * -0.5 + k * k * (c_rate * phi.dot(d)) + (kd * k + k * kd) * c
+}
+
+/// Each joint's mid-range, the goal of `joint_limits` (NaN for a joint without position
+/// limits).
+pub(crate) fn mid_range(model: &crate::model::Model) -> Vec<f64> {
+    model
+        .dofs
+        .iter()
+        .map(|d| {
+            if d.has_position_limits() {
+                0.5 * (d.lower + d.upper)
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
+/// What the derivative of one end-effector's task rows needs, shared by the one- and the
+/// several-end-effector resolvers: the rows' Jacobian `jac` (linear rows on top), the angular
+/// rows `jw`, the frame map `rel` (E), `jinv` (`J_l^-1(e)`) and the rotation error `e_rot`.
+pub(crate) struct RowRates<'a> {
+    pub jac: &'a Matrix6xX<f64>,
+    pub jw: &'a Matrix3xX<f64>,
+    pub rel: &'a Matrix3<f64>,
+    pub jinv: &'a Matrix3<f64>,
+    pub e_rot: &'a Vector3<f64>,
+    pub rotation_rows: bool,
+}
+
+impl RowRates<'_> {
+    /// The time derivatives of the task velocity and of the task error along the motion at
+    /// joint rates `qd`, and in `jdot` (holding the frame's J-dot) the derivative of the task
+    /// rows: for the rotational rows `M J_w` with `M = J_l^-1(e) E`, `M' J_w + M J_w'`, where
+    /// `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E`.
+    pub fn rates(&self, jdot: &mut Matrix6xX<f64>, qd: &[f64], target: &Target) -> (Vector6<f64>, Vector6<f64>) {
+        let n = qd.len();
+        let mut v = Vector3::zeros();
+        for k in 0..n {
+            v += self.jac.fixed_view::<3, 1>(0, k) * qd[k];
+        }
+        let e_pos_dot = target.vel - v;
+        let (e_rot_dot, xi_rot_dot) = if self.rotation_rows {
+            let mut w = Vector3::zeros();
+            for k in 0..n {
+                w += self.jw.column(k) * qd[k];
+            }
+            let turn = target.omega - self.rel * w;
+            let e_rot_dot = self.jinv * turn;
+            let d = inv_left_jacobian_rate(self.e_rot, &e_rot_dot);
+            let map = self.jinv * self.rel;
+            let map_dot = d * self.rel + self.jinv * skew(&turn) * self.rel;
+            for k in 0..n {
+                let wd = Vector3::new(jdot[(3, k)], jdot[(4, k)], jdot[(5, k)]);
+                let row = map_dot * self.jw.column(k) + map * wd;
+                jdot.fixed_view_mut::<3, 1>(3, k).copy_from(&row);
+            }
+            (e_rot_dot, d * target.omega + self.jinv * target.alpha)
+        } else {
+            (Vector3::zeros(), target.alpha)
+        };
+        let xi_dot = Vector6::new(
+            target.acc.x,
+            target.acc.y,
+            target.acc.z,
+            xi_rot_dot.x,
+            xi_rot_dot.y,
+            xi_rot_dot.z,
+        );
+        let e_dot = Vector6::new(
+            e_pos_dot.x,
+            e_pos_dot.y,
+            e_pos_dot.z,
+            e_rot_dot.x,
+            e_rot_dot.y,
+            e_rot_dot.z,
+        );
+        (xi_dot, e_dot)
+    }
 }
 
 /// Column `k` of `jac` over the task `rows` (entry a holds row `rows[a]`), zero past them.
