@@ -357,25 +357,33 @@ pub fn frame_acceleration(model: &Model, data: &Data, f: usize) -> (Vector3<f64>
 /// origin, rows 3-5 the angular velocity, both in world axes. Columns of joints that do not
 /// move the frame are zero.
 pub fn frame_jacobian(model: &Model, data: &Data, f: usize, jac: &mut Matrix6xX<f64>) {
-    jac.fill(0.0);
+    // The matrix is column-major: column j is the six entries from 6 j. Writing them through
+    // the slice keeps the fill a memset and each column one bounds check.
+    let cols = jac.as_mut_slice();
+    cols.fill(0.0);
     let p = frame_position(model, data, f);
     let mut next = model.frames[f].body;
     while let Some(i) = next {
         let b = &model.bodies[i];
-        let s = data.axis[i];
-        let mut col = jac.column_mut(b.dof);
+        let s = data.axis[i] * b.scale;
+        let col: &mut [f64; 6] = (&mut cols[6 * b.dof..6 * b.dof + 6]).try_into().expect("6 rows");
         if b.kind.is_rotational() {
-            let lin = s.cross(&(p - data.pose[i].pos)) * b.scale;
-            for k in 0..3 {
-                col[k] += lin[k];
-                col[k + 3] += s[k] * b.scale;
-            }
+            let lin = s.cross(&(p - data.pose[i].pos));
+            add_column(col, &lin, &s);
         } else {
-            for k in 0..3 {
-                col[k] += s[k] * b.scale;
-            }
+            add_column(col, &s, &Vector3::zeros());
         }
         next = b.parent;
+    }
+}
+
+/// Adds `[lin; ang]` to a Jacobian column (a joint can appear more than once in a chain
+/// through mimic joints, so the columns add).
+#[inline(always)]
+fn add_column(col: &mut [f64; 6], lin: &Vector3<f64>, ang: &Vector3<f64>) {
+    for k in 0..3 {
+        col[k] += lin[k];
+        col[k + 3] += ang[k];
     }
 }
 
@@ -383,25 +391,21 @@ pub fn frame_jacobian(model: &Model, data: &Data, f: usize, jac: &mut Matrix6xX<
 /// for a revolute column `[s x (p - o); s]`, `s' = w x s` and
 /// `d/dt (s x (p - o)) = s' x (p - o) + s x (v_p - v_o)`.
 pub fn frame_jacobian_dot(model: &Model, data: &Data, f: usize, jdot: &mut Matrix6xX<f64>) {
-    jdot.fill(0.0);
+    let cols = jdot.as_mut_slice();
+    cols.fill(0.0);
     let p = frame_position(model, data, f);
     let (vp, _) = frame_velocity(model, data, f);
     let mut next = model.frames[f].body;
     while let Some(i) = next {
         let b = &model.bodies[i];
-        let s = data.axis[i];
+        let s = data.axis[i] * b.scale;
         let sd = data.omega[i].cross(&s);
-        let mut col = jdot.column_mut(b.dof);
+        let col: &mut [f64; 6] = (&mut cols[6 * b.dof..6 * b.dof + 6]).try_into().expect("6 rows");
         if b.kind.is_rotational() {
-            let lin = (sd.cross(&(p - data.pose[i].pos)) + s.cross(&(vp - data.vel[i]))) * b.scale;
-            for k in 0..3 {
-                col[k] += lin[k];
-                col[k + 3] += sd[k] * b.scale;
-            }
+            let lin = sd.cross(&(p - data.pose[i].pos)) + s.cross(&(vp - data.vel[i]));
+            add_column(col, &lin, &sd);
         } else {
-            for k in 0..3 {
-                col[k] += sd[k] * b.scale;
-            }
+            add_column(col, &sd, &Vector3::zeros());
         }
         next = b.parent;
     }

@@ -490,14 +490,21 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
     })
 }
 
-/// Integration steps per sample: `substeps`, or steps of at most 5 ms.
+/// The longest integration step the default `substeps` takes (s). The fourth-order
+/// two-derivative Runge-Kutta step's error falls as its fifth power: at 10 ms the paper's task
+/// (`tasks/spartan_circle.yaml`) keeps every joint within 3.3e-12 rad of a run at 64 times
+/// finer steps, and no bundled task moves a joint by more than 1e-10 rad against that
+/// reference (`tests/integration_step.rs` holds the default to this).
+pub const DEFAULT_STEP: f64 = 0.01;
+
+/// Integration steps per sample: `substeps`, or steps of at most [`DEFAULT_STEP`].
 fn substeps(given: Option<usize>, duration: f64, rate: f64, r: &Reader) -> Result<usize> {
     let substeps = match given {
         Some(0) => return Err(r.bad("substeps", "substeps must be at least 1")),
         Some(s) => s,
-        None => ((1.0 / rate) / 0.005).ceil().max(1.0) as usize,
+        None => ((1.0 / rate) / DEFAULT_STEP - 1e-9).ceil().max(1.0) as usize,
     };
-    // A low rate over a long duration means as many 5 ms steps as the duration holds (a rate of
+    // A low rate over a long duration means as many default steps as the duration holds (a rate of
     // 1e-9 over 1e10 s would integrate for ever); a large `substeps` that many per sample.
     let steps = (duration * rate + 1e-9).floor() * substeps as f64;
     if steps > 1e9 {
