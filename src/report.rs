@@ -591,6 +591,16 @@ pub fn model_warnings_json(model: &crate::model::Model) -> Value {
         .collect()
 }
 
+/// How the solve integrated: the step control's tolerance (null with a fixed `substeps`), the
+/// steps taken between samples and the most between two samples.
+fn integration_json(task: &Task, sol: &Solution) -> Value {
+    json!({
+        "step_tolerance": task.step_tolerance,
+        "steps": sol.steps,
+        "most_substeps": sol.most_substeps,
+    })
+}
+
 /// The payloads the task set on top of the robot file (its `payload` key), as JSON objects:
 /// link, the link it is fixed to (`null` when it replaced a link's inertial), mass (kg), centre
 /// of mass (m) and inertia about it (kg m^2) in the link frame, box sides (m, `null` without a
@@ -696,7 +706,7 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
             })
         })
         .collect();
-    json!({
+    let mut summary = json!({
         "task": task.name,
         "task_file": task.file,
         "robot": task.model.name,
@@ -733,7 +743,10 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
             "limiting": "each item's unit in limiting[].unit", "joint_margins": "each margin's unit beside it",
             "base": "in base.units",
         },
-    })
+    });
+    // Beyond the macro's recursion limit in place: the map keeps its keys sorted anyway.
+    summary["integration"] = integration_json(task, sol);
+    summary
 }
 
 /// The units of joint `d`'s values, rates and torques: (`rad`, `rad/s`, `N m`) or (`m`, `m/s`, `N`).

@@ -45,6 +45,10 @@ pub struct Solution {
     /// With a grasp, each hand's wrench on the payload (force, moment about the hand frame's
     /// origin, world axes), samples x hands; empty without.
     pub grip: Vec<nalgebra::Vector6<f64>>,
+    /// Integration steps taken between the samples (rejected ones not counted), and the most
+    /// taken between two samples.
+    pub steps: usize,
+    pub most_substeps: usize,
 }
 
 /// One end-effector's trace over the samples, when a task has several.
@@ -311,6 +315,13 @@ struct State {
     fy: Vec<f64>,
     gy: Vec<f64>,
     qt: Vec<f64>,
+    /// The sample's joint values and consistent acceleration, where a rejected step restarts.
+    q_start: Vec<f64>,
+    g_sample: Vec<f64>,
+    /// Sub-steps of the next step between samples, of the last one, and the steps taken so far.
+    substeps: usize,
+    substeps_taken: usize,
+    steps: usize,
     /// Smallest singular value at the start, for hints.
     start_sigma: f64,
     /// With a grasp, the hands' wrenches on the payload at the sample.
@@ -331,6 +342,11 @@ impl State {
             fy: z(),
             gy: z(),
             qt: z(),
+            q_start: z(),
+            g_sample: z(),
+            substeps: task.substeps,
+            substeps_taken: 0,
+            steps: 0,
             start_sigma: f64::NAN,
             grip: vec![nalgebra::Vector6::zeros(); task.grasp.as_ref().map_or(0, |g| g.hands.len())],
         }
@@ -355,6 +371,8 @@ impl Solution {
             max_damping: 0.0,
             effectors: Vec::new(),
             grip: Vec::new(),
+            steps: 0,
+            most_substeps: 0,
         }
     }
 
@@ -663,28 +681,68 @@ fn run(
             break;
         }
         advance(task, stepper, data, &mut st, t)?;
+        sol.most_substeps = sol.most_substeps.max(st.substeps_taken);
     }
+    sol.steps = st.steps;
     Ok(sol)
 }
 
-/// Sub-steps from the sample at `t` to the next by the two-derivative Runge-Kutta method of
-/// order four: with f = qd and g = qdd (the consistent acceleration, the exact time derivative
-/// of qd along the motion),
-///   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
-/// two evaluations of (f, g) per step where RK4 needs four of f; the first reuses the sample's.
+/// The most sub-steps between two samples that the step control takes.
+pub const MAX_SUBSTEPS: usize = 1024;
+
+/// From the sample at `t` to the next, on `st.substeps` sub-steps; with a `step_tolerance`, a
+/// step whose error estimate exceeds it is taken again on twice as many sub-steps (up to
+/// [`MAX_SUBSTEPS`]), and one far inside it lets the next interval take half as many.
 fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut State, t: f64) -> Result<()> {
-    let n = task.model.nv();
-    let h = (1.0 / task.rate) / task.substeps as f64;
-    st.f0.copy_from_slice(&st.qd);
     if task.acceleration == Acceleration::Consistent {
-        st.g0.copy_from_slice(&st.qdd);
+        st.g_sample.copy_from_slice(&st.qdd);
     } else {
         // The output is the paper's acceleration; integration needs the exact one.
         stepper.consistent(task, data, st);
+        st.g_sample.copy_from_slice(&st.g0);
     }
+    st.q_start.copy_from_slice(&st.q);
+    loop {
+        let estimate = substeps(task, stepper, data, st, t)?;
+        let Some(tolerance) = task.step_tolerance else {
+            st.steps += st.substeps;
+            st.substeps_taken = st.substeps;
+            return Ok(());
+        };
+        // A non-finite estimate is the solve diverging, which the sample's checks report.
+        if estimate <= tolerance || !estimate.is_finite() || st.substeps >= MAX_SUBSTEPS {
+            st.steps += st.substeps;
+            st.substeps_taken = st.substeps;
+            // Twice the step multiplies the estimate by 16: halve only with room to spare.
+            if estimate <= tolerance / 32.0 && st.substeps > 1 {
+                st.substeps /= 2;
+            }
+            return Ok(());
+        }
+        st.q.copy_from_slice(&st.q_start);
+        st.substeps *= 2;
+    }
+}
+
+/// `st.substeps` steps of the two-derivative Runge-Kutta method of order four from `st.q` at
+/// `t`: with f = qd and g = qdd (the consistent acceleration, the exact time derivative of qd
+/// along the motion),
+///   Y = q + h/2 f(q) + h^2/8 g(q),   q+ = q + h f(q) + h^2/6 (g(q) + 2 g(Y)),
+/// two evaluations of (f, g) per step where RK4 needs four of f; the first step reuses the
+/// sample's. Returns the largest error estimate of a step on any joint: the difference from
+/// the third-order solution of the same evaluations, q + h f(Y) + h^2/12 (g(Y) - g(q)), that
+/// is `|h (f(q) - f(Y)) + h^2/4 (g(q) + g(Y))|`, of order h^4 (h^4/96 times the fourth
+/// derivative of q where f does not depend on q): an upper estimate of the order-four step's
+/// own error, which is of order h^5.
+fn substeps(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut State, t: f64) -> Result<f64> {
+    let n = task.model.nv();
+    let h = (1.0 / task.rate) / st.substeps as f64;
+    st.f0.copy_from_slice(&st.qd);
+    st.g0.copy_from_slice(&st.g_sample);
     let sigma = st.start_sigma;
     let fail = |t: f64| move |f| failure_error(task, t, f, sigma);
-    for s in 0..task.substeps {
+    let mut estimate = 0.0f64;
+    for s in 0..st.substeps {
         let t0 = t + s as f64 * h;
         if s > 0 {
             stepper
@@ -699,9 +757,11 @@ fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut Sta
             .map_err(fail(t0))?;
         for j in 0..n {
             st.q[j] += h * st.f0[j] + h * h / 6.0 * (st.g0[j] + 2.0 * st.gy[j]);
+            let e = h * (st.f0[j] - st.fy[j]) + 0.25 * h * h * (st.g0[j] + st.gy[j]);
+            estimate = estimate.max(e.abs());
         }
     }
-    Ok(())
+    Ok(estimate)
 }
 
 /// One output sample at `(q, target)`: the joint velocities (with the smallest singular value),

@@ -1,7 +1,9 @@
-//! The default integration step (`substeps` left out: steps of at most 10 ms) against runs of
-//! the same bundled tasks at 16 times finer steps: joint angles within 1e-9 rad (or m) and
-//! torques within 1e-6 of their peak, and the error falling as the fourth power of the step,
-//! which is what the two-derivative Runge-Kutta method of order four promises.
+//! The integration steps. With `substeps` left out the solve starts at steps of at most 10 ms
+//! and chooses the sub-steps of each interval by their error estimate (`step_tolerance`):
+//! against runs of the same tasks at 16 times finer fixed steps, joint angles are within 1e-9
+//! rad (or m) and torques within 1e-6 of their peak, on the bundled tasks and on fast variants
+//! that need more sub-steps. Fixed steps show the error falling as the fourth power of the
+//! step, which is what the two-derivative Runge-Kutta method of order four promises.
 
 use std::path::{Path, PathBuf};
 
@@ -13,18 +15,31 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The bundled task `name`, with `substeps` set when given, and its solution.
-fn solved(name: &str, substeps: Option<usize>) -> (Task, Solution) {
+/// The bundled task `name` with the top-level `keys` set, built.
+fn task_with(name: &str, keys: &[(&str, Value)]) -> evasolve::Result<Task> {
     let path = root().join("tasks").join(name);
     let text = std::fs::read_to_string(&path).unwrap();
     let mut doc: Value = serde_yaml::from_str(&text).unwrap();
-    if let Some(s) = substeps {
-        doc["substeps"] = Value::from(s as u64);
+    for (k, v) in keys {
+        evasolve::task::builder::set_key(&mut doc, k, v.clone()).unwrap();
     }
     let dir = path.parent().unwrap_or(Path::new("."));
-    let t = task::from_value(&doc, &path.display().to_string(), dir, None).unwrap();
+    task::from_value(&doc, &path.display().to_string(), dir, None)
+}
+
+/// The bundled task `name` with the `keys` set, and its solution.
+fn solved_with(name: &str, keys: &[(&str, Value)]) -> (Task, Solution) {
+    let t = task_with(name, keys).unwrap();
     let sol = solve(&t).unwrap_or_else(|e| panic!("{name}: {e}"));
     (t, sol)
+}
+
+/// The bundled task `name`, with a fixed `substeps` when given, and its solution.
+fn solved(name: &str, substeps: Option<usize>) -> (Task, Solution) {
+    match substeps {
+        Some(s) => solved_with(name, &[("substeps", Value::from(s as u64))]),
+        None => solved_with(name, &[]),
+    }
 }
 
 /// The largest joint difference and the largest torque difference over the torques' peak.
@@ -104,4 +119,64 @@ fn the_error_falls_as_the_fourth_power_of_the_step() {
         (11.0..24.0).contains(&ratio),
         "halving the step divided the error by {ratio:.1}"
     );
+}
+
+#[test]
+fn a_fast_motion_takes_more_sub_steps_and_stays_accurate() {
+    // The paper's circle in 2 s instead of 20 s: ten times the frequency, ten thousand times the
+    // fourth derivative, beyond one 10 ms step's tolerance.
+    let fast = [("path.period", Value::from(2.0)), ("duration", Value::from(2.0))];
+    let (t, sol) = solved_with("spartan_circle.yaml", &fast);
+    assert_eq!(t.step_tolerance, Some(evasolve::task::DEFAULT_STEP_TOLERANCE));
+    assert!(sol.most_substeps > 1, "{} sub-steps at most", sol.most_substeps);
+    assert!(
+        sol.steps > sol.len() - 1,
+        "{} steps for {} samples",
+        sol.steps,
+        sol.len()
+    );
+    let mut finer = fast.to_vec();
+    finer.push(("substeps", Value::from((16 * sol.most_substeps) as u64)));
+    let (_, reference) = solved_with("spartan_circle.yaml", &finer);
+    let (dq, dtau) = gaps(&sol, &reference);
+    assert!(dq < 1e-9, "joints {dq:.2e} from the fine run");
+    assert!(dtau < 1e-6, "torques {dtau:.2e} of their peak from the fine run");
+    // One fixed 10 ms step per sample is less accurate than the chosen steps.
+    let mut coarse = fast.to_vec();
+    coarse.push(("substeps", Value::from(1u64)));
+    let (_, one) = solved_with("spartan_circle.yaml", &coarse);
+    let (dq1, _) = gaps(&one, &reference);
+    assert!(dq1 > 4.0 * dq, "one step per sample {dq1:.2e}, chosen steps {dq:.2e}");
+}
+
+#[test]
+fn a_tighter_step_tolerance_takes_more_steps_and_errs_less() {
+    let (_, reference) = solved("paper_push_keep.yaml", Some(32));
+    let (_, loose) = solved("paper_push_keep.yaml", None);
+    let (_, tight) = solved_with("paper_push_keep.yaml", &[("step_tolerance", Value::from(1e-13))]);
+    assert!(
+        tight.steps > loose.steps,
+        "{} steps against {}",
+        tight.steps,
+        loose.steps
+    );
+    let (e_loose, _) = gaps(&loose, &reference);
+    let (e_tight, _) = gaps(&tight, &reference);
+    assert!(e_tight < e_loose / 4.0, "tight {e_tight:.2e}, default {e_loose:.2e}");
+}
+
+#[test]
+fn step_settings_that_cannot_work_are_refused() {
+    for (keys, want) in [
+        (
+            vec![("substeps", Value::from(2u64)), ("step_tolerance", Value::from(1e-9))],
+            "give either substeps",
+        ),
+        (vec![("step_tolerance", Value::from(-1.0))], "must be a positive number"),
+        (vec![("step_tolerance", Value::from(0.0))], "must be a positive number"),
+    ] {
+        let err = task_with("spartan_circle.yaml", &keys).unwrap_err().to_string();
+        assert!(err.contains("step_tolerance") && err.contains(want), "{err}");
+        assert!(err.contains("spartan_circle.yaml"), "{err}");
+    }
 }

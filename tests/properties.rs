@@ -113,6 +113,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         feedback: 0.0,
         acceleration: Acceleration::Consistent,
         substeps: 1,
+        step_tolerance: None,
         max_path_error: 1e-3,
         replay_window: None,
         capacity: evasolve::capacity::Capacity::from_efforts(model),

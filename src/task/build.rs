@@ -87,6 +87,7 @@ pub(crate) fn build(
         feedback: options.feedback,
         acceleration: options.acceleration,
         substeps: options.substeps,
+        step_tolerance: options.step_tolerance,
         max_path_error: options.max_path_error,
         replay_window: options.replay_window,
         capacity,
@@ -447,6 +448,7 @@ struct Options {
     feedback: f64,
     acceleration: Acceleration,
     substeps: usize,
+    step_tolerance: Option<f64>,
     max_path_error: f64,
     replay_window: Option<f64>,
 }
@@ -467,6 +469,7 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
         }
     };
     let substeps = substeps(raw.substeps, duration, rate, r)?;
+    let step_tolerance = step_tolerance(raw, r)?;
     let max_path_error = raw.max_path_error.map_or(1e-3, |q| q.0);
     if max_path_error <= 0.0 {
         return Err(r.bad(
@@ -485,17 +488,38 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
         feedback,
         acceleration,
         substeps,
+        step_tolerance,
         max_path_error,
         replay_window,
     })
 }
 
-/// The longest integration step the default `substeps` takes (s). The fourth-order
-/// two-derivative Runge-Kutta step's error falls as its fifth power: at 10 ms the paper's task
-/// (`tasks/spartan_circle.yaml`) keeps every joint within 3.3e-12 rad of a run at 64 times
-/// finer steps, and no bundled task moves a joint by more than 1e-10 rad against that
-/// reference (`tests/integration_step.rs` holds the default to this).
+/// The longest integration step the solve starts with when the task gives no `substeps` (s).
 pub const DEFAULT_STEP: f64 = 0.01;
+
+/// The default `step_tolerance` (rad or m per step): the step's third-order error estimate,
+/// which is larger than the fourth-order step's own error by about the step length times the
+/// motion's frequency. At this value the paper's task (`tasks/spartan_circle.yaml`) takes one
+/// 10 ms step per sample and keeps every joint within about 3e-12 rad of a run at 64 times
+/// finer steps, and no bundled task is more than 1e-10 rad off (`tests/integration_step.rs`).
+pub const DEFAULT_STEP_TOLERANCE: f64 = 1e-9;
+
+/// `step_tolerance`: the given value (positive, and only without `substeps`, which fixes the
+/// steps), the default without `substeps`, none with it.
+fn step_tolerance(raw: &TaskFile, r: &Reader) -> Result<Option<f64>> {
+    match (raw.step_tolerance.as_ref().map(|q| q.0), raw.substeps) {
+        (Some(_), Some(_)) => Err(r.bad(
+            "step_tolerance",
+            "give either substeps (a fixed number of integration steps per sample) or step_tolerance (steps chosen by their error estimate), not both",
+        )),
+        (Some(t), None) if !(t > 0.0 && t.is_finite()) => {
+            Err(r.bad("step_tolerance", format!("step_tolerance must be a positive number, not {t}")))
+        }
+        (Some(t), None) => Ok(Some(t)),
+        (None, Some(_)) => Ok(None),
+        (None, None) => Ok(Some(DEFAULT_STEP_TOLERANCE)),
+    }
+}
 
 /// Integration steps per sample: `substeps`, or steps of at most [`DEFAULT_STEP`].
 fn substeps(given: Option<usize>, duration: f64, rate: f64, r: &Reader) -> Result<usize> {

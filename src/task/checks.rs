@@ -38,6 +38,7 @@ pub(crate) fn check_units(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(
     each(&[
         ("feedback", &raw.feedback, Dim::Plain),
         ("replay_window", &raw.replay_window, Dim::Time),
+        ("step_tolerance", &raw.step_tolerance, Dim::Plain),
         ("max_path_error", &raw.max_path_error, Dim::Length),
     ])?;
     for e in raw.end_effectors.iter().flatten() {

@@ -34,6 +34,7 @@ mod samples;
 mod strength;
 
 pub use crate::units::{parse_quantity, Dim, Quantity};
+pub use build::{DEFAULT_STEP, DEFAULT_STEP_TOLERANCE};
 pub use builder::TaskBuilder;
 
 use reader::Reader;
@@ -129,8 +130,13 @@ pub struct Task {
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,
-    /// Integration sub-steps per output sample.
+    /// Integration sub-steps per output sample: all of them when `step_tolerance` is `None`
+    /// (the task gave `substeps`), the first sample's otherwise.
     pub substeps: usize,
+    /// The largest error estimate of one integration step on any joint (rad or m) that the
+    /// solve accepts, when it chooses the sub-steps itself (the task gave no `substeps`); see
+    /// [`crate::solve`].
+    pub step_tolerance: Option<f64>,
     /// Largest path error tolerated before the solve stops as unreachable (m).
     pub max_path_error: f64,
     /// Length of the dynamic replay's windows (s), each restarting from the solved state; `None`

@@ -38,6 +38,7 @@ pub(crate) struct TaskFile {
     pub feedback: Option<Quantity>,
     pub acceleration: Option<String>,
     pub substeps: Option<usize>,
+    pub step_tolerance: Option<Quantity>,
     #[serde(default)]
     pub loads: Vec<LoadFile>,
     pub max_path_error: Option<Quantity>,
