@@ -886,12 +886,12 @@ fn feedback_corrects_the_drift_of_damped_least_squares() {
 
 #[test]
 fn feedback_on_an_exact_min_norm_circle() {
-    // With min-norm the velocity realises the task exactly and the integrator on 5 ms steps drifts by
+    // With min-norm the velocity realises the task exactly and the integrator on 10 ms steps drifts by
     // almost nothing open loop; closed loop the error stays far below the 1e-8 m tracking bound.
     let base = shipped("spartan_circle.yaml");
     let (tc, closed) = solved(&base, "closed");
     let (_, open) = solved(&with(&base, &[("feedback", "0")]), "open");
-    assert_eq!(tc.substeps, 2);
+    assert_eq!((tc.substeps, closed.most_substeps), (1, 1));
     let (ec, eo) = (max_of(&closed.position_error), max_of(&open.position_error));
     eprintln!("min-norm: max path error closed loop {ec:.3e} m, open loop {eo:.3e} m");
     assert!(ec < 1e-10 && eo < 1e-12, "closed {ec:e} m, open {eo:e} m");
