@@ -377,3 +377,69 @@ fn bad_input_is_one_line_and_exit_2() {
     let msg = run_bad(&["sweep-merge", s(tmp.path()), "-o", o]);
     assert!(msg.contains("sweep.json") && msg.contains("no such file"), "{msg}");
 }
+
+/// The envelope task following its own circle as a `samples` path: the circle's targets every
+/// 0.1 s written into `circle.csv` beside the task (the spline through them starts and ends at
+/// rest, so it is not the circle's motion), with a `feedback` key to vary.
+fn samples_task(dir: &Path) -> (PathBuf, String) {
+    let (circle, text) = envelope_task(dir);
+    let task = evasolve::task::load(&circle).unwrap();
+    let mut csv = String::from("time,x,y,z\n");
+    for k in 0..=200 {
+        let t = k as f64 * 0.1;
+        let p = task.effectors[0].target(t).pos;
+        csv.push_str(&format!("{t},{},{},{}\n", p.x, p.y, p.z));
+    }
+    std::fs::write(dir.join("circle.csv"), csv).unwrap();
+    let line = text.lines().find(|l| l.starts_with("path:")).unwrap();
+    let text = text.replace(line, "path: { kind: samples, file: circle.csv }\nfeedback: 0");
+    let path = dir.join("samples.yaml");
+    std::fs::write(&path, &text).unwrap();
+    (path, text)
+}
+
+#[test]
+fn a_samples_task_is_read_once_and_its_rows_equal_separate_solves() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = samples_task(tmp.path());
+    let study = Study::load(&path).unwrap();
+    // The file is kept from here on: a sweep run after it is gone gives the same rows.
+    let csv = tmp.path().join("circle.csv");
+    let kept = std::fs::read(&csv).unwrap();
+    std::fs::remove_file(&csv).unwrap();
+    let grid = Grid::new(vec![
+        sweep::parse_range("duration", "12,20").unwrap(),
+        sweep::parse_range("feedback", "0,2").unwrap(),
+    ])
+    .unwrap();
+    let keys = study.keys(&grid).unwrap();
+    let rows = sweep::run(&study, &grid, &keys, Shard::whole(), 2, &|| {}).unwrap();
+    std::fs::write(&csv, kept).unwrap();
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        let (duration, feedback) = (row.values[0], row.values[1]);
+        let (task, sol) = solve_text(
+            &text,
+            tmp.path(),
+            &[
+                ("duration: 20", format!("duration: {duration}")),
+                ("feedback: 0", format!("feedback: {feedback}")),
+            ],
+        );
+        let m = row.outcome.as_ref().unwrap_or_else(|e| panic!("{:?}: {e}", row.values));
+        let n = sol.nv;
+        for d in 0..n {
+            let peak = (0..sol.len()).map(|k| sol.tau[k * n + d].abs()).fold(0.0, f64::max);
+            assert_eq!(m.peak_tau[d], peak, "{:?} joint {d}", row.values);
+        }
+        assert_eq!(m.max_path_error, sol.position_error.iter().copied().fold(0.0, f64::max));
+        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        assert_eq!(m.feasible, verdict.feasible, "{:?}", row.values);
+        let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
+        assert_eq!(m.effort_margin_pct, pct, "{:?}", row.values);
+    }
+    // Each variant is its own motion: a 12 s run is not the 20 s one.
+    assert_eq!((rows[0].values[0], rows[2].values[0]), (12.0, 20.0));
+    assert_ne!(rows[0].outcome, rows[2].outcome);
+}

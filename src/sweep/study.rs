@@ -1,6 +1,6 @@
 //! One task and what a sweep of it reads once: the task text and its document, the robot, the
-//! crew and suit files (put in the document in place of their names, so no variant reads a
-//! file). Each variant is the document with its keys set, built
+//! crew and suit files (put in the document in place of their names) and the samples files of
+//! its paths (kept parsed), so no variant reads a file. Each variant is the document with its keys set, built
 //! through [`task::from_value`] against the loaded robot, solved as `solve` solves it, and
 //! judged by the feasibility verdict ([`feasibility::assess`]).
 
@@ -39,6 +39,8 @@ pub struct Study {
     pub doc_text: String,
     /// The task's original document, for the keys' checks (a key into a file is named so).
     original: Value,
+    /// The samples files the task's paths name, read once for every variant.
+    samples: task::SampleFiles,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -96,6 +98,7 @@ impl Study {
         }
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
+        let samples = task::SampleFiles::of_document(&doc, &dir);
         Ok(Study {
             file,
             text,
@@ -106,6 +109,7 @@ impl Study {
             doc,
             doc_text,
             original,
+            samples,
         })
     }
 
@@ -165,7 +169,7 @@ impl Study {
         for (k, &v) in keys.iter().zip(values) {
             k.set(&mut scratch.doc, v);
         }
-        task::from_value(&scratch.doc, &self.file, &self.dir, Some(&self.model))
+        task::from_value_with(&scratch.doc, &self.file, &self.dir, Some(&self.model), &self.samples)
     }
 
     /// Solves and judges one variant. The capacity and the suit judge a motion without

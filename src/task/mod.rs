@@ -35,6 +35,7 @@ mod strength;
 
 pub use crate::units::{parse_quantity, Dim, Quantity};
 pub use builder::TaskBuilder;
+pub use samples::SampleFiles;
 
 use reader::Reader;
 
@@ -219,8 +220,20 @@ pub fn parse_with_model(text: &str, file: &str, dir: &FsPath, stem: &str, model:
 /// (relative to `dir`). `file` names the task in messages, and its stem is the default name;
 /// places are keys, since a document has no lines.
 pub fn from_value(doc: &serde_yaml::Value, file: &str, dir: &FsPath, model: Option<&Model>) -> Result<Task> {
+    from_value_with(doc, file, dir, model, &SampleFiles::default())
+}
+
+/// [`from_value`] taking the samples files the document names from `samples` (read once with
+/// [`SampleFiles::of_document`]) instead of reading them; a file not held there is read.
+pub fn from_value_with(
+    doc: &serde_yaml::Value,
+    file: &str,
+    dir: &FsPath,
+    model: Option<&Model>,
+    samples: &SampleFiles,
+) -> Result<Task> {
     let raw = reader::raw_from_value(doc, file)?;
-    let r = Reader::new(file, "", dir, false);
+    let r = Reader::new(file, "", dir, false).with_samples(samples);
     build::build(
         raw,
         &r,

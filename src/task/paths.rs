@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
-use super::samples::read_samples;
+use super::samples::{place, read_table};
 use crate::error::Result;
 use crate::path::{Path, Spline};
 use crate::spatial::rpy_matrix;
@@ -183,11 +183,15 @@ fn waypoint_turn(
     }
 }
 
-/// `samples`: the splines through every row of a CSV file.
+/// `samples`: the splines through every row of a CSV file, taken from the reader's files
+/// already read when it holds this one (a sweep reads each once), else read now.
 fn samples(file: Option<&str>, start: &Start, r: &Reader) -> Result<Path> {
     let name = file.ok_or_else(|| r.bad_in_path("kind", "a samples path needs 'file'"))?;
     let csv = r.dir.join(name);
-    let (times, pts, turns) = read_samples(&csv, start.pos, &start.rot)?;
+    let (times, pts, turns) = match r.samples.and_then(|s| s.get(&csv)) {
+        Some(table) => place(table, start.pos, &start.rot)?,
+        None => place(&read_table(&csv)?, start.pos, &start.rot)?,
+    };
     let turn = turns.map(|t| Spline::new(times.clone(), t));
     Ok(Path::Spline {
         pos: Spline::new(times, pts),

@@ -4,6 +4,7 @@
 use std::path::Path as FsPath;
 
 use super::raw::TaskFile;
+use super::samples::SampleFiles;
 use crate::error::{Error, Result};
 use crate::units::hint_for_key;
 
@@ -18,6 +19,8 @@ pub(crate) struct Reader<'a> {
     pub dir: &'a FsPath,
     /// The rate was given on the command line: its messages name `--rate`, not the file.
     pub rate_overridden: bool,
+    /// Samples files already read (a sweep's), used in place of reading them again.
+    pub samples: Option<&'a SampleFiles>,
     /// The line of `path:`, where keys inside the path are looked up from.
     path_line: usize,
     /// The line keys are looked up from: 1, or the line of one `end_effectors` entry.
@@ -32,8 +35,17 @@ impl<'a> Reader<'a> {
             text,
             dir,
             rate_overridden,
+            samples: None,
             path_line,
             scope: 1,
+        }
+    }
+
+    /// This reader, taking the samples files from `samples` instead of reading them.
+    pub fn with_samples(self, samples: &'a SampleFiles) -> Self {
+        Reader {
+            samples: Some(samples),
+            ..self
         }
     }
 

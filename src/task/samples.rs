@@ -1,6 +1,7 @@
 //! The CSV file of a `samples` path: header `time,x,y,z` or `time,x,y,z,roll,pitch,yaw`.
 
-use std::path::Path as FsPath;
+use std::collections::BTreeMap;
+use std::path::{Path as FsPath, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -10,13 +11,88 @@ use crate::spatial::rpy_matrix;
 
 pub(crate) type Samples = (Vec<f64>, Vec<Vector3<f64>>, Option<Vec<Vector3<f64>>>);
 
-/// Reads a samples CSV: header `time,x,y,z`, or `time,x,y,z,roll,pitch,yaw` for an orientation
-/// (URDF roll-pitch-yaw, rad), times increasing from 0. The first sample must be the initial
-/// pose (within 1 mm and 1 mrad) and is replaced by it exactly.
-pub(crate) fn read_samples(csv: &FsPath, start: Vector3<f64>, rot0: &Matrix3<f64>) -> Result<Samples> {
+/// A samples file read and parsed, before it is placed at the initial pose: what a sweep keeps
+/// so that no variant reads or parses the file again (the placing depends on the variant's
+/// initial angles, the numbers do not).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleTable {
+    /// The file as named, for messages.
+    file: String,
+    times: Vec<f64>,
+    pts: Vec<Vector3<f64>>,
+    /// Per row, its roll, pitch and yaw with its line, when the header has them.
+    rpy: Option<Vec<([f64; 3], usize)>>,
+}
+
+/// The samples files a task document names, read and parsed once, by their path.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SampleFiles {
+    tables: BTreeMap<PathBuf, SampleTable>,
+}
+
+impl SampleFiles {
+    /// Reads every samples file that a path of `doc` (any mapping with `kind: samples` and a
+    /// `file`) names, relative to `dir`. A file that cannot be read or parsed is left out: the
+    /// task's own build then reports it, as it does for a task file.
+    pub fn of_document(doc: &serde_yaml::Value, dir: &FsPath) -> SampleFiles {
+        let mut names = Vec::new();
+        samples_names(doc, &mut names);
+        let mut tables = BTreeMap::new();
+        for name in names {
+            let path = dir.join(name);
+            if !tables.contains_key(&path) {
+                if let Ok(table) = read_table(&path) {
+                    tables.insert(path, table);
+                }
+            }
+        }
+        SampleFiles { tables }
+    }
+
+    /// How many files are kept.
+    pub fn len(&self) -> usize {
+        self.tables.len()
+    }
+
+    /// Whether no file is kept.
+    pub fn is_empty(&self) -> bool {
+        self.tables.is_empty()
+    }
+
+    /// The parsed file at `path`, when it is kept.
+    pub(crate) fn get(&self, path: &FsPath) -> Option<&SampleTable> {
+        self.tables.get(path)
+    }
+}
+
+/// The `file` of every mapping in `v` whose `kind` is `samples`, depth first.
+fn samples_names<'v>(v: &'v serde_yaml::Value, out: &mut Vec<&'v str>) {
+    match v {
+        serde_yaml::Value::Mapping(m) => {
+            let kind = m.get("kind").and_then(serde_yaml::Value::as_str);
+            if let (Some("samples"), Some(file)) = (kind, m.get("file").and_then(serde_yaml::Value::as_str)) {
+                out.push(file);
+            }
+            m.values().for_each(|x| samples_names(x, out));
+        }
+        serde_yaml::Value::Sequence(s) => s.iter().for_each(|x| samples_names(x, out)),
+        _ => {}
+    }
+}
+
+/// Reads and parses the samples file at `csv`: header `time,x,y,z`, or
+/// `time,x,y,z,roll,pitch,yaw` for an orientation (URDF roll-pitch-yaw, rad), times increasing
+/// from 0 ([`place`] then starts them at the initial pose).
+pub(crate) fn read_table(csv: &FsPath) -> Result<SampleTable> {
     let file = csv.display().to_string();
     let text = std::fs::read_to_string(csv)
         .map_err(|e| Error::input(&file, "", format!("cannot read the samples file ({e})")))?;
+    parse_table(&text, file)
+}
+
+/// The rows of a samples file's text (`file` names it in messages): the header, then each
+/// row's numbers with its times checked.
+fn parse_table(text: &str, file: String) -> Result<SampleTable> {
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let header: Vec<String> = match lines.next() {
         Some((_, h)) => h.split(',').map(|s| s.trim().to_string()).collect(),
@@ -29,23 +105,46 @@ pub(crate) fn read_samples(csv: &FsPath, start: Vector3<f64>, rot0: &Matrix3<f64
         }
     };
     let oriented = oriented_header(&header, &file)?;
-    let (mut times, mut pts, mut turns) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut times, mut pts, mut rpy) = (Vec::new(), Vec::new(), Vec::new());
     for (i, line) in lines {
         let v = row(line, i + 1, &header, &file)?;
         check_time(v[0], times.last().copied(), i + 1, &file)?;
         times.push(v[0]);
         pts.push(Vector3::new(v[1], v[2], v[3]));
         if oriented {
-            let turn = turn_to(rpy_matrix([v[4], v[5], v[6]]), rot0)
-                .map_err(|m| Error::input(&file, format!("line {}", i + 1), m))?;
-            turns.push(turn);
+            rpy.push(([v[4], v[5], v[6]], i + 1));
         }
     }
-    if times.len() < 2 {
-        return Err(Error::input(&file, "", "a samples file needs at least two samples"));
+    Ok(SampleTable {
+        file,
+        times,
+        pts,
+        rpy: oriented.then_some(rpy),
+    })
+}
+
+/// The samples of `table` starting at the initial pose `start`, `rot0`: the orientations as
+/// turns from `rot0`; the first sample must be the initial pose (within 1 mm and 1 mrad) and is
+/// replaced by it exactly.
+pub(crate) fn place(table: &SampleTable, start: Vector3<f64>, rot0: &Matrix3<f64>) -> Result<Samples> {
+    let file = &table.file;
+    let turns = match &table.rpy {
+        Some(rows) => Some(
+            rows.iter()
+                .map(|&(a, line)| {
+                    turn_to(rpy_matrix(a), rot0).map_err(|m| Error::input(file, format!("line {line}"), m))
+                })
+                .collect::<Result<Vec<_>>>()?,
+        ),
+        None => None,
+    };
+    if table.times.len() < 2 {
+        return Err(Error::input(file, "", "a samples file needs at least two samples"));
     }
-    start_at(&mut pts, oriented.then_some(&mut turns), start, &file)?;
-    Ok((times, pts, oriented.then_some(turns)))
+    let mut pts = table.pts.clone();
+    let mut turns = turns;
+    start_at(&mut pts, turns.as_mut(), start, file)?;
+    Ok((table.times.clone(), pts, turns))
 }
 
 /// Whether the header carries an orientation; any other header is refused.
