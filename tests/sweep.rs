@@ -443,3 +443,83 @@ fn a_samples_task_is_read_once_and_its_rows_equal_separate_solves() {
     assert_eq!((rows[0].values[0], rows[2].values[0]), (12.0, 20.0));
     assert_ne!(rows[0].outcome, rows[2].outcome);
 }
+
+/// Runs a command that must succeed, returning its standard error.
+fn run_ok_stderr(args: &[&str]) -> String {
+    let out = evasolve(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{args:?} failed: {err}");
+    err
+}
+
+#[test]
+fn variants_own_warnings_are_counted_once_per_kind_and_survive_a_merge() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = envelope_task(tmp.path());
+    // Periods of 25 s and 30 s outlast the 20 s run: variants 2 to 5 warn, 1 and 0 do not.
+    let mut args = vec!["sweep", s(&path), "--vary", "path.period=10,25,30"];
+    args.extend(["--vary", "path.radius=0.05,0.1"]);
+    let whole = tmp.path().join("whole");
+    let err = run_ok_stderr(&[args.clone(), vec!["-o", s(&whole)]].concat());
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains("variant(s)")).collect();
+    let first = format!(
+        "warning: 4 variant(s), first variant 2: {}: key 'period': period 25 s is longer than duration 20 s: the circle is 80% done when the run ends",
+        path.display()
+    );
+    assert_eq!(lines, [first.as_str()], "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("sweep.json")).unwrap()).unwrap();
+    let w = &json["warnings"];
+    assert_eq!(w.as_array().unwrap().len(), 1, "{w}");
+    assert_eq!(
+        (w[0]["count"].as_u64(), w[0]["first_variant"].as_u64()),
+        (Some(4), Some(2))
+    );
+    assert!(first.ends_with(w[0]["text"].as_str().unwrap()), "{w}");
+    // sweep.csv keeps its columns.
+    let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
+    assert!(!csv.contains("longer than"), "{csv}");
+
+    // Three shards each see part of the group (shard 1 only the 30 s variant 4); merged in
+    // any order they give the unsharded files and the same line.
+    let mut shards = Vec::new();
+    for k in 0..3 {
+        let dir = tmp.path().join(format!("shard{k}"));
+        let spec = format!("{k}/3");
+        run_ok_stderr(&[args.clone(), vec!["--shard", &spec, "-o", s(&dir)]].concat());
+        shards.push(dir);
+    }
+    let shard1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shards[1].join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(shard1["warnings"][0]["first_variant"], 4);
+    assert!(shard1["warnings"][0]["text"].as_str().unwrap().contains("period 30 s"));
+    let merged = tmp.path().join("merged");
+    let err = run_ok_stderr(&[
+        "sweep-merge",
+        s(&shards[1]),
+        s(&shards[2]),
+        s(&shards[0]),
+        "-o",
+        s(&merged),
+    ]);
+    assert!(err.lines().any(|l| l == first), "{err}");
+    for f in ["sweep.csv", "sweep.json", "sweep_margin.svg"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(merged.join(f)).unwrap();
+        assert!(a == b, "{f} of the merged shards differs from the unsharded sweep's");
+    }
+
+    // A warning the task as written gives is printed once, as for `solve`, not per variant.
+    let long = tmp.path().join("long.yaml");
+    std::fs::write(&long, text.replace("period: 20", "period: 25")).unwrap();
+    let err = run_ok_stderr(&[
+        "sweep",
+        s(&long),
+        "--vary",
+        "path.radius=0.05,0.1",
+        "-o",
+        s(&tmp.path().join("long")),
+    ]);
+    assert_eq!(err.matches("longer than duration").count(), 1, "{err}");
+    assert!(!err.contains("variant(s)"), "{err}");
+}

@@ -56,7 +56,7 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
         units.push(pictures::unit_of_dim(check_units(&study, axis, key)?).to_string());
     }
     let shard = options.shard.as_deref().map(Shard::parse).transpose()?;
-    let meta = Meta {
+    let mut meta = Meta {
         task: study.file.clone(),
         hash: table::hash(&study, &grid),
         keys: grid.keys().iter().map(|k| k.to_string()).collect(),
@@ -65,6 +65,7 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
         joints: study.joints(),
         variants: grid.len(),
         shard,
+        warnings: Vec::new(),
     };
     let part = shard.unwrap_or(Shard::whole());
     let count = part.variants(grid.len()).count();
@@ -74,7 +75,9 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
     let rows = sweep::run(&study, &grid, &keys, part, options.jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let seconds = start.elapsed().as_secs_f64();
+    meta.warnings = sweep::warnings::collect(&rows);
     write(&dir, &meta, &rows)?;
+    print_warnings(&meta);
     print!("{}", summary(&meta, &rows));
     println!(
         "{count} variants in {seconds:.2} s ({:.0} variants/s) on {threads} thread(s)",
@@ -139,6 +142,13 @@ fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     files.commit()
 }
 
+/// The variants' own warnings on standard error, one line per group.
+fn print_warnings(meta: &Meta) {
+    for w in &meta.warnings {
+        eprintln!("{}", w.line());
+    }
+}
+
 /// How many variants were solved, feasible and failed, and the first failure.
 fn summary(meta: &Meta, rows: &[Row]) -> String {
     let ok = rows.iter().filter(|r| r.outcome.is_ok()).count();
@@ -187,6 +197,7 @@ pub fn merge_command(dirs: &[PathBuf], output: &Path) -> Result<()> {
     let dirs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
     let (meta, rows) = table::merge(&dirs)?;
     write(output, &meta, &rows)?;
+    print_warnings(&meta);
     print!("{}", summary(&meta, &rows));
     println!("merged {} shard(s); wrote {}", dirs.len(), output.display());
     Ok(())

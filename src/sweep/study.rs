@@ -41,6 +41,9 @@ pub struct Study {
     original: Value,
     /// The samples files the task's paths name, read once for every variant.
     samples: task::SampleFiles,
+    /// The warnings of the document as it is, built as the variants are (their texts name keys,
+    /// not lines): a variant's warning among them is not its own.
+    base_warnings: Vec<String>,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -71,6 +74,9 @@ pub struct Row {
     pub variant: usize,
     pub values: Vec<f64>,
     pub outcome: std::result::Result<Metrics, String>,
+    /// The warnings of the variant's task that the task as written does not give (not in
+    /// `sweep.csv`: `sweep.json` holds them grouped, see [`super::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// A thread's own copy of the document and the last solution with the values of the keys that decide it (see [`Study::evaluate`]).
@@ -99,6 +105,7 @@ impl Study {
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
         let samples = task::SampleFiles::of_document(&doc, &dir);
+        let base_warnings = task::from_value_with(&doc, &file, &dir, Some(&task.model), &samples)?.warnings;
         Ok(Study {
             file,
             text,
@@ -110,6 +117,7 @@ impl Study {
             doc_text,
             original,
             samples,
+            base_warnings,
         })
     }
 
@@ -183,23 +191,38 @@ impl Study {
             .filter(|(k, _)| !k.judges_only())
             .map(|(_, v)| v.to_bits())
             .collect();
-        let outcome = self
-            .variant_task(scratch, keys, values)
-            .and_then(|task| {
-                let sol = match scratch.last.take() {
-                    Some((m, sol)) if m == motion => sol,
-                    _ => crate::solve::solve(&task)?,
-                };
-                let metrics = self.metrics(&task, &sol);
-                scratch.last = Some((motion, sol));
-                Ok(metrics)
-            })
-            .map_err(|e| e.to_string());
+        let (outcome, warnings) = match self.variant_task(scratch, keys, values) {
+            Err(e) => (Err(e.to_string()), Vec::new()),
+            Ok(mut task) => {
+                let warnings = self.own_warnings(&mut task);
+                (self.judge(scratch, &task, motion).map_err(|e| e.to_string()), warnings)
+            }
+        };
         Row {
             variant,
             values: values.to_vec(),
             outcome,
+            warnings,
         }
+    }
+
+    /// Solves `task` (or takes the thread's previous solution when `motion`, the values of the
+    /// keys that change the motion, are the previous variant's) and judges it.
+    fn judge(&self, scratch: &mut Scratch, task: &Task, motion: Vec<u64>) -> Result<Metrics> {
+        let sol = match scratch.last.take() {
+            Some((m, sol)) if m == motion => sol,
+            _ => crate::solve::solve(task)?,
+        };
+        let metrics = self.metrics(task, &sol);
+        scratch.last = Some((motion, sol));
+        Ok(metrics)
+    }
+
+    /// The warnings of a variant's task that the task as written does not give (taken from it).
+    fn own_warnings(&self, task: &mut Task) -> Vec<String> {
+        let mut warnings = std::mem::take(&mut task.warnings);
+        warnings.retain(|w| !self.base_warnings.contains(w));
+        warnings
     }
 
     /// The base reaction at every sample (moment about the root link's origin), when the

@@ -11,6 +11,7 @@ use serde_json::{json, Value};
 
 use super::range::{Grid, Shard};
 use super::study::{Metrics, Row, Study};
+use super::warnings::{self, Warning};
 use crate::error::{Error, Result};
 
 /// What a sweep's rows are of, as `sweep.json` holds it.
@@ -29,6 +30,9 @@ pub struct Meta {
     pub variants: usize,
     /// The share of the grid these rows are (`None`: all of it).
     pub shard: Option<Shard>,
+    /// The variants' own warnings, grouped ([`super::warnings`]), in the order of their first
+    /// variant.
+    pub warnings: Vec<Warning>,
 }
 
 /// The per-joint column groups, in order after the fixed columns.
@@ -187,6 +191,7 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
         variant,
         values,
         outcome,
+        warnings: Vec::new(),
     })
 }
 
@@ -238,6 +243,11 @@ pub fn meta_json(meta: &Meta, rows: &[Row]) -> String {
         "ok": ok,
         "feasible": feasible,
         "failed": rows.len() - ok,
+        "warnings": meta.warnings.iter().map(|w| json!({
+            "count": w.count,
+            "first_variant": w.first_variant,
+            "text": w.text,
+        })).collect::<Vec<_>>(),
     });
     let mut s = serde_json::to_string_pretty(&v).expect("JSON of plain values");
     s.push('\n');
@@ -299,7 +309,37 @@ fn parse_meta(v: &Value) -> std::result::Result<Meta, String> {
         joints: strings("joints")?,
         variants: v["variants"].as_u64().ok_or("'variants' is not a whole number")? as usize,
         shard,
+        warnings: parse_warnings(&v["warnings"])?,
     })
+}
+
+/// The `warnings` list of `sweep.json` (none when the file has no such key).
+fn parse_warnings(v: &Value) -> std::result::Result<Vec<Warning>, String> {
+    let Some(list) = v.as_array() else {
+        return match v {
+            Value::Null => Ok(Vec::new()),
+            _ => Err("'warnings' is not a list".into()),
+        };
+    };
+    list.iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let whole = |key: &str| {
+                w[key]
+                    .as_u64()
+                    .map(|n| n as usize)
+                    .ok_or(format!("'warnings.{k}.{key}' is not a whole number"))
+            };
+            Ok(Warning {
+                count: whole("count")?,
+                first_variant: whole("first_variant")?,
+                text: w["text"]
+                    .as_str()
+                    .ok_or(format!("'warnings.{k}.text' is not text"))?
+                    .to_string(),
+            })
+        })
+        .collect()
 }
 
 /// Reads the sweep in `dir`: its description and its rows.
@@ -313,7 +353,8 @@ pub fn read(dir: &Path) -> Result<(Meta, Vec<Row>)> {
     Ok((meta, rows))
 }
 
-/// Joins the shards in `dirs` into the rows of the whole sweep, in variant order. Refused when
+/// Joins the shards in `dirs` into the rows of the whole sweep, in variant order, and their
+/// warnings into the whole sweep's ([`warnings::merge`]). Refused when
 /// the shards are of different sweeps (their hashes differ), when one is missing or given
 /// twice, or when the rows are not the shard's variants.
 pub fn merge(dirs: &[&Path]) -> Result<(Meta, Vec<Row>)> {
@@ -324,6 +365,7 @@ pub fn merge(dirs: &[&Path]) -> Result<(Meta, Vec<Row>)> {
     let count = meta0.shard.map_or(1, |s| s.count);
     let mut seen: Vec<Option<&Path>> = vec![None; count];
     let mut rows = Vec::with_capacity(meta0.variants);
+    let mut warned = Vec::with_capacity(dirs.len());
     for dir in dirs {
         let (meta, shard_rows) = read(dir)?;
         let file = dir.join("sweep.json").display().to_string();
@@ -364,6 +406,7 @@ pub fn merge(dirs: &[&Path]) -> Result<(Meta, Vec<Row>)> {
             )));
         }
         rows.extend(shard_rows);
+        warned.push(meta.warnings);
     }
     if let Some(k) = seen.iter().position(Option::is_none) {
         return Err(Error::input(
@@ -373,5 +416,13 @@ pub fn merge(dirs: &[&Path]) -> Result<(Meta, Vec<Row>)> {
         ));
     }
     rows.sort_by_key(|r| r.variant);
-    Ok((Meta { shard: None, ..meta0 }, rows))
+    let warnings = warnings::merge(&warned);
+    Ok((
+        Meta {
+            shard: None,
+            warnings,
+            ..meta0
+        },
+        rows,
+    ))
 }
