@@ -523,3 +523,54 @@ fn variants_own_warnings_are_counted_once_per_kind_and_survive_a_merge() {
     assert_eq!(err.matches("longer than duration").count(), 1, "{err}");
     assert!(!err.contains("variant(s)"), "{err}");
 }
+
+#[test]
+fn three_keys_draw_the_worst_margin_over_the_third() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, _) = envelope_task(tmp.path());
+    let out = tmp.path().join("three");
+    run_ok(&[
+        "sweep",
+        s(&path),
+        "--vary",
+        "path.period=9,12,16,20",
+        "--vary",
+        "path.radius=0.05,0.075",
+        "--vary",
+        "initial.knee=42 deg,47 deg,52 deg",
+        "-o",
+        s(&out),
+    ]);
+    let svg = std::fs::read_to_string(out.join("sweep_margin.svg")).unwrap();
+    assert!(svg.contains("worst over initial.knee"), "the title does not say so");
+    let (meta, rows) = table::read(&out).unwrap();
+    assert_eq!(rows.len(), 24);
+    let (cells, solved) = sweep::pictures::margin_cells(&meta, &rows);
+    assert_eq!(cells.len(), 8);
+    // Each cell against the smallest margin of the rows with its period and radius, found by
+    // their values.
+    let mut spread = 0.0f64;
+    for (i, &period) in meta.values[0].iter().enumerate() {
+        for (j, &radius) in meta.values[1].iter().enumerate() {
+            let margins: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.values[0] == period && r.values[1] == radius)
+                .map(|r| r.outcome.as_ref().unwrap().min_margin_pct.unwrap())
+                .collect();
+            assert_eq!(margins.len(), 3);
+            let worst = margins.iter().copied().fold(f64::INFINITY, f64::min);
+            let best = margins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            spread = spread.max(best - worst);
+            assert!(solved[i * 2 + j]);
+            assert_eq!(cells[i * 2 + j], Some(worst), "period {period} radius {radius}");
+        }
+    }
+    // The knee matters (the worst case is not any one knee's), and the map spans the boundary.
+    assert!(spread > 1.0, "the knee changes the margin by {spread} % at most");
+    assert!(cells.iter().flatten().any(|&m| m < 0.0) && cells.iter().flatten().any(|&m| m > 0.0));
+    assert!(!sweep::pictures::zero_contour(&meta.values[0], &meta.values[1], &cells).is_empty());
+    // One key still draws the efforts, and no margin map.
+    let one = tmp.path().join("one");
+    run_ok(&["sweep", s(&path), "--vary", "path.period=9,20", "-o", s(&one)]);
+    assert!(one.join("sweep_efforts.svg").exists() && !one.join("sweep_margin.svg").exists());
+}

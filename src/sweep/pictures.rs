@@ -1,8 +1,9 @@
 //! Pictures of a sweep (SVG): for one varied key, each joint's peak effort and the capacity it
 //! meets against the varied value (`sweep_efforts.svg`); for two, a heat map of the smallest
 //! margin over the grid with the feasibility boundary, the margin's zero contour, drawn on it
-//! (`sweep_margin.svg`). Angles are shown in degrees. Failed variants are left out (gaps in the
-//! curves, grey cells).
+//! (`sweep_margin.svg`); for three or more, the same map over the first two keys, each cell the
+//! worst case over the other keys' values ([`margin_cells`]). Angles are shown in degrees.
+//! Failed variants are left out (gaps in the curves, grey cells).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -57,8 +58,8 @@ fn axis_title(meta: &Meta, k: usize) -> (String, f64) {
     (title, scale)
 }
 
-/// The pictures of a sweep, by file name: one for a 1-D sweep, one for a 2-D sweep, none for
-/// more keys (or none when no variant succeeded).
+/// The pictures of a sweep, by file name: the efforts for a 1-D sweep, the margin map for two
+/// keys or more (none when no variant succeeded).
 pub fn draw(meta: &Meta, rows: &[Row]) -> Result<Vec<(&'static str, String)>> {
     if rows.iter().all(|r| r.outcome.is_err()) {
         return Ok(Vec::new());
@@ -74,11 +75,11 @@ pub fn draw(meta: &Meta, rows: &[Row]) -> Result<Vec<(&'static str, String)>> {
                 render(size, |root| efforts(root, meta, rows, cols)).map_err(fail)?,
             )]
         }
-        2 => vec![(
+        0 => Vec::new(),
+        _ => vec![(
             "sweep_margin.svg",
             render((900, 640), |root| margin_map(root, meta, rows)).map_err(fail)?,
         )],
-        _ => Vec::new(),
     })
 }
 
@@ -216,6 +217,43 @@ fn margin(r: &Row) -> Option<f64> {
         .filter(|m| m.is_finite())
 }
 
+/// The cells of the margin map over the first two keys, by grid position (the second key
+/// fastest): each cell's smallest margin over the values of the other keys (the variant itself
+/// for two keys), and whether all of them were solved. A cell where a variant failed has no
+/// margin, since its worst case is that failure (grey); one whose variants were solved without
+/// a margin (nothing is checked) has none either (white).
+pub fn margin_cells(meta: &Meta, rows: &[Row]) -> (Vec<Option<f64>>, Vec<bool>) {
+    let (nx, ny) = (meta.values[0].len(), meta.values[1].len());
+    let others: usize = meta.values[2..].iter().map(Vec::len).product();
+    let mut cells: Vec<Option<f64>> = vec![None; nx * ny];
+    let mut solved = vec![true; nx * ny];
+    let mut seen = vec![false; nx * ny];
+    for r in rows.iter().filter(|r| r.variant < nx * ny * others) {
+        let k = r.variant / others;
+        seen[k] = true;
+        solved[k] &= r.outcome.is_ok();
+        if let Some(m) = margin(r) {
+            cells[k] = Some(cells[k].map_or(m, |c: f64| c.min(m)));
+        }
+    }
+    for k in 0..nx * ny {
+        solved[k] &= seen[k];
+        if !solved[k] {
+            cells[k] = None;
+        }
+    }
+    (cells, solved)
+}
+
+/// The map's title: what a cell is, and over which keys it is the worst case.
+fn margin_title(meta: &Meta) -> String {
+    let what = match &meta.keys[2..] {
+        [] => "smallest margin (%) over every joint and the base".to_string(),
+        others => format!("smallest margin (%), worst over {}", others.join(", ")),
+    };
+    format!("{what}; black line: the feasibility boundary (margin 0)")
+}
+
 /// The heat map of the smallest margin with its zero contour.
 fn margin_map(root: &Area<'_>, meta: &Meta, rows: &[Row]) -> DrawResult {
     let (xt, xs) = axis_title(meta, 0);
@@ -223,25 +261,14 @@ fn margin_map(root: &Area<'_>, meta: &Meta, rows: &[Row]) -> DrawResult {
     let xv: Vec<f64> = meta.values[0].iter().map(|v| v * xs).collect();
     let yv: Vec<f64> = meta.values[1].iter().map(|v| v * ys).collect();
     let (nx, ny) = (xv.len(), yv.len());
-    // Cells by grid position; the rows are in variant order, the second key fastest.
-    let mut grid: Vec<Option<f64>> = vec![None; nx * ny];
-    let mut solved = vec![false; nx * ny];
-    for r in rows {
-        if r.variant < nx * ny {
-            grid[r.variant] = margin(r);
-            solved[r.variant] = r.outcome.is_ok();
-        }
-    }
+    let (grid, solved) = margin_cells(meta, rows);
     // Each side's scale ends at its largest margin, at most 100 % (an effort far beyond its
     // capacity is as red as one twice it).
     let below = grid.iter().flatten().fold(-1e-9f64, |a, &m| a.min(m)).max(-100.0);
     let above = grid.iter().flatten().fold(1e-9f64, |a, &m| a.max(m)).min(100.0);
     let limit = (below, above);
     let (xe, ye) = (sorted_edges(&xv), sorted_edges(&yv));
-    let root = root.titled(
-        "smallest margin (%) over every joint and the base; black line: the feasibility boundary (margin 0)",
-        (FONT, 16),
-    )?;
+    let root = root.titled(&margin_title(meta), (FONT, 16))?;
     let (map, bar) = root.split_horizontally(800);
     let (xa, xb) = (
         xe.iter().copied().fold(f64::INFINITY, f64::min),
@@ -400,5 +427,56 @@ mod tests {
                 assert!((p.0 + p.1 - 1.0).abs() < 1e-12, "{p:?}");
             }
         }
+    }
+
+    /// A solved row of margin `m` (or a failed one), with nothing else in it.
+    fn row(variant: usize, m: Option<f64>) -> Row {
+        let metrics = |m| super::super::study::Metrics {
+            feasible: m >= 0.0,
+            limiting: Vec::new(),
+            tightest: None,
+            min_margin_pct: Some(m),
+            peak_tau: Vec::new(),
+            peak_effort: Vec::new(),
+            peak_capacity: Vec::new(),
+            effort_margin_pct: Vec::new(),
+            max_path_error: 0.0,
+        };
+        Row {
+            variant,
+            values: Vec::new(),
+            outcome: m.map(metrics).ok_or_else(|| "out of reach".to_string()),
+            warnings: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_cell_of_three_keys_is_the_worst_over_the_third_and_a_failure_is_worst() {
+        let meta = Meta {
+            task: "t.yaml".into(),
+            hash: String::new(),
+            keys: vec!["a".into(), "b".into(), "c".into()],
+            values: vec![vec![0.0, 1.0], vec![0.0, 1.0], vec![0.0, 1.0, 2.0]],
+            units: vec![String::new(); 3],
+            joints: Vec::new(),
+            variants: 12,
+            shard: None,
+            warnings: Vec::new(),
+        };
+        // Margin 10 a + 3 b - 4 c, the last variant (a = 1, b = 1, c = 2) failed.
+        let rows: Vec<Row> = (0..12)
+            .map(|v| {
+                let (a, b, c) = ((v / 6) as f64, ((v / 3) % 2) as f64, (v % 3) as f64);
+                row(v, (v != 11).then_some(10.0 * a + 3.0 * b - 4.0 * c))
+            })
+            .collect();
+        let (cells, solved) = margin_cells(&meta, &rows);
+        assert_eq!(cells, [Some(-8.0), Some(-5.0), Some(2.0), None]);
+        assert_eq!(solved, [true, true, true, false]);
+        assert!(margin_title(&meta).contains("worst over c;"));
+        let pictures = draw(&meta, &rows).unwrap();
+        assert_eq!(pictures.len(), 1);
+        assert_eq!(pictures[0].0, "sweep_margin.svg");
+        assert!(pictures[0].1.contains("worst over c"));
     }
 }

@@ -39,10 +39,9 @@ impl SampleFiles {
         samples_names(doc, &mut names);
         let mut tables = BTreeMap::new();
         for name in names {
-            let path = dir.join(name);
-            if !tables.contains_key(&path) {
-                if let Ok(table) = read_table(&path) {
-                    tables.insert(path, table);
+            if let std::collections::btree_map::Entry::Vacant(e) = tables.entry(dir.join(name)) {
+                if let Ok(table) = read_table(e.key()) {
+                    e.insert(table);
                 }
             }
         }
