@@ -377,3 +377,200 @@ fn bad_input_is_one_line_and_exit_2() {
     let msg = run_bad(&["sweep-merge", s(tmp.path()), "-o", o]);
     assert!(msg.contains("sweep.json") && msg.contains("no such file"), "{msg}");
 }
+
+/// The envelope task following its own circle as a `samples` path: the circle's targets every
+/// 0.1 s written into `circle.csv` beside the task (the spline through them starts and ends at
+/// rest, so it is not the circle's motion), with a `feedback` key to vary.
+fn samples_task(dir: &Path) -> (PathBuf, String) {
+    let (circle, text) = envelope_task(dir);
+    let task = evasolve::task::load(&circle).unwrap();
+    let mut csv = String::from("time,x,y,z\n");
+    for k in 0..=200 {
+        let t = k as f64 * 0.1;
+        let p = task.effectors[0].target(t).pos;
+        csv.push_str(&format!("{t},{},{},{}\n", p.x, p.y, p.z));
+    }
+    std::fs::write(dir.join("circle.csv"), csv).unwrap();
+    let line = text.lines().find(|l| l.starts_with("path:")).unwrap();
+    let text = text.replace(line, "path: { kind: samples, file: circle.csv }\nfeedback: 0");
+    let path = dir.join("samples.yaml");
+    std::fs::write(&path, &text).unwrap();
+    (path, text)
+}
+
+#[test]
+fn a_samples_task_is_read_once_and_its_rows_equal_separate_solves() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = samples_task(tmp.path());
+    let study = Study::load(&path).unwrap();
+    // The file is kept from here on: a sweep run after it is gone gives the same rows.
+    let csv = tmp.path().join("circle.csv");
+    let kept = std::fs::read(&csv).unwrap();
+    std::fs::remove_file(&csv).unwrap();
+    let grid = Grid::new(vec![
+        sweep::parse_range("duration", "12,20").unwrap(),
+        sweep::parse_range("feedback", "0,2").unwrap(),
+    ])
+    .unwrap();
+    let keys = study.keys(&grid).unwrap();
+    let rows = sweep::run(&study, &grid, &keys, Shard::whole(), 2, &|| {}).unwrap();
+    std::fs::write(&csv, kept).unwrap();
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        let (duration, feedback) = (row.values[0], row.values[1]);
+        let (task, sol) = solve_text(
+            &text,
+            tmp.path(),
+            &[
+                ("duration: 20", format!("duration: {duration}")),
+                ("feedback: 0", format!("feedback: {feedback}")),
+            ],
+        );
+        let m = row.outcome.as_ref().unwrap_or_else(|e| panic!("{:?}: {e}", row.values));
+        let n = sol.nv;
+        for d in 0..n {
+            let peak = (0..sol.len()).map(|k| sol.tau[k * n + d].abs()).fold(0.0, f64::max);
+            assert_eq!(m.peak_tau[d], peak, "{:?} joint {d}", row.values);
+        }
+        assert_eq!(m.max_path_error, sol.position_error.iter().copied().fold(0.0, f64::max));
+        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        assert_eq!(m.feasible, verdict.feasible, "{:?}", row.values);
+        let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
+        assert_eq!(m.effort_margin_pct, pct, "{:?}", row.values);
+    }
+    // Each variant is its own motion: a 12 s run is not the 20 s one.
+    assert_eq!((rows[0].values[0], rows[2].values[0]), (12.0, 20.0));
+    assert_ne!(rows[0].outcome, rows[2].outcome);
+}
+
+/// Runs a command that must succeed, returning its standard error.
+fn run_ok_stderr(args: &[&str]) -> String {
+    let out = evasolve(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{args:?} failed: {err}");
+    err
+}
+
+#[test]
+fn variants_own_warnings_are_counted_once_per_kind_and_survive_a_merge() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = envelope_task(tmp.path());
+    // Periods of 25 s and 30 s outlast the 20 s run: variants 2 to 5 warn, 1 and 0 do not.
+    let mut args = vec!["sweep", s(&path), "--vary", "path.period=10,25,30"];
+    args.extend(["--vary", "path.radius=0.05,0.1"]);
+    let whole = tmp.path().join("whole");
+    let err = run_ok_stderr(&[args.clone(), vec!["-o", s(&whole)]].concat());
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains("variant(s)")).collect();
+    let first = format!(
+        "warning: 4 variant(s), first variant 2: {}: key 'period': period 25 s is longer than duration 20 s: the circle is 80% done when the run ends",
+        path.display()
+    );
+    assert_eq!(lines, [first.as_str()], "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("sweep.json")).unwrap()).unwrap();
+    let w = &json["warnings"];
+    assert_eq!(w.as_array().unwrap().len(), 1, "{w}");
+    assert_eq!(
+        (w[0]["count"].as_u64(), w[0]["first_variant"].as_u64()),
+        (Some(4), Some(2))
+    );
+    assert!(first.ends_with(w[0]["text"].as_str().unwrap()), "{w}");
+    // sweep.csv keeps its columns.
+    let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
+    assert!(!csv.contains("longer than"), "{csv}");
+
+    // Three shards each see part of the group (shard 1 only the 30 s variant 4); merged in
+    // any order they give the unsharded files and the same line.
+    let mut shards = Vec::new();
+    for k in 0..3 {
+        let dir = tmp.path().join(format!("shard{k}"));
+        let spec = format!("{k}/3");
+        run_ok_stderr(&[args.clone(), vec!["--shard", &spec, "-o", s(&dir)]].concat());
+        shards.push(dir);
+    }
+    let shard1: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shards[1].join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(shard1["warnings"][0]["first_variant"], 4);
+    assert!(shard1["warnings"][0]["text"].as_str().unwrap().contains("period 30 s"));
+    let merged = tmp.path().join("merged");
+    let err = run_ok_stderr(&[
+        "sweep-merge",
+        s(&shards[1]),
+        s(&shards[2]),
+        s(&shards[0]),
+        "-o",
+        s(&merged),
+    ]);
+    assert!(err.lines().any(|l| l == first), "{err}");
+    for f in ["sweep.csv", "sweep.json", "sweep_margin.svg"] {
+        let a = std::fs::read(whole.join(f)).unwrap();
+        let b = std::fs::read(merged.join(f)).unwrap();
+        assert!(a == b, "{f} of the merged shards differs from the unsharded sweep's");
+    }
+
+    // A warning the task as written gives is printed once, as for `solve`, not per variant.
+    let long = tmp.path().join("long.yaml");
+    std::fs::write(&long, text.replace("period: 20", "period: 25")).unwrap();
+    let err = run_ok_stderr(&[
+        "sweep",
+        s(&long),
+        "--vary",
+        "path.radius=0.05,0.1",
+        "-o",
+        s(&tmp.path().join("long")),
+    ]);
+    assert_eq!(err.matches("longer than duration").count(), 1, "{err}");
+    assert!(!err.contains("variant(s)"), "{err}");
+}
+
+#[test]
+fn three_keys_draw_the_worst_margin_over_the_third() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, _) = envelope_task(tmp.path());
+    let out = tmp.path().join("three");
+    run_ok(&[
+        "sweep",
+        s(&path),
+        "--vary",
+        "path.period=9,12,16,20",
+        "--vary",
+        "path.radius=0.05,0.075",
+        "--vary",
+        "initial.knee=42 deg,47 deg,52 deg",
+        "-o",
+        s(&out),
+    ]);
+    let svg = std::fs::read_to_string(out.join("sweep_margin.svg")).unwrap();
+    assert!(svg.contains("worst over initial.knee"), "the title does not say so");
+    let (meta, rows) = table::read(&out).unwrap();
+    assert_eq!(rows.len(), 24);
+    let (cells, solved) = sweep::pictures::margin_cells(&meta, &rows);
+    assert_eq!(cells.len(), 8);
+    // Each cell against the smallest margin of the rows with its period and radius, found by
+    // their values.
+    let mut spread = 0.0f64;
+    for (i, &period) in meta.values[0].iter().enumerate() {
+        for (j, &radius) in meta.values[1].iter().enumerate() {
+            let margins: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.values[0] == period && r.values[1] == radius)
+                .map(|r| r.outcome.as_ref().unwrap().min_margin_pct.unwrap())
+                .collect();
+            assert_eq!(margins.len(), 3);
+            let worst = margins.iter().copied().fold(f64::INFINITY, f64::min);
+            let best = margins.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            spread = spread.max(best - worst);
+            assert!(solved[i * 2 + j]);
+            assert_eq!(cells[i * 2 + j], Some(worst), "period {period} radius {radius}");
+        }
+    }
+    // The knee matters (the worst case is not any one knee's), and the map spans the boundary.
+    assert!(spread > 1.0, "the knee changes the margin by {spread} % at most");
+    assert!(cells.iter().flatten().any(|&m| m < 0.0) && cells.iter().flatten().any(|&m| m > 0.0));
+    assert!(!sweep::pictures::zero_contour(&meta.values[0], &meta.values[1], &cells).is_empty());
+    // One key still draws the efforts, and no margin map.
+    let one = tmp.path().join("one");
+    run_ok(&["sweep", s(&path), "--vary", "path.period=9,20", "-o", s(&one)]);
+    assert!(one.join("sweep_efforts.svg").exists() && !one.join("sweep_margin.svg").exists());
+}

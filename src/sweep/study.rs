@@ -1,6 +1,6 @@
 //! One task and what a sweep of it reads once: the task text and its document, the robot, the
-//! crew and suit files (put in the document in place of their names, so no variant reads a
-//! file). Each variant is the document with its keys set, built
+//! crew and suit files (put in the document in place of their names) and the samples files of
+//! its paths (kept parsed), so no variant reads a file. Each variant is the document with its keys set, built
 //! through [`task::from_value`] against the loaded robot, solved as `solve` solves it, and
 //! judged by the feasibility verdict ([`feasibility::assess`]).
 
@@ -39,6 +39,11 @@ pub struct Study {
     pub doc_text: String,
     /// The task's original document, for the keys' checks (a key into a file is named so).
     original: Value,
+    /// The samples files the task's paths name, read once for every variant.
+    samples: task::SampleFiles,
+    /// The warnings of the document as it is, built as the variants are (their texts name keys,
+    /// not lines): a variant's warning among them is not its own.
+    base_warnings: Vec<String>,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -69,6 +74,9 @@ pub struct Row {
     pub variant: usize,
     pub values: Vec<f64>,
     pub outcome: std::result::Result<Metrics, String>,
+    /// The warnings of the variant's task that the task as written does not give (not in
+    /// `sweep.csv`: `sweep.json` holds them grouped, see [`super::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// A thread's own copy of the document and the last solution with the values of the keys that decide it (see [`Study::evaluate`]).
@@ -96,6 +104,8 @@ impl Study {
         }
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
+        let samples = task::SampleFiles::of_document(&doc, &dir);
+        let base_warnings = task::from_value_with(&doc, &file, &dir, Some(&task.model), &samples)?.warnings;
         Ok(Study {
             file,
             text,
@@ -106,6 +116,8 @@ impl Study {
             doc,
             doc_text,
             original,
+            samples,
+            base_warnings,
         })
     }
 
@@ -165,7 +177,7 @@ impl Study {
         for (k, &v) in keys.iter().zip(values) {
             k.set(&mut scratch.doc, v);
         }
-        task::from_value(&scratch.doc, &self.file, &self.dir, Some(&self.model))
+        task::from_value_with(&scratch.doc, &self.file, &self.dir, Some(&self.model), &self.samples)
     }
 
     /// Solves and judges one variant. The capacity and the suit judge a motion without
@@ -179,23 +191,38 @@ impl Study {
             .filter(|(k, _)| !k.judges_only())
             .map(|(_, v)| v.to_bits())
             .collect();
-        let outcome = self
-            .variant_task(scratch, keys, values)
-            .and_then(|task| {
-                let sol = match scratch.last.take() {
-                    Some((m, sol)) if m == motion => sol,
-                    _ => crate::solve::solve(&task)?,
-                };
-                let metrics = self.metrics(&task, &sol);
-                scratch.last = Some((motion, sol));
-                Ok(metrics)
-            })
-            .map_err(|e| e.to_string());
+        let (outcome, warnings) = match self.variant_task(scratch, keys, values) {
+            Err(e) => (Err(e.to_string()), Vec::new()),
+            Ok(mut task) => {
+                let warnings = self.own_warnings(&mut task);
+                (self.judge(scratch, &task, motion).map_err(|e| e.to_string()), warnings)
+            }
+        };
         Row {
             variant,
             values: values.to_vec(),
             outcome,
+            warnings,
         }
+    }
+
+    /// Solves `task` (or takes the thread's previous solution when `motion`, the values of the
+    /// keys that change the motion, are the previous variant's) and judges it.
+    fn judge(&self, scratch: &mut Scratch, task: &Task, motion: Vec<u64>) -> Result<Metrics> {
+        let sol = match scratch.last.take() {
+            Some((m, sol)) if m == motion => sol,
+            _ => crate::solve::solve(task)?,
+        };
+        let metrics = self.metrics(task, &sol);
+        scratch.last = Some((motion, sol));
+        Ok(metrics)
+    }
+
+    /// The warnings of a variant's task that the task as written does not give (taken from it).
+    fn own_warnings(&self, task: &mut Task) -> Vec<String> {
+        let mut warnings = std::mem::take(&mut task.warnings);
+        warnings.retain(|w| !self.base_warnings.contains(w));
+        warnings
     }
 
     /// The base reaction at every sample (moment about the root link's origin), when the
