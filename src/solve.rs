@@ -690,9 +690,10 @@ fn run(
 /// The most sub-steps between two samples that the step control takes.
 pub const MAX_SUBSTEPS: usize = 1024;
 
-/// From the sample at `t` to the next, on `st.substeps` sub-steps; with a `step_tolerance`, a
-/// step whose error estimate exceeds it is taken again on twice as many sub-steps (up to
-/// [`MAX_SUBSTEPS`]), and one far inside it lets the next interval take half as many.
+/// From the sample at `t` to the next, on `st.substeps` sub-steps; with a `step_tolerance`, an
+/// interval whose largest step error estimate exceeds it is taken again on twice as many
+/// sub-steps (up to [`MAX_SUBSTEPS`]), and one far inside it lets the next interval take
+/// fewer.
 fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut State, t: f64) -> Result<()> {
     if task.acceleration == Acceleration::Consistent {
         st.g_sample.copy_from_slice(&st.qdd);
@@ -713,9 +714,13 @@ fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut Sta
         if estimate <= tolerance || !estimate.is_finite() || st.substeps >= MAX_SUBSTEPS {
             st.steps += st.substeps;
             st.substeps_taken = st.substeps;
-            // Twice the step multiplies the estimate by 16: halve only with room to spare.
-            if estimate <= tolerance / 32.0 && st.substeps > 1 {
+            // Twice the step multiplies a smooth motion's estimate by 16: the next interval
+            // takes the fewest sub-steps (halving) whose estimate stays within half the
+            // tolerance, so that after a kink in the path it is back to its usual count at once.
+            let mut predicted = estimate;
+            while st.substeps > 1 && 16.0 * predicted <= 0.5 * tolerance {
                 st.substeps /= 2;
+                predicted *= 16.0;
             }
             return Ok(());
         }

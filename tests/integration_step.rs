@@ -180,3 +180,32 @@ fn step_settings_that_cannot_work_are_refused() {
         assert!(err.contains("spartan_circle.yaml"), "{err}");
     }
 }
+
+#[test]
+fn a_kink_in_the_path_refines_its_own_interval_only() {
+    // A clamped spline through waypoints, held after the last one at t = 1.5 s: the held end
+    // starts between two samples (25 per second), where the acceleration jumps. That interval
+    // takes many sub-steps; the intervals after it are back to one at once.
+    let text = std::fs::read_to_string(root().join("tests/fuzz_corpus/task_parse/seed_short_waypoints.yaml")).unwrap();
+    let robots = root().join("robots").display().to_string();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("waypoints.yaml");
+    std::fs::write(&path, text.replace("robots/", &format!("{robots}/"))).unwrap();
+    let t = task::load(&path).unwrap();
+    let sol = solve(&t).unwrap();
+    let intervals = sol.len() - 1;
+    assert_eq!((t.rate, t.substeps), (25.0, 4));
+    assert!(
+        sol.most_substeps >= 64,
+        "the kink took {} sub-steps at most",
+        sol.most_substeps
+    );
+    // Each interval takes at least one step; beyond that, the kink's interval, its retries
+    // and the first intervals (4 sub-steps at the start) make up the rest.
+    assert!(
+        sol.steps <= intervals + 3 * sol.most_substeps + 16,
+        "{} steps for {intervals} intervals, {} at most in one",
+        sol.steps,
+        sol.most_substeps
+    );
+}
