@@ -209,3 +209,43 @@ fn a_kink_in_the_path_refines_its_own_interval_only() {
         sol.most_substeps
     );
 }
+
+#[test]
+fn the_builder_sets_either_the_steps_or_the_tolerance() {
+    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let mut b = evasolve::task::TaskBuilder::new(&model, "hand_com");
+    b.duration(1.0)
+        .rate(50.0)
+        .circle(0.05, None, "xy")
+        .task_space(&["x", "y"]);
+    for (joint, deg) in [
+        ("ankle", 21.0),
+        ("knee", 47.0),
+        ("hip", -52.0),
+        ("shoulder", 44.0),
+        ("elbow", 120.0),
+        ("wrist", -20.0),
+    ] {
+        b.initial(joint, f64::to_radians(deg));
+    }
+    let chosen = b.build().unwrap();
+    assert_eq!(
+        (chosen.substeps, chosen.step_tolerance),
+        (2, Some(evasolve::task::DEFAULT_STEP_TOLERANCE))
+    );
+    let tight = b.clone().step_tolerance(1e-12).build().unwrap();
+    assert_eq!(tight.step_tolerance, Some(1e-12));
+    let fixed = b.clone().substeps(3).build().unwrap();
+    assert_eq!((fixed.substeps, fixed.step_tolerance), (3, None));
+    let both = b
+        .clone()
+        .substeps(3)
+        .step_tolerance(1e-12)
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(both.contains("give either substeps"), "{both}");
+    // The tighter tolerance takes more steps on the same motion.
+    let (a, c) = (solve(&chosen).unwrap(), solve(&tight).unwrap());
+    assert!(c.steps > a.steps, "{} against {}", c.steps, a.steps);
+}

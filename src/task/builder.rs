@@ -263,9 +263,15 @@ impl TaskBuilder {
         self.put(&["acceleration"], name.into())
     }
 
-    /// Integration steps per output sample.
+    /// A fixed number of integration steps per output sample (in place of the step control).
     pub fn substeps(&mut self, n: usize) -> &mut Self {
         self.put(&["substeps"], (n as u64).into())
+    }
+
+    /// The step control's tolerance on one integration step's error estimate (rad or m;
+    /// without `substeps`).
+    pub fn step_tolerance(&mut self, tolerance: f64) -> &mut Self {
+        self.put(&["step_tolerance"], tolerance.into())
     }
 
     /// Largest path error tolerated (m).
