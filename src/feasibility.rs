@@ -204,6 +204,23 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
     }
 }
 
+/// The effort margin (%) of effort `e` against the capacity `[lo, hi]` at that instant, and the
+/// bound of the side used: `100 (1 - |e| / |c|)` with `c = hi` for `e >= 0`, else `lo`;
+/// 100 for no effort, and `-100 (1 + |e|)` when the capacity cannot act in that direction at
+/// all. The animation page's effort share is `100 - margin`.
+pub fn effort_margin_at(e: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let c = if e >= 0.0 { hi } else { lo };
+    let margin = if c * e >= 0.0 && c != 0.0 {
+        100.0 * (1.0 - e.abs() / c.abs())
+    } else if e == 0.0 {
+        100.0
+    } else {
+        // The capacity cannot act in this direction at all.
+        -100.0 * (1.0 + e.abs())
+    };
+    (margin, c)
+}
+
 /// Joint `d`'s effort margin at every sample, from the capacity of the side used; the worst into
 /// `m`, the failing stretch as the result.
 fn effort_margin(
@@ -220,16 +237,7 @@ fn effort_margin(
     let (pct, cap): (Vec<f64>, Vec<f64>) = (0..sol.len())
         .map(|k| {
             let (lo, hi) = capacity.at(d, q[k]).expect("a joint with a capacity");
-            let c = if e[k] >= 0.0 { hi } else { lo };
-            let margin = if c * e[k] >= 0.0 && c != 0.0 {
-                100.0 * (1.0 - e[k].abs() / c.abs())
-            } else if e[k] == 0.0 {
-                100.0
-            } else {
-                // The capacity cannot act in this direction at all.
-                -100.0 * (1.0 + e[k].abs())
-            };
-            (margin, c)
+            effort_margin_at(e[k], lo, hi)
         })
         .unzip();
     let k = (0..pct.len()).min_by(|&a, &b| pct[a].total_cmp(&pct[b])).unwrap_or(0);

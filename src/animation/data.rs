@@ -11,22 +11,28 @@
 //!   offset, centre of mass, mass), `frames` (body and offset), `dofs` (name, kind, limits, effort
 //!   limit) and the `end_effector` frame;
 //! - `boxes`: boxes to draw (the payload), each fixed in a frame;
-//! - `series`: `time` `[n]`, `q` and `tau` `[n, nv]`, `ee` and `target` `[n, 3]`, every sample;
+//! - `series`: `time` `[n]`, `q`, `tau` and `effort` (`tau + suit`) `[n, nv]`, `ee` and
+//!   `target` `[n, 3]`, every sample;
 //! - `optional`: series a page draws when present and ignores when absent: `base_force` `[n, 3]`
 //!   (N, world axes: the world's force on the root link, an arrow at the base), `replayed_ee`
 //!   (`verify`), and `capacity` (`positive` and `negative`, each `[n, nv]` or `[1, nv]` for
 //!   constants, N m or N, both positive numbers), which replaces the URDF effort limit in the
-//!   effort colouring when it is given.
+//!   effort colouring when it is given; `share` (`[n, nv]`, f64, %: each joint's effort against
+//!   its capacity on the side used, `100 - margin` of the verdict, NaN without a capacity),
+//!   which the page colours and tabulates by when present; and `grasp_payload` (a `grasp`'s
+//!   payload: `size`, `axes` in the payload's axes, `source`, and its pose at every sample,
+//!   `pos` `[n, 3]` and `rot` `[n, 9]`, f64).
 
 use base64::Engine as _;
 use serde::{Deserialize, Serialize};
 
-/// A table of numbers, row-major, stored as little-endian `f32` in standard base64 with padding.
+/// A table of numbers, row-major, stored as little-endian `f32` (or `f64` where `dtype` says so)
+/// in standard base64 with padding.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Series {
     /// Rows, then values per row (`[n]` for a plain list).
     pub shape: Vec<usize>,
-    /// Always `"f32"`.
+    /// `"f32"`, or `"f64"` for the series that need its precision.
     pub dtype: String,
     /// Always `"base64-le"`.
     pub encoding: String,
@@ -53,12 +59,53 @@ impl Series {
         }
     }
 
+    /// A series of `values` kept as little-endian `f64` (dtype `"f64"`), for numbers a reader
+    /// compares with the library's to more than f32's seven digits (the effort shares, the
+    /// grasped payload's poses).
+    pub fn new_f64(shape: Vec<usize>, values: impl IntoIterator<Item = f64>) -> Series {
+        let mut bytes = Vec::with_capacity(8 * shape.iter().product::<usize>());
+        for v in values {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        assert_eq!(
+            bytes.len(),
+            8 * shape.iter().product::<usize>(),
+            "series of the wrong size"
+        );
+        Series {
+            shape,
+            dtype: "f64".into(),
+            encoding: "base64-le".into(),
+            data: base64::engine::general_purpose::STANDARD.encode(&bytes),
+        }
+    }
+
     /// The points `p`, one row of three per point.
     pub fn points(p: &[nalgebra::Vector3<f64>]) -> Series {
         Series::new(vec![p.len(), 3], p.iter().flat_map(|v| [v.x, v.y, v.z]))
     }
 
-    /// The values, decoded; `None` when the block is not valid base64 of the stated size.
+    /// The values of an `f32` or `f64` series, decoded to `f64`; `None` when the block is not
+    /// valid base64 of the stated size and type.
+    pub fn values_f64(&self) -> Option<Vec<f64>> {
+        if self.dtype == "f32" {
+            return Some(self.values()?.into_iter().map(f64::from).collect());
+        }
+        let bytes = base64::engine::general_purpose::STANDARD.decode(&self.data).ok()?;
+        let n: usize = self.shape.iter().product();
+        if self.dtype != "f64" || self.encoding != "base64-le" || bytes.len() != 8 * n {
+            return None;
+        }
+        Some(
+            bytes
+                .chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("chunks of 8")))
+                .collect(),
+        )
+    }
+
+    /// The values of an `f32` series, decoded; `None` when the block is not valid base64 of the
+    /// stated size.
     pub fn values(&self) -> Option<Vec<f32>> {
         let bytes = base64::engine::general_purpose::STANDARD.decode(&self.data).ok()?;
         let n: usize = self.shape.iter().product();
@@ -81,21 +128,17 @@ pub struct PoseData {
     pub pos: [f64; 3],
 }
 
+impl PoseData {
+    /// The rotation `r` row-major, as the page takes it.
+    pub fn rot_of(r: &nalgebra::Matrix3<f64>) -> [f64; 9] {
+        std::array::from_fn(|i| r[(i / 3, i % 3)])
+    }
+}
+
 impl From<&crate::spatial::Pose> for PoseData {
     fn from(p: &crate::spatial::Pose) -> Self {
-        let r = &p.rot;
         PoseData {
-            rot: [
-                r[(0, 0)],
-                r[(0, 1)],
-                r[(0, 2)],
-                r[(1, 0)],
-                r[(1, 1)],
-                r[(1, 2)],
-                r[(2, 0)],
-                r[(2, 1)],
-                r[(2, 2)],
-            ],
+            rot: PoseData::rot_of(&p.rot),
             pos: [p.pos.x, p.pos.y, p.pos.z],
         }
     }
@@ -191,6 +234,8 @@ pub struct SeriesData {
     pub time: Series,
     pub q: Series,
     pub tau: Series,
+    /// The muscles' efforts `tau + suit` ([`crate::feasibility::efforts`]).
+    pub effort: Series,
     pub ee: Series,
     pub target: Series,
 }
@@ -213,6 +258,28 @@ pub struct OptionalData {
     pub base_force: Option<Series>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub capacity: Option<Capacity>,
+    /// Each joint's effort as a share of its capacity on the side used, `100 - margin` of the
+    /// verdict's effort margin (%), `[n, nv]` `f64`; NaN where the joint has no capacity.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub share: Option<Series>,
+    /// The payload a `grasp` holds, its box at every sample.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub grasp_payload: Option<GraspPayload>,
+}
+
+/// A grasped payload: a box whose pose follows the payload's path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraspPayload {
+    /// Edge lengths along the box's axes (m).
+    pub size: [f64; 3],
+    /// The box's axes in the payload's axes (row-major; identity for the task's `box`).
+    pub axes: [f64; 9],
+    /// `box` (the task gives the sides) or `inertia` (the uniform box of its mass and inertia).
+    pub source: String,
+    /// The centre of mass (the box's centre), world, `[n, 3]` `f64`.
+    pub pos: Series,
+    /// The payload's axes in the world, row-major, `[n, 9]` `f64`.
+    pub rot: Series,
 }
 
 /// The whole data block.

@@ -3,8 +3,9 @@
 //! The page is plain HTML, CSS and JavaScript drawing on canvases (no library, no network); its
 //! three parts are the asset files beside this module, embedded at build time. The motion goes
 //! into a `<script type="application/json" id="evasolve-data">` block ([`data::AnimationData`]):
-//! the model (bodies, frames, limits), every sample of the joint values, torques, end-effector
-//! trace and commanded path, and optional series the page draws when present. The page computes
+//! the model (bodies, frames, limits), every sample of the joint values, torques, efforts,
+//! end-effector trace and commanded path, and optional series the page draws when present (the
+//! effort shares the verdict judges, a grasped payload's poses). The page computes
 //! the poses from the joint values itself, so the file holds the motion once.
 
 pub mod data;
@@ -28,22 +29,63 @@ const SCRIPT: &str = include_str!("page.js");
 /// The id of the data block in the page.
 pub const DATA_ID: &str = "evasolve-data";
 
-/// The data block of a solved task (and of its verification, when there is one).
+/// The data block of a solved task (and of its verification, when there is one), with the
+/// efforts of the task's suit ([`crate::feasibility::efforts`]).
 pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
-    data_with_base(task, sol, replay, &base_forces(task, sol))
+    let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
+    data_with_base(task, sol, replay, &base_forces(task, sol), &effort)
 }
 
-/// [`data`] with the base force of every sample given (world axes, N), as the run already has
-/// it from the trajectory's rows.
+/// [`data`] with the base force of every sample given (world axes, N) and the muscles' efforts
+/// `tau + suit` (samples x nv), as the run already has them from the trajectory's rows and the
+/// verdict.
 pub fn data_with_base(
     task: &Task,
     sol: &Solution,
     replay: Option<&Replay>,
     base_force: &[nalgebra::Vector3<f64>],
+    effort: &[f64],
 ) -> AnimationData {
     let model = &task.model;
     let n = sol.len();
     let nv = sol.nv;
+    let g = task.loads.gravity;
+    AnimationData {
+        format: "evasolve-animation".into(),
+        version: 1,
+        task: TaskData {
+            name: task.name.clone(),
+            robot: model.name.clone(),
+            end_effector: model.frames[task.frame].name.clone(),
+            duration: task.duration,
+            rate: task.rate,
+            samples: n,
+            gravity: [g.x, g.y, g.z],
+        },
+        view: geometry::view(task),
+        model: model_data(task),
+        boxes: geometry::payload_boxes(task),
+        series: SeriesData {
+            time: Series::new(vec![n], sol.time.iter().copied()),
+            q: Series::new(vec![n, nv], sol.q.iter().copied()),
+            tau: Series::new(vec![n, nv], sol.tau.iter().copied()),
+            effort: Series::new(vec![n, nv], effort.iter().copied()),
+            ee: Series::points(&sol.ee),
+            target: Series::points(&sol.target),
+        },
+        optional: OptionalData {
+            replayed_ee: replay.filter(|r| r.dynamic_ran).map(|r| Series::points(&r.ee)),
+            base_force: Some(Series::points(base_force)),
+            capacity: Some(capacity_series(&task.capacity, sol)),
+            share: Some(share_series(&task.capacity, sol, effort)),
+            grasp_payload: task.grasp.as_ref().and_then(|g| grasp_payload(g, sol)),
+        },
+    }
+}
+
+/// The model the page poses the motion with: bodies, frames, degrees of freedom.
+fn model_data(task: &Task) -> ModelData {
+    let model = &task.model;
     let finite = |x: f64| x.is_finite().then_some(x);
     let bodies = model
         .bodies
@@ -82,40 +124,56 @@ pub fn data_with_base(
             effort: d.effort,
         })
         .collect();
-    let g = task.loads.gravity;
-    AnimationData {
-        format: "evasolve-animation".into(),
-        version: 1,
-        task: TaskData {
-            name: task.name.clone(),
-            robot: model.name.clone(),
-            end_effector: model.frames[task.frame].name.clone(),
-            duration: task.duration,
-            rate: task.rate,
-            samples: n,
-            gravity: [g.x, g.y, g.z],
-        },
-        view: geometry::view(task),
-        model: ModelData {
-            bodies,
-            frames,
-            dofs,
-            end_effector: task.frame,
-        },
-        boxes: geometry::payload_boxes(task),
-        series: SeriesData {
-            time: Series::new(vec![n], sol.time.iter().copied()),
-            q: Series::new(vec![n, nv], sol.q.iter().copied()),
-            tau: Series::new(vec![n, nv], sol.tau.iter().copied()),
-            ee: Series::points(&sol.ee),
-            target: Series::points(&sol.target),
-        },
-        optional: OptionalData {
-            replayed_ee: replay.filter(|r| r.dynamic_ran).map(|r| Series::points(&r.ee)),
-            base_force: Some(Series::points(base_force)),
-            capacity: Some(capacity_series(&task.capacity, sol)),
-        },
+    ModelData {
+        bodies,
+        frames,
+        dofs,
+        end_effector: task.frame,
     }
+}
+
+/// Each joint's effort share (%) at every sample for `optional.share`: `100 - margin` with the
+/// verdict's effort margin ([`crate::feasibility::effort_margin_at`]) against the capacity of
+/// the side used at that angle ([`crate::capacity::Capacity::at`]), so that the page's colour
+/// and table say what the verdict judges; NaN for a joint without a capacity.
+pub fn share_series(capacity: &crate::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
+    let nv = sol.nv;
+    let shares = (0..sol.len() * nv).map(|i| match capacity.at(i % nv, sol.q[i]) {
+        Some((lo, hi)) => 100.0 - crate::feasibility::effort_margin_at(effort[i], lo, hi).0,
+        None => f64::NAN,
+    });
+    Series::new_f64(vec![sol.len(), nv], shares)
+}
+
+/// The box of a grasp's payload and its pose at every sample of `sol` (the payload's path at
+/// the sample's time, as the hands' carried targets use it): the task's `box` along the
+/// payload's axes, else the uniform box of its mass and inertia ([`geometry::inertia_box`]).
+/// `None` for a payload of no volume.
+pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data::GraspPayload> {
+    let p = &grasp.payload;
+    let (size, axes, source) = match grasp.sides {
+        Some(s) => ([s.x, s.y, s.z], nalgebra::Matrix3::identity(), "box"),
+        None => {
+            let (size, axes) = geometry::inertia_box(p.mass, &p.inertia)?;
+            (size, axes, "inertia")
+        }
+    };
+    let poses: Vec<crate::path::Target> = sol.time.iter().map(|&t| p.path.at(t, &p.rot0)).collect();
+    let pos = Series::new_f64(
+        vec![poses.len(), 3],
+        poses.iter().flat_map(|m| [m.pos.x, m.pos.y, m.pos.z]),
+    );
+    let rot = Series::new_f64(
+        vec![poses.len(), 9],
+        poses.iter().flat_map(|m| PoseData::rot_of(&m.rot)),
+    );
+    Some(data::GraspPayload {
+        size,
+        axes: PoseData::rot_of(&axes),
+        source: source.into(),
+        pos,
+        rot,
+    })
 }
 
 /// The force the world exerts on the root link (the foot restraint, the mount) at every sample,
@@ -207,13 +265,17 @@ pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>
     crate::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
 }
 
-/// [`prepare`] with the base force of every sample given ([`data_with_base`]).
+/// [`prepare`] with the base force and the efforts of every sample given ([`data_with_base`]).
 pub fn prepare_with_base(
     path: &Path,
     task: &Task,
     sol: &Solution,
     replay: Option<&Replay>,
     base_force: &[nalgebra::Vector3<f64>],
+    effort: &[f64],
 ) -> Result<AtomicFile> {
-    crate::output::prepare(path, page(&data_with_base(task, sol, replay, base_force)).as_bytes())
+    crate::output::prepare(
+        path,
+        page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
+    )
 }

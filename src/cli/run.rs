@@ -193,7 +193,14 @@ fn other_files(
     }
     if !options.no_animation {
         let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
-        let page = crate::animation::prepare_with_base(&dir.join("animation.html"), task, solution, replay, &forces)?;
+        let page = crate::animation::prepare_with_base(
+            &dir.join("animation.html"),
+            task,
+            solution,
+            replay,
+            &forces,
+            &assessment.effort,
+        )?;
         files.push(page);
     }
     Ok(files)

@@ -49,6 +49,9 @@ pub struct Grasp {
     /// Internal squeeze (N) between the first two hands, pressing them into the payload when
     /// positive.
     pub squeeze: f64,
+    /// The payload's box sides along its axes (m), when the task gives them (`box`): what the
+    /// animation draws; the dynamics use the inertia.
+    pub sides: Option<Vector3<f64>>,
 }
 
 impl Grasp {
@@ -74,6 +77,7 @@ impl Grasp {
             weights: vec![1.0; hands.len()],
             hands,
             squeeze: 0.0,
+            sides: None,
         }
     }
 

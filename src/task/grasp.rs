@@ -48,6 +48,7 @@ pub(crate) fn read(g: &GraspFile, model: &Model, q0: &[f64], duration: f64, r: &
     };
     let mut grasp = Grasp::new(model, q0, payload, &hands);
     grasp.weights = weights(g, r)?;
+    grasp.sides = p.sides.as_ref().map(vec3);
     grasp.squeeze = match g.squeeze {
         None => 0.0,
         Some(q) if q.0.is_finite() => q.0,
