@@ -271,3 +271,159 @@ fn capacities_follow_the_joint_angles() {
     let back: AnimationData = serde_json::from_str(evasolve::animation::data_block(&page).unwrap()).unwrap();
     assert_eq!(back.optional.capacity, Some(series));
 }
+
+/// trajectory.csv's column `name`, every row.
+fn csv_column(dir: &Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse::<f64>().unwrap())
+        .collect()
+}
+
+/// The paper's task against the crew file, in the example suit: the page colours each joint by
+/// the muscles' effort `tau + suit` against the crew file's bound of the side used. Its shares,
+/// recomputed here from trajectory.csv's effort columns and the crew file (read with
+/// serde_yaml), agree to 1e-9 %, the verdict's margins are `100 - ` their worst, and the suit
+/// moves them by whole percentage points from what the torques alone would give.
+#[test]
+fn the_page_colours_by_the_suited_effort_the_verdict_judges() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let robots = format!("{}/robots/", root.display());
+    let text = std::fs::read_to_string(task("spartan_circle_crew.yaml"))
+        .unwrap()
+        .replace("../robots/", &robots)
+        + &format!("suit: {robots}emu_suit.example.yaml\n");
+    let file = dir.path().join("suited.yaml");
+    std::fs::write(&file, text).unwrap();
+    let options = Options {
+        output: Some(dir.path().join("out")),
+        ..Options::default()
+    };
+    let outcome = run::solve(&file, &options).expect("the suited task solves");
+    let (_, data) = read_data(&outcome);
+    let crew: serde_yaml::Mapping =
+        serde_yaml::from_str(&std::fs::read_to_string(root.join("robots/astronaut_emu.crew.yaml")).unwrap()).unwrap();
+    let share = data.optional.share.as_ref().expect("the page has the shares");
+    let nv = data.model.dofs.len();
+    let n = data.task.samples;
+    assert_eq!((share.shape.clone(), share.dtype.as_str()), (vec![n, nv], "f64"));
+    let share = share.values_f64().unwrap();
+    let page_effort = data.series.effort.values().unwrap();
+    let margins = &outcome.assessment.verdict.joints;
+    let mut suit_moves = 0.0f64;
+    for (d, dof) in data.model.dofs.iter().enumerate() {
+        let bounds: Vec<f64> = serde_yaml::from_value(crew[dof.name.as_str()].clone()).unwrap();
+        let (lo, hi) = (bounds[0], bounds[1]);
+        let effort = csv_column(&outcome.dir, &format!("effort.{}", dof.name));
+        let tau = csv_column(&outcome.dir, &format!("tau.{}", dof.name));
+        let of = |e: f64| 100.0 * e.abs() / (if e >= 0.0 { hi } else { lo }).abs();
+        let mut worst = f64::NEG_INFINITY;
+        for k in 0..n {
+            let got = share[k * nv + d];
+            assert!(
+                (got - of(effort[k])).abs() < 1e-9,
+                "{} at sample {k}: {got} vs {}",
+                dof.name,
+                of(effort[k])
+            );
+            assert_eq!(
+                page_effort[k * nv + d],
+                effort[k] as f32,
+                "{}: the effort series",
+                dof.name
+            );
+            worst = worst.max(got);
+            suit_moves = suit_moves.max((of(effort[k]) - of(tau[k])).abs());
+        }
+        let margin = margins[d].effort_pct.expect("every joint has a crew capacity");
+        assert!(
+            (100.0 - worst - margin).abs() < 1e-9,
+            "{}: {worst} % vs margin {margin} %",
+            dof.name
+        );
+    }
+    eprintln!("the suit moves a share by up to {suit_moves:.2} percentage points");
+    assert!(suit_moves > 1.0, "the suit changes the shares: {suit_moves}");
+}
+
+/// A two-hand grasp: the page holds the payload's box (the task's `box`) and its pose at every
+/// sample, equal to the payload's path at the sample's time; the box's centre is where the
+/// hands hold it (each hand's traced position minus its carried offset turned by the pose).
+#[test]
+fn the_grasped_payload_is_drawn_at_its_pose_every_sample() {
+    let (_dir, outcome) = solve("two_hand_box.yaml", false, false);
+    let (_, data) = read_data(&outcome);
+    let (task, sol) = (&outcome.task, &outcome.solution);
+    let grasp = task.grasp.as_ref().expect("a grasp task");
+    let p = data
+        .optional
+        .grasp_payload
+        .as_ref()
+        .expect("the page has the grasped payload");
+    assert_eq!((p.size, p.source.as_str()), ([0.25, 0.36, 0.2], "box"));
+    assert_eq!(p.axes, [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        (p.pos.shape.clone(), p.rot.shape.clone()),
+        (vec![sol.len(), 3], vec![sol.len(), 9])
+    );
+    let (pos, rot) = (p.pos.values_f64().unwrap(), p.rot.values_f64().unwrap());
+    let model = &task.model;
+    let mut d = evasolve::data::Data::new(model);
+    let mut moved = 0.0f64;
+    for k in 0..sol.len() {
+        let m = grasp.payload.path.at(sol.time[k], &grasp.payload.rot0);
+        for i in 0..3 {
+            assert!((pos[3 * k + i] - m.pos[i]).abs() < 1e-12, "sample {k}");
+            for j in 0..3 {
+                assert!((rot[9 * k + 3 * i + j] - m.rot[(i, j)]).abs() < 1e-12, "sample {k}");
+            }
+        }
+        // Independently: where the solved posture puts each hand, less its carried offset.
+        evasolve::kinematics::positions(model, &mut d, sol.q_at(k));
+        for h in &grasp.hands {
+            let hand = evasolve::kinematics::frame_position(model, &d, h.frame);
+            let centre = hand - m.rot * h.offset;
+            assert!(
+                (centre - m.pos).norm() < 1e-6,
+                "sample {k}: {}",
+                (centre - m.pos).norm()
+            );
+        }
+        moved = moved.max((m.pos - grasp.payload.com0).norm());
+    }
+    // The box moves (0.1 m along the line) and turns (15 deg about z).
+    assert!((moved - 0.1).abs() < 1e-9, "{moved}");
+    let last = sol.len() - 1;
+    assert!((rot[9 * last + 3] - 15f64.to_radians().sin()).abs() < 1e-9);
+}
+
+/// With only an inertia, the grasped payload's box is the uniform box of that inertia: the
+/// task's box sides back (in some order), with axes that give back the tensor.
+#[test]
+fn an_inertia_payload_gets_its_equivalent_box() {
+    let (_dir, outcome) = solve("two_hand_box.yaml", false, true);
+    let mut grasp = outcome.task.grasp.clone().unwrap();
+    grasp.sides = None;
+    let p = evasolve::animation::grasp_payload(&grasp, &outcome.solution).unwrap();
+    assert_eq!(p.source, "inertia");
+    let mut size = p.size;
+    size.sort_by(f64::total_cmp);
+    for (got, want) in size.iter().zip([0.2, 0.25, 0.36]) {
+        assert!((got - want).abs() < 1e-12, "{size:?}");
+    }
+    let axes = nalgebra::Matrix3::from_row_slice(&p.axes);
+    let s = nalgebra::Vector3::from(p.size);
+    let back = axes * evasolve::grasp::Payload::box_inertia(6.0, &s) * axes.transpose();
+    assert!(
+        (back - grasp.payload.inertia).norm() < 1e-12,
+        "{back} vs {}",
+        grasp.payload.inertia
+    );
+}

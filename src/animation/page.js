@@ -12,15 +12,16 @@
   // ---------------------------------------------------------------------------------------------
   // Data.
 
-  /** Decodes a series (little-endian f32 in base64) into a Float32Array. */
+  /** Decodes a series (little-endian f32, or f64 where its dtype says so, in base64). */
   function decode(s) {
     var bin = atob(s.data);
-    var n = bin.length / 4;
+    var wide = s.dtype === 'f64', width = wide ? 8 : 4;
+    var n = bin.length / width;
     var bytes = new Uint8Array(bin.length);
     for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
     var view = new DataView(bytes.buffer);
-    var out = new Float32Array(n);
-    for (var k = 0; k < n; k++) out[k] = view.getFloat32(4 * k, true);
+    var out = wide ? new Float64Array(n) : new Float32Array(n);
+    for (var k = 0; k < n; k++) out[k] = wide ? view.getFloat64(8 * k, true) : view.getFloat32(4 * k, true);
     var want = s.shape.reduce(function (a, b) { return a * b; }, 1);
     if (n !== want) throw new Error('series of ' + n + ' values, shape ' + s.shape.join('x'));
     return out;
@@ -33,6 +34,8 @@
   var N = time.length;
   var Q = decode(D.series.q);
   var TAU = decode(D.series.tau);
+  // The muscles' efforts tau + suit (the rigid-body torques for a block without them).
+  var EFFORT = D.series.effort ? decode(D.series.effort) : TAU;
   var EE = decode(D.series.ee);
   var TARGET = decode(D.series.target);
   var opt = D.optional || {};
@@ -44,6 +47,14 @@
       positive: decode(opt.capacity.positive), negative: decode(opt.capacity.negative),
       perSample: opt.capacity.positive.shape[0] === N && N > 1
     };
+  }
+  // The verdict's effort shares (%), when given: they replace the share computed here.
+  var SHARE = opt.share ? decode(opt.share) : null;
+  // A grasp's payload: its box and its pose at every sample.
+  var GRASP = null;
+  if (opt.grasp_payload) {
+    var gp = opt.grasp_payload;
+    GRASP = { size: gp.size, axes: gp.axes, source: gp.source, pos: decode(gp.pos), rot: decode(gp.rot) };
   }
   var t0 = time[0], t1 = time[N - 1];
 
@@ -125,6 +136,12 @@
     }
     return out;
   }
+  /** The 8 corners of the grasped payload's box at sample k, in the order of boxCorners. */
+  function graspCorners(k) {
+    var r = Array.prototype.slice.call(GRASP.rot, 9 * k, 9 * k + 9);
+    return boxCorners({ frame: 0, size: GRASP.size, pose: { rot: GRASP.axes, pos: [0, 0, 0] } },
+      [{ rot: r, pos: point(GRASP.pos, k) }]);
+  }
   var BOX_EDGES = [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7], [0, 4], [1, 5], [2, 6], [3, 7]];
 
   // Check the page's kinematics against the solved end-effector trace at every sample: the
@@ -138,16 +155,24 @@
   // ---------------------------------------------------------------------------------------------
   // Effort shares and colours.
 
-  /** |effort| as a share of the capacity (or of the URDF effort limit); null when there is none. */
+  /**
+   * The effort as a share of the capacity of the side used: the verdict's 100 - margin (%)
+   * when the block has it; else |effort| over the capacity (or the URDF effort limit). Null
+   * when there is none.
+   */
   function share(k, j) {
-    var tau = TAU[k * nv + j];
+    if (SHARE) {
+      var v = SHARE[k * nv + j];
+      return isFinite(v) ? v / 100 : null;
+    }
+    var effort = EFFORT[k * nv + j];
     if (CAP) {
       var row = CAP.perSample ? k : 0;
-      var cap = tau >= 0 ? CAP.positive[row * nv + j] : CAP.negative[row * nv + j];
-      return cap > 0 ? Math.abs(tau) / cap : null;
+      var cap = effort >= 0 ? CAP.positive[row * nv + j] : CAP.negative[row * nv + j];
+      return cap > 0 ? Math.abs(effort) / cap : null;
     }
     var e = model.dofs[j].effort;
-    return e ? Math.abs(tau) / e : null;
+    return e ? Math.abs(effort) / e : null;
   }
   function shareColour(s) {
     if (s === null || !isFinite(s)) return '#b0b0b0';
@@ -192,6 +217,7 @@
       P.pos.forEach(function (p) { scenePoints.push(p); });
       P.frames.forEach(function (f) { scenePoints.push(f.pos); });
       D.boxes.forEach(function (b) { boxCorners(b, P.frames).forEach(function (c) { scenePoints.push(c); }); });
+      if (GRASP) graspCorners(k).forEach(function (c) { scenePoints.push(c); });
       scenePoints.push(point(TARGET, k), point(EE, k));
     }
     scenePoints.push(basePos);
@@ -340,8 +366,10 @@
   function drawBoxes(g, P) {
     var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Payload boxes: the outline of the projected corners, filled, then the edges.
-    D.boxes.forEach(function (b) {
-      var corners = boxCorners(b, P.frames).map(px);
+    var all = D.boxes.map(function (b) { return boxCorners(b, P.frames); });
+    if (GRASP) all.push(graspCorners(current));
+    all.forEach(function (world) {
+      var corners = world.map(px);
       var hull = convexHull(corners);
       ctx.fillStyle = 'rgba(120,120,135,0.16)';
       ctx.beginPath();
@@ -459,7 +487,7 @@
 
   function effortRange() {
     var lo = Infinity, hi = -Infinity;
-    for (var i = 0; i < TAU.length; i++) { lo = Math.min(lo, TAU[i]); hi = Math.max(hi, TAU[i]); }
+    for (var i = 0; i < EFFORT.length; i++) { lo = Math.min(lo, EFFORT[i]); hi = Math.max(hi, EFFORT[i]); }
     if (!(hi > lo)) { lo -= 1; hi += 1; }
     var pad = 0.06 * (hi - lo);
     return [lo - pad, hi + pad];
@@ -495,13 +523,13 @@
       ctx.strokeStyle = jointColour(j); ctx.lineWidth = 1.4;
       ctx.beginPath();
       if (N <= 2 * columns) {
-        for (var k = 0; k < N; k++) { var y = Y(TAU[k * nv + j]); if (k) ctx.lineTo(X(time[k]), y); else ctx.moveTo(X(time[k]), y); }
+        for (var k = 0; k < N; k++) { var y = Y(EFFORT[k * nv + j]); if (k) ctx.lineTo(X(time[k]), y); else ctx.moveTo(X(time[k]), y); }
       } else {
         var per = N / columns;
         for (var col = 0; col < columns; col++) {
           var a = Math.floor(col * per), b = Math.min(N, Math.floor((col + 1) * per));
-          var lo = Infinity, hi = -Infinity, first = TAU[a * nv + j], last = TAU[(b - 1) * nv + j];
-          for (var kk = a; kk < b; kk++) { var val = TAU[kk * nv + j]; if (val < lo) lo = val; if (val > hi) hi = val; }
+          var lo = Infinity, hi = -Infinity, first = EFFORT[a * nv + j], last = EFFORT[(b - 1) * nv + j];
+          for (var kk = a; kk < b; kk++) { var val = EFFORT[kk * nv + j]; if (val < lo) lo = val; if (val > hi) hi = val; }
           var x = X(time[a]);
           if (col) ctx.lineTo(x, Y(first)); else ctx.moveTo(x, Y(first));
           ctx.lineTo(x, Y(lo)); ctx.lineTo(x, Y(hi)); ctx.lineTo(x, Y(last));
@@ -542,13 +570,14 @@
   function updateEffortTable() {
     model.dofs.forEach(function (d, j) {
       var unitName = d.kind === 'prismatic' ? ' N' : ' N m';
-      var tau = TAU[current * nv + j];
+      var effort = EFFORT[current * nv + j];
       var cells = tableCells[j];
-      cells[0].textContent = fmt(tau, 2) + unitName;
+      cells[0].textContent = fmt(effort, 2) + unitName;
       var limit;
       if (CAP) {
+        // The capacity of the side the effort uses, at this angle.
         var row = CAP.perSample ? current : 0;
-        limit = '+' + fmt(CAP.positive[row * nv + j], 1) + ' / -' + fmt(CAP.negative[row * nv + j], 1);
+        limit = effort >= 0 ? '+' + fmt(CAP.positive[row * nv + j], 1) : '-' + fmt(CAP.negative[row * nv + j], 1);
       } else limit = d.effort ? fmt(d.effort, 1) : 'none';
       cells[1].textContent = limit;
       var s = share(current, j);
@@ -624,6 +653,8 @@
       '<div class="row"><span class="swatch" style="border-color:#1946aa"></span>traced path (' + D.task.end_effector + ')</div>'
     ];
     if (REPLAYED) rows.push('<div class="row"><span class="swatch" style="border-color:#cc5500;border-top-style:dashed"></span>dynamic replay</div>');
+    if (GRASP) rows.push('<div class="row"><span class="swatch" style="border-color:#666a78;border-top-width:8px;opacity:0.5"></span>grasped payload (' +
+      GRASP.size.map(function (s) { return s.toFixed(2); }).join(' × ') + ' m, ' + GRASP.source + ')</div>');
     if (D.boxes.length) rows.push('<div class="row"><span class="swatch" style="border-color:#666a78;border-top-width:8px;opacity:0.5"></span>payload box (' +
       D.boxes.map(function (b) { return b.size.map(function (s) { return s.toFixed(2); }).join(' × ') + ' m, ' + b.source; }).join('; ') + ')</div>');
     if (BASE_FORCE) rows.push('<div class="row"><span class="swatch" style="border-color:#0a7f6f"></span>base reaction force</div>');
