@@ -136,6 +136,7 @@
     }
     return out;
   }
+  var grasped = false; // the grasped payload's box has been drawn
   /** The 8 corners of the grasped payload's box at sample k, in the order of boxCorners. */
   function graspCorners(k) {
     var r = Array.prototype.slice.call(GRASP.rot, 9 * k, 9 * k + 9);
@@ -367,7 +368,7 @@
     var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Payload boxes: the outline of the projected corners, filled, then the edges.
     var all = D.boxes.map(function (b) { return boxCorners(b, P.frames); });
-    if (GRASP) all.push(graspCorners(current));
+    if (GRASP) { all.push(graspCorners(current)); grasped = true; }
     all.forEach(function (world) {
       var corners = world.map(px);
       var hull = convexHull(corners);
@@ -790,7 +791,7 @@
   function status() {
     document.getElementById('evasolve-status').textContent = JSON.stringify({
       ready: true, samples: N, sample: current, time: time[current], planar: planar,
-      fk_max_error: fkError, first_draw_ms: firstDrawMs, render_ms: renderMs, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
+      fk_max_error: fkError, grasp_payload: grasped, first_draw_ms: firstDrawMs, render_ms: renderMs, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
     });
   }
 

@@ -32,5 +32,7 @@ data['optional']['capacity'] = {
     'positive': series([1, nv], [2.0] * nv),
     'negative': series([1, nv], [5.0] * nv),
 }
+# Without the verdict's shares, so that the page colours by these capacities itself.
+data['optional'].pop('share', None)
 block = json.dumps(data).replace('<', '\\u003c')
 open(target, 'w', encoding='utf-8').write(page[:start] + block + page[end:])

@@ -3,8 +3,8 @@
 # at half time that are not blank and differ, no script or console error on the page, the page's
 # own kinematics matching the solved end-effector trace, and the page at the time asked for.
 #
-#   tests/browser/check.sh [TASK.yaml ...]    (default: tasks/spartan_circle.yaml and
-#                                              tasks/twin_arm_reach.yaml)
+#   tests/browser/check.sh [TASK.yaml ...]    (default: tasks/spartan_circle.yaml,
+#                                              tasks/twin_arm_reach.yaml, tasks/two_hand_box.yaml)
 #
 # Screenshots go to $EVASOLVE_SCREENSHOTS (default target/browser-check/). Chromium is Debian's
 # `chromium` package; when it is missing the script installs it with apt-get if it can, and
@@ -73,6 +73,9 @@ else:
             bad.append('the page poses the end-effector %.3g m from the solved trace' % s['fk_max_error'])
         if s['errors']:
             bad.append('%d errors logged' % s['errors'])
+        block = re.search(r'<script type="application/json" id="evasolve-data">(.*?)</script>', dom, re.S)
+        if block and '"grasp_payload"' in block.group(1) and not s.get('grasp_payload'):
+            bad.append('the page has a grasped payload but did not draw it')
 print('; '.join(bad))
 PY
 }
@@ -104,7 +107,7 @@ report() {
   fi
 }
 
-if [ $# -eq 0 ]; then set -- tasks/spartan_circle.yaml tasks/twin_arm_reach.yaml; fi
+if [ $# -eq 0 ]; then set -- tasks/spartan_circle.yaml tasks/twin_arm_reach.yaml tasks/two_hand_box.yaml; fi
 failed=0
 passed=0
 first=
