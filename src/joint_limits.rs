@@ -130,6 +130,76 @@ pub fn zones(model: &Model) -> Vec<Option<Zone>> {
     model.dofs.iter().map(|d| Zone::new(d.kind, d.lower, d.upper)).collect()
 }
 
+/// The limit shaping of a resolver under `limits: keep`, shared by the one- and the
+/// several-end-effector resolvers ([`crate::redundancy`], [`crate::priority`]): each joint's
+/// zone, its factor and push at the last velocity evaluation, the inverse weights before the
+/// factors (`W0^-1`), the goal before shaping (`z0`) and the inverse weights' rate. Allocated
+/// once; the per-sample calls only write into it.
+#[derive(Debug, Clone)]
+pub struct Shaper {
+    zones: Vec<Option<Zone>>,
+    shaping: Vec<Shaping>,
+    /// `W0^-1` per joint.
+    pub winv0: Vec<f64>,
+    z0: Vec<f64>,
+    /// `d/dt W^-1 = F' qd W0^-1` per joint, after [`Shaper::goal_rate`].
+    pub winv_dot: Vec<f64>,
+}
+
+impl Shaper {
+    /// The shaping of `model`'s joints with the inverse weights `winv0`.
+    pub fn new(model: &Model, winv0: Vec<f64>) -> Shaper {
+        let n = model.nv();
+        Shaper {
+            zones: zones(model),
+            shaping: vec![Shaping::FREE; n],
+            winv0,
+            z0: vec![0.0; n],
+            winv_dot: vec![0.0; n],
+        }
+    }
+
+    /// Each joint's factor and push at `q`, and the shaped inverse weights
+    /// `W^-1 = F(q) W0^-1` into `winv`.
+    pub fn shape(&mut self, q: &[f64], winv: &mut [f64]) {
+        for (k, zone) in self.zones.iter().enumerate() {
+            let s = zone.map_or(Shaping::FREE, |z| z.shaping(q[k]));
+            winv[k] = self.winv0[k] * s.factor;
+            self.shaping[k] = s;
+        }
+    }
+
+    /// The shaped null-space goal of joint `k`, `z = f z0 + p`, from its goal `z0` before
+    /// shaping (kept for the rate).
+    pub fn goal(&mut self, k: usize, z0: f64) -> f64 {
+        self.z0[k] = z0;
+        let s = &self.shaping[k];
+        s.factor * z0 + s.push
+    }
+
+    /// The rate of joint `k`'s shaped goal along the motion, `z' = f z0' + (f' z0 + p') qd`,
+    /// from the rate `z0d` of its goal before shaping and its velocity `qd`; keeps the inverse
+    /// weight's rate `W0^-1 f' qd`.
+    pub fn goal_rate(&mut self, k: usize, z0d: f64, qd: f64) -> f64 {
+        let s = &self.shaping[k];
+        self.winv_dot[k] = self.winv0[k] * s.factor_dq * qd;
+        s.factor * z0d + (s.factor_dq * self.z0[k] + s.push_dq) * qd
+    }
+
+    /// Among the joints for which `moves` holds (those that move the task), the one whose
+    /// factor was the smallest below 1 at the last evaluation, with that factor (0 on the
+    /// limit); `None` when they were all clear of their zones.
+    pub fn most_held(&self, moves: impl Fn(usize) -> bool) -> Option<(usize, f64)> {
+        let (k, s) = self
+            .shaping
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| moves(*k))
+            .min_by(|a, b| a.1.factor.total_cmp(&b.1.factor))?;
+        (s.factor < 1.0).then_some((k, s.factor))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

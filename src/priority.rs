@@ -33,6 +33,14 @@
 //! C_i = A_i^-1 B_i,   C_i' = A_i^-1 (B_i' - A_i' C_i),   P_i' = P' - B_i'^T C_i - B_i^T C_i'
 //! ```
 //!
+//! With `limits: keep` (`stacked` only) the resolver keeps the joints within their limits as
+//! the one-end-effector resolver does ([`crate::joint_limits`], [`crate::redundancy`]): the
+//! inverse weight `W^-1 = F(q) W0^-1` goes to 0 on a limit, where its square root has no
+//! derivative, so the level is solved unscaled (`W^(1/2) = I` above) with
+//! `B^T = W^-1 J^T`, `A = J B^T`, `qd = z + B^T y` and the goal `z = F z0 + p(q)`; the rates
+//! gain `B^T' = W^-1 J'^T + W^-1' J^T`, `A' = J' B^T + J B^T'` and
+//! `z' = F' qd z0 + F z0' + p'(q) qd`.
+//!
 //! Every matrix is allocated once, in [`MultiResolver::new`]; the per-sample evaluations only
 //! write into them.
 
@@ -40,6 +48,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::dense_cholesky::DenseCholesky;
 use crate::effector_rows::EffectorRows;
+use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
 use crate::redundancy::{Evaluation, Failure, StepInfo};
@@ -82,6 +91,45 @@ struct Level {
     eig: DVector<f64>,
 }
 
+/// `limits: keep`: the level's `B^T = W^-1 J^T` and `A = J B^T` (symmetric) from its unscaled
+/// rows, `winv` the shaped inverse weights.
+fn weighted_rows(level: &mut Level, winv: &[f64]) {
+    let (n, m) = level.jt.shape();
+    for a in 0..m {
+        for k in 0..n {
+            level.bt[(k, a)] = winv[k] * level.jt[(k, a)];
+        }
+    }
+    level.a.gemm_tr(1.0, &level.jt, &level.bt, 0.0);
+    symmetrise(&mut level.a);
+}
+
+/// `limits: keep`: the rates `B^T' = W^-1 J'^T + W^-1' J^T` and `A' = J' B^T + J B^T'`
+/// (symmetric), `winv_dot` the inverse weights' rate.
+fn weighted_rates(level: &mut Level, winv: &[f64], winv_dot: &[f64]) {
+    let (n, m) = level.jt.shape();
+    for a in 0..m {
+        for k in 0..n {
+            level.bt_dot[(k, a)] = winv[k] * level.jt_dot[(k, a)] + winv_dot[k] * level.jt[(k, a)];
+        }
+    }
+    level.a_dot.gemm_tr(1.0, &level.jt_dot, &level.bt, 0.0);
+    level.a_dot.gemm_tr(1.0, &level.jt, &level.bt_dot, 1.0);
+    symmetrise(&mut level.a_dot);
+}
+
+/// Replaces the square `a` by its symmetric part, so that rounding leaves no asymmetry.
+fn symmetrise(a: &mut DMatrix<f64>) {
+    let m = a.nrows();
+    for r in 0..m {
+        for c in 0..r {
+            let s = 0.5 * (a[(r, c)] + a[(c, r)]);
+            a[(r, c)] = s;
+            a[(c, r)] = s;
+        }
+    }
+}
+
 impl Level {
     fn new(members: Vec<usize>, m: usize, n: usize) -> Level {
         Level {
@@ -112,8 +160,13 @@ impl Level {
 pub struct MultiResolver {
     method: Method,
     tasks: Tasks,
-    /// `W^(-1/2)` per joint.
+    /// `W^(-1/2)` per joint (1 under `limits: keep`, whose weights are in `winv`).
     d: Vec<f64>,
+    /// `limits: keep`: the limit factors and pushes and their rates, and the shaped inverse
+    /// weights `W^-1 = F W0^-1`.
+    keep: bool,
+    limits: Shaper,
+    winv: Vec<f64>,
     posture_gain: f64,
     limit_gain: f64,
     feedback: f64,
@@ -164,10 +217,23 @@ impl MultiResolver {
         chain.sort_unstable();
         chain.dedup();
         let mid = crate::redundancy::mid_range(model);
+        let keep = task.limits == LimitMode::Keep;
+        assert!(
+            !keep || levels.len() == 1,
+            "limits: keep is refused under tasks: ordered when the task is read"
+        );
+        let winv0: Vec<f64> = task.weights.iter().map(|w| 1.0 / w).collect();
         MultiResolver {
             method: task.method.clone(),
             tasks: task.tasks,
-            d: task.weights.iter().map(|w| 1.0 / w.sqrt()).collect(),
+            d: if keep {
+                vec![1.0; n]
+            } else {
+                task.weights.iter().map(|w| 1.0 / w.sqrt()).collect()
+            },
+            keep,
+            winv: winv0.clone(),
+            limits: Shaper::new(model, winv0),
             posture_gain: task.posture_gain,
             limit_gain: task.limit_gain,
             feedback: task.feedback,
@@ -214,10 +280,16 @@ impl MultiResolver {
         for r in &mut self.rows {
             r.evaluate(model, data, t);
         }
+        if self.keep {
+            self.limits.shape(q, &mut self.winv);
+        }
         for k in 0..n {
             let mut v = -self.posture_gain * (q[k] - self.q0[k]);
             if self.mid[k].is_finite() {
                 v -= self.limit_gain * (q[k] - self.mid[k]);
+            }
+            if self.keep {
+                v = self.limits.goal(k, v);
             }
             self.z[k] = v / self.d[k];
         }
@@ -226,13 +298,16 @@ impl MultiResolver {
         for i in 0..self.levels.len() {
             self.fill_rows(i);
             let level = &mut self.levels[i];
-            if i == 0 {
+            if self.keep {
+                weighted_rows(level, &self.winv);
+            } else if i == 0 {
                 level.bt.copy_from(&level.jt);
+                level.a.gemm_tr(1.0, &level.bt, &level.bt, 0.0);
             } else {
                 // P is symmetric: P J^T as P^T J^T.
                 level.bt.gemm_tr(1.0, &self.p, &level.jt, 0.0);
+                level.a.gemm_tr(1.0, &level.bt, &level.bt, 0.0);
             }
-            level.a.gemm_tr(1.0, &level.bt, &level.bt, 0.0);
             if i == 0 {
                 self.first_damping(evaluation == Evaluation::Sample);
             } else {
@@ -243,7 +318,7 @@ impl MultiResolver {
                 level.a[(k, k)] += level.lambda2;
             }
             if !level.factor.factor(&level.a, PIVOT) {
-                return Err(Failure::Singular { sigma: self.sigma_min });
+                return Err(self.singular(q));
             }
             // y = A^-1 (v - J x), x += B^T y.
             level.y.copy_from(&level.v);
@@ -265,6 +340,53 @@ impl MultiResolver {
         }
         self.ready = true;
         Ok(self.info())
+    }
+
+    /// The failure of a singular first level at `q`: under `limits: keep`, when the weights
+    /// without the limit factors would have solved it, the limit of the most held joint;
+    /// otherwise a singular posture.
+    fn singular(&mut self, q: &[f64]) -> Failure {
+        if let Some((joint, _)) = self.most_held() {
+            if self.regular_without_limits() {
+                return Failure::JointLimit {
+                    joint,
+                    value: q[joint],
+                    sigma: self.sigma_min,
+                };
+            }
+        }
+        Failure::Singular { sigma: self.sigma_min }
+    }
+
+    /// Whether `J W0^-1 J^T` (the weights without the limit factors, damping included) has a
+    /// Cholesky factorisation: a singular `J W^-1 J^T` is then the limits' doing.
+    fn regular_without_limits(&mut self) -> bool {
+        let level = &self.levels[0];
+        let (n, m) = level.jt.shape();
+        for i in 0..m {
+            for j in 0..=i {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += level.jt[(k, i)] * self.limits.winv0[k] * level.jt[(k, j)];
+                }
+                self.shifted[(i, j)] = s;
+                self.shifted[(j, i)] = s;
+            }
+            self.shifted[(i, i)] += level.lambda2;
+        }
+        self.sigma_factor.factor(&self.shifted, PIVOT)
+    }
+
+    /// `limits: keep`: among the joints that move a task row (a non-zero row of the stacked
+    /// `J^T`), the one whose limit factor was the smallest below 1 at the last velocity
+    /// evaluation, with that factor; `None` when they were all clear of their zones, or without
+    /// `limits: keep`.
+    pub fn most_held(&self) -> Option<(usize, f64)> {
+        if !self.keep {
+            return None;
+        }
+        let jt = &self.levels[0].jt;
+        self.limits.most_held(|k| jt.row(k).iter().any(|&x| x != 0.0))
     }
 
     /// Each end-effector's errors at the last evaluation: position (m), orientation (rad).
@@ -402,6 +524,9 @@ impl MultiResolver {
             if self.mid[k].is_finite() {
                 zd -= self.limit_gain * qd[k];
             }
+            if self.keep {
+                zd = self.limits.goal_rate(k, zd, qd[k]);
+            }
             self.zd[k] = zd / self.d[k];
         }
         if mode == Acceleration::Paper && self.levels.len() == 1 {
@@ -425,22 +550,26 @@ impl MultiResolver {
     fn level_rate(&mut self, i: usize, more: bool) {
         let level = &mut self.levels[i];
         let m = level.a.nrows();
-        if i == 0 {
-            level.bt_dot.copy_from(&level.jt_dot);
+        if self.keep {
+            weighted_rates(level, &self.winv, &self.limits.winv_dot);
         } else {
-            // P and P' are symmetric.
-            level.bt_dot.gemm_tr(1.0, &self.pd, &level.jt, 0.0);
-            level.bt_dot.gemm_tr(1.0, &self.p, &level.jt_dot, 1.0);
-        }
-        // A' = G + G^T with G = B' B^T.
-        level.a_dot.gemm_tr(1.0, &level.bt_dot, &level.bt, 0.0);
-        for r in 0..m {
-            for c in 0..r {
-                let s = level.a_dot[(r, c)] + level.a_dot[(c, r)];
-                level.a_dot[(r, c)] = s;
-                level.a_dot[(c, r)] = s;
+            if i == 0 {
+                level.bt_dot.copy_from(&level.jt_dot);
+            } else {
+                // P and P' are symmetric.
+                level.bt_dot.gemm_tr(1.0, &self.pd, &level.jt, 0.0);
+                level.bt_dot.gemm_tr(1.0, &self.p, &level.jt_dot, 1.0);
             }
-            level.a_dot[(r, r)] *= 2.0;
+            // A' = G + G^T with G = B' B^T.
+            level.a_dot.gemm_tr(1.0, &level.bt_dot, &level.bt, 0.0);
+            for r in 0..m {
+                for c in 0..r {
+                    let s = level.a_dot[(r, c)] + level.a_dot[(c, r)];
+                    level.a_dot[(r, c)] = s;
+                    level.a_dot[(c, r)] = s;
+                }
+                level.a_dot[(r, r)] *= 2.0;
+            }
         }
         if let (0, Method::Damped { max, threshold }) = (i, &self.method) {
             if self.sigma_min < *threshold {

@@ -32,7 +32,7 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 
 use crate::task_cholesky::Factor;
 
-use crate::joint_limits::{LimitMode, Shaping, Zone};
+use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
 use crate::path::Target;
@@ -83,15 +83,9 @@ pub struct Resolver {
     rows: Vec<usize>,
     method: Method,
     winv: Vec<f64>,
-    /// `limits: keep`: the inverse weights without the limit factors, each joint's zone, its
-    /// factor and push at the last velocity evaluation, the goal before shaping (`z0`), and the
-    /// inverse weights' rate.
+    /// `limits: keep`: the limit factors and pushes and their rates.
     keep: bool,
-    winv0: Vec<f64>,
-    zones: Vec<Option<Zone>>,
-    shaping: Vec<Shaping>,
-    z0: Vec<f64>,
-    winv_dot: Vec<f64>,
+    limits: Shaper,
     posture_gain: f64,
     limit_gain: f64,
     feedback: f64,
@@ -143,11 +137,7 @@ impl Resolver {
             method: task.method.clone(),
             winv: task.weights.iter().map(|w| 1.0 / w).collect(),
             keep: task.limits == LimitMode::Keep,
-            winv0: task.weights.iter().map(|w| 1.0 / w).collect(),
-            zones: crate::joint_limits::zones(model),
-            shaping: vec![Shaping::FREE; n],
-            z0: vec![0.0; n],
-            winv_dot: vec![0.0; n],
+            limits: Shaper::new(model, task.weights.iter().map(|w| 1.0 / w).collect()),
             posture_gain: task.posture_gain,
             limit_gain: task.limit_gain,
             feedback: task.feedback,
@@ -203,7 +193,7 @@ impl Resolver {
         kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
         let (xi, e) = self.task_error(model, data, target);
         if self.keep {
-            self.shape(q);
+            self.limits.shape(q, &mut self.winv);
         }
         self.null_space_goal(q);
         let jz = self.assemble(n);
@@ -290,20 +280,9 @@ impl Resolver {
                 v -= self.limit_gain * (q[k] - self.mid[k]);
             }
             if self.keep {
-                self.z0[k] = v;
-                let s = &self.shaping[k];
-                v = s.factor * v + s.push;
+                v = self.limits.goal(k, v);
             }
             *z = v;
-        }
-    }
-
-    /// `limits: keep`: each joint's limit factor and push at `q`, and the inverse weights.
-    fn shape(&mut self, q: &[f64]) {
-        for (k, zone) in self.zones.iter().enumerate() {
-            let s = zone.map_or(Shaping::FREE, |z| z.shaping(q[k]));
-            self.winv[k] = self.winv0[k] * s.factor;
-            self.shaping[k] = s;
         }
     }
 
@@ -312,7 +291,7 @@ impl Resolver {
     fn regular_without_limits(&self) -> bool {
         let m = self.m();
         let mut a0 = Matrix6::zeros();
-        for (c, w) in self.sel.iter().zip(&self.winv0) {
+        for (c, w) in self.sel.iter().zip(&self.limits.winv0) {
             a0 += (c * *w) * c.transpose();
         }
         for k in 0..m {
@@ -329,13 +308,7 @@ impl Resolver {
         if !self.keep {
             return None;
         }
-        let (k, s) = self
-            .shaping
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| self.sel[*k].norm_squared() > 0.0)
-            .min_by(|a, b| a.1.factor.total_cmp(&b.1.factor))?;
-        (s.factor < 1.0).then_some((k, s.factor))
+        self.limits.most_held(|k| self.sel[k].norm_squared() > 0.0)
     }
 
     /// `A = J W^-1 J^T` over the selected rows, as a sum over the joints of `w_k c_k c_k^T` (c_k
@@ -424,9 +397,7 @@ impl Resolver {
                 zd -= self.limit_gain * qd[k];
             }
             if self.keep {
-                let s = &self.shaping[k];
-                zd = s.factor * zd + (s.factor_dq * self.z0[k] + s.push_dq) * qd[k];
-                self.winv_dot[k] = self.winv0[k] * s.factor_dq * qd[k];
+                zd = self.limits.goal_rate(k, zd, qd[k]);
             }
             self.zd[k] = zd;
             jzd += self.sel[k] * zd;
@@ -494,7 +465,7 @@ impl Resolver {
         if self.keep {
             // The inverse weights' own rate: sum of w_k' c_k c_k^T.
             for k in 0..n {
-                let (wc, sk) = (self.sel[k] * self.winv_dot[k], &self.sel[k]);
+                let (wc, sk) = (self.sel[k] * self.limits.winv_dot[k], &self.sel[k]);
                 for i in 0..m {
                     for j in 0..m {
                         a_dot[(i, j)] += wc[i] * sk[j];
@@ -522,7 +493,7 @@ impl Resolver {
             let s = self.sel_dot[k].dot(&self.y) + self.sel[k].dot(&y_dot);
             qdd[k] = self.zd[k] + self.winv[k] * s;
             if self.keep {
-                qdd[k] += self.winv_dot[k] * self.sel[k].dot(&self.y);
+                qdd[k] += self.limits.winv_dot[k] * self.sel[k].dot(&self.y);
             }
         }
     }

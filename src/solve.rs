@@ -640,6 +640,9 @@ impl Stepper for Many {
             track.orientation_error.push(oe);
         }
     }
+    fn most_held(&self) -> Option<(usize, f64)> {
+        self.0.most_held()
+    }
 }
 
 /// The solve's loop over the samples, with any resolver.

@@ -51,10 +51,10 @@ pub(crate) fn build(
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let limits = limit_mode(&raw.redundancy, r)?;
-    if limits == crate::joint_limits::LimitMode::Keep && effectors.len() > 1 {
+    if limits == crate::joint_limits::LimitMode::Keep && tasks == Tasks::Ordered && effectors.len() > 1 {
         return Err(r.bad(
             "limits",
-            "limits: keep works with one end_effector for now; with several end_effectors use limits: report",
+            "limits: keep works with several end_effectors under redundancy: {tasks: stacked}, not under tasks: ordered",
         ));
     }
     let options = options(&raw, duration, rate, r)?;
