@@ -58,6 +58,10 @@ use crate::task::{Acceleration, Method, Task, Tasks};
 /// values of the task rows: m/rad for position rows, 1 for rotational ones).
 pub const LOWER_DAMPING: f64 = 1e-3;
 
+/// Under `limits: keep` and `damped`, the most inverse-iteration steps past the usual 12 that the
+/// smallest eigenvector of the first level may take to converge.
+const KEEP_DAMPED_STEPS: usize = 2000;
+
 /// Pivot tolerance of the factorisations, relative to the largest diagonal entry.
 const PIVOT: f64 = 1e-14;
 
@@ -495,7 +499,21 @@ impl MultiResolver {
         if level.eig.norm().is_nan() || level.eig.norm() <= 0.5 {
             level.eig.fill(1.0 / (m as f64).sqrt());
         }
-        for _ in 0..12 {
+        // Under `limits: keep` with `damped` the damping's rate needs the vector itself, and the
+        // limit factors can bring two eigenvalues close: iterate on until its residual is small.
+        let extra = match self.method {
+            Method::Damped { .. } if self.keep => KEEP_DAMPED_STEPS,
+            _ => 0,
+        };
+        for step in 0..12 + extra {
+            if step >= 12 {
+                self.iter.gemv(1.0, &level.a, &level.eig, 0.0);
+                let value = level.eig.dot(&self.iter);
+                self.iter.axpy(-value, &level.eig, 1.0);
+                if self.iter.norm() <= 1e-13 * trace.abs() {
+                    break;
+                }
+            }
             self.sigma_factor.solve(level.eig.as_mut_slice());
             let norm = level.eig.norm();
             if !(norm.is_finite() && norm > 0.0) {

@@ -386,11 +386,15 @@ fn report_is_the_default_and_other_values_are_refused() {
     );
     assert_eq!(err.exit_code(), 2);
 
-    // Several end-effectors: refused by name rather than ignored.
-    let two = std::fs::read_to_string(dir.join("two_arm_reach.yaml")).unwrap();
-    let two = two.replace("tasks: stacked }", "tasks: stacked, limits: keep }");
+    // Several end-effectors under `tasks: ordered`: refused by name rather than ignored
+    // (`stacked` keeps the limits, tests/limits_keep_multi.rs).
+    let two = std::fs::read_to_string(dir.join("two_arm_ordered.yaml")).unwrap();
+    let two = two.replace("tasks: ordered }", "tasks: ordered, limits: keep }");
     let err = task::parse(&two, "two.yaml", &dir, "two").unwrap_err().to_string();
-    assert!(err.contains("limits: keep works with one end_effector"), "{err}");
+    assert!(
+        err.contains("limits: keep works with several end_effectors under redundancy: {tasks: stacked}"),
+        "{err}"
+    );
 }
 
 /// The acceleration against central differences of the velocity field itself,

@@ -101,7 +101,9 @@ fn a_streamed_solve_allocates_a_fixed_amount_whatever_its_length() {
 }
 
 /// The several-end-effector resolver allocates nothing per sample either: both hands stacked,
-/// ordered, and ordered with the paper's acceleration refused (consistent only).
+/// ordered, and ordered with the paper's acceleration refused (consistent only), and stacked
+/// under `limits: keep` (plain and damped, whose eigenvector iterates on) at a posture inside
+/// the limit zones.
 #[test]
 fn a_two_hand_sample_allocates_nothing() {
     use evasolve::priority::MultiResolver;
@@ -110,26 +112,38 @@ fn a_two_hand_sample_allocates_nothing() {
     let damped = std::fs::read_to_string(root.join("tasks/two_arm_reach.yaml"))
         .unwrap()
         .replace("method: min-norm", "method: damped, damping: 0.1, threshold: 0.5");
+    let damped_keep = std::fs::read_to_string(root.join("tasks/two_arm_reach_keep.yaml"))
+        .unwrap()
+        .replace("method: min-norm", "method: damped, damping: 0.3, threshold: 2");
     let tasks = [
         evasolve::task::load(&root.join("tasks/two_arm_reach.yaml")).unwrap(),
         evasolve::task::load(&root.join("tasks/two_arm_ordered.yaml")).unwrap(),
         evasolve::task::parse(&damped, "damped.yaml", &root.join("tasks"), "damped").unwrap(),
+        evasolve::task::load(&root.join("tasks/two_arm_reach_keep.yaml")).unwrap(),
+        evasolve::task::parse(&damped_keep, "damped_keep.yaml", &root.join("tasks"), "damped_keep").unwrap(),
     ];
     for task in &tasks {
         let model = &task.model;
         let n = model.nv();
+        let mut q = task.q0.clone();
+        if task.limits == evasolve::joint_limits::LimitMode::Keep {
+            // The left wrist roll and the right shoulder roll inside their zones.
+            q[model.dof("left_wrist_roll").unwrap()] = 0.55;
+            q[model.dof("right_shoulder_roll").unwrap()] = -0.4;
+        }
+        let q = &q;
         let mut data = Data::new(model);
         let mut resolver = MultiResolver::new(task);
         let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut step = |t: f64| {
             resolver
-                .velocity(model, &mut data, &task.q0, t, Evaluation::Sample, &mut qd)
+                .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                 .unwrap();
             resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
             evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
             resolver.acceleration(model, &mut data, &qd, Acceleration::Paper, &mut qdd);
             resolver
-                .velocity(model, &mut data, &task.q0, t, Evaluation::Stage, &mut qd)
+                .velocity(model, &mut data, q, t, Evaluation::Stage, &mut qd)
                 .unwrap();
             resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
         };
