@@ -284,19 +284,7 @@ impl MultiResolver {
         for r in &mut self.rows {
             r.evaluate(model, data, t);
         }
-        if self.keep {
-            self.limits.shape(q, &mut self.winv);
-        }
-        for k in 0..n {
-            let mut v = -self.posture_gain * (q[k] - self.q0[k]);
-            if self.mid[k].is_finite() {
-                v -= self.limit_gain * (q[k] - self.mid[k]);
-            }
-            if self.keep {
-                v = self.limits.goal(k, v);
-            }
-            self.z[k] = v / self.d[k];
-        }
+        self.null_space_goal(q);
         self.x.copy_from(&self.z);
         let last = self.levels.len() - 1;
         for i in 0..self.levels.len() {
@@ -391,6 +379,25 @@ impl MultiResolver {
         }
         let jt = &self.levels[0].jt;
         self.limits.most_held(|k| jt.row(k).iter().any(|&x| x != 0.0))
+    }
+
+    /// The scaled null-space goal `W^(1/2) z` at `q`: posture and joint-limit pulls (under
+    /// `limits: keep`, after the limit factors and inverse weights are shaped at `q`, scaled by
+    /// the factors and with the inward pushes added).
+    fn null_space_goal(&mut self, q: &[f64]) {
+        if self.keep {
+            self.limits.shape(q, &mut self.winv);
+        }
+        for k in 0..q.len() {
+            let mut v = -self.posture_gain * (q[k] - self.q0[k]);
+            if self.mid[k].is_finite() {
+                v -= self.limit_gain * (q[k] - self.mid[k]);
+            }
+            if self.keep {
+                v = self.limits.goal(k, v);
+            }
+            self.z[k] = v / self.d[k];
+        }
     }
 
     /// Each end-effector's errors at the last evaluation: position (m), orientation (rad).
