@@ -415,3 +415,48 @@ fn keep_under_ordered_tasks_is_refused() {
         "{stderr}"
     );
 }
+
+/// A two-link planar arm with its elbow on its 90 deg limit and two task rows: no joint can
+/// carry the hand without the elbow, whose factor is 0. Both resolvers find `J W^-1 J^T`
+/// singular because of the limit (regular without it) and name the elbow, at its value; the
+/// same arm clear of its limit solves.
+#[test]
+fn a_singular_system_from_a_held_joint_names_it_in_both_resolvers() {
+    use evasolve::redundancy::Failure;
+    let tmp = tempfile::tempdir().unwrap();
+    let inertial = "<inertial><origin xyz=\"0.25 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>";
+    let joint = |name: &str, parent: &str, child: &str, x: f64, hi: f64| {
+        format!("<joint name=\"{name}\" type=\"revolute\"><parent link=\"{parent}\"/><child link=\"{child}\"/><origin xyz=\"{x} 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"-0.5\" upper=\"{hi}\" effort=\"0\" velocity=\"0\"/></joint>")
+    };
+    let urdf = format!(
+        "<?xml version=\"1.0\"?><robot name=\"planar\"><link name=\"base\"/><link name=\"l1\">{inertial}</link><link name=\"l2\">{inertial}</link><link name=\"hand\"/>{}{}<joint name=\"tip\" type=\"fixed\"><parent link=\"l2\"/><child link=\"hand\"/><origin xyz=\"0.5 0 0\"/></joint></robot>",
+        joint("j1", "base", "l1", 0.0, 3.0),
+        joint("j2", "l1", "l2", 0.5, std::f64::consts::FRAC_PI_2),
+    );
+    std::fs::write(tmp.path().join("planar.urdf"), urdf).unwrap();
+    let text = "robot: planar.urdf\ngravity: [0, 0, 0]\nduration: 1\nrate: 100\ninitial: { j1: 0, j2: 90 deg }\nend_effectors:\n  - link: hand\n    path: { kind: line, by: [-0.1, 0, 0] }\n    task_space: [x, y]\nredundancy: { tasks: stacked, limits: keep }\n";
+    let task = task::parse(text, "planar.yaml", tmp.path(), "planar").unwrap();
+    let model = &task.model;
+    let n = model.nv();
+    let mut data = Data::new(model);
+    kinematics::positions(model, &mut data, &task.q0);
+    let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
+    let target = task.path.at(0.3, &rot0);
+    let mut qd = vec![0.0; n];
+    let held = |f: Failure| match f {
+        Failure::JointLimit { joint, value, .. } => (joint, value),
+        other => panic!("expected the limit, got {other:?}"),
+    };
+    let one = Resolver::new(&task)
+        .velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd)
+        .unwrap_err();
+    let many = MultiResolver::new(&task)
+        .velocity(model, &mut data, &task.q0, 0.3, Evaluation::Sample, &mut qd)
+        .unwrap_err();
+    assert_eq!(held(one), (1, std::f64::consts::FRAC_PI_2));
+    assert_eq!(held(many), (1, std::f64::consts::FRAC_PI_2));
+    let clear = [0.0, 60f64.to_radians()];
+    MultiResolver::new(&task)
+        .velocity(model, &mut data, &clear, 0.3, Evaluation::Sample, &mut qd)
+        .unwrap();
+}
