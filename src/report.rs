@@ -746,7 +746,96 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     });
     // Beyond the macro's recursion limit in place: the map keeps its keys sorted anyway.
     summary["integration"] = integration_json(task, sol);
+    summary["grip"] = grip_json(task, sol);
+    summary["units"]["grip"] = json!("in grip.units");
     summary
+}
+
+/// One hand's wrench on a grasped payload over the run: the largest force and moment
+/// magnitudes with the first time each is reached, and the mean force vector (world axes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GripPeaks {
+    /// The hand's frame name.
+    pub hand: String,
+    /// Largest |f| (N) and its time (s).
+    pub force: (f64, f64),
+    /// Largest |m| (N m, about the hand frame's origin) and its time (s).
+    pub moment: (f64, f64),
+    /// The force averaged over the samples (N, world axes).
+    pub mean_force: [f64; 3],
+}
+
+/// Each grasping hand's [`GripPeaks`], from the wrenches the solve stored in `sol.grip` (the
+/// trajectory's `grip.<hand>.*` columns); empty for a task without a grasp.
+pub fn grip_peaks(task: &Task, sol: &Solution) -> Vec<GripPeaks> {
+    let Some(g) = &task.grasp else {
+        return Vec::new();
+    };
+    let k = g.hands.len();
+    let samples = sol.grip.len() / k.max(1);
+    let mut out = Vec::with_capacity(k);
+    for (i, h) in g.hands.iter().enumerate() {
+        let mut p = GripPeaks {
+            hand: task.model.frames[h.frame].name.clone(),
+            force: (0.0, sol.time.first().copied().unwrap_or(0.0)),
+            moment: (0.0, sol.time.first().copied().unwrap_or(0.0)),
+            mean_force: [0.0; 3],
+        };
+        for s in 0..samples {
+            let w = &sol.grip[s * k + i];
+            let (f, m) = (w.fixed_rows::<3>(0).norm(), w.fixed_rows::<3>(3).norm());
+            if f > p.force.0 {
+                p.force = (f, sol.time[s]);
+            }
+            if m > p.moment.0 {
+                p.moment = (m, sol.time[s]);
+            }
+            for (c, sum) in p.mean_force.iter_mut().enumerate() {
+                *sum += w[c];
+            }
+        }
+        let n = samples.max(1) as f64;
+        p.mean_force.iter_mut().for_each(|c| *c /= n);
+        out.push(p);
+    }
+    out
+}
+
+/// The `grip` entry of the summary: per hand the peak force and moment magnitudes with their
+/// times and the mean force vector, with the units; `null` for a task without a grasp.
+fn grip_json(task: &Task, sol: &Solution) -> Value {
+    if task.grasp.is_none() {
+        return Value::Null;
+    }
+    let hands: Vec<Value> = grip_peaks(task, sol)
+        .iter()
+        .map(|p| {
+            json!({
+                "hand": p.hand,
+                "peak_force": {"value": p.force.0, "time": p.force.1},
+                "peak_moment": {"value": p.moment.0, "time": p.moment.1},
+                "mean_force": p.mean_force,
+            })
+        })
+        .collect();
+    json!({
+        "hands": hands,
+        "wrench": "each hand's wrench on the payload: world axes, moment about the hand frame's origin",
+        "units": {"peak_force": "N", "peak_moment": "N m", "mean_force": "N", "time": "s"},
+    })
+}
+
+/// One line per grasping hand for the table: `grip 'left_hand': peak force 40.1 N at t = 1.250
+/// s, peak moment 2.31 N m at t = 0.500 s, mean force [0.12, 0.00, 29.43] N`.
+fn grip_lines(task: &Task, sol: &Solution, s: &mut String) {
+    for p in grip_peaks(task, sol) {
+        let [x, y, z] = p.mean_force;
+        let _ = writeln!(
+            s,
+            "grip '{}': peak force {:.4} N at t = {:.3} s, peak moment {:.4} N m at t = {:.3} s, mean force [{x:.4}, {y:.4}, {z:.4}] N",
+            p.hand, p.force.0, p.force.1, p.moment.0, p.moment.1
+        );
+    }
 }
 
 /// The units of joint `d`'s values, rates and torques: (`rad`, `rad/s`, `N m`) or (`m`, `m/s`, `N`).
@@ -924,6 +1013,7 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     limit_notes(joints, &mut s);
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
+    grip_lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
         s,

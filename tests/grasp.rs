@@ -957,3 +957,105 @@ fn weights_and_squeeze_change_the_split_not_the_balance() {
     let v = evasolve::verify::verify(&task, &b).unwrap();
     assert!(v.passed(), "{:?}", v.checks);
 }
+
+/// A CSV file as its header and its rows of numbers.
+fn read_csv(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// `evasolve solve` of a bundled task into a fresh folder: the folder and the printed table.
+fn solve_cli(name: &str) -> (tempfile::TempDir, String) {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = common::evasolve()
+        .arg("solve")
+        .arg(format!("tasks/{name}.yaml"))
+        .arg("-o")
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    (tmp, String::from_utf8(o.stdout).unwrap())
+}
+
+/// summary.json's `grip` against the trajectory's `grip.<hand>.*` columns: each hand's peak
+/// force and moment magnitudes with their first times and its mean force, recomputed from the
+/// CSV; the two mean vertical forces together carry the box's weight (its mean acceleration
+/// over a rest-to-rest carry is nil), and the table prints one line per hand.
+#[test]
+fn the_summary_grip_is_the_trajectorys_grip_columns() {
+    let (dir, table) = solve_cli("two_hand_box");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    let (header, rows) = read_csv(&dir.path().join("trajectory.csv"));
+    let grip = &summary["grip"];
+    assert_eq!(grip["units"]["peak_force"], "N");
+    assert_eq!(grip["units"]["peak_moment"], "N m");
+    let hands = grip["hands"].as_array().unwrap();
+    assert_eq!(hands.len(), 2);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+    let mut vertical = 0.0;
+    for (h, want) in hands.iter().zip(["left_hand", "right_hand"]) {
+        assert_eq!(h["hand"], want);
+        let col = |c: &str| header.iter().position(|x| *x == format!("grip.{want}.{c}")).unwrap();
+        let cols: Vec<usize> = ["fx", "fy", "fz", "mx", "my", "mz"].iter().map(|c| col(c)).collect();
+        let (mut fmax, mut ft, mut mmax, mut mt, mut mean) = (-1.0, 0.0, -1.0, 0.0, [0.0; 3]);
+        for r in &rows {
+            let v: Vec<f64> = cols.iter().map(|&c| r[c]).collect();
+            let f = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let m = (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]).sqrt();
+            if f > fmax {
+                (fmax, ft) = (f, r[0]);
+            }
+            if m > mmax {
+                (mmax, mt) = (m, r[0]);
+            }
+            for c in 0..3 {
+                mean[c] += v[c] / rows.len() as f64;
+            }
+        }
+        let got = |k: &str, f: &str| h[k][f].as_f64().unwrap();
+        assert!(
+            close(got("peak_force", "value"), fmax),
+            "{want}: {} vs {fmax}",
+            got("peak_force", "value")
+        );
+        assert!(
+            close(got("peak_moment", "value"), mmax),
+            "{want}: {} vs {mmax}",
+            got("peak_moment", "value")
+        );
+        assert_eq!((got("peak_force", "time"), got("peak_moment", "time")), (ft, mt));
+        for c in 0..3 {
+            let m = h["mean_force"][c].as_f64().unwrap();
+            assert!(
+                (m - mean[c]).abs() <= 1e-12 * fmax,
+                "{want} mean[{c}]: {m} vs {}",
+                mean[c]
+            );
+        }
+        vertical += mean[2];
+        let line = format!("grip '{want}': peak force {fmax:.4} N at t = {ft:.3} s");
+        assert!(table.contains(&line), "{line} not in\n{table}");
+    }
+    assert!(
+        (vertical - 6.0 * 9.81).abs() < 1e-3,
+        "the hands carry {vertical} N of 58.86 N"
+    );
+}
+
+/// A task without a grasp has a null `grip` in its summary and no grip line in its table.
+#[test]
+fn a_task_without_a_grasp_has_no_grip_summary() {
+    let (dir, table) = solve_cli("arm7_turn_waypoints");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert!(summary["grip"].is_null(), "{}", summary["grip"]);
+    assert!(summary["max_path_error"].is_number());
+    assert!(!table.contains("grip '"), "{table}");
+}
