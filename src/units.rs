@@ -1,13 +1,14 @@
-//! Numbers with units in task files: `30 deg`, `12 mm`, `20 s`, `1 kHz`. Each key takes one kind
+//! Numbers with units in task files: `30 deg`, `12 mm`, `20 s`, `1 kHz`, `6 kg`. Each key takes one kind
 //! of unit (or a plain number in SI); a unit of another kind is refused with the units that key
 //! takes.
 
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 
-/// A number that may carry a unit: `0.5`, `30 deg`, `0.5 rad`, `12 mm`, `20 s`, `1 kHz`. Angles
-/// are stored in radians, lengths in metres, times in seconds, rates in hertz; the unit's kind is
-/// kept so that a length given in degrees (or a time in millimetres) is refused.
+/// A number that may carry a unit: `0.5`, `30 deg`, `0.5 rad`, `12 mm`, `20 s`, `1 kHz`, `6 kg`.
+/// Angles are stored in radians, lengths in metres, times in seconds, rates in hertz, masses in
+/// kilograms; the unit's kind is kept so that a length given in degrees (or a mass in degrees)
+/// is refused.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Quantity(pub f64, pub Dim);
 
@@ -31,6 +32,8 @@ pub enum Dim {
     Time,
     /// `Hz` or `kHz`.
     Rate,
+    /// `kg` or `g`.
+    Mass,
 }
 
 impl Dim {
@@ -42,6 +45,7 @@ impl Dim {
             Dim::Length => "m, cm, mm",
             Dim::Time => "s, ms, min",
             Dim::Rate => "Hz, kHz",
+            Dim::Mass => "kg, g",
         }
     }
 
@@ -53,6 +57,7 @@ impl Dim {
             Dim::Length => "a length",
             Dim::Time => "a time",
             Dim::Rate => "a rate",
+            Dim::Mass => "a mass",
         }
     }
 
@@ -64,6 +69,7 @@ impl Dim {
             Dim::Length => " (metres)",
             Dim::Time => " (seconds)",
             Dim::Rate => " (per second)",
+            Dim::Mass => " (kilograms)",
         }
     }
 
@@ -78,7 +84,7 @@ impl Dim {
 }
 
 /// Every unit evasolve reads, for the hint on an unknown one.
-pub const ALL_UNITS: &str = "deg, rad, m, cm, mm, s, ms, min, Hz, kHz";
+pub const ALL_UNITS: &str = "deg, rad, m, cm, mm, s, ms, min, Hz, kHz, kg, g";
 
 impl<'de> Deserialize<'de> for Quantity {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
@@ -142,13 +148,15 @@ fn unit(name: &str) -> Option<(f64, Dim)> {
         "min" => (60.0, Dim::Time),
         "Hz" => (1.0, Dim::Rate),
         "kHz" => (1e3, Dim::Rate),
+        "kg" => (1.0, Dim::Mass),
+        "g" => (1e-3, Dim::Mass),
         _ => return None,
     })
 }
 
 /// Parses `30 deg`, `30deg`, `30°`, `0.5 rad`, `0.5`, `12 mm`, `1.2 m`, `20 s`, `250 ms`,
-/// `2 min`, `100 Hz`, `1 kHz`: the value in SI units (radians, metres, seconds, hertz) and the
-/// kind of unit.
+/// `2 min`, `100 Hz`, `1 kHz`, `6 kg`, `500 g`: the value in SI units (radians, metres, seconds,
+/// hertz, kilograms) and the kind of unit.
 pub fn parse_quantity(s: &str) -> std::result::Result<(f64, Dim), String> {
     let (num, unit_name) = split_unit(s.trim());
     let value: f64 = num
@@ -169,6 +177,7 @@ pub fn dim_of_key(key: &str) -> Option<Dim> {
     Some(match key {
         "duration" | "period" | "time" | "replay_window" => Dim::Time,
         "rate" => Dim::Rate,
+        "mass" => Dim::Mass,
         "radius" | "to" | "by" | "max_path_error" => Dim::Length,
         "orientation" | "rotate" => Dim::Angle,
         "gravity" | "feedback" | "damping" | "threshold" | "posture" | "joint_limits" | "force" | "moment"

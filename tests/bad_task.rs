@@ -334,6 +334,17 @@ fn duration_given_in_hertz() {
 }
 
 #[test]
+fn grasp_mass_given_in_degrees() {
+    let name = "task_grasp_mass_in_degrees.yaml";
+    let line = refused(name);
+    at(&line, name, "line 15, key 'mass'");
+    assert!(
+        line.ends_with("'mass' is given with an angle; it takes a mass (kg, g) or a plain number (kilograms)"),
+        "{line}"
+    );
+}
+
+#[test]
 fn unknown_time_unit_lists_the_time_units() {
     let name = "task_unknown_time_unit.yaml";
     let line = refused(name);

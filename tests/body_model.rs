@@ -172,6 +172,34 @@ fn de_leva_masses_and_lengths_are_the_fractions_times_mass_and_height() {
     assert_relative_eq!(sag.total_mass(), m, max_relative = 1e-12);
 }
 
+/// Body-file masses take `kg` and `g`: the subject's, a segment's and the payload's give the
+/// links that the plain kilograms give.
+#[test]
+fn body_masses_take_kilograms_or_grams() {
+    let text = |body: &str, seg: &str, pay: &str| {
+        format!(
+            "layout: sagittal\nanthropometry: de-leva-male\nheight: 1.8\nmass: {body}\nsegments:\n  hand: {{ mass: {seg} }}\npayload: {{ mass: {pay}, box: [0.5, 0.5, 0.5] }}\n"
+        )
+    };
+    let plain = raw(&evasolve::body::urdf_out::write(
+        &build(&text("75", "0.6", "20")).unwrap(),
+    ));
+    for (body, seg, pay) in [("75 kg", "600 g", "20 kg"), ("75000 g", "0.6 kg", "20000 g")] {
+        let r = raw(&evasolve::body::urdf_out::write(&build(&text(body, seg, pay)).unwrap()));
+        assert_eq!(r.links.len(), plain.links.len());
+        for (a, b) in r.links.iter().zip(&plain.links) {
+            assert_eq!(a.name, b.name);
+            assert_relative_eq!(a.inertial.mass.value, b.inertial.mass.value, max_relative = 1e-12);
+            assert_relative_eq!(a.inertial.inertia.ixx, b.inertial.inertia.ixx, max_relative = 1e-12);
+        }
+    }
+    let total = |t: &str| build(t).unwrap().total_mass();
+    assert!(
+        total(&text("75", "0.6", "20")) > 75.0 + 20.0 - 1.0,
+        "the payload is counted"
+    );
+}
+
 #[test]
 fn dempster_masses_follow_winter_table_4_1() {
     let robot = build("layout: whole-body\nanthropometry: dempster\nheight: 1.8\nmass: 80\n").unwrap();
@@ -439,6 +467,10 @@ fn bad_body_files_are_refused_in_one_line() {
             &["segments.", "length"],
         ),
         (&format!("{base}colour: blue\n"), &["colour"]),
+        (
+            &format!("{base}payload: {{ mass: 30 deg, box: [1, 1, 1] }}\n"),
+            &["payload.mass", "is a mass", "kg or g"],
+        ),
     ];
     for (text, words) in cases {
         let (code, err) = model_cli(text, "bad.body.yaml");

@@ -574,3 +574,70 @@ fn three_keys_draw_the_worst_margin_over_the_third() {
     run_ok(&["sweep", s(&path), "--vary", "path.period=9,20", "-o", s(&one)]);
     assert!(one.join("sweep_efforts.svg").exists() && !one.join("sweep_margin.svg").exists());
 }
+
+/// The 300 kg payload task at 20 samples per second, with absolute paths, written into `dir`.
+fn payload_task(dir: &Path) -> (PathBuf, String) {
+    let text = std::fs::read_to_string(root().join("tasks/spartan_circle_300kg.yaml")).unwrap();
+    let robots = root().join("robots").display().to_string();
+    let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
+    assert!(text.contains("rate: 20") && text.contains("  mass: 300 "));
+    let path = dir.join("payload.yaml");
+    std::fs::write(&path, &text).unwrap();
+    (path, text)
+}
+
+/// A payload mass swept as plain kilograms, in `kg` and in `g` gives the same values and rows,
+/// each that of a separate solve of the task with the mass written in; the command line takes
+/// the `kg` range and refuses one in degrees.
+#[test]
+fn a_payload_mass_sweeps_in_kilograms_or_grams() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (path, text) = payload_task(tmp.path());
+    let study = Study::load(&path).unwrap();
+    let mut peaks = Vec::new();
+    for range in ["100..300:3", "100 kg..300 kg:3", "100000 g..300000 g:3"] {
+        let grid = Grid::new(vec![sweep::parse_range("payload.mass", range).unwrap()]).unwrap();
+        let keys = study.keys(&grid).unwrap();
+        let rows = sweep::run(&study, &grid, &keys, Shard::whole(), 1, &|| {}).unwrap();
+        let values: Vec<f64> = rows.iter().map(|r| r.values[0]).collect();
+        for (v, want) in values.iter().zip([100.0, 200.0, 300.0]) {
+            assert!((v - want).abs() < 1e-9, "{range}: {values:?}");
+        }
+        peaks.push(
+            rows.iter()
+                .map(|r| r.outcome.as_ref().unwrap().peak_tau.clone())
+                .collect::<Vec<_>>(),
+        );
+    }
+    assert_eq!(peaks[0], peaks[1]);
+    for (a, b) in peaks[0].iter().flatten().zip(peaks[2].iter().flatten()) {
+        assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{a} vs {b}");
+    }
+    let (_, sol) = solve_text(&text, tmp.path(), &[("  mass: 300 ", "  mass: 200 kg ".into())]);
+    let n = sol.nv;
+    for d in 0..n {
+        let peak = (0..sol.len()).map(|k| sol.tau[k * n + d].abs()).fold(0.0, f64::max);
+        assert_eq!(peaks[1][1][d], peak, "joint {d}");
+    }
+    // The two ends differ: the mass matters to the torques.
+    assert!(peaks[0][0] != peaks[0][2]);
+    let out = tmp.path().join("out");
+    run_ok(&[
+        "sweep",
+        s(&path),
+        "--vary",
+        "payload.mass=100 kg..300 kg:2",
+        "-o",
+        s(&out),
+    ]);
+    assert!(out.join("sweep.csv").exists());
+    let err = run_bad(&[
+        "sweep",
+        s(&path),
+        "--vary",
+        "payload.mass=10 deg..20 deg:2",
+        "-o",
+        s(&out),
+    ]);
+    assert!(err.contains("an angle") && err.contains("a mass (kg, g)"), "{err}");
+}

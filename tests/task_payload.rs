@@ -307,6 +307,47 @@ fn a_mass_alone_scales_the_file_inertia_and_says_so() {
     assert!((task.model.total_mass() - original.model.total_mass() + 600.7).abs() < 1e-9);
 }
 
+/// `kg` and `g` on a payload's mass give the model that the plain number of kilograms gives.
+#[test]
+fn a_payload_mass_takes_kilograms_or_grams() {
+    let robot = root().join("robots/astronaut_emu.urdf");
+    let with = |mass: &str| {
+        parse(&circle_task(
+            &robot,
+            &format!("payload: {{ link: payload, mass: {mass}, box: [1, 0.8, 0.9] }}\n"),
+        ))
+    };
+    let plain = with("300");
+    let f = plain.model.frame("payload").unwrap();
+    assert_eq!(plain.model.frames[f].inertia.mass, 300.0);
+    for mass in ["300 kg", "300kg", "300000 g", "3e5 g"] {
+        let task = with(mass);
+        let (a, b) = (task.model.frames[f].inertia, plain.model.frames[f].inertia);
+        assert!((a.mass - 300.0).abs() < 1e-12 * 300.0, "{mass}: {}", a.mass);
+        assert!((a.tensor - b.tensor).norm() < 1e-12 * b.tensor.norm(), "{mass}");
+    }
+}
+
+/// The grasped payload's mass takes `kg` and `g` too: the same mass and box inertia.
+#[test]
+fn a_grasped_payload_mass_takes_kilograms_or_grams() {
+    let text = std::fs::read_to_string(root().join("tasks/two_hand_box.yaml")).unwrap();
+    let with = |mass: &str| {
+        let t = text.replacen("    mass: 6\n", &format!("    mass: {mass}\n"), 1);
+        assert!(t.contains(mass));
+        let task = parse(&t);
+        let g = task.grasp.unwrap();
+        (g.payload.mass, g.payload.inertia)
+    };
+    let (m, i) = with("6");
+    assert_eq!(m, 6.0);
+    for mass in ["6 kg", "6000 g"] {
+        let (m2, i2) = with(mass);
+        assert!((m2 - 6.0).abs() < 1e-12, "{mass}: {m2}");
+        assert!((i2 - i).norm() < 1e-12 * i.norm(), "{mass}");
+    }
+}
+
 #[test]
 fn a_list_of_payloads_and_set_key_by_index() {
     let robot = root().join("robots/astronaut_emu.urdf");
@@ -423,7 +464,7 @@ fn bad_payloads_are_refused_with_file_key_and_line() {
     // The circle task has 17 lines; the key starts on line 18 or 19.
     let lines = circle_task(Path::new("x"), "").lines().count();
     let line = |k: usize| format!("line {}", lines + k);
-    let cases: [(&str, String, &str); 12] = [
+    let cases: [(&str, String, &str); 14] = [
         (
             "payload: { link: paylod, mass: 300, box: [1, 1, 1] }",
             format!("{}, key 'payload.link'", line(1)),
@@ -469,6 +510,16 @@ fn bad_payloads_are_refused_with_file_key_and_line() {
             "payload:\n  - link: payload\n    mass: 300\n    box: [1, 1, 1]\n  - attach: trunk\n    name: bag\n    mass: -1\n    box: [1, 1, 1]",
             format!("{}, key 'payload.1.mass'", line(7)),
             "not -1",
+        ),
+        (
+            "payload: { link: payload, mass: 30 deg, box: [1, 1, 1] }",
+            format!("{}, key 'payload.mass'", line(1)),
+            "'mass' is given with an angle; it takes a mass (kg, g) or a plain number (kilograms)",
+        ),
+        (
+            "payload: { link: payload, mass: 30 lb, box: [1, 1, 1] }",
+            line(1),
+            "unknown unit 'lb' in '30 lb' ('mass' takes a mass (kg, g) or a plain number (kilograms))",
         ),
         (
             "payload: { link: payload, mass: 3, box: [1 deg, 1, 1] }",

@@ -62,7 +62,7 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     }
     let body_mass = match raw.mass {
         Some(m) => {
-            let m = ctx.plain(m, "mass")?;
+            let m = ctx.mass(m, "mass")?;
             if m <= 0.0 {
                 return Err(ctx.bad("mass", format!("must be positive (got {m} kg)")));
             }
@@ -245,7 +245,7 @@ pub struct Payload {
 
 /// Checks and resolves `payload:`.
 pub fn payload(ctx: &Ctx, p: &PayloadFile) -> Result<Payload> {
-    let mass = ctx.plain(p.mass, "payload.mass")?;
+    let mass = ctx.mass(p.mass, "payload.mass")?;
     if mass <= 0.0 {
         return Err(ctx.bad("payload.mass", format!("must be positive (got {mass} kg)")));
     }
@@ -323,7 +323,7 @@ pub fn payload(ctx: &Ctx, p: &PayloadFile) -> Result<Payload> {
 
 /// The resolved PLSS: inertia about its centre of mass, its position in the trunk frame, notes.
 pub fn plss(ctx: &Ctx, p: &PlssFile) -> Result<(Inertia, Vector3<f64>, Vec<String>)> {
-    let mass = ctx.plain(p.mass, "suit.plss.mass")?;
+    let mass = ctx.mass(p.mass, "suit.plss.mass")?;
     if mass <= 0.0 {
         return Err(ctx.bad("suit.plss.mass", format!("must be positive (got {mass} kg)")));
     }

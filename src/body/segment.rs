@@ -43,6 +43,14 @@ impl Ctx<'_> {
         }
     }
 
+    /// A mass (a plain number is kilograms; `kg` or `g`) at `place`.
+    pub fn mass(&self, q: Quantity, place: &str) -> Result<f64> {
+        match q.1 {
+            Dim::Plain | Dim::Mass => Ok(q.0),
+            _ => Err(self.bad(place, "is a mass: write it in kg or g (or plain kilograms)")),
+        }
+    }
+
     /// An angle (a plain number is radians) at `place`.
     pub fn angle(&self, q: Quantity, place: &str) -> Result<f64> {
         match q.1 {
@@ -130,7 +138,7 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
     };
     let mass = match (spec.mass, table) {
         (Some(q), _) => {
-            let m = ctx.plain(q, &format!("{place}.mass"))?;
+            let m = ctx.mass(q, &format!("{place}.mass"))?;
             notes.push(format!("mass {} kg (body file)", num(m)));
             m
         }
@@ -173,7 +181,7 @@ pub fn suit(ctx: &Ctx, part: Part, spec: &SegmentFile, place: &str, at: Placemen
     let Some(q) = spec.mass else {
         return Err(ctx.bad(place, "has no mass"));
     };
-    let mass = ctx.plain(q, &format!("{place}.mass"))?;
+    let mass = ctx.mass(q, &format!("{place}.mass"))?;
     if mass < 0.0 {
         return Err(ctx.bad(&format!("{place}.mass"), format!("is negative ({mass} kg)")));
     }

@@ -191,6 +191,7 @@ pub fn display_unit(dim: Dim) -> (f64, &'static str) {
         Dim::Length => (1.0, " m"),
         Dim::Time => (1.0, " s"),
         Dim::Rate => (1.0, " Hz"),
+        Dim::Mass => (1.0, " kg"),
         Dim::Plain => (1.0, ""),
     }
 }

@@ -31,6 +31,7 @@ pub fn dim_of_unit(unit: &str) -> Dim {
         "m" => Dim::Length,
         "s" => Dim::Time,
         "Hz" => Dim::Rate,
+        "kg" => Dim::Mass,
         _ => Dim::Plain,
     }
 }
@@ -42,6 +43,7 @@ pub fn unit_of_dim(dim: Dim) -> &'static str {
         Dim::Length => "m",
         Dim::Time => "s",
         Dim::Rate => "Hz",
+        Dim::Mass => "kg",
         Dim::Plain => "",
     }
 }

@@ -316,7 +316,7 @@ pub(crate) fn check_grasp_units(g: &super::raw::GraspFile, r: &Reader) -> Result
     };
     let p = &g.payload;
     if let Some(q) = &p.mass {
-        expect("mass", q, Dim::Plain, r)?;
+        expect("mass", q, Dim::Mass, r)?;
     }
     each3("box", &p.sides, Dim::Length)?;
     each3("offset", &p.offset, Dim::Length)?;

@@ -77,7 +77,7 @@ fn triple(key: &str, v: &Option<[Quantity; 3]>, want: Dim, bad: Bad) -> Result<O
 
 /// One entry as a [`Payload`], its units and key combinations checked.
 fn read(p: &PayloadFile, bad: Bad) -> Result<Payload> {
-    unit("mass", &[p.mass], Dim::Plain, bad)?;
+    unit("mass", &[p.mass], Dim::Mass, bad)?;
     let (link, mount) = mount(p, bad)?;
     Ok(Payload {
         link,
