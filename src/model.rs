@@ -253,6 +253,10 @@ pub struct ModelWarning {
 pub enum WarningKind {
     /// An inertia tensor that is not positive semi-definite or breaks the triangle inequality.
     NonPhysicalInertia,
+    /// A physical inertia tensor whose radius of gyration `sqrt(I_max / m)` no body of the
+    /// link's mass can have (below a ball of osmium's, or above 10 m): a mass edited without
+    /// its inertia.
+    ImplausibleInertia,
     /// A revolute joint limit above 2 pi in magnitude: degrees written where radians belong.
     LimitLooksLikeDegrees,
     /// A floating or planar joint, which a fixed-base engine holds at its origin.
@@ -265,11 +269,12 @@ pub enum WarningKind {
 }
 
 impl WarningKind {
-    /// A stable name for JSON: `non_physical_inertia`, `limit_looks_like_degrees`,
+    /// A stable name for JSON: `non_physical_inertia`, `implausible_inertia`, `limit_looks_like_degrees`,
     /// `joint_held_fixed`, `mimic_ignored`, `dynamics_ignored`.
     pub fn name(self) -> &'static str {
         match self {
             WarningKind::NonPhysicalInertia => "non_physical_inertia",
+            WarningKind::ImplausibleInertia => "implausible_inertia",
             WarningKind::LimitLooksLikeDegrees => "limit_looks_like_degrees",
             WarningKind::JointHeldFixed => "joint_held_fixed",
             WarningKind::MimicIgnored => "mimic_ignored",

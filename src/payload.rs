@@ -209,7 +209,11 @@ impl Edit<'_> {
         // A scaled tensor keeps what the file's warning said; a new one does not.
         let scaled = matches!(p.shape, Shape::Scaled { .. });
         let about = |w: &ModelWarning| {
-            !scaled && w.kind == WarningKind::NonPhysicalInertia && w.element == "link" && w.name == p.link
+            let inertia = matches!(
+                w.kind,
+                WarningKind::NonPhysicalInertia | WarningKind::ImplausibleInertia
+            );
+            !scaled && inertia && w.element == "link" && w.name == p.link
         };
         let dropped = self.warnings.iter().filter(|w| about(w)).cloned().collect();
         self.warnings.retain(|w| !about(w));

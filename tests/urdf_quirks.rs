@@ -398,3 +398,135 @@ fn every_quirk_file_loads_through_the_command_line() {
         );
     }
 }
+
+/// The principal moments of a symmetric tensor, smallest first (Jacobi rotations, independent
+/// of the eigen solver the reader uses).
+fn principal_moments(t: &nalgebra::Matrix3<f64>) -> [f64; 3] {
+    let mut a = *t;
+    for _ in 0..50 {
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[(p, q)].abs() < 1e-300 {
+                continue;
+            }
+            let theta = 0.5 * (2.0 * a[(p, q)]).atan2(a[(q, q)] - a[(p, p)]);
+            let (c, s) = (theta.cos(), theta.sin());
+            let mut r = nalgebra::Matrix3::identity();
+            r[(p, p)] = c;
+            r[(q, q)] = c;
+            r[(p, q)] = s;
+            r[(q, p)] = -s;
+            a = r.transpose() * a * r;
+        }
+    }
+    let mut e = [a[(0, 0)], a[(1, 1)], a[(2, 2)]];
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// The least radius of gyration is a ball of osmium's: its moment summed over thin shells,
+/// `I = sum (2/3) r^2 dm`, against `smallest_gyration`.
+#[test]
+fn the_least_radius_of_gyration_is_a_ball_of_the_densest_element() {
+    for m in [0.01, 1.0, 1500.0] {
+        let r = (3.0 * m / (4.0 * std::f64::consts::PI * evasolve::urdf::DENSEST)).cbrt();
+        let n = 20_000;
+        let dr = r / n as f64;
+        let moment: f64 = (0..n)
+            .map(|i| {
+                let x = (i as f64 + 0.5) * dr;
+                2.0 / 3.0 * x * x * evasolve::urdf::DENSEST * 4.0 * std::f64::consts::PI * x * x * dr
+            })
+            .sum();
+        let k = (moment / m).sqrt();
+        let least = evasolve::urdf::smallest_gyration(m);
+        assert!((k - least).abs() < 1e-7 * least, "{m} kg: {k} vs {least}");
+    }
+}
+
+/// A mass edited without its inertia loads with a warning naming the link, its line and the
+/// criterion; the radius of gyration in the message is the one the file's numbers give; a link
+/// whose tensor no body can have keeps that one warning; a point mass and a link too light to
+/// judge give none; `--strict` refuses the file and `inspect --json` lists the kinds.
+#[test]
+fn a_mass_edited_without_its_inertia_warns() {
+    let name = "mass_edited_without_inertia.urdf";
+    let model = load(name);
+    let got: Vec<(WarningKind, &str, u32)> = model
+        .warnings
+        .iter()
+        .map(|w| (w.kind, w.name.as_str(), w.line))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            (WarningKind::ImplausibleInertia, "upper", 11),
+            (WarningKind::ImplausibleInertia, "tool", 17),
+            (WarningKind::NonPhysicalInertia, "grip", 20),
+        ]
+    );
+    let text = std::fs::read_to_string(quirk(name)).unwrap();
+    let raw = urdf_rs::read_from_string(&text).unwrap();
+    let gyration = |link: &str| {
+        let l = raw.links.iter().find(|l| l.name == link).unwrap();
+        let i = &l.inertial.inertia;
+        let t = nalgebra::Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        (principal_moments(&t)[2] / l.inertial.mass.value).sqrt()
+    };
+    let (upper, tool) = (gyration("upper"), gyration("tool"));
+    assert!(upper < 0.1 * evasolve::urdf::smallest_gyration(1500.0), "{upper}");
+    assert!(tool > evasolve::urdf::LARGEST_GYRATION, "{tool}");
+    let shown = |w: &ModelWarning| -> f64 {
+        let at = w.message.find("sqrt(I_max/m) = ").unwrap() + "sqrt(I_max/m) = ".len();
+        w.message[at..].split(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(
+        (shown(&model.warnings[0]) - upper).abs() < 1e-5 * upper,
+        "{}",
+        model.warnings[0]
+    );
+    assert!(
+        (shown(&model.warnings[1]) - tool).abs() < 1e-5 * tool,
+        "{}",
+        model.warnings[1]
+    );
+    for phrase in [
+        "mass 1500 kg",
+        "below the 0.158876 m of a solid ball of osmium",
+        "changed without <inertia>",
+    ] {
+        assert!(
+            model.warnings[0].message.contains(phrase),
+            "{phrase}: {}",
+            model.warnings[0]
+        );
+    }
+    assert!(
+        model.warnings[1].message.contains("above 10 m"),
+        "{}",
+        model.warnings[1]
+    );
+    // The model computes with the tensors as written: the arm keeps its 1500 kg.
+    assert!((model.total_mass() - (2.0 + 1500.0 + 0.8 + 0.004 + 1000.0 + 0.5 + 0.0005)).abs() < 1e-9);
+    assert_strict_refuses(
+        &model,
+        name,
+        &["link 'upper' (line 11)", "implausible for the link's mass"],
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .args(["inspect", quirk(name).to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let kinds: Vec<&str> = json["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        kinds,
+        ["implausible_inertia", "implausible_inertia", "non_physical_inertia"]
+    );
+    assert_eq!(evasolve::report::model_warnings_json(&model), json["warnings"]);
+}

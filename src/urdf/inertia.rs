@@ -1,6 +1,7 @@
-//! Each link's `<inertial>`, checked, in the link frame; a tensor no rigid body can have is a
-//! warning, not an error, because many published robots carry one (often on a massless dummy or
-//! a sensor) and Pinocchio reads them.
+//! Each link's `<inertial>`, checked, in the link frame; a tensor no rigid body can have, or one
+//! implausible for the link's mass (a mass edited without its inertia), is a warning, not an
+//! error, because many published robots carry one (often on a massless dummy or a sensor) and
+//! Pinocchio reads them.
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
@@ -55,9 +56,16 @@ pub(super) fn link_inertia(
         return Err(Error::input(file, place(), format!("negative mass {m} kg")));
     }
     let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-    if let Err(message) = check_inertia_tensor(&tensor) {
+    // One warning per link: a tensor no body can have is not judged for its size as well.
+    let problem = match check_inertia_tensor(&tensor) {
+        Err(message) => Some((WarningKind::NonPhysicalInertia, message)),
+        Ok(()) => check_gyration(m, &tensor)
+            .err()
+            .map(|w| (WarningKind::ImplausibleInertia, w)),
+    };
+    if let Some((kind, message)) = problem {
         warnings.push(ModelWarning {
-            kind: WarningKind::NonPhysicalInertia,
+            kind,
             element: "link",
             name: link.name.clone(),
             line: src.line("link", &link.name),
@@ -111,6 +119,56 @@ pub fn check_inertia_tensor(t: &Matrix3<f64>) -> std::result::Result<(), String>
             moment(b),
             num(by),
             share(by)
+        ));
+    }
+    Ok(())
+}
+
+/// The densest element, osmium (kg/m^3): no link is denser.
+pub const DENSEST: f64 = 22_590.0;
+
+/// The largest radius of gyration a link of a robot or a body can have (m).
+pub const LARGEST_GYRATION: f64 = 10.0;
+
+/// Links of at most this mass (kg) are not judged by [`check_gyration`]: dummies and sensor
+/// frames often carry placeholder inertias that change nothing.
+pub const LIGHTEST_JUDGED: f64 = 1e-3;
+
+/// The smallest largest-radius-of-gyration `sqrt(I_max / m)` a body of mass `m` (kg) can have:
+/// that of a uniform ball of osmium, `sqrt(2/5) r` with `r = (3 m / (4 pi rho))^(1/3)`. The
+/// ball minimises `trace I = 2 ∫ r^2 dm` among bodies no denser than `rho` (mass packed
+/// nearest the centre), and `I_max >= trace I / 3`, which the ball reaches.
+pub fn smallest_gyration(m: f64) -> f64 {
+    (0.4f64).sqrt() * (3.0 * m / (4.0 * std::f64::consts::PI * DENSEST)).cbrt()
+}
+
+/// A physical tensor can still be implausible for its link's mass, as when a `<mass>` was
+/// edited and its `<inertia>` was not: the radius of gyration of the largest principal moment,
+/// `sqrt(I_max / m)`, must be at least [`smallest_gyration`] (nothing is denser than osmium)
+/// and at most [`LARGEST_GYRATION`]. Links of [`LIGHTEST_JUDGED`] or less and a tensor of
+/// zeros (a point mass, given so on purpose) are not judged.
+pub fn check_gyration(m: f64, t: &Matrix3<f64>) -> std::result::Result<(), String> {
+    if m <= LIGHTEST_JUDGED || *t == Matrix3::zeros() {
+        return Ok(());
+    }
+    let largest = SymmetricEigen::new(*t).eigenvalues.max().max(0.0);
+    let k = (largest / m).sqrt();
+    let least = smallest_gyration(m);
+    let head = format!(
+        "inertia tensor is implausible for the link's mass {} kg: its largest principal moment {} kg m^2 gives a radius of gyration sqrt(I_max/m) = {} m,",
+        num(m),
+        num(largest),
+        num(k)
+    );
+    if k < least {
+        return Err(format!(
+            "{head} below the {} m of a solid ball of osmium (the densest element, {DENSEST} kg/m^3) of that mass; was <mass> changed without <inertia>?",
+            num(least)
+        ));
+    }
+    if k > LARGEST_GYRATION {
+        return Err(format!(
+            "{head} above {LARGEST_GYRATION} m, more than any link spans; was <mass> changed without <inertia>?"
         ));
     }
     Ok(())

@@ -28,7 +28,9 @@ mod unclosed;
 use std::collections::HashMap;
 use std::path::Path;
 
-pub use inertia::check_inertia_tensor;
+pub use inertia::{
+    check_gyration, check_inertia_tensor, smallest_gyration, DENSEST, LARGEST_GYRATION, LIGHTEST_JUDGED,
+};
 
 use crate::error::{Error, Result};
 use crate::model::Model;
