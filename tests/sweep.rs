@@ -615,10 +615,11 @@ fn a_payload_mass_sweeps_in_kilograms_or_grams() {
     }
     let (_, sol) = solve_text(&text, tmp.path(), &[("  mass: 300 ", "  mass: 200 kg ".into())]);
     let n = sol.nv;
-    for d in 0..n {
+    for (d, swept) in peaks[1][1].iter().enumerate() {
         let peak = (0..sol.len()).map(|k| sol.tau[k * n + d].abs()).fold(0.0, f64::max);
-        assert_eq!(peaks[1][1][d], peak, "joint {d}");
+        assert_eq!(*swept, peak, "joint {d}");
     }
+    assert_eq!(peaks[1][1].len(), n);
     // The two ends differ: the mass matters to the torques.
     assert!(peaks[0][0] != peaks[0][2]);
     let out = tmp.path().join("out");
