@@ -11,7 +11,7 @@ use evasolve::joint_limits::{LimitMode, PUSH_GAIN, REVOLUTE_ZONE};
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Task};
 
-use common::{evasolve, root};
+use common::{bundled, derivative_gap, evasolve, root};
 
 /// The paper's Table 2, in degrees: (joint, lower, upper), written here from the paper, not read
 /// from the URDF.
@@ -23,13 +23,6 @@ const TABLE_2: [(&str, f64, f64); 6] = [
     ("knee", 0.0, 120.0),
     ("ankle", -40.0, 40.0),
 ];
-
-/// A bundled task's text with `edit` applied, parsed as if it sat in tasks/.
-fn bundled(name: &str, edit: impl Fn(String) -> String) -> Task {
-    let dir = root().join("tasks");
-    let text = edit(std::fs::read_to_string(dir.join(format!("{name}.yaml"))).unwrap());
-    task::parse(&text, &format!("{name}.yaml"), &dir, name).unwrap()
-}
 
 /// The largest excursion of each Table 2 joint past its range over the whole solution (deg,
 /// negative when inside), and the smallest and largest angle.
@@ -93,21 +86,6 @@ fn the_paper_task_stays_within_table_2() {
     assert!(elbow.iter().cloned().fold(f64::INFINITY, f64::min) < 125f64.to_radians());
     let path = largest_path_error(&sol);
     assert!(path <= 1e-9, "path error {path:e} m");
-}
-
-/// The largest difference between qdd and the central difference of the solved qd, and the
-/// largest |qdd|.
-fn derivative_gap(sol: &Solution, rate: f64) -> (f64, f64) {
-    let (n, h) = (sol.nv, 1.0 / rate);
-    let size = sol.qdd.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
-    let mut worst = 0.0f64;
-    for k in 1..sol.len() - 1 {
-        for j in 0..n {
-            let fd = (sol.qd[(k + 1) * n + j] - sol.qd[(k - 1) * n + j]) / (2.0 * h);
-            worst = worst.max((fd - sol.qdd[k * n + j]).abs());
-        }
-    }
-    (worst, size)
 }
 
 /// The consistent acceleration is the time derivative of the velocity that is solved: central

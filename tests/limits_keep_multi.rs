@@ -13,14 +13,7 @@ use evasolve::redundancy::{Evaluation, Resolver};
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Acceleration, Task};
 
-use common::{evasolve, root};
-
-/// A bundled task's text with `edit` applied, parsed as if it sat in tasks/.
-fn bundled(name: &str, edit: impl Fn(String) -> String) -> Task {
-    let dir = root().join("tasks");
-    let text = edit(std::fs::read_to_string(dir.join(format!("{name}.yaml"))).unwrap());
-    task::parse(&text, &format!("{name}.yaml"), &dir, name).unwrap()
-}
+use common::{bundled, derivative_gap, evasolve, root};
 
 /// The largest excursion of each limited joint past its range over the whole solution (rad,
 /// negative when inside), with the joint's name.
@@ -97,21 +90,6 @@ fn both_hands_reach_within_the_limits() {
     for track in &sol.effectors {
         assert!(track.position_error.iter().all(|&e| e <= 1e-9), "{}", track.link);
     }
-}
-
-/// The largest difference between qdd and the central difference of the solved qd, and the
-/// largest |qdd|.
-fn derivative_gap(sol: &Solution, rate: f64) -> (f64, f64) {
-    let (n, h) = (sol.nv, 1.0 / rate);
-    let size = sol.qdd.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
-    let mut worst = 0.0f64;
-    for k in 1..sol.len() - 1 {
-        for j in 0..n {
-            let fd = (sol.qd[(k + 1) * n + j] - sol.qd[(k - 1) * n + j]) / (2.0 * h);
-            worst = worst.max((fd - sol.qdd[k * n + j]).abs());
-        }
-    }
-    (worst, size)
 }
 
 /// The largest difference between the solved qdd at 4 kHz and the Richardson extrapolation

@@ -166,3 +166,25 @@ pub fn files_under(dir: &Path) -> Vec<PathBuf> {
     v.sort();
     v
 }
+
+/// A bundled task's text with `edit` applied, parsed as if it sat in tasks/.
+pub fn bundled(name: &str, edit: impl Fn(String) -> String) -> evasolve::task::Task {
+    let dir = root().join("tasks");
+    let text = edit(std::fs::read_to_string(dir.join(format!("{name}.yaml"))).unwrap());
+    evasolve::task::parse(&text, &format!("{name}.yaml"), &dir, name).unwrap()
+}
+
+/// The largest difference between qdd and the central difference of the solved qd, and the
+/// largest |qdd|.
+pub fn derivative_gap(sol: &evasolve::solve::Solution, rate: f64) -> (f64, f64) {
+    let (n, h) = (sol.nv, 1.0 / rate);
+    let size = sol.qdd.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
+    let mut worst = 0.0f64;
+    for k in 1..sol.len() - 1 {
+        for j in 0..n {
+            let fd = (sol.qd[(k + 1) * n + j] - sol.qd[(k - 1) * n + j]) / (2.0 * h);
+            worst = worst.max((fd - sol.qdd[k * n + j]).abs());
+        }
+    }
+    (worst, size)
+}
