@@ -203,15 +203,7 @@ fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
                 out
             };
             let (plus, minus) = (side(1.0), side(-1.0));
-            let size = qdd.iter().fold(1e-3f64, |a, &b| a.max(b.abs()));
-            for k in 0..n {
-                let fd = (plus[k] - minus[k]) / (2.0 * h);
-                assert!(
-                    (fd - qdd[k]).abs() <= 1e-6 * size,
-                    "{redundancy} at t = {t}: joint {k}: qdd {} against {fd} (size {size})",
-                    qdd[k]
-                );
-            }
+            common::assert_central_difference(&plus, &minus, h, &qdd, &format!("{redundancy} at t = {t}"));
         }
     }
 }

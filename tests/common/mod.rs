@@ -188,3 +188,17 @@ pub fn derivative_gap(sol: &evasolve::solve::Solution, rate: f64) -> (f64, f64) 
     }
     (worst, size)
 }
+
+/// Asserts that `qdd` is the central difference `(plus - minus) / 2h` of a velocity field taken
+/// `h` either side along the motion, to 1e-6 of the accelerations' size (at least 1e-3).
+pub fn assert_central_difference(plus: &[f64], minus: &[f64], h: f64, qdd: &[f64], what: &str) {
+    let size = qdd.iter().fold(1e-3f64, |a, &b| a.max(b.abs()));
+    for k in 0..qdd.len() {
+        let fd = (plus[k] - minus[k]) / (2.0 * h);
+        assert!(
+            (fd - qdd[k]).abs() <= 1e-6 * size,
+            "{what}: joint {k}: qdd {} against {fd} (size {size})",
+            qdd[k]
+        );
+    }
+}
