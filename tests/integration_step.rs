@@ -96,6 +96,12 @@ fn the_default_step_is_accurate_on_the_bundled_tasks() {
         let (t, coarse) = solved(name, None);
         let (_, fine) = solved(name, Some(16 * t.substeps));
         let (dq, dtau) = gaps(&coarse, &fine);
+        eprintln!(
+            "{name}: {} steps for {} samples (at most {} between two), joints {dq:.2e} and torques {dtau:.2e} of their peak from 16 times finer steps",
+            coarse.steps,
+            coarse.len(),
+            coarse.most_substeps
+        );
         assert!(dq < 1e-9, "{name}: joints {dq:.2e} from the fine run");
         assert!(
             dtau < 1e-6,
