@@ -498,8 +498,8 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
 pub const DEFAULT_STEP: f64 = 0.01;
 
 /// The default `step_tolerance` (rad or m per step): the step's third-order error estimate,
-/// which is larger than the fourth-order step's own error by about the step length times the
-/// motion's frequency. At this value the paper's task (`tasks/spartan_circle.yaml`) takes one
+/// which exceeds the fourth-order step's own error by a factor of about one over the step
+/// length times the motion's frequency. At this value the paper's task (`tasks/spartan_circle.yaml`) takes one
 /// 10 ms step per sample and keeps every joint within about 3e-12 rad of a run at 16 times
 /// finer steps, and no bundled task is more than 1e-10 rad off (`tests/integration_step.rs`).
 pub const DEFAULT_STEP_TOLERANCE: f64 = 1e-9;
