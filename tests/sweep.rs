@@ -12,16 +12,22 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The bundled task `name` at 20 samples per second with absolute robot paths, written into
+/// `dir` as `file` (its text checked to hold `expect`).
+fn at_20_hz(dir: &Path, name: &str, file: &str, expect: &str) -> (PathBuf, String) {
+    let text = std::fs::read_to_string(root().join("tasks").join(name)).unwrap();
+    let robots = root().join("robots").display().to_string();
+    let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
+    assert!(text.contains("rate: 20") && text.contains(expect), "{name}");
+    let path = dir.join(file);
+    std::fs::write(&path, &text).unwrap();
+    (path, text)
+}
+
 /// The envelope task (the paper's circle from inside every joint range, against the crew's
 /// strength) at 20 samples per second, with absolute paths, written into `dir`.
 fn envelope_task(dir: &Path) -> (PathBuf, String) {
-    let text = std::fs::read_to_string(root().join("tasks/spartan_circle_envelope.yaml")).unwrap();
-    let robots = root().join("robots").display().to_string();
-    let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
-    assert!(text.contains("rate: 20") && text.contains("period: 20"));
-    let path = dir.join("envelope.yaml");
-    std::fs::write(&path, &text).unwrap();
-    (path, text)
+    at_20_hz(dir, "spartan_circle_envelope.yaml", "envelope.yaml", "period: 20")
 }
 
 fn evasolve(args: &[&str]) -> Output {
@@ -577,13 +583,7 @@ fn three_keys_draw_the_worst_margin_over_the_third() {
 
 /// The 300 kg payload task at 20 samples per second, with absolute paths, written into `dir`.
 fn payload_task(dir: &Path) -> (PathBuf, String) {
-    let text = std::fs::read_to_string(root().join("tasks/spartan_circle_300kg.yaml")).unwrap();
-    let robots = root().join("robots").display().to_string();
-    let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
-    assert!(text.contains("rate: 20") && text.contains("  mass: 300 "));
-    let path = dir.join("payload.yaml");
-    std::fs::write(&path, &text).unwrap();
-    (path, text)
+    at_20_hz(dir, "spartan_circle_300kg.yaml", "payload.yaml", "  mass: 300 ")
 }
 
 /// A payload mass swept as plain kilograms, in `kg` and in `g` gives the same values and rows,

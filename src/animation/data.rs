@@ -91,11 +91,7 @@ impl Series {
         if self.dtype == "f32" {
             return Some(self.values()?.into_iter().map(f64::from).collect());
         }
-        let bytes = base64::engine::general_purpose::STANDARD.decode(&self.data).ok()?;
-        let n: usize = self.shape.iter().product();
-        if self.dtype != "f64" || self.encoding != "base64-le" || bytes.len() != 8 * n {
-            return None;
-        }
+        let bytes = self.bytes("f64", 8)?;
         Some(
             bytes
                 .chunks_exact(8)
@@ -107,17 +103,21 @@ impl Series {
     /// The values of an `f32` series, decoded; `None` when the block is not valid base64 of the
     /// stated size.
     pub fn values(&self) -> Option<Vec<f32>> {
-        let bytes = base64::engine::general_purpose::STANDARD.decode(&self.data).ok()?;
-        let n: usize = self.shape.iter().product();
-        if self.dtype != "f32" || self.encoding != "base64-le" || bytes.len() != 4 * n {
-            return None;
-        }
+        let bytes = self.bytes("f32", 4)?;
         Some(
             bytes
                 .chunks_exact(4)
-                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .map(|c| f32::from_le_bytes(c.try_into().expect("chunks of 4")))
                 .collect(),
         )
+    }
+
+    /// The block's bytes when it is little-endian base64 of `dtype`, `width` bytes per value,
+    /// as many values as its shape says.
+    fn bytes(&self, dtype: &str, width: usize) -> Option<Vec<u8>> {
+        let bytes = base64::engine::general_purpose::STANDARD.decode(&self.data).ok()?;
+        let n: usize = self.shape.iter().product();
+        (self.dtype == dtype && self.encoding == "base64-le" && bytes.len() == width * n).then_some(bytes)
     }
 }
 
