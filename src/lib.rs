@@ -80,7 +80,6 @@ pub mod priority;
 pub mod reach;
 pub mod redundancy;
 pub mod report;
-pub mod sampling;
 pub mod solve;
 pub mod spatial;
 pub mod suit;
@@ -92,8 +91,13 @@ pub mod units;
 pub mod urdf;
 pub mod verify;
 
+pub mod util;
 #[doc(hidden)]
 pub mod cli;
+
+// Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use util::sampling;
 
 pub use data::Data;
 pub use error::{Error, Result};

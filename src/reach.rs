@@ -246,7 +246,7 @@ pub fn reach(model: &Model, goal: &Goal) -> (Vec<f64>, f64) {
         hi,
     };
     let mut best = search.descend(&goal.near);
-    let mut rng = crate::sampling::Rng::new(0x5eed_f1ea);
+    let mut rng = crate::util::sampling::Rng::new(0x5eed_f1ea);
     for _ in 0..60 {
         if best.1 < TOLERANCE * 1e-2 {
             break;

@@ -56,7 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("sampling", 0),
     ("dense_cholesky", 0),
     ("task_cholesky", 0),
     ("tree_cholesky", 0),
@@ -101,7 +100,7 @@ const ALLOWED: &[(&str, &str)] = &[
     // Number formatting and suggestions in the wrong layer.
     ("src/feasibility.rs", "src/output.rs"),
     ("src/verify/report.rs", "src/output.rs"),
-    ("src/sampling.rs", "src/model.rs"),
+    ("src/util/sampling.rs", "src/model.rs"),
     ("src/tree_cholesky.rs", "src/model.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task
     // front end's path readers call each other.

@@ -16,7 +16,7 @@ use crate::kane::{self, Loads};
 use crate::kinematics::{self, Data};
 use crate::model::Model;
 use crate::redundancy::Resolver;
-use crate::sampling::Rng;
+use crate::util::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
 use crate::task::builder::TaskBuilder;
 use crate::task::{Method, Task};
