@@ -39,7 +39,7 @@ pub struct Data {
     /// dynamics leaves it as it was and factorises into `factor`).
     pub mass: DMatrix<f64>,
     /// The `L^T D L` factors of M left by [`crate::forward_dynamics::forward_dynamics`]
-    /// (column-major nv x nv, [`crate::tree_cholesky`]), as Pinocchio's `data.U`, `data.D`.
+    /// (column-major nv x nv, [`crate::linalg::tree_cholesky`]), as Pinocchio's `data.U`, `data.D`.
     pub(crate) factor: Vec<f64>,
     /// Working memory of the blocked factorisation of large mass matrices.
     pub(crate) factor_scratch: Vec<std::mem::MaybeUninit<u8>>,
@@ -72,7 +72,7 @@ impl Data {
             motion: vec![(Vector3::zeros(), Vector3::zeros()); n],
             mass: DMatrix::zeros(nv, nv),
             factor: vec![0.0; nv * nv],
-            factor_scratch: vec![std::mem::MaybeUninit::uninit(); crate::tree_cholesky::scratch_bytes(nv)],
+            factor_scratch: vec![std::mem::MaybeUninit::uninit(); crate::linalg::tree_cholesky::scratch_bytes(nv)],
             tau_tmp: vec![0.0; nv],
             zeros: vec![0.0; nv],
             trig: vec![(0.0, 0.0); n],

@@ -7,11 +7,11 @@ use crate::error::{Error, Result};
 use crate::kane::Loads;
 use crate::mass_matrix::{bias_forces, composite};
 use crate::model::Model;
-use crate::tree_cholesky;
+use crate::linalg::tree_cholesky;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
 /// `L^T D L` factorisation that keeps the tree's sparsity (Featherstone, Rigid Body Dynamics
-/// Algorithms, Sec. 6.5), left in `data` ([`crate::tree_cholesky`]); `data.mass` is not touched
+/// Algorithms, Sec. 6.5), left in `data` ([`crate::linalg::tree_cholesky`]); `data.mass` is not touched
 /// ([`crate::mass_matrix::mass_matrix`] gives M). Fails when M is not positive definite (a moving body with no mass and no massive
 /// children).
 pub fn forward_dynamics(
@@ -80,7 +80,7 @@ mod tests {
     use crate::kane::inverse_dynamics;
     use crate::mass_matrix::mass_matrix;
     use crate::model::Structure;
-    use crate::tree_cholesky::LARGE;
+    use crate::linalg::tree_cholesky::LARGE;
 
     /// A URDF of `n` revolute links; link i hangs from `parent(i)`, and every `mimic`-th joint
     /// follows the one before it.

@@ -60,7 +60,6 @@ pub mod animation;
 pub mod body;
 pub mod capacity;
 pub mod data;
-pub mod dense_cholesky;
 pub mod effector_rows;
 pub mod error;
 pub mod feasibility;
@@ -85,17 +84,18 @@ pub mod spatial;
 pub mod suit;
 pub mod sweep;
 pub mod task;
-mod task_cholesky;
-mod tree_cholesky;
 pub mod units;
 pub mod urdf;
 pub mod verify;
 
 pub mod util;
+pub mod linalg;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use linalg::dense_cholesky;
 #[doc(hidden)]
 pub use util::sampling;
 

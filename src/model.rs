@@ -185,7 +185,7 @@ pub struct JointInfo {
 }
 
 /// How the bodies map onto the degrees of freedom, which decides the pattern of the mass matrix
-/// M(q) and how [`crate::tree_cholesky`] factorises it.
+/// M(q) and how [`crate::linalg::tree_cholesky`] factorises it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Structure {
     /// Body i is degree of freedom i and the tree is one chain: M is dense, and the bodies on

@@ -46,7 +46,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::dense_cholesky::DenseCholesky;
+use crate::linalg::dense_cholesky::DenseCholesky;
 use crate::effector_rows::EffectorRows;
 use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};

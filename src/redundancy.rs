@@ -26,11 +26,11 @@
 //! `z' = F' qd z0 + F z0' + p'(q) qd`.
 //!
 //! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
-//! size ([`crate::task_cholesky`]), so nothing is allocated per sample.
+//! size ([`crate::linalg::task_cholesky`]), so nothing is allocated per sample.
 
 use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
 
-use crate::task_cholesky::Factor;
+use crate::linalg::task_cholesky::Factor;
 
 use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};

@@ -56,9 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("dense_cholesky", 0),
-    ("task_cholesky", 0),
-    ("tree_cholesky", 0),
     ("model", 1),
     ("data", 1),
     ("payload", 1),
@@ -101,7 +98,7 @@ const ALLOWED: &[(&str, &str)] = &[
     ("src/feasibility.rs", "src/output.rs"),
     ("src/verify/report.rs", "src/output.rs"),
     ("src/util/sampling.rs", "src/model.rs"),
-    ("src/tree_cholesky.rs", "src/model.rs"),
+    ("src/linalg/tree_cholesky.rs", "src/model.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task
     // front end's path readers call each other.
     ("src/model.rs", "src/payload.rs"),
