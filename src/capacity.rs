@@ -18,7 +18,7 @@
 use serde_yaml::Value;
 
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// A torque bound as a function of the joint value: constant, or linear between table points.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,7 +112,7 @@ impl Capacity {
                 continue;
             }
             let Some(d) = model.dof(name) else {
-                let hint = crate::model::did_you_mean(model.closest_dof(name));
+                let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
                 return Err(bad(format!(
                     "capacity for '{name}', which is not a degree of freedom of '{}'{hint}",
                     model.name

@@ -17,7 +17,7 @@
 
 use crate::capacity::Capacity;
 use crate::interface_loads::Wrench;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::suit::Suit;
 use crate::task::Task;
@@ -417,7 +417,7 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
 pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
     let model = &task.model;
     let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
-    let mut data = crate::data::Data::new(model);
+    let mut data = crate::multibody::data::Data::new(model);
     let mut loads = crate::grasp::GripLoads::new(task);
     let mut tau = vec![0.0; sol.nv];
     let nv = sol.nv;

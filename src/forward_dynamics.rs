@@ -2,11 +2,11 @@
 //! the bias forces (Kane's pass with `qdd = 0`), the composite-rigid-body mass matrix and its
 //! tree-sparse factorisation. The replay in `verify` integrates it.
 
-use crate::data::Data;
+use crate::multibody::data::Data;
 use crate::error::{Error, Result};
 use crate::kane::Loads;
 use crate::mass_matrix::{bias_forces, composite};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::linalg::tree_cholesky;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
@@ -79,7 +79,7 @@ mod tests {
     use super::*;
     use crate::kane::inverse_dynamics;
     use crate::mass_matrix::mass_matrix;
-    use crate::model::Structure;
+    use crate::multibody::model::Structure;
     use crate::linalg::tree_cholesky::LARGE;
 
     /// A URDF of `n` revolute links; link i hangs from `parent(i)`, and every `mimic`-th joint

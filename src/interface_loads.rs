@@ -15,9 +15,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::data::Data;
+use crate::multibody::data::Data;
 use crate::kane::Loads;
-use crate::model::{Inertia, JointRole, Model};
+use crate::multibody::model::{Inertia, JointRole, Model};
 
 /// A force (N) and a moment (N m) in world axes, the moment about a stated point.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -60,7 +60,7 @@ impl Interfaces {
         let mut sides = Vec::with_capacity(joints.len());
         for name in joints {
             let Some(j) = model.joints.iter().find(|j| &j.name == name) else {
-                let hint = crate::model::did_you_mean(crate::model::closest(
+                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
                     name,
                     model.joints.iter().map(|j| j.name.as_str()),
                 ));

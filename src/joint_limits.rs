@@ -19,7 +19,7 @@
 //! is a smooth function of q, so the velocities stay continuous and their exact time derivative
 //! needs only `f'` and `p'`: `d/dt W^-1 = f'(q) qd W0^-1`, `p' = p'(q) qd`.
 
-use crate::model::{JointKind, Model};
+use crate::multibody::model::{JointKind, Model};
 
 /// The zone's width on revolute joints (rad): 10 deg, or a quarter of the range when smaller.
 pub const REVOLUTE_ZONE: f64 = 10.0 * std::f64::consts::PI / 180.0;

@@ -14,9 +14,9 @@
 
 use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
-pub use crate::data::Data;
+pub use crate::multibody::data::Data;
 
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::spatial::Pose;
 
 /// Poses of every body for coordinates `q`.
@@ -89,7 +89,7 @@ pub fn accelerations_at_poses(model: &Model, data: &mut Data, qd: &[f64], qdd: &
 /// of its columns, with the third, the world joint axis, left as it is.
 #[inline(always)]
 fn body_pose(
-    b: &crate::model::Body,
+    b: &crate::multibody::model::Body,
     parent: Option<&Pose>,
     trig: (f64, f64),
 ) -> (Matrix3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
@@ -114,7 +114,7 @@ fn body_pose(
 
 /// `(sin, cos)` of body `b`'s joint value for a rotational joint, `(value, 0)` for a prismatic one.
 #[inline(always)]
-fn joint_trig(b: &crate::model::Body, q: &[f64]) -> (f64, f64) {
+fn joint_trig(b: &crate::multibody::model::Body, q: &[f64]) -> (f64, f64) {
     let value = b.scale * q[b.dof] + b.offset;
     if b.kind.is_rotational() {
         sin_cos(value)
@@ -170,7 +170,7 @@ fn rates<const LEVEL: u8>(
 /// parent-to-child origin offset and `s` the world joint axis.
 #[inline(always)]
 fn motion_of<const LEVEL: u8>(
-    b: &crate::model::Body,
+    b: &crate::multibody::model::Body,
     i: usize,
     data: &mut Data,
     r: &Vector3<f64>,

@@ -59,7 +59,6 @@
 pub mod animation;
 pub mod body;
 pub mod capacity;
-pub mod data;
 pub mod effector_rows;
 pub mod error;
 pub mod feasibility;
@@ -70,10 +69,8 @@ pub mod joint_limits;
 pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;
-pub mod model;
 pub mod output;
 pub mod path;
-pub mod payload;
 pub mod pose;
 pub mod priority;
 pub mod reach;
@@ -90,10 +87,17 @@ pub mod verify;
 
 pub mod util;
 pub mod linalg;
+pub mod multibody;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use multibody::model;
+#[doc(hidden)]
+pub use multibody::data;
+#[doc(hidden)]
+pub use multibody::payload;
 #[doc(hidden)]
 pub use linalg::dense_cholesky;
 #[doc(hidden)]

@@ -9,10 +9,10 @@
 
 use nalgebra::Vector3;
 
-use crate::data::Data;
+use crate::multibody::data::Data;
 use crate::kane::{self, Loads};
 use crate::kinematics;
-use crate::model::{Model, Structure, NO_PARENT};
+use crate::multibody::model::{Model, Structure, NO_PARENT};
 use crate::spatial::Sym3;
 
 /// Fills `data.mass` with M(q) (symmetric, nv x nv).

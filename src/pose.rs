@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
-use crate::model::{JointKind, Model};
+use crate::multibody::model::{JointKind, Model};
 use crate::units::{parse_quantity, Dim};
 
 /// The frames' poses at one posture.
@@ -39,7 +39,7 @@ pub fn parse_joint_values(model: &Model, file: &str, key: &str, text: &str) -> R
         };
         let name = name.trim();
         let k = model.dof(name).ok_or_else(|| {
-            let hint = crate::model::did_you_mean(model.closest_dof(name));
+            let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
             Error::input(
                 file,
                 key,

@@ -50,7 +50,7 @@ use crate::linalg::dense_cholesky::DenseCholesky;
 use crate::effector_rows::EffectorRows;
 use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::redundancy::{Evaluation, Failure, StepInfo};
 use crate::task::{Acceleration, Method, Task, Tasks};
 

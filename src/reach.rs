@@ -18,7 +18,7 @@ use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
-use crate::model::{JointKind, Model};
+use crate::multibody::model::{JointKind, Model};
 use crate::pose::parse_joint_values;
 use crate::units::{parse_quantity, Dim};
 
@@ -318,7 +318,7 @@ pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Resul
     let model = crate::urdf::load(robot)?;
     let file = robot.display().to_string();
     let f = model.frame(frame).ok_or_else(|| {
-        let hint = crate::model::did_you_mean(model.closest_frame(frame));
+        let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));
         Error::input(&file, "--frame", format!("no link '{frame}'{hint}"))
     })?;
     let target = parse_target(to)?;

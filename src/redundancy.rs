@@ -34,7 +34,7 @@ use crate::linalg::task_cholesky::Factor;
 
 use crate::joint_limits::{LimitMode, Shaper};
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log, skew};
 use crate::task::{Acceleration, Method, Task};
@@ -526,7 +526,7 @@ pub fn inv_left_jacobian_rate(phi: &Vector3<f64>, d: &Vector3<f64>) -> Matrix3<f
 
 /// Each joint's mid-range, the goal of `joint_limits` (NaN for a joint without position
 /// limits).
-pub(crate) fn mid_range(model: &crate::model::Model) -> Vec<f64> {
+pub(crate) fn mid_range(model: &crate::multibody::model::Model) -> Vec<f64> {
     model
         .dofs
         .iter()

@@ -6,7 +6,7 @@ use std::fmt::Write;
 use serde_json::{json, Value};
 
 use crate::feasibility::Verdict;
-use crate::model::{Dof, JointKind};
+use crate::multibody::model::{Dof, JointKind};
 use crate::solve::Solution;
 use crate::task::{Acceleration, Method, Task};
 
@@ -340,12 +340,12 @@ pub fn csv_header(task: &Task) -> String {
 /// fixed allocation.
 #[derive(Debug, Clone)]
 pub struct RowMaker {
-    model: crate::model::Model,
+    model: crate::multibody::model::Model,
     /// The task's loads and the payload's push back on the hands.
     loads: crate::grasp::GripLoads,
     suit: crate::suit::Suit,
     interfaces: crate::interface_loads::Interfaces,
-    data: crate::data::Data,
+    data: crate::multibody::data::Data,
     tau: Vec<f64>,
     wrenches: Vec<crate::interface_loads::Wrench>,
     /// The base reaction of every row made, kept for the verdict, the plots and the animation
@@ -363,7 +363,7 @@ impl RowMaker {
             loads: crate::grasp::GripLoads::new(task),
             suit: task.suit.clone(),
             interfaces: task.interfaces.clone(),
-            data: crate::data::Data::new(&task.model),
+            data: crate::multibody::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
             wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
             base: Vec::with_capacity(crate::solve::sample_count(task).min(1 << 22)),
@@ -583,7 +583,7 @@ fn limit_notes(joints: &[JointSummary], s: &mut String) {
 
 /// The robot file's warnings (non-physical inertia, limits that look like degrees, ...) as JSON
 /// objects: kind, element, name, line and message.
-pub fn model_warnings_json(model: &crate::model::Model) -> Value {
+pub fn model_warnings_json(model: &crate::multibody::model::Model) -> Value {
     model
         .warnings
         .iter()
@@ -605,7 +605,7 @@ fn integration_json(task: &Task, sol: &Solution) -> Value {
 /// link, the link it is fixed to (`null` when it replaced a link's inertial), mass (kg), centre
 /// of mass (m) and inertia about it (kg m^2) in the link frame, box sides (m, `null` without a
 /// box) and the mass it replaced (kg).
-pub fn payloads_json(model: &crate::model::Model) -> Value {
+pub fn payloads_json(model: &crate::multibody::model::Model) -> Value {
     model
         .payloads
         .iter()
@@ -622,7 +622,7 @@ pub fn payloads_json(model: &crate::model::Model) -> Value {
 
 /// One line per task payload for the table: `payload 'payload': 300 kg, box 1 x 0.8 x 0.9 m,
 /// in place of the robot file's 1201.4 kg`.
-fn payload_lines(model: &crate::model::Model, s: &mut String) {
+fn payload_lines(model: &crate::multibody::model::Model, s: &mut String) {
     for p in &model.payloads {
         let shape = match p.size {
             Some([a, b, c]) => format!("box {a} x {b} x {c} m"),

@@ -93,7 +93,7 @@ fn reach(task: &Task, frame: usize, data: &Data) -> (Vector3<f64>, f64) {
     let mut next = frame.body;
     while let Some(i) = next {
         let b = &model.bodies[i];
-        if b.kind == crate::model::JointKind::Prismatic {
+        if b.kind == crate::multibody::model::JointKind::Prismatic {
             let d = &model.dofs[b.dof];
             total += (b.scale * d.lower + b.offset)
                 .abs()
@@ -170,7 +170,7 @@ fn limit_error(task: &Task, t: f64, joint: usize, value: f64) -> Error {
         ("upper", d.upper)
     };
     let unit = |x: f64| match d.kind {
-        crate::model::JointKind::Prismatic => format!("{x:.4} m"),
+        crate::multibody::model::JointKind::Prismatic => format!("{x:.4} m"),
         _ => format!("{:.3} deg", x.to_degrees()),
     };
     Error::JointLimit {

@@ -28,7 +28,7 @@ use serde_yaml::Value;
 
 use crate::capacity::Bound;
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// One joint's resistance.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,7 +82,7 @@ impl Suit {
             let place = crate::capacity::place_of(text, name);
             let bad = |msg: String| Error::input(file, place.clone(), msg);
             let Some(d) = model.dof(name) else {
-                let hint = crate::model::did_you_mean(model.closest_dof(name));
+                let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
                 return Err(bad(format!(
                     "suit resistance for '{name}', which is not a degree of freedom of '{}'{hint}",
                     model.name

@@ -56,9 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("model", 1),
-    ("data", 1),
-    ("payload", 1),
     ("urdf", 1),
     ("body", 1),
     ("capacity", 1),
@@ -97,11 +94,11 @@ const ALLOWED: &[(&str, &str)] = &[
     // Number formatting and suggestions in the wrong layer.
     ("src/feasibility.rs", "src/output.rs"),
     ("src/verify/report.rs", "src/output.rs"),
-    ("src/util/sampling.rs", "src/model.rs"),
-    ("src/linalg/tree_cholesky.rs", "src/model.rs"),
+    ("src/util/sampling.rs", "src/multibody/model.rs"),
+    ("src/linalg/tree_cholesky.rs", "src/multibody/model.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task
     // front end's path readers call each other.
-    ("src/model.rs", "src/payload.rs"),
+    ("src/multibody/model.rs", "src/multibody/payload.rs"),
     ("src/cli/opensim.rs", "src/cli/dynamics.rs"),
     ("src/task/samples.rs", "src/task/paths.rs"),
 ];

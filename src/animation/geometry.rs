@@ -52,7 +52,7 @@ pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
 
 /// A task payload's box (source `task`): the box it gives, else the uniform box of its mass
 /// and inertia.
-fn task_box(p: &crate::payload::AppliedPayload) -> Option<PayloadBox> {
+fn task_box(p: &crate::multibody::payload::AppliedPayload) -> Option<PayloadBox> {
     let (size, local) = match p.size {
         Some(size) => (size, p.box_frame),
         None => {

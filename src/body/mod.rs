@@ -21,7 +21,7 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{Error, Result};
-use crate::model::Inertia;
+use crate::multibody::model::Inertia;
 use anthropometry::Table;
 use segment::Ctx;
 use spec::{BodyFile, LimitFile, PayloadFile, PlssFile};
@@ -72,7 +72,7 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     };
     if let Some(name) = &raw.anthropometry {
         let table = Table::from_name(name).ok_or_else(|| {
-            let hint = crate::model::did_you_mean(crate::model::closest(name, Table::NAMES.into_iter()));
+            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(name, Table::NAMES.into_iter()));
             ctx.bad(
                 "anthropometry",
                 format!(
@@ -200,7 +200,7 @@ pub fn limit(
 pub fn check_limit_keys(ctx: &Ctx, raw: &BodyFile, known: &[String]) -> Result<()> {
     for key in raw.joint_limits.keys() {
         if !known.iter().any(|k| k == key) {
-            let hint = crate::model::did_you_mean(crate::model::closest(key, known.iter().map(String::as_str)));
+            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().map(String::as_str)));
             return Err(ctx.bad(
                 &format!("joint_limits.{key}"),
                 format!("no joint '{key}' in this layout{hint}"),
@@ -223,7 +223,7 @@ pub fn check_segment_keys(ctx: &Ctx, raw: &BodyFile, known: &[&str]) -> Result<(
     ] {
         for key in keys {
             if !known.contains(&key.as_str()) {
-                let hint = crate::model::did_you_mean(crate::model::closest(key, known.iter().copied()));
+                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().copied()));
                 return Err(ctx.bad(
                     &format!("{prefix}.{key}"),
                     format!("no segment '{key}' in this layout{hint}"),

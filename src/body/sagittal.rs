@@ -165,7 +165,7 @@ pub fn build(ctx: &Ctx, raw: &BodyFile) -> Result<Robot> {
     };
     let empty = Resolved {
         length: 0.0,
-        inertia: crate::model::Inertia::ZERO,
+        inertia: crate::multibody::model::Inertia::ZERO,
         notes: vec![],
     };
     robot

@@ -8,7 +8,7 @@ use super::shapes::{self, Shape};
 use super::spec::{ComFile, InertiaFile, SegmentFile, ShapeFile};
 use super::urdf_out::num;
 use crate::error::{Error, Result};
-use crate::model::Inertia;
+use crate::multibody::model::Inertia;
 use crate::task::{Dim, Quantity};
 
 /// What the whole file says that every segment needs.

@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 use crate::error::{Error, Result};
 use crate::kane::{self, Loads};
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::redundancy::Resolver;
 use crate::util::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};

@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use crate::error::{Error, Result};
 use crate::kane::{self, Loads};
 use crate::kinematics::Data;
-use crate::model::{self, JointRole, Model};
+use crate::multibody::model::{self, JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
-use crate::model::{JointInfo, JointKind, JointRole, Model};
+use crate::multibody::model::{JointInfo, JointKind, JointRole, Model};
 
 /// Degrees for display.
 fn deg(x: f64) -> f64 {

@@ -27,7 +27,7 @@ use std::path::Path;
 
 use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
@@ -319,14 +319,14 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
         }
         if model.dof(label).is_none() {
             let what = match model.joints.iter().find(|j| j.name == label).map(|j| &j.role) {
-                Some(crate::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
-                Some(crate::model::JointRole::Mimic { joint, .. }) => {
+                Some(crate::multibody::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
+                Some(crate::multibody::model::JointRole::Mimic { joint, .. }) => {
                     format!("'{label}' is a mimic joint that follows '{joint}', not a degree of freedom")
                 }
                 _ => format!(
                     "'{label}' is no joint of robot '{}'{}",
                     model.name,
-                    crate::model::did_you_mean(model.closest_dof(label))
+                    crate::multibody::model::did_you_mean(model.closest_dof(label))
                 ),
             };
             return Err(Error::input(

@@ -24,7 +24,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::animation::geometry::PayloadBox;
 use crate::error::{Error, Result};
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::{Task, ROW_NAMES};

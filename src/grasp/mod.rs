@@ -25,7 +25,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 pub use payload::Payload;
 
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// One hand of a grasp: its frame, and where it holds the payload.
 #[derive(Debug, Clone, PartialEq)]

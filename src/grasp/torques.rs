@@ -5,7 +5,7 @@
 use nalgebra::Vector6;
 
 use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// Adds `J_f^T w` to `tau` for frame `f` and wrench `w = [force; moment about f's origin]`
 /// (world axes) on the poses in `data`: a revolute joint with axis `s` at `o` takes

@@ -13,7 +13,7 @@ use faer::linalg::cholesky::llt::factor::cholesky_in_place;
 use faer::linalg::cholesky::llt::solve::solve_in_place_with_conj;
 use faer::{Conj, MatMut, MatRef, Par};
 
-use crate::model::{Model, Structure, NO_PARENT};
+use crate::multibody::model::{Model, Structure, NO_PARENT};
 
 /// Whether the factorisation wants all of M ([`crate::mass_matrix::composite`] with `full`):
 /// the blocked form reads the lower triangle, the others the upper one along the tree's paths.

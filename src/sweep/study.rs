@@ -13,7 +13,7 @@ use super::range::Grid;
 use crate::error::{Error, Result};
 use crate::feasibility::{self, Verdict};
 use crate::interface_loads::Wrench;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};
 use crate::units::{dim_of_key, Dim};

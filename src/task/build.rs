@@ -14,7 +14,7 @@ use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
 use crate::error::{Error, Result};
 use crate::kane::{Loads, Wrench};
 use crate::kinematics::{self, Data};
-use crate::model::{did_you_mean, Model};
+use crate::multibody::model::{did_you_mean, Model};
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.
 pub(crate) fn build(

@@ -49,7 +49,7 @@ use serde_yaml::{Mapping, Value};
 
 use super::{Acceleration, Method, Task};
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// A task in memory: a loaded model and the task file's keys, set one by one. Values are SI
 /// numbers (radians, metres, seconds, hertz); [`set`](TaskBuilder::set) takes any key as YAML.

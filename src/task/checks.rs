@@ -9,7 +9,7 @@ use super::raw::{PathFile, TaskFile};
 use super::reader::Reader;
 use super::ROW_NAMES;
 use crate::error::Result;
-use crate::model::{JointKind, Model};
+use crate::multibody::model::{JointKind, Model};
 use crate::path::Path;
 use crate::units::{Dim, Quantity};
 

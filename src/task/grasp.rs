@@ -11,7 +11,7 @@ use super::Effector;
 use crate::error::Result;
 use crate::grasp::{split::MAX_HANDS, Grasp, Payload};
 use crate::kinematics::{self, Data};
-use crate::model::{did_you_mean, Model};
+use crate::multibody::model::{did_you_mean, Model};
 use crate::spatial::rpy_matrix;
 
 /// The grasp of the file, with each hand attached where it is at `q0`.
@@ -206,7 +206,7 @@ fn weights(g: &GraspFile, r: &Reader) -> Result<Vec<f64>> {
     let mut w = vec![1.0; g.hands.len()];
     for (name, q) in &g.weights {
         let Some(k) = g.hands.iter().position(|h| h == name) else {
-            let hint = did_you_mean(crate::model::closest(name, g.hands.iter().map(String::as_str)));
+            let hint = did_you_mean(crate::multibody::model::closest(name, g.hands.iter().map(String::as_str)));
             return Err(r.bad("weights", format!("'{name}' is not one of the grasp's hands{hint}")));
         };
         if !(q.0 > 0.0 && q.0.is_finite()) {

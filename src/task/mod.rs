@@ -12,14 +12,14 @@
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
 //! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
-//! - `payload`: the `payload` key, applied to the model ([`crate::payload`]);
+//! - `payload`: the `payload` key, applied to the model ([`crate::multibody::payload`]);
 //! - [`builder`]: tasks in memory.
 
 use std::path::{Path as FsPath, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::kane::Loads;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::path::Path;
 
 mod build;

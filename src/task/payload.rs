@@ -1,6 +1,6 @@
 //! The task's `payload` key: one mapping or a list, each replacing the inertial of a link the
 //! robot has (`link`) or adding a link fixed to one (`attach` with `name`), turned into
-//! [`Payload`]s and applied to the model ([`crate::payload::apply`]). Messages name the key as
+//! [`Payload`]s and applied to the model ([`crate::multibody::payload::apply`]). Messages name the key as
 //! `payload.mass` (one mapping) or `payload.1.mass` (a list), with its line in a file.
 
 use nalgebra::{Matrix3, Vector3};
@@ -8,8 +8,8 @@ use nalgebra::{Matrix3, Vector3};
 use super::raw::{PayloadFile, Payloads};
 use super::reader::{line_of, Reader};
 use crate::error::{Error, Result};
-use crate::model::Model;
-use crate::payload::{self, Mount, Payload, Shape};
+use crate::multibody::model::Model;
+use crate::multibody::payload::{self, Mount, Payload, Shape};
 use crate::spatial::Pose;
 use crate::units::{Dim, Quantity};
 

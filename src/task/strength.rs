@@ -10,7 +10,7 @@ use super::reader::{line_of, Reader};
 use crate::capacity::Capacity;
 use crate::error::Result;
 use crate::interface_loads::Interfaces;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::suit::Suit;
 
 /// The three keys of `raw`, checked against `model`.

@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use super::source::Source;
 use super::text::{num, origin_problem};
 use crate::error::{Error, Result};
-use crate::model::{Inertia, ModelWarning, WarningKind};
+use crate::multibody::model::{Inertia, ModelWarning, WarningKind};
 use crate::spatial::Pose;
 
 /// Checks one link's `<inertial>` and returns it in the link frame; a non-physical tensor adds

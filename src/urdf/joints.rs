@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use super::text::{finite3, num, origin_problem, vec_text};
 use super::Reader;
 use crate::error::{Error, Result};
-use crate::model::{JointKind, ModelWarning, WarningKind};
+use crate::multibody::model::{JointKind, ModelWarning, WarningKind};
 
 /// The kind of every joint, `None` for a fixed one (and for floating and planar joints, which
 /// a fixed-base engine holds at their origin, with a warning).

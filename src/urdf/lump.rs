@@ -8,7 +8,7 @@ use super::inertia::link_inertia;
 use super::mimic;
 use super::Reader;
 use crate::error::Result;
-use crate::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning};
+use crate::multibody::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning};
 use crate::spatial::Pose;
 
 /// What the lumping builds.

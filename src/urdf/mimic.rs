@@ -6,7 +6,7 @@
 
 use super::Reader;
 use crate::error::{Error, Result};
-use crate::model::{Dof, JointKind, ModelWarning, WarningKind};
+use crate::multibody::model::{Dof, JointKind, ModelWarning, WarningKind};
 
 /// The `<mimic>` each moving joint follows: `(target joint, multiplier, offset)`, `None` for a
 /// joint without one (or with one that is ignored, with a warning).
@@ -30,7 +30,7 @@ pub(super) fn mimics(r: &Reader, kinds: &[Option<JointKind>], warnings: &mut Vec
         }
         let problem = match r.joint_index.get(m.joint.as_str()) {
             None => {
-                let hint = crate::model::did_you_mean(crate::model::closest(
+                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
                     &m.joint,
                     r.robot.joints.iter().map(|j| j.name.as_str()),
                 ));

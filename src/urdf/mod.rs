@@ -33,7 +33,7 @@ pub use inertia::{
 };
 
 use crate::error::{Error, Result};
-use crate::model::Model;
+use crate::multibody::model::Model;
 use source::Source;
 
 /// Reads and checks the URDF file at `path`.

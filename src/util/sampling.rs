@@ -2,7 +2,7 @@
 //! random joint states within a model's limits, so that no engine is timed or tested on inputs
 //! anyone tuned.
 
-use crate::model::Model;
+use crate::multibody::model::Model;
 
 /// SplitMix64: a small seeded generator for reproducible benchmark inputs.
 #[derive(Debug, Clone)]

@@ -32,7 +32,7 @@ use crate::grasp::Grasp;
 use crate::kane::Loads;
 use crate::kinematics::{self, Data};
 use crate::mass_matrix;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::spatial::{rotation_log, skew};
 use crate::task::Task;

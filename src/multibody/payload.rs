@@ -11,7 +11,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::{Frame, Inertia, JointInfo, JointRole, Model, ModelWarning, WarningKind};
+use crate::multibody::model::{Frame, Inertia, JointInfo, JointRole, Model, ModelWarning, WarningKind};
 use crate::spatial::Pose;
 
 /// One payload to apply.
@@ -183,8 +183,8 @@ impl Edit<'_> {
 
     /// `robot 'r' has no link 'x' (did you mean 'y'?)`.
     fn unknown_link(&self, name: &str) -> String {
-        let near = crate::model::closest(name, self.frames.iter().map(|f| f.name.as_str()));
-        let hint = crate::model::did_you_mean(near);
+        let near = crate::multibody::model::closest(name, self.frames.iter().map(|f| f.name.as_str()));
+        let hint = crate::multibody::model::did_you_mean(near);
         format!("robot '{}' has no link '{name}'{hint}", self.model.name)
     }
 

@@ -202,7 +202,7 @@ pub enum Structure {
 pub const NO_PARENT: usize = usize::MAX;
 
 /// The constant part of a robot: tree, inertias, limits, frames, and the constants the engines
-/// derive from them once. Per-computation scratch lives in [`crate::data::Data`].
+/// derive from them once. Per-computation scratch lives in [`crate::multibody::data::Data`].
 #[derive(Debug, Clone)]
 pub struct Model {
     /// The `<robot name>`.
@@ -229,8 +229,8 @@ pub struct Model {
     /// nothing), in file order.
     pub warnings: Vec<ModelWarning>,
     /// The payloads set on top of the robot file (a task's `payload`), in the order applied;
-    /// empty for a model as the file gives it. See [`crate::payload`].
-    pub payloads: Vec<crate::payload::AppliedPayload>,
+    /// empty for a model as the file gives it. See [`crate::multibody::payload`].
+    pub payloads: Vec<crate::multibody::payload::AppliedPayload>,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.

@@ -6,7 +6,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::spatial::{Pose, Sym3};
 
 /// Per-computation scratch for one model ([`Data::new`]), reused from call to call.
