@@ -109,7 +109,7 @@ mod tests {
     }
 
     fn check(name: &str, text: &str, structure: Structure) {
-        let model = crate::urdf::parse(text, name).unwrap();
+        let model = crate::parsers::urdf::parse(text, name).unwrap();
         assert_eq!(model.structure, structure, "{name}");
         let n = model.nv();
         let mut data = Data::new(&model);
@@ -170,7 +170,7 @@ mod tests {
                  <child link=\"tip\"/><axis xyz=\"0 0 1\"/></joint></robot>"
             );
             let text = urdf(n, |i| i - 1, None).replace("</robot>", &tip);
-            let model = crate::urdf::parse(&text, "leaf").unwrap();
+            let model = crate::parsers::urdf::parse(&text, "leaf").unwrap();
             let nv = model.nv();
             let mut data = Data::new(&model);
             let mut out = vec![0.0; nv];

@@ -82,16 +82,18 @@ pub mod suit;
 pub mod sweep;
 pub mod task;
 pub mod units;
-pub mod urdf;
 pub mod verify;
 
 pub mod util;
 pub mod linalg;
 pub mod multibody;
+pub mod parsers;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use parsers::urdf;
 #[doc(hidden)]
 pub use multibody::model;
 #[doc(hidden)]

@@ -112,7 +112,7 @@ pub fn pose(model: &Model, q: &[f64]) -> Posed {
 
 /// `evasolve pose ROBOT --set ...`.
 pub fn run(robot: &Path, set: &str) -> Result<Posed> {
-    let model = crate::urdf::load(robot)?;
+    let model = crate::parsers::urdf::load(robot)?;
     let mut q = vec![0.0; model.nv()];
     for (k, v) in parse_joint_values(&model, &robot.display().to_string(), "--set", set)? {
         q[k] = v;

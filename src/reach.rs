@@ -315,7 +315,7 @@ pub fn parse_rows(text: &str) -> Result<Vec<usize>> {
 
 /// `evasolve reach ROBOT --frame F --to X,Y,Z --rows R --near J=V,...`.
 pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Result<Reached> {
-    let model = crate::urdf::load(robot)?;
+    let model = crate::parsers::urdf::load(robot)?;
     let file = robot.display().to_string();
     let f = model.frame(frame).ok_or_else(|| {
         let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));

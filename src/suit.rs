@@ -160,7 +160,7 @@ mod tests {
     use super::*;
 
     fn model() -> Model {
-        crate::urdf::load(std::path::Path::new(concat!(
+        crate::parsers::urdf::load(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/robots/astronaut_emu.urdf"
         )))

@@ -56,7 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("urdf", 1),
     ("body", 1),
     ("capacity", 1),
     ("suit", 1),

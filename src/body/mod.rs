@@ -128,7 +128,7 @@ pub fn model(body: &Path, out: &Path) -> Result<Robot> {
     let robot = load(body)?;
     let text = urdf_out::write(&robot);
     // What is written must read back: the same checks every URDF gets.
-    crate::urdf::parse(&text, &out.display().to_string())?;
+    crate::parsers::urdf::parse(&text, &out.display().to_string())?;
     crate::output::write_atomic(out, text.as_bytes())?;
     Ok(robot)
 }
@@ -280,7 +280,7 @@ pub fn payload(ctx: &Ctx, p: &PayloadFile) -> Result<Payload> {
         }
         (None, None) => return Err(ctx.bad("payload", "give `box` (its sides) or `inertia`")),
     };
-    if let Err(why) = crate::urdf::check_inertia_tensor(&tensor) {
+    if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&tensor) {
         return Err(ctx.bad("payload.inertia", format!("is not physical: {why}")));
     }
     let vec3 = |v: Option<[crate::task::Quantity; 3]>, key: &str, angle: bool| -> Result<Vector3<f64>> {
@@ -349,7 +349,7 @@ pub fn plss(ctx: &Ctx, p: &PlssFile) -> Result<(Inertia, Vector3<f64>, Vec<Strin
         }
         (None, None) => return Err(ctx.bad("suit.plss", "give `box` (its sides) or `inertia`")),
     };
-    if let Err(why) = crate::urdf::check_inertia_tensor(&tensor) {
+    if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&tensor) {
         return Err(ctx.bad("suit.plss.inertia", format!("is not physical: {why}")));
     }
     let mut offset = Vector3::zeros();

@@ -252,7 +252,7 @@ fn mass_properties(
     };
     let com = centre_of_mass(&seg, table_com, notes)?;
     let tensor = inertia_tensor(&seg, table_gyr, notes)?;
-    if let Err(why) = crate::urdf::check_inertia_tensor(&tensor) {
+    if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&tensor) {
         return Err(ctx.bad(place, format!("inertia is not physical: {why}")));
     }
     if let Some(src) = &spec.source {

@@ -948,7 +948,7 @@ mod tests {
     #[test]
     fn columns_of_fixed_and_mimic_joints_are_explained() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/twin_arm_torso.urdf");
-        let model = crate::urdf::load(&path).unwrap();
+        let model = crate::parsers::urdf::load(&path).unwrap();
         let header: Vec<String> = model.dofs.iter().map(|d| format!("q.{}", d.name)).collect();
         let row = vec!["0"; header.len() + 1].join(",");
         let layout_err = |extra: &str| {

@@ -113,7 +113,7 @@ fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&
 /// Reads a robot for a command: its warnings go to stderr, or with `strict` the first is the
 /// error (exit 2).
 fn robot(path: &Path, strict: bool) -> Result<crate::multibody::model::Model> {
-    let model = crate::urdf::load(path)?;
+    let model = crate::parsers::urdf::load(path)?;
     warn_or_refuse(&model, &path.display().to_string(), strict)?;
     Ok(model)
 }
@@ -121,7 +121,7 @@ fn robot(path: &Path, strict: bool) -> Result<crate::multibody::model::Model> {
 /// Prints `model`'s warnings on stderr, one line each, or refuses the model with `strict`.
 pub(crate) fn warn_or_refuse(model: &crate::multibody::model::Model, file: &str, strict: bool) -> Result<()> {
     if strict {
-        return crate::urdf::refuse_warnings(model, file);
+        return crate::parsers::urdf::refuse_warnings(model, file);
     }
     for w in &model.warnings {
         eprintln!("warning: {file}: {w}");
@@ -164,7 +164,7 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
 }
 
 fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: f64, json: bool) -> Result<()> {
-    let model = crate::urdf::load(robot)?;
+    let model = crate::parsers::urdf::load(robot)?;
     let f = model.frame(frame).ok_or_else(|| {
         let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));
         Error::input(

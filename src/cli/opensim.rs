@@ -363,7 +363,7 @@ mod tests {
 
     fn model() -> Model {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/astronaut_emu.urdf");
-        crate::urdf::load(&path).unwrap()
+        crate::parsers::urdf::load(&path).unwrap()
     }
 
     const HEADER: &str = "time\tankle\tknee\thip\tshoulder\telbow\twrist\n";

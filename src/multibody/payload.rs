@@ -296,7 +296,7 @@ fn check_values(p: &Payload) -> Result<(), Refusal> {
             if tensor.iter().any(|v| !v.is_finite()) {
                 return Err(("inertia", "inertia moments must be finite numbers".into()));
             }
-            crate::urdf::check_inertia_tensor(tensor).map_err(|m| ("inertia", m))?;
+            crate::parsers::urdf::check_inertia_tensor(tensor).map_err(|m| ("inertia", m))?;
         }
         Shape::Scaled { .. } => {}
     }
@@ -371,7 +371,7 @@ mod tests {
 
     #[test]
     fn relumping_an_unchanged_model_gives_it_back() {
-        let model = crate::urdf::load(std::path::Path::new("robots/astronaut_emu.urdf")).unwrap();
+        let model = crate::parsers::urdf::load(std::path::Path::new("robots/astronaut_emu.urdf")).unwrap();
         let again = relumped(&model, model.frames.clone(), model.joints.clone());
         for (a, b) in model.bodies.iter().zip(&again.bodies) {
             assert_eq!(a.inertia, b.inertia, "body {}", a.link);

@@ -120,7 +120,7 @@ fn robot(raw: &TaskFile, r: &Reader, model: Option<Model>) -> Result<(PathBuf, M
             ),
         ));
     }
-    Ok((robot_file.clone(), crate::urdf::load(&robot_file)?))
+    Ok((robot_file.clone(), crate::parsers::urdf::load(&robot_file)?))
 }
 
 /// The controlled frame: a link that some joint moves.

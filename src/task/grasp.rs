@@ -165,7 +165,7 @@ fn mass_properties(p: &GraspPayloadFile, r: &Reader) -> Result<(f64, Matrix3<f64
             let v = |q: Option<crate::units::Quantity>| q.map_or(0.0, |q| q.0);
             let (xy, xz, yz) = (v(i.ixy), v(i.ixz), v(i.iyz));
             let t = Matrix3::new(i.ixx.0, xy, xz, xy, i.iyy.0, yz, xz, yz, i.izz.0);
-            if let Err(why) = crate::urdf::check_inertia_tensor(&t) {
+            if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&t) {
                 return Err(r.bad("inertia", format!("the payload's inertia is not physical: {why}")));
             }
             t
