@@ -1,8 +1,8 @@
 //! The feasibility verdict: can this astronaut, in this suit, do this motion, and with how much
 //! margin at each joint?
 //!
-//! The muscles must supply `effort = tau + suit` ([`crate::suit`]); each joint's effort is
-//! checked against its capacity on the side it is used ([`crate::capacity`]), its angle against
+//! The muscles must supply `effort = tau + suit` ([`crate::human::suit`]); each joint's effort is
+//! checked against its capacity on the side it is used ([`crate::human::capacity`]), its angle against
 //! its range and its rate against its velocity limit, and the base reaction against the foot
 //! restraint's limits. Margins, at the worst instant:
 //!
@@ -15,11 +15,11 @@
 //! Each item that fails is reported with its first crossing and the total time it stays
 //! beyond (interpolated linearly between samples).
 
-use crate::capacity::Capacity;
+use crate::human::capacity::Capacity;
 use crate::interface_loads::Wrench;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
-use crate::suit::Suit;
+use crate::human::suit::Suit;
 use crate::task::Task;
 
 /// Where a series `beyond[k]` (positive: outside) is outside: the first crossing time, the

@@ -57,8 +57,6 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod animation;
-pub mod body;
-pub mod capacity;
 pub mod effector_rows;
 pub mod error;
 pub mod feasibility;
@@ -78,7 +76,6 @@ pub mod redundancy;
 pub mod report;
 pub mod solve;
 pub mod spatial;
-pub mod suit;
 pub mod sweep;
 pub mod task;
 pub mod units;
@@ -88,10 +85,17 @@ pub mod util;
 pub mod linalg;
 pub mod multibody;
 pub mod parsers;
+pub mod human;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use human as body;
+#[doc(hidden)]
+pub use human::capacity;
+#[doc(hidden)]
+pub use human::suit;
 #[doc(hidden)]
 pub use parsers::urdf;
 #[doc(hidden)]

@@ -343,7 +343,7 @@ pub struct RowMaker {
     model: crate::multibody::model::Model,
     /// The task's loads and the payload's push back on the hands.
     loads: crate::grasp::GripLoads,
-    suit: crate::suit::Suit,
+    suit: crate::human::suit::Suit,
     interfaces: crate::interface_loads::Interfaces,
     data: crate::multibody::data::Data,
     tau: Vec<f64>,
@@ -853,9 +853,9 @@ fn capacity_json(task: &Task, d: usize) -> Value {
     let Some(c) = &task.capacity.joints[d] else {
         return Value::Null;
     };
-    let bound = |b: &crate::capacity::Bound| match b {
-        crate::capacity::Bound::Constant(v) => json!(v),
-        crate::capacity::Bound::Table { angle, value } => json!({"angle": angle, "value": value}),
+    let bound = |b: &crate::human::capacity::Bound| match b {
+        crate::human::capacity::Bound::Constant(v) => json!(v),
+        crate::human::capacity::Bound::Table { angle, value } => json!({"angle": angle, "value": value}),
     };
     json!({"lower": bound(&c.lower), "upper": bound(&c.upper), "source": c.source, "unit": units_of(task, d).2})
 }
@@ -1053,7 +1053,7 @@ fn angle_scale(d: &Dof) -> (f64, &'static str) {
 /// The capacity cell: `lower / upper`, `+-effort URDF` for the symmetric fallback, `by angle`
 /// for a table, `no limit`.
 fn capacity_cell(task: &Task, d: usize) -> String {
-    use crate::capacity::Bound;
+    use crate::human::capacity::Bound;
     match &task.capacity.joints[d] {
         None => "no limit".into(),
         Some(c) => match (&c.lower, &c.upper) {

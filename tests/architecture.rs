@@ -56,9 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("body", 1),
-    ("capacity", 1),
-    ("suit", 1),
     ("kinematics", 2),
     ("kane", 2),
     ("mass_matrix", 2),
@@ -79,11 +76,11 @@ const LAYERS: &[(&str, u8)] = &[
 const ALLOWED: &[(&str, &str)] = &[
     // The human model reads units and files through the task front end, and formats numbers
     // with the output module's formatter.
-    ("src/body/mod.rs", "src/output.rs"),
-    ("src/body/mod.rs", "src/task/mod.rs"),
-    ("src/body/segment.rs", "src/task/mod.rs"),
-    ("src/body/spec.rs", "src/task/mod.rs"),
-    ("src/body/whole_body.rs", "src/task/mod.rs"),
+    ("src/human/mod.rs", "src/output.rs"),
+    ("src/human/mod.rs", "src/task/mod.rs"),
+    ("src/human/segment.rs", "src/task/mod.rs"),
+    ("src/human/spec.rs", "src/task/mod.rs"),
+    ("src/human/whole_body.rs", "src/task/mod.rs"),
     // Inverse kinematics configured by the task front end's enums and built from `&Task`.
     ("src/effector_rows.rs", "src/task/mod.rs"),
     ("src/priority.rs", "src/task/mod.rs"),

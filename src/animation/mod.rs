@@ -134,9 +134,9 @@ fn model_data(task: &Task) -> ModelData {
 
 /// Each joint's effort share (%) at every sample for `optional.share`: `100 - margin` with the
 /// verdict's effort margin ([`crate::feasibility::effort_margin_at`]) against the capacity of
-/// the side used at that angle ([`crate::capacity::Capacity::at`]), so that the page's colour
+/// the side used at that angle ([`crate::human::capacity::Capacity::at`]), so that the page's colour
 /// and table say what the verdict judges; NaN for a joint without a capacity.
-pub fn share_series(capacity: &crate::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
+pub fn share_series(capacity: &crate::human::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
     let nv = sol.nv;
     let shares = (0..sol.len() * nv).map(|i| match capacity.at(i % nv, sol.q[i]) {
         Some((lo, hi)) => 100.0 - crate::feasibility::effort_margin_at(effort[i], lo, hi).0,
@@ -190,13 +190,13 @@ pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
 /// `optional.capacity`, so that the page colours each joint by its effort against the capacity
 /// of the side used: `positive` the upper bound, `negative` minus the lower bound, 0 where the
 /// joint has no capacity or none in that direction (the page then shows no share).
-pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> data::Capacity {
+pub fn capacity_series(capacity: &crate::human::capacity::Capacity, sol: &Solution) -> data::Capacity {
     let nv = sol.nv;
     // Constant bounds (no angle tables) need one row, not one per sample.
     let constant = capacity.joints.iter().flatten().all(|c| {
         matches!(
             (&c.lower, &c.upper),
-            (crate::capacity::Bound::Constant(_), crate::capacity::Bound::Constant(_))
+            (crate::human::capacity::Bound::Constant(_), crate::human::capacity::Bound::Constant(_))
         )
     });
     let rows = if constant { 1.min(sol.len()) } else { sol.len() };

@@ -76,7 +76,7 @@ pub fn execute(cli: Cli) -> Result<()> {
 }
 
 fn model_command(body: &Path, output: &Path) -> Result<()> {
-    let robot = crate::body::model(body, output)?;
+    let robot = crate::human::model(body, output)?;
     println!(
         "wrote {} ({} links, {} joints, {:.4} kg)",
         output.display(),

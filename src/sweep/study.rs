@@ -98,7 +98,7 @@ impl Study {
         let mut doc = original.clone();
         for key in ["capacity", "suit"] {
             if let Some(Value::String(name)) = doc.get(key) {
-                let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
+                let (_, _, value) = crate::human::capacity::read_yaml(&dir.join(name), key)?;
                 doc[key] = value;
             }
         }

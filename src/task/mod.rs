@@ -145,9 +145,9 @@ pub struct Task {
     pub replay_window: Option<f64>,
     /// The astronaut's strength per joint and the base's limits (the URDF efforts where the
     /// task gives none).
-    pub capacity: crate::capacity::Capacity,
+    pub capacity: crate::human::capacity::Capacity,
     /// The suit's resistance per joint (none unless the task gives `suit`).
-    pub suit: crate::suit::Suit,
+    pub suit: crate::human::suit::Suit,
     /// The base and the joints whose wrenches the trajectory reports.
     pub interfaces: crate::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.

@@ -159,7 +159,7 @@ pub(crate) struct GraspPayloadFile {
     pub mass: Option<Quantity>,
     #[serde(rename = "box")]
     pub sides: Option<[Quantity; 3]>,
-    pub inertia: Option<crate::body::spec::InertiaFile>,
+    pub inertia: Option<crate::human::spec::InertiaFile>,
     /// The centre of mass from the midpoint of the hands at the start (world axes).
     pub offset: Option<[Quantity; 3]>,
     /// The payload's axes at the start (roll, pitch, yaw from the world's).

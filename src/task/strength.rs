@@ -7,11 +7,11 @@ use serde_yaml::Value;
 
 use super::raw::TaskFile;
 use super::reader::{line_of, Reader};
-use crate::capacity::Capacity;
+use crate::human::capacity::Capacity;
 use crate::error::Result;
 use crate::interface_loads::Interfaces;
 use crate::multibody::model::Model;
-use crate::suit::Suit;
+use crate::human::suit::Suit;
 
 /// The three keys of `raw`, checked against `model`.
 pub(crate) fn read(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(Capacity, Suit, Interfaces)> {

@@ -8,6 +8,9 @@
 //! two legs rooted at the foot restraint. [`urdf_out`] writes the result, every number with a
 //! comment saying where it comes from.
 
+pub mod capacity;
+pub mod suit;
+
 pub mod anthropometry;
 pub mod sagittal;
 pub mod segment;

@@ -26,7 +26,7 @@
 
 use serde_yaml::Value;
 
-use crate::capacity::Bound;
+use crate::human::capacity::Bound;
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
 
@@ -79,7 +79,7 @@ impl Suit {
         };
         for (key, entry) in map {
             let name = key.as_str().unwrap_or_default();
-            let place = crate::capacity::place_of(text, name);
+            let place = crate::human::capacity::place_of(text, name);
             let bad = |msg: String| Error::input(file, place.clone(), msg);
             let Some(d) = model.dof(name) else {
                 let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
@@ -95,7 +95,7 @@ impl Suit {
 
     /// Reads a suit file (YAML) for `model`.
     pub fn load(model: &Model, path: &std::path::Path) -> Result<Suit> {
-        let (file, text, value) = crate::capacity::read_yaml(path, "suit")?;
+        let (file, text, value) = crate::human::capacity::read_yaml(path, "suit")?;
         Suit::parse(model, &value, &file, &text)
     }
 
@@ -127,7 +127,7 @@ fn parse_joint(entry: &Value) -> std::result::Result<JointSuit, String> {
         }
     }
     let damping = match m.get("damping") {
-        Some(v) => crate::capacity::number(v, "damping")?,
+        Some(v) => crate::human::capacity::number(v, "damping")?,
         None => 0.0,
     };
     if damping < 0.0 {
@@ -136,8 +136,8 @@ fn parse_joint(entry: &Value) -> std::result::Result<JointSuit, String> {
     let elastic = match (m.get("angle"), m.get("torque")) {
         (None, None) => Bound::Constant(0.0),
         (Some(a), Some(t)) => {
-            let angle = crate::capacity::numbers(a, "an angle")?;
-            let torque = crate::capacity::numbers(t, "a torque")?;
+            let angle = crate::human::capacity::numbers(a, "an angle")?;
+            let torque = crate::human::capacity::numbers(t, "a torque")?;
             if angle.is_empty() || angle.len() != torque.len() {
                 return Err(format!(
                     "the torque table has {} torques for {} angles; give one per angle",
