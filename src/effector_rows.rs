@@ -6,7 +6,7 @@
 
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log};

@@ -16,7 +16,7 @@
 //! beyond (interpolated linearly between samples).
 
 use crate::human::capacity::Capacity;
-use crate::interface_loads::Wrench;
+use crate::algorithm::interface_loads::Wrench;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::human::suit::Suit;
@@ -413,10 +413,10 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
 /// The wrench the world exerts on the root link at every sample of `sol`: Kane's pass at the
 /// sample's state under the task's loads (with a grasp, and the payload's push on the hands),
 /// summed over the base
-/// ([`crate::interface_loads::Interfaces`]).
+/// ([`crate::algorithm::interface_loads::Interfaces`]).
 pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
     let model = &task.model;
-    let interfaces = crate::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
+    let interfaces = crate::algorithm::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
     let mut data = crate::multibody::data::Data::new(model);
     let mut loads = crate::grasp::GripLoads::new(task);
     let mut tau = vec![0.0; sol.nv];
@@ -426,7 +426,7 @@ pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
             let rows = k * nv..(k + 1) * nv;
             let grip = loads.grip_of(sol, k);
             let loads = loads.set(grip);
-            crate::kane::inverse_dynamics(
+            crate::algorithm::kane::inverse_dynamics(
                 model,
                 &mut data,
                 &sol.q[rows.clone()],

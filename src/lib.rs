@@ -60,13 +60,8 @@ pub mod animation;
 pub mod effector_rows;
 pub mod error;
 pub mod feasibility;
-pub mod forward_dynamics;
 pub mod grasp;
-pub mod interface_loads;
 pub mod joint_limits;
-pub mod kane;
-pub mod kinematics;
-pub mod mass_matrix;
 pub mod output;
 pub mod path;
 pub mod pose;
@@ -86,10 +81,21 @@ pub mod linalg;
 pub mod multibody;
 pub mod parsers;
 pub mod human;
+pub mod algorithm;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use algorithm::kinematics;
+#[doc(hidden)]
+pub use algorithm::kane;
+#[doc(hidden)]
+pub use algorithm::mass_matrix;
+#[doc(hidden)]
+pub use algorithm::forward_dynamics;
+#[doc(hidden)]
+pub use algorithm::interface_loads;
 #[doc(hidden)]
 pub use human as body;
 #[doc(hidden)]

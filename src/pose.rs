@@ -8,7 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{JointKind, Model};
 use crate::units::{parse_quantity, Dim};
 

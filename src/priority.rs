@@ -49,7 +49,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::linalg::dense_cholesky::DenseCholesky;
 use crate::effector_rows::EffectorRows;
 use crate::joint_limits::{LimitMode, Shaper};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::redundancy::{Evaluation, Failure, StepInfo};
 use crate::task::{Acceleration, Method, Task, Tasks};

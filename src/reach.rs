@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{JointKind, Model};
 use crate::pose::parse_joint_values;
 use crate::units::{parse_quantity, Dim};

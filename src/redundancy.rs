@@ -33,7 +33,7 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 use crate::linalg::task_cholesky::Factor;
 
 use crate::joint_limits::{LimitMode, Shaper};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log, skew};
@@ -53,7 +53,7 @@ pub enum Failure {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Evaluation {
     /// At an output sample: the poses of every body (so that the torques can follow on them,
-    /// [`crate::kane::inverse_dynamics_at_poses`]) and the smallest singular value for the
+    /// [`crate::algorithm::kane::inverse_dynamics_at_poses`]) and the smallest singular value for the
     /// report.
     Sample,
     /// An integration stage between samples: only the bodies from the root to the controlled

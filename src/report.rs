@@ -344,13 +344,13 @@ pub struct RowMaker {
     /// The task's loads and the payload's push back on the hands.
     loads: crate::grasp::GripLoads,
     suit: crate::human::suit::Suit,
-    interfaces: crate::interface_loads::Interfaces,
+    interfaces: crate::algorithm::interface_loads::Interfaces,
     data: crate::multibody::data::Data,
     tau: Vec<f64>,
-    wrenches: Vec<crate::interface_loads::Wrench>,
+    wrenches: Vec<crate::algorithm::interface_loads::Wrench>,
     /// The base reaction of every row made, kept for the verdict, the plots and the animation
     /// (reserved for the task's samples, so the streamed solve does not grow it).
-    base: Vec<crate::interface_loads::Wrench>,
+    base: Vec<crate::algorithm::interface_loads::Wrench>,
     /// Number of end-effectors (five columns each).
     effectors: usize,
 }
@@ -365,14 +365,14 @@ impl RowMaker {
             interfaces: task.interfaces.clone(),
             data: crate::multibody::data::Data::new(&task.model),
             tau: vec![0.0; task.model.nv()],
-            wrenches: vec![crate::interface_loads::Wrench::default(); task.interfaces.len()],
+            wrenches: vec![crate::algorithm::interface_loads::Wrench::default(); task.interfaces.len()],
             base: Vec::with_capacity(crate::solve::sample_count(task).min(1 << 22)),
             effectors: task.effectors.len(),
         }
     }
 
     /// The base reactions of the rows made so far, in order (taken: the maker keeps none).
-    pub fn take_base(&mut self) -> Vec<crate::interface_loads::Wrench> {
+    pub fn take_base(&mut self) -> Vec<crate::algorithm::interface_loads::Wrench> {
         std::mem::take(&mut self.base)
     }
 
@@ -408,7 +408,7 @@ impl RowMaker {
         }
         let grip = self.loads.grip_of(sol, k);
         let loads = self.loads.set(grip);
-        crate::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, loads, &mut self.tau);
+        crate::algorithm::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, loads, &mut self.tau);
         let base = self
             .interfaces
             .compute(&self.model, &self.data, loads, &mut self.wrenches);
@@ -523,7 +523,7 @@ impl TrajectoryWriter {
 
     /// The base reactions of the rows pushed so far ([`RowMaker::take_base`]), so that the
     /// verdict, the plots and the animation need no Kane pass of their own.
-    pub fn take_base(&mut self) -> Vec<crate::interface_loads::Wrench> {
+    pub fn take_base(&mut self) -> Vec<crate::algorithm::interface_loads::Wrench> {
         self.rows.take_base()
     }
 

@@ -8,8 +8,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{Error, Result};
-use crate::kane;
-use crate::kinematics::{self, Data};
+use crate::algorithm::kane;
+use crate::algorithm::kinematics::{self, Data};
 use crate::path::Target;
 use crate::priority::MultiResolver;
 use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};

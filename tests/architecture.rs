@@ -56,11 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("kinematics", 2),
-    ("kane", 2),
-    ("mass_matrix", 2),
-    ("forward_dynamics", 2),
-    ("interface_loads", 2),
     ("path", 3),
     ("effector_rows", 3),
     ("redundancy", 3),

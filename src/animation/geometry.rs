@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use super::data::{BoxData, PoseData, ViewData};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::spatial::Pose;
 use crate::task::Task;
 

@@ -178,7 +178,7 @@ pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data
 
 /// The force the world exerts on the root link (the foot restraint, the mount) at every sample,
 /// world axes (N): Kane's pass at the sample's state under the task's loads, summed over the
-/// base by [`crate::interface_loads::Interfaces`].
+/// base by [`crate::algorithm::interface_loads::Interfaces`].
 pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
     crate::feasibility::base_reactions(task, sol)
         .iter()

@@ -12,8 +12,8 @@ use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
 use serde_json::{json, Value};
 
 use crate::error::{Error, Result};
-use crate::kane::{self, Loads};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kane::{self, Loads};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::redundancy::Resolver;
 use crate::util::sampling::Rng;
@@ -179,7 +179,7 @@ pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timin
     let mut data = Data::new(model);
     let mut out = vec![0.0; model.nv()];
     // Forward dynamics must work on this robot before it is timed.
-    crate::forward_dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
+    crate::algorithm::forward_dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
     let mut results = engines(model, &ins, &loads, opts);
     let chain = kinematics::chain_to(model, frame);
     results.push(timing("jac", time(&mut jacobian(model, frame, &chain, &ins), opts)));
@@ -207,14 +207,14 @@ fn engines(model: &Model, ins: &Inputs, loads: &Loads, opts: &BenchOptions) -> V
     let fd = time(
         &mut |i| {
             let (q, v, tau) = (&ins.q[i], &ins.v[i], &ins.tau[i]);
-            let r = crate::forward_dynamics::forward_dynamics(model, &mut data, q, v, tau, loads, &mut out);
+            let r = crate::algorithm::forward_dynamics::forward_dynamics(model, &mut data, q, v, tau, loads, &mut out);
             black_box((r.is_ok(), out[0]));
         },
         opts,
     );
     let mass = time(
         &mut |i| {
-            crate::mass_matrix::mass_matrix(model, &mut data, &ins.q[i]);
+            crate::algorithm::mass_matrix::mass_matrix(model, &mut data, &ins.q[i]);
             black_box(data.mass[(0, n - 1)]);
         },
         opts,

@@ -23,8 +23,8 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use crate::error::{Error, Result};
-use crate::kane::{self, Loads};
-use crate::kinematics::Data;
+use crate::algorithm::kane::{self, Loads};
+use crate::algorithm::kinematics::Data;
 use crate::multibody::model::{self, JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.

@@ -23,7 +23,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::animation::geometry::PayloadBox;
 use crate::error::{Error, Result};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::output::AtomicFile;
 use crate::solve::Solution;

@@ -24,7 +24,7 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 pub use payload::Payload;
 
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 
 /// One hand of a grasp: its frame, and where it holds the payload.
@@ -120,7 +120,7 @@ impl Grasp {
 #[derive(Debug, Clone)]
 pub struct GripLoads {
     /// The task's loads, followed by one wrench per hand once [`GripLoads::set`] has run.
-    pub loads: crate::kane::Loads,
+    pub loads: crate::algorithm::kane::Loads,
     /// The task's own external loads.
     own: usize,
     /// The hands' frames, in the grasp's order.
@@ -153,10 +153,10 @@ impl GripLoads {
 
     /// Sets the hands' loads from the grip wrenches `grip` of one sample (hand i on the
     /// payload); allocates nothing.
-    pub fn set(&mut self, grip: &[Vector6<f64>]) -> &crate::kane::Loads {
+    pub fn set(&mut self, grip: &[Vector6<f64>]) -> &crate::algorithm::kane::Loads {
         self.loads.external.truncate(self.own);
         for (&frame, w) in self.hands.iter().zip(grip) {
-            self.loads.external.push(crate::kane::Wrench {
+            self.loads.external.push(crate::algorithm::kane::Wrench {
                 frame,
                 force: -w.fixed_rows::<3>(0).into_owned(),
                 moment: -w.fixed_rows::<3>(3).into_owned(),

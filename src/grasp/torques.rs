@@ -4,7 +4,7 @@
 
 use nalgebra::Vector6;
 
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 
 /// Adds `J_f^T w` to `tau` for frame `f` and wrench `w = [force; moment about f's origin]`

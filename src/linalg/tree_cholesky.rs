@@ -15,13 +15,13 @@ use faer::{Conj, MatMut, MatRef, Par};
 
 use crate::multibody::model::{Model, Structure, NO_PARENT};
 
-/// Whether the factorisation wants all of M ([`crate::mass_matrix::composite`] with `full`):
+/// Whether the factorisation wants all of M ([`crate::algorithm::mass_matrix::composite`] with `full`):
 /// the blocked form reads the lower triangle, the others the upper one along the tree's paths.
 pub(crate) fn needs_full(model: &Model) -> bool {
     model.structure != Structure::Tree && model.nv() >= LARGE
 }
 
-/// Factorises the column-major `mass` (M, as [`crate::mass_matrix::composite`] wrote it for
+/// Factorises the column-major `mass` (M, as [`crate::algorithm::mass_matrix::composite`] wrote it for
 /// [`needs_full`]) in place and solves `M x = b` (b in, x out). False when M is not positive
 /// definite.
 pub(crate) fn factor_and_solve(

@@ -35,10 +35,10 @@ pub struct Data {
     pub(crate) ic_rot: Vec<Sym3>,
     /// Unit motion of each joint at the world origin: (angular, linear velocity).
     pub(crate) motion: Vec<(Vector3<f64>, Vector3<f64>)>,
-    /// Joint-space mass matrix M(q) (filled by [`crate::mass_matrix::mass_matrix`]; forward
+    /// Joint-space mass matrix M(q) (filled by [`crate::algorithm::mass_matrix::mass_matrix`]; forward
     /// dynamics leaves it as it was and factorises into `factor`).
     pub mass: DMatrix<f64>,
-    /// The `L^T D L` factors of M left by [`crate::forward_dynamics::forward_dynamics`]
+    /// The `L^T D L` factors of M left by [`crate::algorithm::forward_dynamics::forward_dynamics`]
     /// (column-major nv x nv, [`crate::linalg::tree_cholesky`]), as Pinocchio's `data.U`, `data.D`.
     pub(crate) factor: Vec<f64>,
     /// Working memory of the blocked factorisation of large mass matrices.

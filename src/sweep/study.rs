@@ -12,7 +12,7 @@ use super::keys::{self, Key};
 use super::range::Grid;
 use crate::error::{Error, Result};
 use crate::feasibility::{self, Verdict};
-use crate::interface_loads::Wrench;
+use crate::algorithm::interface_loads::Wrench;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};

@@ -12,8 +12,8 @@ use super::raw::{PathFile, RedundancyFile, TaskFile};
 use super::reader::Reader;
 use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
 use crate::error::{Error, Result};
-use crate::kane::{Loads, Wrench};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kane::{Loads, Wrench};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{did_you_mean, Model};
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.

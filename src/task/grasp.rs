@@ -10,7 +10,7 @@ use super::reader::Reader;
 use super::Effector;
 use crate::error::Result;
 use crate::grasp::{split::MAX_HANDS, Grasp, Payload};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{did_you_mean, Model};
 use crate::spatial::rpy_matrix;
 

@@ -18,7 +18,7 @@
 use std::path::{Path as FsPath, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::kane::Loads;
+use crate::algorithm::kane::Loads;
 use crate::multibody::model::Model;
 use crate::path::Path;
 
@@ -149,7 +149,7 @@ pub struct Task {
     /// The suit's resistance per joint (none unless the task gives `suit`).
     pub suit: crate::human::suit::Suit,
     /// The base and the joints whose wrenches the trajectory reports.
-    pub interfaces: crate::interface_loads::Interfaces,
+    pub interfaces: crate::algorithm::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
     pub grasp: Option<crate::grasp::Grasp>,
     /// Likely slips that did not stop the task (a period longer than the run...), one line

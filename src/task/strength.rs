@@ -9,7 +9,7 @@ use super::raw::TaskFile;
 use super::reader::{line_of, Reader};
 use crate::human::capacity::Capacity;
 use crate::error::Result;
-use crate::interface_loads::Interfaces;
+use crate::algorithm::interface_loads::Interfaces;
 use crate::multibody::model::Model;
 use crate::human::suit::Suit;
 

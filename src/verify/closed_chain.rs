@@ -4,7 +4,7 @@
 //!
 //! With `w_i` the wrench hand i exerts on the payload (force, moment about the grasp point
 //! `c + r_i`, `r_i = R offset_i`), the robot's equations `M qdd + h = tau - sum_i J_i^T w_i`
-//! ([`crate::mass_matrix`]), the payload's Newton-Euler equations
+//! ([`crate::algorithm::mass_matrix`]), the payload's Newton-Euler equations
 //! `diag(m, R I R^T) [a_c; alpha] + [-m g; w x I w] = sum_i G_i w_i`, and the loop
 //! constraints at acceleration level (hand i's classical acceleration and angular
 //! acceleration equal those of its grasp point), stabilised by Baumgarte's method,
@@ -29,9 +29,9 @@ use super::interpolation::TorqueSpline;
 use super::{tolerance, Check};
 use crate::error::{Error, Result};
 use crate::grasp::Grasp;
-use crate::kane::Loads;
-use crate::kinematics::{self, Data};
-use crate::mass_matrix;
+use crate::algorithm::kane::Loads;
+use crate::algorithm::kinematics::{self, Data};
+use crate::algorithm::mass_matrix;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::spatial::{rotation_log, skew};

@@ -3,7 +3,7 @@
 //! Runge-Kutta method.
 
 use crate::error::{Error, Result};
-use crate::kinematics::Data;
+use crate::algorithm::kinematics::Data;
 
 /// Dormand-Prince 5(4) with error control, fixed to reach the end of each interval exactly.
 pub struct DormandPrince {

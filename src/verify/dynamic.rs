@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 use super::dormand_prince::DormandPrince;
 use super::interpolation::TorqueSpline;
 use crate::error::{Error, Result};
-use crate::forward_dynamics;
-use crate::kinematics::{self, Data};
+use crate::algorithm::forward_dynamics;
+use crate::algorithm::kinematics::{self, Data};
 use crate::solve::Solution;
 use crate::task::Task;
 

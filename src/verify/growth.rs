@@ -11,7 +11,7 @@
 use nalgebra::{DMatrix, Schur};
 
 use crate::error::Result;
-use crate::kinematics::Data;
+use crate::algorithm::kinematics::Data;
 use crate::solve::Solution;
 use crate::task::Task;
 use crate::{forward_dynamics, mass_matrix};

@@ -11,7 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::interpolation::hermite;
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::solve::Solution;
 use crate::spatial::rotation_log;
 use crate::task::Task;

@@ -27,7 +27,7 @@ pub use kinematic::KinematicReplay;
 pub use report::{json, replay_csv, text};
 
 use crate::error::Result;
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::solve::Solution;
 use crate::task::Task;
 

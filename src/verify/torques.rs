@@ -2,8 +2,8 @@
 //! route `M(q) qdd + h(q, qd)` (composite rigid bodies and the recursive bias forces) at every
 //! sample.
 
-use crate::kinematics::Data;
-use crate::mass_matrix;
+use crate::algorithm::kinematics::Data;
+use crate::algorithm::mass_matrix;
 use crate::solve::Solution;
 use crate::task::Task;
 

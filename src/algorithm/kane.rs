@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{Inertia, Model};
 
 /// A force and moment applied to a frame (a push on the payload, say): world axes, the moment

@@ -4,15 +4,15 @@
 
 use crate::multibody::data::Data;
 use crate::error::{Error, Result};
-use crate::kane::Loads;
-use crate::mass_matrix::{bias_forces, composite};
+use crate::algorithm::kane::Loads;
+use crate::algorithm::mass_matrix::{bias_forces, composite};
 use crate::multibody::model::Model;
 use crate::linalg::tree_cholesky;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
 /// `L^T D L` factorisation that keeps the tree's sparsity (Featherstone, Rigid Body Dynamics
 /// Algorithms, Sec. 6.5), left in `data` ([`crate::linalg::tree_cholesky`]); `data.mass` is not touched
-/// ([`crate::mass_matrix::mass_matrix`] gives M). Fails when M is not positive definite (a moving body with no mass and no massive
+/// ([`crate::algorithm::mass_matrix::mass_matrix`] gives M). Fails when M is not positive definite (a moving body with no mass and no massive
 /// children).
 pub fn forward_dynamics(
     model: &Model,
@@ -77,8 +77,8 @@ mod tests {
     use nalgebra::{DMatrix, DVector, Vector3};
 
     use super::*;
-    use crate::kane::inverse_dynamics;
-    use crate::mass_matrix::mass_matrix;
+    use crate::algorithm::kane::inverse_dynamics;
+    use crate::algorithm::mass_matrix::mass_matrix;
     use crate::multibody::model::Structure;
     use crate::linalg::tree_cholesky::LARGE;
 

@@ -2,7 +2,7 @@
 //! restraint) and the wrench the parent side exerts on the child side across any joint, moving
 //! or fixed, from the forces Kane's pass leaves in [`Data`].
 //!
-//! Kane's backward pass ([`crate::kane`]) accumulates, for every moving body i, the subtree's
+//! Kane's backward pass ([`crate::algorithm::kane`]) accumulates, for every moving body i, the subtree's
 //! inertia force `F_i = sum m (a_c - g) - f_ext` and its moment `N_i` about the joint origin
 //! `o_i`: by Newton-Euler on the subtree, that is exactly the wrench its parent exerts on it
 //! through joint i, and `tau_i = s_i . N_i`. A fixed joint lies inside a lumped body, so its
@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::multibody::data::Data;
-use crate::kane::Loads;
+use crate::algorithm::kane::Loads;
 use crate::multibody::model::{Inertia, JointRole, Model};
 
 /// A force (N) and a moment (N m) in world axes, the moment about a stated point.
@@ -95,8 +95,8 @@ impl Interfaces {
         self.joints.is_empty()
     }
 
-    /// After Kane's pass on `data` ([`crate::kane::inverse_dynamics`] or
-    /// [`crate::kane::inverse_dynamics_at_poses`] with the same `loads`): the wrench the world
+    /// After Kane's pass on `data` ([`crate::algorithm::kane::inverse_dynamics`] or
+    /// [`crate::algorithm::kane::inverse_dynamics_at_poses`] with the same `loads`): the wrench the world
     /// exerts on the root link, moment about the root link's origin, and into `joints` (one per
     /// named joint) the wrench the parent side exerts on the child side, moment about the
     /// joint's origin.
@@ -146,7 +146,7 @@ fn side_of_links(model: &Model, children: &[Vec<usize>], top: usize, body: Optio
 
 impl Side {
     fn wrench(&self, model: &Model, data: &Data, loads: &Loads) -> Wrench {
-        let o = crate::kinematics::frame_position(model, data, self.origin);
+        let o = crate::algorithm::kinematics::frame_position(model, data, self.origin);
         if let Some(b) = self.moving {
             // Kane's moment is about the body origin, which is the child link's origin.
             return Wrench {
@@ -158,7 +158,7 @@ impl Side {
         for &f in &self.links {
             let (force, moment) = link_inertia_wrench(model, data, f, &loads.gravity);
             w.force += force;
-            w.moment += moment + (crate::kinematics::frame_position(model, data, f) - o).cross(&force);
+            w.moment += moment + (crate::algorithm::kinematics::frame_position(model, data, f) - o).cross(&force);
         }
         for &b in &self.bodies {
             w.force += data.force[b];
@@ -166,7 +166,7 @@ impl Side {
         }
         for e in &loads.external {
             if self.links.contains(&e.frame) {
-                let p = crate::kinematics::frame_position(model, data, e.frame);
+                let p = crate::algorithm::kinematics::frame_position(model, data, e.frame);
                 w.force -= e.force;
                 w.moment -= e.moment + (p - o).cross(&e.force);
             }
@@ -184,7 +184,7 @@ fn link_inertia_wrench(model: &Model, data: &Data, f: usize, gravity: &Vector3<f
     if inertia.mass == 0.0 && inertia.tensor == Matrix3::zeros() {
         return (Vector3::zeros(), Vector3::zeros());
     }
-    let pose = crate::kinematics::frame_pose(model, data, f);
+    let pose = crate::algorithm::kinematics::frame_pose(model, data, f);
     let c = pose.point(&inertia.com);
     let (w, alpha, a_c) = match frame.body {
         Some(b) => {
