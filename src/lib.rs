@@ -57,17 +57,10 @@
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod animation;
-pub mod effector_rows;
 pub mod error;
 pub mod feasibility;
 pub mod grasp;
-pub mod joint_limits;
 pub mod output;
-pub mod path;
-pub mod pose;
-pub mod priority;
-pub mod reach;
-pub mod redundancy;
 pub mod report;
 pub mod solve;
 pub mod spatial;
@@ -82,10 +75,25 @@ pub mod multibody;
 pub mod parsers;
 pub mod human;
 pub mod algorithm;
+pub mod ik;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use ik::path;
+#[doc(hidden)]
+pub use ik::effector_rows;
+#[doc(hidden)]
+pub use ik::redundancy;
+#[doc(hidden)]
+pub use ik::priority;
+#[doc(hidden)]
+pub use ik::joint_limits;
+#[doc(hidden)]
+pub use ik::reach;
+#[doc(hidden)]
+pub use ik::pose;
 #[doc(hidden)]
 pub use algorithm::kinematics;
 #[doc(hidden)]

@@ -10,9 +10,9 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::{Error, Result};
 use crate::algorithm::kane;
 use crate::algorithm::kinematics::{self, Data};
-use crate::path::Target;
-use crate::priority::MultiResolver;
-use crate::redundancy::{Evaluation, Failure, Resolver, StepInfo};
+use crate::ik::path::Target;
+use crate::ik::priority::MultiResolver;
+use crate::ik::redundancy::{Evaluation, Failure, Resolver, StepInfo};
 use crate::task::{Acceleration, Method, Task};
 
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
@@ -187,15 +187,15 @@ fn limit_error(task: &Task, t: f64, joint: usize, value: f64) -> Error {
 }
 
 /// `limits: keep`: the checks of a solved sample against the limits. A joint past a limit by
-/// more than [`crate::joint_limits::TOLERANCE`] stops the solve, and so does any other failure
+/// more than [`crate::ik::joint_limits::TOLERANCE`] stops the solve, and so does any other failure
 /// of the sample while a joint is held near its limit (factor below 1 %): the limit is the cause.
 fn check_limits(task: &Task, held: Option<(usize, f64)>, t: f64, q: &[f64], checked: Result<()>) -> Result<()> {
-    if task.limits != crate::joint_limits::LimitMode::Keep {
+    if task.limits != crate::ik::joint_limits::LimitMode::Keep {
         return checked;
     }
     for (k, d) in task.model.dofs.iter().enumerate() {
-        if let Some(z) = crate::joint_limits::Zone::new(d.kind, d.lower, d.upper) {
-            if z.excess(q[k]) > crate::joint_limits::TOLERANCE {
+        if let Some(z) = crate::ik::joint_limits::Zone::new(d.kind, d.lower, d.upper) {
+            if z.excess(q[k]) > crate::ik::joint_limits::TOLERANCE {
                 return Err(limit_error(task, t, k, q[k]));
             }
         }
@@ -272,7 +272,7 @@ fn check_reach(task: &Task, data: &Data, rot0: &Matrix3<f64>, samples: usize) ->
 fn check_reach_of(
     task: &Task,
     frame: usize,
-    path: &crate::path::Path,
+    path: &crate::ik::path::Path,
     rows: &[usize],
     data: &Data,
     rot0: &Matrix3<f64>,
@@ -576,7 +576,7 @@ impl Stepper for One {
     }
 }
 
-/// Several end-effectors ([`crate::priority`]).
+/// Several end-effectors ([`crate::ik::priority`]).
 struct Many(MultiResolver);
 
 impl Stepper for Many {

@@ -56,13 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("path", 3),
-    ("effector_rows", 3),
-    ("redundancy", 3),
-    ("priority", 3),
-    ("joint_limits", 3),
-    ("reach", 3),
-    ("pose", 3),
     ("feasibility", 6),
     ("output", 7),
 ];
@@ -77,9 +70,9 @@ const ALLOWED: &[(&str, &str)] = &[
     ("src/human/spec.rs", "src/task/mod.rs"),
     ("src/human/whole_body.rs", "src/task/mod.rs"),
     // Inverse kinematics configured by the task front end's enums and built from `&Task`.
-    ("src/effector_rows.rs", "src/task/mod.rs"),
-    ("src/priority.rs", "src/task/mod.rs"),
-    ("src/redundancy.rs", "src/task/mod.rs"),
+    ("src/ik/effector_rows.rs", "src/task/mod.rs"),
+    ("src/ik/priority.rs", "src/task/mod.rs"),
+    ("src/ik/redundancy.rs", "src/task/mod.rs"),
     ("src/grasp/mod.rs", "src/solve.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Number formatting and suggestions in the wrong layer.

@@ -158,7 +158,7 @@ pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data
             (size, axes, "inertia")
         }
     };
-    let poses: Vec<crate::path::Target> = sol.time.iter().map(|&t| p.path.at(t, &p.rot0)).collect();
+    let poses: Vec<crate::ik::path::Target> = sol.time.iter().map(|&t| p.path.at(t, &p.rot0)).collect();
     let pos = Series::new_f64(
         vec![poses.len(), 3],
         poses.iter().flat_map(|m| [m.pos.x, m.pos.y, m.pos.z]),

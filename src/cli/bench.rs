@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
-use crate::redundancy::Resolver;
+use crate::ik::redundancy::Resolver;
 use crate::util::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
 use crate::task::builder::TaskBuilder;

@@ -88,7 +88,7 @@ fn model_command(body: &Path, output: &Path) -> Result<()> {
 }
 
 fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
-    let pose = crate::pose::run(robot, set.unwrap_or(""))?;
+    let pose = crate::ik::pose::run(robot, set.unwrap_or(""))?;
     if json {
         println!("{}", pretty(&pose.json()));
     } else {
@@ -98,7 +98,7 @@ fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
 }
 
 fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&str>, json: bool) -> Result<()> {
-    let reached = crate::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
+    let reached = crate::ik::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
     if json {
         println!("{}", pretty(&reached.json()));
     } else {

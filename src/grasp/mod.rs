@@ -3,7 +3,7 @@
 //! The payload is a free rigid body. Its centre of mass follows a path and its orientation is
 //! held or follows the path's own turn ([`Payload`]); each hand stays rigidly attached at its
 //! initial pose relative to the payload, so each hand's target is a frame carried by the payload
-//! ([`crate::path::Path::Carried`]). The dynamics close the loop in three steps:
+//! ([`crate::ik::path::Path::Carried`]). The dynamics close the loop in three steps:
 //!
 //! 1. [`payload::required_wrench`]: the wrench the hands together must apply to the payload,
 //!    `m (a_c - g)` and `I alpha + w x I w` about its centre of mass (Newton-Euler, world axes);
@@ -82,8 +82,8 @@ impl Grasp {
     }
 
     /// The path of hand `i`: a frame carried by the payload.
-    pub fn hand_path(&self, i: usize) -> crate::path::Path {
-        crate::path::Path::Carried {
+    pub fn hand_path(&self, i: usize) -> crate::ik::path::Path {
+        crate::ik::path::Path::Carried {
             body: Box::new(self.payload.path.clone()),
             body_rot0: self.payload.rot0,
             offset: self.hands[i].offset,

@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::path::{Path, Target};
+use crate::ik::path::{Path, Target};
 
 /// A rigid payload moved along a path.
 #[derive(Debug, Clone, PartialEq)]

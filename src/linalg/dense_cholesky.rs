@@ -1,6 +1,6 @@
 //! The Cholesky factorisation `A = L L^T` of a symmetric positive definite matrix of any size,
 //! in a buffer allocated once, with solves in place: what the several-end-effector resolver
-//! ([`crate::priority`]) factors at every evaluation without allocating.
+//! ([`crate::ik::priority`]) factors at every evaluation without allocating.
 
 use nalgebra::DMatrix;
 

@@ -51,7 +51,7 @@ pub(crate) fn build(
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let limits = limit_mode(&raw.redundancy, r)?;
-    if limits == crate::joint_limits::LimitMode::Keep && tasks == Tasks::Ordered && effectors.len() > 1 {
+    if limits == crate::ik::joint_limits::LimitMode::Keep && tasks == Tasks::Ordered && effectors.len() > 1 {
         return Err(r.bad(
             "limits",
             "limits: keep works with several end_effectors under redundancy: {tasks: stacked}, not under tasks: ordered",
@@ -434,8 +434,8 @@ fn null_space_gains(red: &RedundancyFile, r: &Reader) -> Result<(f64, f64)> {
 }
 
 /// `redundancy.limits`: `report` (the default) or `keep`.
-fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::joint_limits::LimitMode> {
-    use crate::joint_limits::LimitMode;
+fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::ik::joint_limits::LimitMode> {
+    use crate::ik::joint_limits::LimitMode;
     match red.limits.as_deref() {
         None | Some("report") => Ok(LimitMode::Report),
         Some("keep") => Ok(LimitMode::Keep),

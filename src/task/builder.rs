@@ -229,10 +229,10 @@ impl TaskBuilder {
     }
 
     /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
-    pub fn limits(&mut self, mode: crate::joint_limits::LimitMode) -> &mut Self {
+    pub fn limits(&mut self, mode: crate::ik::joint_limits::LimitMode) -> &mut Self {
         let value = match mode {
-            crate::joint_limits::LimitMode::Keep => "keep",
-            crate::joint_limits::LimitMode::Report => "report",
+            crate::ik::joint_limits::LimitMode::Keep => "keep",
+            crate::ik::joint_limits::LimitMode::Report => "report",
         };
         self.put(&["redundancy", "limits"], value.into())
     }

@@ -10,7 +10,7 @@ use super::reader::Reader;
 use super::ROW_NAMES;
 use crate::error::Result;
 use crate::multibody::model::{JointKind, Model};
-use crate::path::Path;
+use crate::ik::path::Path;
 use crate::units::{Dim, Quantity};
 
 /// Refuses a unit of the wrong kind: a length written in degrees, a time in millimetres, a gain

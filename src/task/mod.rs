@@ -20,7 +20,7 @@ use std::path::{Path as FsPath, PathBuf};
 use crate::error::{Error, Result};
 use crate::algorithm::kane::Loads;
 use crate::multibody::model::Model;
-use crate::path::Path;
+use crate::ik::path::Path;
 
 mod build;
 pub mod builder;
@@ -69,7 +69,7 @@ pub enum Tasks {
     #[default]
     Stacked,
     /// Strict priority in list order: each end-effector acts in the null space of those before
-    /// it ([`crate::priority`]).
+    /// it ([`crate::ik::priority`]).
     Ordered,
 }
 
@@ -93,7 +93,7 @@ pub struct Effector {
 
 impl Effector {
     /// The target at time `t`: the one place where a path becomes a target.
-    pub fn target(&self, t: f64) -> crate::path::Target {
+    pub fn target(&self, t: f64) -> crate::ik::path::Target {
         self.path.at(t, &self.rot0)
     }
 }
@@ -127,7 +127,7 @@ pub struct Task {
     pub posture_gain: f64,
     pub limit_gain: f64,
     /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
-    pub limits: crate::joint_limits::LimitMode,
+    pub limits: crate::ik::joint_limits::LimitMode,
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,

@@ -6,7 +6,7 @@ use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
 use super::samples::{place, read_table};
 use crate::error::Result;
-use crate::path::{Path, Spline};
+use crate::ik::path::{Path, Spline};
 use crate::spatial::rpy_matrix;
 use crate::units::Quantity;
 

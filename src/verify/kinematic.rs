@@ -5,7 +5,7 @@
 //!
 //! Position rows compare the selected components of `p_d - p` (world axes); rotational rows the
 //! selected components of the rotation vector `e = log(R_d R^T)` (world axes), which is what a
-//! subset of `rx`, `ry`, `rz` controls ([`crate::redundancy`]). The components of `e` that the
+//! subset of `rx`, `ry`, `rz` controls ([`crate::ik::redundancy`]). The components of `e` that the
 //! task does not select are reported as information only.
 
 use nalgebra::{Matrix3, Vector3};
@@ -52,7 +52,7 @@ fn task_errors(task: &Task, pos: &Vector3<f64>, rot: &Matrix3<f64>, t: f64, rot0
 
 /// [`task_errors`] against any path and rows.
 fn errors_against(
-    path: &crate::path::Path,
+    path: &crate::ik::path::Path,
     rows: &[usize],
     pos: &Vector3<f64>,
     rot: &Matrix3<f64>,

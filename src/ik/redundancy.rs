@@ -20,7 +20,7 @@
 //! which keeps the null-space term `(I - J+ J) J'^T y` that Eq. 16 drops with phi-dot = 0. The
 //! paper's own choice, `J+ (v' - J' qd) + (I - J+ J) z'`, is kept as an option to compare.
 //!
-//! With `limits: keep` ([`crate::joint_limits`]) the inverse weight is `W^-1(q) = F(q) W0^-1`,
+//! With `limits: keep` ([`crate::ik::joint_limits`]) the inverse weight is `W^-1(q) = F(q) W0^-1`,
 //! F diagonal with the joints' limit factors, and the null-space goal is `z = F z0 + p(q)`, so
 //! that the derivative gains the terms `W^-1' = F'(q) qd W0^-1` in `A'` and in `qdd`, and
 //! `z' = F' qd z0 + F z0' + p'(q) qd`.
@@ -32,10 +32,10 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 
 use crate::linalg::task_cholesky::Factor;
 
-use crate::joint_limits::{LimitMode, Shaper};
+use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
-use crate::path::Target;
+use crate::ik::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log, skew};
 use crate::task::{Acceleration, Method, Task};
 

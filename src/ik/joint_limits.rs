@@ -13,7 +13,7 @@
 //! ```
 //!
 //! With `qd = z + W^-1 J^T y` and the null-space goal `z_i = f_i z0_i + p_i`
-//! ([`crate::redundancy`]), a joint on its limit has `qd_i = p_i`, which points inward: the task
+//! ([`crate::ik::redundancy`]), a joint on its limit has `qd_i = p_i`, which points inward: the task
 //! is then carried by the other joints, and a joint can reach its limit only where they cannot
 //! carry it, where `J W^-1 J^T` becomes singular and the solve stops naming the joint. Everything
 //! is a smooth function of q, so the velocities stay continuous and their exact time derivative
@@ -131,7 +131,7 @@ pub fn zones(model: &Model) -> Vec<Option<Zone>> {
 }
 
 /// The limit shaping of a resolver under `limits: keep`, shared by the one- and the
-/// several-end-effector resolvers ([`crate::redundancy`], [`crate::priority`]): each joint's
+/// several-end-effector resolvers ([`crate::ik::redundancy`], [`crate::ik::priority`]): each joint's
 /// zone, its factor and push at the last velocity evaluation, the inverse weights before the
 /// factors (`W0^-1`), the goal before shaping (`z0`) and the inverse weights' rate. Allocated
 /// once; the per-sample calls only write into it.

@@ -1,14 +1,14 @@
 //! The task rows of one end-effector among several: its frame Jacobian over the selected rows,
-//! with the rotational rows mapped as [`crate::redundancy`] maps them (`J_l^-1(e) E J_w`, so
+//! with the rotational rows mapped as [`crate::ik::redundancy`] maps them (`J_l^-1(e) E J_w`, so
 //! that a subset of `rx`, `ry`, `rz` controls exactly those components of the rotation vector
 //! `e = log(R_d R^T)`), its commanded velocity `xi` and error `e`, and their time derivatives
-//! along the motion. [`crate::priority`] stacks or orders these blocks.
+//! along the motion. [`crate::ik::priority`] stacks or orders these blocks.
 
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
-use crate::path::Target;
+use crate::ik::path::Target;
 use crate::spatial::{inv_left_jacobian, rotation_log};
 use crate::task::Effector;
 
@@ -106,7 +106,7 @@ impl EffectorRows {
     /// `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E` (`redundancy::RowRates`).
     pub fn rate(&mut self, model: &Model, data: &Data, qd: &[f64]) {
         kinematics::frame_jacobian_dot(model, data, self.effector.frame, &mut self.jdot);
-        let (xi_dot, e_dot) = crate::redundancy::RowRates {
+        let (xi_dot, e_dot) = crate::ik::redundancy::RowRates {
             jac: &self.jac,
             jw: &self.jw,
             rel: &self.rel,

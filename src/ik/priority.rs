@@ -34,7 +34,7 @@
 //! ```
 //!
 //! With `limits: keep` (`stacked` only) the resolver keeps the joints within their limits as
-//! the one-end-effector resolver does ([`crate::joint_limits`], [`crate::redundancy`]): the
+//! the one-end-effector resolver does ([`crate::ik::joint_limits`], [`crate::ik::redundancy`]): the
 //! inverse weight `W^-1 = F(q) W0^-1` goes to 0 on a limit, where its square root has no
 //! derivative, so the level is solved unscaled (`W^(1/2) = I` above) with
 //! `B^T = W^-1 J^T`, `A = J B^T`, `qd = z + B^T y` and the goal `z = F z0 + p(q)`; the rates
@@ -47,11 +47,11 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::linalg::dense_cholesky::DenseCholesky;
-use crate::effector_rows::EffectorRows;
-use crate::joint_limits::{LimitMode, Shaper};
+use crate::ik::effector_rows::EffectorRows;
+use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
-use crate::redundancy::{Evaluation, Failure, StepInfo};
+use crate::ik::redundancy::{Evaluation, Failure, StepInfo};
 use crate::task::{Acceleration, Method, Task, Tasks};
 
 /// The damping of the levels below the first under `ordered` (same units as the singular
@@ -220,7 +220,7 @@ impl MultiResolver {
             .collect();
         chain.sort_unstable();
         chain.dedup();
-        let mid = crate::redundancy::mid_range(model);
+        let mid = crate::ik::redundancy::mid_range(model);
         let keep = task.limits == LimitMode::Keep;
         assert!(
             !keep || levels.len() == 1,

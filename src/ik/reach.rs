@@ -19,7 +19,7 @@ use serde_json::{json, Value};
 use crate::error::{Error, Result};
 use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::{JointKind, Model};
-use crate::pose::parse_joint_values;
+use crate::ik::pose::parse_joint_values;
 use crate::units::{parse_quantity, Dim};
 
 /// What reach is asked for.
