@@ -73,7 +73,7 @@ const ALLOWED: &[(&str, &str)] = &[
     ("src/ik/effector_rows.rs", "src/task/mod.rs"),
     ("src/ik/priority.rs", "src/task/mod.rs"),
     ("src/ik/redundancy.rs", "src/task/mod.rs"),
-    ("src/grasp/mod.rs", "src/solve.rs"),
+    ("src/grasp/mod.rs", "src/solve/mod.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Number formatting and suggestions in the wrong layer.
     ("src/feasibility.rs", "src/output.rs"),
