@@ -58,7 +58,6 @@
 
 pub mod animation;
 pub mod error;
-pub mod feasibility;
 pub mod grasp;
 pub mod output;
 pub mod report;
@@ -76,10 +75,13 @@ pub mod parsers;
 pub mod human;
 pub mod algorithm;
 pub mod ik;
+pub mod assess;
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use assess::feasibility;
 #[doc(hidden)]
 pub use ik::path;
 #[doc(hidden)]

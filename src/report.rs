@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
-use crate::feasibility::Verdict;
+use crate::assess::feasibility::Verdict;
 use crate::multibody::model::{Dof, JointKind};
 use crate::solve::Solution;
 use crate::task::{Acceleration, Method, Task};
@@ -123,7 +123,7 @@ const LIMIT_SLACK: f64 = 1e-9;
 
 /// Extremes and limit checks of every joint.
 pub fn summarise(task: &Task, sol: &Solution) -> Vec<JointSummary> {
-    let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
+    let (_, effort) = crate::assess::feasibility::efforts(sol, &task.suit);
     summarise_with(task, sol, &effort)
 }
 
@@ -212,7 +212,7 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
         _ => LIMIT_SLACK * limit.abs().max(1.0),
     };
     let series: Vec<f64> = values.iter().map(|&v| beyond(v)).collect();
-    let x = crate::feasibility::excursion(&series, time, slack)?;
+    let x = crate::assess::feasibility::excursion(&series, time, slack)?;
     let (worst_k, first_time, outside) = (x.worst, x.first_time, x.time_outside);
     let worst = match limited {
         Limited::Upper | Limited::Lower => values[worst_k],
@@ -253,7 +253,7 @@ fn effort_crossing(task: &Task, j: usize, e: &[f64], q: &[f64], time: &[f64]) ->
         .map(|(&v, &(lo, hi))| (v - hi).max(lo - v))
         .collect();
     let scale = bounds.iter().fold(1.0f64, |a, &(lo, hi)| a.max(lo.abs()).max(hi.abs()));
-    let x = crate::feasibility::excursion(&series, time, LIMIT_SLACK * scale)?;
+    let x = crate::assess::feasibility::excursion(&series, time, LIMIT_SLACK * scale)?;
     let k = x.worst;
     let limit = if e[k] >= 0.0 { bounds[k].1 } else { bounds[k].0 };
     let source = match task.capacity.joints[j].as_ref().map(|c| c.source) {
@@ -652,7 +652,7 @@ fn method_name(m: &Method) -> &'static str {
 /// margins. Computes the verdict (with a Kane pass per sample for the base reaction); a caller
 /// that has it uses [`summary_json_with`].
 pub fn summary_json(task: &Task, sol: &Solution, joints: &[JointSummary]) -> Value {
-    let assessment = crate::feasibility::assess_task(task, sol, None);
+    let assessment = crate::assess::feasibility::assess_task(task, sol, None);
     summary_json_with(task, sol, joints, &assessment.verdict)
 }
 
@@ -978,7 +978,7 @@ fn effector_words(task: &Task) -> String {
 /// reaction; degrees for revolute joints. Computes the verdict; a caller that has it uses
 /// [`table_with`].
 pub fn table(task: &Task, sol: &Solution, joints: &[JointSummary]) -> String {
-    let assessment = crate::feasibility::assess_task(task, sol, None);
+    let assessment = crate::assess::feasibility::assess_task(task, sol, None);
     table_with(task, sol, joints, &assessment.verdict)
 }
 

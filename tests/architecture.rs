@@ -56,7 +56,6 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("feasibility", 6),
     ("output", 7),
 ];
 
@@ -76,7 +75,7 @@ const ALLOWED: &[(&str, &str)] = &[
     ("src/grasp/mod.rs", "src/solve/mod.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Number formatting and suggestions in the wrong layer.
-    ("src/feasibility.rs", "src/output.rs"),
+    ("src/assess/feasibility.rs", "src/output.rs"),
     ("src/verify/report.rs", "src/output.rs"),
     ("src/util/sampling.rs", "src/multibody/model.rs"),
     ("src/linalg/tree_cholesky.rs", "src/multibody/model.rs"),

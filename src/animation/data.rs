@@ -234,7 +234,7 @@ pub struct SeriesData {
     pub time: Series,
     pub q: Series,
     pub tau: Series,
-    /// The muscles' efforts `tau + suit` ([`crate::feasibility::efforts`]).
+    /// The muscles' efforts `tau + suit` ([`crate::assess::feasibility::efforts`]).
     pub effort: Series,
     pub ee: Series,
     pub target: Series,

@@ -30,9 +30,9 @@ const SCRIPT: &str = include_str!("page.js");
 pub const DATA_ID: &str = "evasolve-data";
 
 /// The data block of a solved task (and of its verification, when there is one), with the
-/// efforts of the task's suit ([`crate::feasibility::efforts`]).
+/// efforts of the task's suit ([`crate::assess::feasibility::efforts`]).
 pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
-    let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
+    let (_, effort) = crate::assess::feasibility::efforts(sol, &task.suit);
     data_with_base(task, sol, replay, &base_forces(task, sol), &effort)
 }
 
@@ -133,13 +133,13 @@ fn model_data(task: &Task) -> ModelData {
 }
 
 /// Each joint's effort share (%) at every sample for `optional.share`: `100 - margin` with the
-/// verdict's effort margin ([`crate::feasibility::effort_margin_at`]) against the capacity of
+/// verdict's effort margin ([`crate::assess::feasibility::effort_margin_at`]) against the capacity of
 /// the side used at that angle ([`crate::human::capacity::Capacity::at`]), so that the page's colour
 /// and table say what the verdict judges; NaN for a joint without a capacity.
 pub fn share_series(capacity: &crate::human::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
     let nv = sol.nv;
     let shares = (0..sol.len() * nv).map(|i| match capacity.at(i % nv, sol.q[i]) {
-        Some((lo, hi)) => 100.0 - crate::feasibility::effort_margin_at(effort[i], lo, hi).0,
+        Some((lo, hi)) => 100.0 - crate::assess::feasibility::effort_margin_at(effort[i], lo, hi).0,
         None => f64::NAN,
     });
     Series::new_f64(vec![sol.len(), nv], shares)
@@ -180,7 +180,7 @@ pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data
 /// world axes (N): Kane's pass at the sample's state under the task's loads, summed over the
 /// base by [`crate::algorithm::interface_loads::Interfaces`].
 pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
-    crate::feasibility::base_reactions(task, sol)
+    crate::assess::feasibility::base_reactions(task, sol)
         .iter()
         .map(|w| w.force)
         .collect()

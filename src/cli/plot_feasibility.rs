@@ -21,7 +21,7 @@ use super::plot::{
     LEGEND_WIDTH, PALETTE, TITLE_SIZE, WIDTH,
 };
 use crate::error::Result;
-use crate::feasibility::Assessment;
+use crate::assess::feasibility::Assessment;
 use crate::output::{significant, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;

@@ -18,7 +18,7 @@ pub struct Outcome {
     pub joints: Vec<JointSummary>,
     pub replay: Option<Replay>,
     /// The feasibility verdict: efforts against capacities, angles, rates, the base reaction.
-    pub assessment: crate::feasibility::Assessment,
+    pub assessment: crate::assess::feasibility::Assessment,
     pub dir: PathBuf,
     /// The text to print.
     pub text: String,
@@ -133,7 +133,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
     let joints = report::summarise_with(&task, &solution, &assessment.effort);
     let verdict = &assessment.verdict;
     let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
@@ -175,7 +175,7 @@ fn other_files(
     task: &Task,
     solution: &Solution,
     replay: Option<&Replay>,
-    assessment: &crate::feasibility::Assessment,
+    assessment: &crate::assess::feasibility::Assessment,
     options: &RunOptions,
     text: &mut String,
 ) -> Result<Vec<output::AtomicFile>> {

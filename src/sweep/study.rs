@@ -11,7 +11,7 @@ use serde_yaml::Value;
 use super::keys::{self, Key};
 use super::range::Grid;
 use crate::error::{Error, Result};
-use crate::feasibility::{self, Verdict};
+use crate::assess::feasibility::{self, Verdict};
 use crate::algorithm::interface_loads::Wrench;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
@@ -232,7 +232,7 @@ impl Study {
         if cap.base_force.is_none() && cap.base_moment.is_none() {
             return None;
         }
-        Some(crate::feasibility::base_reactions(task, sol))
+        Some(crate::assess::feasibility::base_reactions(task, sol))
     }
 
     /// The row's numbers from a solution.
