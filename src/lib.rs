@@ -59,7 +59,6 @@
 pub mod animation;
 pub mod error;
 pub mod grasp;
-pub mod output;
 pub mod report;
 pub mod solve;
 pub mod spatial;
@@ -80,6 +79,8 @@ pub mod assess;
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
+#[doc(hidden)]
+pub use report::output;
 #[doc(hidden)]
 pub use assess::feasibility;
 #[doc(hidden)]

@@ -7,7 +7,7 @@ use clap::Parser;
 use evasolve::cli::{self, Cli};
 
 fn main() -> ExitCode {
-    evasolve::output::remove_temporaries_on_interrupt();
+    evasolve::report::output::remove_temporaries_on_interrupt();
     let parsed = match Cli::try_parse() {
         Ok(parsed) => parsed,
         Err(e) => {

@@ -56,14 +56,13 @@ const LAYERS: &[(&str, u8)] = &[
     ("cli", 8),
     ("main", 8),
     // Old flat modules, until the folder moves land (each line goes with its move).
-    ("output", 7),
 ];
 
 /// Today's known violations, as (from, to) file pairs under `src/`. Only ever shrinks.
 const ALLOWED: &[(&str, &str)] = &[
     // The human model reads units and files through the task front end, and formats numbers
     // with the output module's formatter.
-    ("src/human/mod.rs", "src/output.rs"),
+    ("src/human/mod.rs", "src/report/output.rs"),
     ("src/human/mod.rs", "src/task/mod.rs"),
     ("src/human/segment.rs", "src/task/mod.rs"),
     ("src/human/spec.rs", "src/task/mod.rs"),
@@ -75,8 +74,8 @@ const ALLOWED: &[(&str, &str)] = &[
     ("src/grasp/mod.rs", "src/solve/mod.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Number formatting and suggestions in the wrong layer.
-    ("src/assess/feasibility.rs", "src/output.rs"),
-    ("src/verify/report.rs", "src/output.rs"),
+    ("src/assess/feasibility.rs", "src/report/output.rs"),
+    ("src/verify/report.rs", "src/report/output.rs"),
     ("src/util/sampling.rs", "src/multibody/model.rs"),
     ("src/linalg/tree_cholesky.rs", "src/multibody/model.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task

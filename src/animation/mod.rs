@@ -14,7 +14,7 @@ pub mod geometry;
 use std::path::Path;
 
 use crate::error::Result;
-use crate::output::AtomicFile;
+use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
 use crate::verify::Replay;
@@ -260,9 +260,9 @@ pub fn data_block(page: &str) -> Option<&str> {
 }
 
 /// Writes `path` (the page of `task`'s solution) under a temporary name, to be committed with the
-/// run's other files ([`crate::output::Batch`]).
+/// run's other files ([`crate::report::output::Batch`]).
 pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>) -> Result<AtomicFile> {
-    crate::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
+    crate::report::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
 }
 
 /// [`prepare`] with the base force and the efforts of every sample given ([`data_with_base`]).
@@ -274,7 +274,7 @@ pub fn prepare_with_base(
     base_force: &[nalgebra::Vector3<f64>],
     effort: &[f64],
 ) -> Result<AtomicFile> {
-    crate::output::prepare(
+    crate::report::output::prepare(
         path,
         page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
     )

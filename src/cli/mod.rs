@@ -208,7 +208,7 @@ fn dynamics_command(
     }
     let csv = table.to_csv();
     match output {
-        Some(path) => crate::output::write_atomic(&path, csv.as_bytes()),
+        Some(path) => crate::report::output::write_atomic(&path, csv.as_bytes()),
         None => print_all(csv.as_bytes()),
     }
 }

@@ -28,7 +28,7 @@ use std::path::Path;
 use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
-use crate::output::AtomicFile;
+use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
 
@@ -98,8 +98,8 @@ pub fn torques_sto(task: &Task, sol: &Solution) -> String {
 /// Both files of a solve, under temporary names in `dir`, to be committed with the run's others.
 pub fn prepare(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
     Ok(vec![
-        crate::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
-        crate::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
+        crate::report::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
+        crate::report::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
     ])
 }
 

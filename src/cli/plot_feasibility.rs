@@ -22,7 +22,7 @@ use super::plot::{
 };
 use crate::error::Result;
 use crate::assess::feasibility::Assessment;
-use crate::output::{significant, AtomicFile};
+use crate::report::output::{significant, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;
 

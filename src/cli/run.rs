@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::output;
+use crate::report::output;
 use crate::report::{self, JointSummary};
 use crate::solve::{self, Solution};
 use crate::task::{self, Acceleration, Task};

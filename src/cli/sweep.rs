@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Error, Result};
-use crate::output::Batch;
+use crate::report::output::Batch;
 use crate::sweep::table::{self, Meta};
 use crate::sweep::{self, find, pictures, range, Grid, Row, Shard, Study};
 use crate::units::Dim;
@@ -129,14 +129,14 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     let mut files = Batch::default();
     let csv = table::csv(&meta.keys, &meta.joints, rows);
-    files.push(crate::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(crate::output::prepare(
+    files.push(crate::report::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(crate::report::output::prepare(
         &dir.join("sweep.json"),
         table::meta_json(meta, rows).as_bytes(),
     )?);
     if meta.shard.is_none() {
         for (name, svg) in pictures::draw(meta, rows)? {
-            files.push(crate::output::prepare(&dir.join(name), svg.as_bytes())?);
+            files.push(crate::report::output::prepare(&dir.join(name), svg.as_bytes())?);
         }
     }
     files.commit()
@@ -186,7 +186,7 @@ fn find_command(study: &Study, spec: &str, tolerance: Option<&str>, dir: &Path) 
     let tolerance = find::parse_tolerance(tolerance, a, b)?;
     let dim = study.dim_of(&key, given);
     let boundary = find::find(study, &key, a, b, tolerance, dim)?;
-    crate::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
+    crate::report::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
     print!("{}", boundary.text());
     println!("wrote {}", dir.join("find.json").display());
     Ok(())

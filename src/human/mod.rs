@@ -132,7 +132,7 @@ pub fn model(body: &Path, out: &Path) -> Result<Robot> {
     let text = urdf_out::write(&robot);
     // What is written must read back: the same checks every URDF gets.
     crate::parsers::urdf::parse(&text, &out.display().to_string())?;
-    crate::output::write_atomic(out, text.as_bytes())?;
+    crate::report::output::write_atomic(out, text.as_bytes())?;
     Ok(robot)
 }
 
