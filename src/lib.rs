@@ -1,14 +1,15 @@
 //! evasolve: redundant inverse kinematics and Kane inverse dynamics for kinematic chains and
 //! trees read from URDF.
 //!
-//! The pipeline, one module a step: [`urdf`] reads and checks a robot into a [`Model`] (its
-//! constants); [`Data`] is the scratch one computation writes into; [`kinematics`] gives poses,
-//! Jacobians and their derivatives; [`kane`] the inverse dynamics; [`mass_matrix`] and
-//! [`forward_dynamics`] the equations of motion; [`task`], [`redundancy`] and [`solve`] the
-//! redundant inverse kinematics over time into a [`Solution`], with [`grasp`] for a payload
-//! held by several hands; [`verify`] the replays into a
-//! [`Verification`]; [`report`] the trajectory columns and the summary. Every failure is an
-//! [`Error`], its numerical kinds typed.
+//! The folders are layers, bottom up: [`util`], [`spatial`], [`linalg`] and [`units`] the
+//! vocabulary; [`multibody`] the [`Model`] (a robot's constants) and its [`Data`] (the scratch
+//! one computation writes into), built by [`parsers::urdf`], with [`human`] for what is specific
+//! to astronauts; [`algorithm`] the rigid-body algorithms ([`algorithm::kinematics`],
+//! [`algorithm::kane`], [`algorithm::mass_matrix`], [`algorithm::forward_dynamics`]); [`ik`] and
+//! [`grasp`] the redundancy resolution; [`task`] the problem; [`solve`] the time loop into a
+//! [`Solution`]; [`assess`] and [`verify`] its judgement and replays (a [`Verification`]);
+//! [`report`], [`animation`] and [`sweep`] the outputs. Every failure is an [`Error`], its
+//! numerical kinds typed.
 //!
 //! Load a robot, solve a task and verify it:
 //!
@@ -56,57 +57,49 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-pub mod animation;
+// The layers, bottom up (docs/src/dev/architecture.md; tests/architecture.rs enforces them).
 pub mod error;
-pub mod grasp;
-pub mod report;
-pub mod solve;
-pub mod spatial;
-pub mod sweep;
-pub mod task;
-pub mod units;
-pub mod verify;
-
-pub mod util;
 pub mod linalg;
+pub mod spatial;
+pub mod units;
+pub mod util;
+
+pub mod human;
 pub mod multibody;
 pub mod parsers;
-pub mod human;
+
 pub mod algorithm;
+
+pub mod grasp;
 pub mod ik;
+
+pub mod task;
+
+pub mod solve;
+
 pub mod assess;
+pub mod verify;
+
+pub mod animation;
+pub mod report;
+pub mod sweep;
+
 #[doc(hidden)]
 pub mod cli;
 
 // Old paths, kept for outside code until it moves to the layered ones.
 #[doc(hidden)]
-pub use report::output;
-#[doc(hidden)]
-pub use assess::feasibility;
-#[doc(hidden)]
-pub use ik::path;
-#[doc(hidden)]
-pub use ik::effector_rows;
-#[doc(hidden)]
-pub use ik::redundancy;
-#[doc(hidden)]
-pub use ik::priority;
-#[doc(hidden)]
-pub use ik::joint_limits;
-#[doc(hidden)]
-pub use ik::reach;
-#[doc(hidden)]
-pub use ik::pose;
-#[doc(hidden)]
-pub use algorithm::kinematics;
-#[doc(hidden)]
-pub use algorithm::kane;
-#[doc(hidden)]
-pub use algorithm::mass_matrix;
-#[doc(hidden)]
 pub use algorithm::forward_dynamics;
 #[doc(hidden)]
 pub use algorithm::interface_loads;
+#[doc(hidden)]
+pub use algorithm::kane;
+#[doc(hidden)]
+pub use algorithm::kinematics;
+#[doc(hidden)]
+pub use algorithm::mass_matrix;
+#[doc(hidden)]
+pub use assess::feasibility;
 #[doc(hidden)]
 pub use human as body;
 #[doc(hidden)]
@@ -114,21 +107,37 @@ pub use human::capacity;
 #[doc(hidden)]
 pub use human::suit;
 #[doc(hidden)]
-pub use parsers::urdf;
+pub use ik::effector_rows;
 #[doc(hidden)]
-pub use multibody::model;
+pub use ik::joint_limits;
 #[doc(hidden)]
-pub use multibody::data;
+pub use ik::path;
 #[doc(hidden)]
-pub use multibody::payload;
+pub use ik::pose;
+#[doc(hidden)]
+pub use ik::priority;
+#[doc(hidden)]
+pub use ik::reach;
+#[doc(hidden)]
+pub use ik::redundancy;
 #[doc(hidden)]
 pub use linalg::dense_cholesky;
 #[doc(hidden)]
+pub use multibody::data;
+#[doc(hidden)]
+pub use multibody::model;
+#[doc(hidden)]
+pub use multibody::payload;
+#[doc(hidden)]
+pub use parsers::urdf;
+#[doc(hidden)]
+pub use report::output;
+#[doc(hidden)]
 pub use util::sampling;
 
-pub use data::Data;
 pub use error::{Error, Result};
-pub use model::Model;
+pub use multibody::data::Data;
+pub use multibody::model::Model;
 pub use solve::Solution;
 pub use task::Task;
 pub use verify::Replay as Verification;

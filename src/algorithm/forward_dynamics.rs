@@ -2,12 +2,12 @@
 //! the bias forces (Kane's pass with `qdd = 0`), the composite-rigid-body mass matrix and its
 //! tree-sparse factorisation. The replay in `verify` integrates it.
 
-use crate::multibody::data::Data;
-use crate::error::{Error, Result};
 use crate::algorithm::kane::Loads;
 use crate::algorithm::mass_matrix::{bias_forces, composite};
-use crate::multibody::model::Model;
+use crate::error::{Error, Result};
 use crate::linalg::tree_cholesky;
+use crate::multibody::data::Data;
+use crate::multibody::model::Model;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
 /// `L^T D L` factorisation that keeps the tree's sparsity (Featherstone, Rigid Body Dynamics
@@ -79,8 +79,8 @@ mod tests {
     use super::*;
     use crate::algorithm::kane::inverse_dynamics;
     use crate::algorithm::mass_matrix::mass_matrix;
-    use crate::multibody::model::Structure;
     use crate::linalg::tree_cholesky::LARGE;
+    use crate::multibody::model::Structure;
 
     /// A URDF of `n` revolute links; link i hangs from `parent(i)`, and every `mimic`-th joint
     /// follows the one before it.

@@ -15,8 +15,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::multibody::data::Data;
 use crate::algorithm::kane::Loads;
+use crate::multibody::data::Data;
 use crate::multibody::model::{Inertia, JointRole, Model};
 
 /// A force (N) and a moment (N m) in world axes, the moment about a stated point.

@@ -9,9 +9,9 @@
 
 use nalgebra::Vector3;
 
-use crate::multibody::data::Data;
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics;
+use crate::multibody::data::Data;
 use crate::multibody::model::{Model, Structure, NO_PARENT};
 use crate::spatial::Sym3;
 

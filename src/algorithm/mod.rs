@@ -2,8 +2,8 @@
 //! kinematics and Jacobians, Kane's inverse dynamics, the mass matrix, forward dynamics, and the
 //! loads at interfaces.
 
-pub mod kinematics;
-pub mod kane;
-pub mod mass_matrix;
 pub mod forward_dynamics;
 pub mod interface_loads;
+pub mod kane;
+pub mod kinematics;
+pub mod mass_matrix;

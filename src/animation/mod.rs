@@ -196,7 +196,10 @@ pub fn capacity_series(capacity: &crate::human::capacity::Capacity, sol: &Soluti
     let constant = capacity.joints.iter().flatten().all(|c| {
         matches!(
             (&c.lower, &c.upper),
-            (crate::human::capacity::Bound::Constant(_), crate::human::capacity::Bound::Constant(_))
+            (
+                crate::human::capacity::Bound::Constant(_),
+                crate::human::capacity::Bound::Constant(_)
+            )
         )
     });
     let rows = if constant { 1.min(sol.len()) } else { sol.len() };

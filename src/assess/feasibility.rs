@@ -15,11 +15,11 @@
 //! Each item that fails is reported with its first crossing and the total time it stays
 //! beyond (interpolated linearly between samples).
 
-use crate::human::capacity::Capacity;
 use crate::algorithm::interface_loads::Wrench;
+use crate::human::capacity::Capacity;
+use crate::human::suit::Suit;
 use crate::multibody::model::Model;
 use crate::solve::Solution;
-use crate::human::suit::Suit;
 use crate::task::Task;
 
 /// Where a series `beyond[k]` (positive: outside) is outside: the first crossing time, the

@@ -11,15 +11,15 @@ use std::time::Instant;
 use nalgebra::{Matrix6, Matrix6xX, Vector3, Vector6};
 use serde_json::{json, Value};
 
-use crate::error::{Error, Result};
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics::{self, Data};
-use crate::multibody::model::Model;
+use crate::error::{Error, Result};
 use crate::ik::redundancy::Resolver;
-use crate::util::sampling::Rng;
+use crate::multibody::model::Model;
 use crate::spatial::{rotation_log, Pose};
 use crate::task::builder::TaskBuilder;
 use crate::task::{Method, Task};
+use crate::util::sampling::Rng;
 
 /// One algorithm's timing.
 #[derive(Debug, Clone, PartialEq)]
@@ -179,7 +179,15 @@ pub fn run(model: &Model, frame: usize, opts: &BenchOptions) -> Result<Vec<Timin
     let mut data = Data::new(model);
     let mut out = vec![0.0; model.nv()];
     // Forward dynamics must work on this robot before it is timed.
-    crate::algorithm::forward_dynamics::forward_dynamics(model, &mut data, &ins.q[0], &ins.v[0], &ins.tau[0], &loads, &mut out)?;
+    crate::algorithm::forward_dynamics::forward_dynamics(
+        model,
+        &mut data,
+        &ins.q[0],
+        &ins.v[0],
+        &ins.tau[0],
+        &loads,
+        &mut out,
+    )?;
     let mut results = engines(model, &ins, &loads, opts);
     let chain = kinematics::chain_to(model, frame);
     results.push(timing("jac", time(&mut jacobian(model, frame, &chain, &ins), opts)));

@@ -22,9 +22,9 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use crate::error::{Error, Result};
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics::Data;
+use crate::error::{Error, Result};
 use crate::multibody::model::{self, JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.

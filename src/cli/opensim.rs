@@ -319,7 +319,9 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
         }
         if model.dof(label).is_none() {
             let what = match model.joints.iter().find(|j| j.name == label).map(|j| &j.role) {
-                Some(crate::multibody::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
+                Some(crate::multibody::model::JointRole::Fixed) => {
+                    format!("'{label}' is a fixed joint, not a degree of freedom")
+                }
                 Some(crate::multibody::model::JointRole::Mimic { joint, .. }) => {
                     format!("'{label}' is a mimic joint that follows '{joint}', not a degree of freedom")
                 }

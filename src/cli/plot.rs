@@ -21,9 +21,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use crate::algorithm::kinematics::{self, Data};
 use crate::animation::geometry::PayloadBox;
 use crate::error::{Error, Result};
-use crate::algorithm::kinematics::{self, Data};
 use crate::multibody::model::Model;
 use crate::report::output::AtomicFile;
 use crate::solve::Solution;

@@ -20,8 +20,8 @@ use super::plot::{
     draw_curve, draw_mesh, legend, padded, render, thin_to, time_range, z, Area, DrawResult, Entry, Swatch, FONT,
     LEGEND_WIDTH, PALETTE, TITLE_SIZE, WIDTH,
 };
-use crate::error::Result;
 use crate::assess::feasibility::Assessment;
+use crate::error::Result;
 use crate::report::output::{significant, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;

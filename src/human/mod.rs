@@ -1,3 +1,6 @@
+//! L1: what is specific to astronauts, apart from the general engine: the body generator, the
+//! crew member's strength ([`capacity`]) and the suit's resistance ([`suit`]).
+//!
 //! Body models: a body file (YAML) in, a commented URDF out (`evasolve model`).
 //!
 //! A body file gives the segments from a published anthropometric table (height and mass
@@ -8,14 +11,13 @@
 //! two legs rooted at the foot restraint. [`urdf_out`] writes the result, every number with a
 //! comment saying where it comes from.
 
-pub mod capacity;
-pub mod suit;
-
 pub mod anthropometry;
+pub mod capacity;
 pub mod sagittal;
 pub mod segment;
 pub mod shapes;
 pub mod spec;
+pub mod suit;
 pub mod urdf_out;
 pub mod whole_body;
 
@@ -75,7 +77,8 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     };
     if let Some(name) = &raw.anthropometry {
         let table = Table::from_name(name).ok_or_else(|| {
-            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(name, Table::NAMES.into_iter()));
+            let hint =
+                crate::multibody::model::did_you_mean(crate::multibody::model::closest(name, Table::NAMES.into_iter()));
             ctx.bad(
                 "anthropometry",
                 format!(
@@ -203,7 +206,10 @@ pub fn limit(
 pub fn check_limit_keys(ctx: &Ctx, raw: &BodyFile, known: &[String]) -> Result<()> {
     for key in raw.joint_limits.keys() {
         if !known.iter().any(|k| k == key) {
-            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().map(String::as_str)));
+            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
+                key,
+                known.iter().map(String::as_str),
+            ));
             return Err(ctx.bad(
                 &format!("joint_limits.{key}"),
                 format!("no joint '{key}' in this layout{hint}"),
@@ -226,7 +232,8 @@ pub fn check_segment_keys(ctx: &Ctx, raw: &BodyFile, known: &[&str]) -> Result<(
     ] {
         for key in keys {
             if !known.contains(&key.as_str()) {
-                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().copied()));
+                let hint =
+                    crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().copied()));
                 return Err(ctx.bad(
                     &format!("{prefix}.{key}"),
                     format!("no segment '{key}' in this layout{hint}"),

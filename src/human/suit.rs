@@ -26,8 +26,8 @@
 
 use serde_yaml::Value;
 
-use crate::human::capacity::Bound;
 use crate::error::{Error, Result};
+use crate::human::capacity::Bound;
 use crate::multibody::model::Model;
 
 /// One joint's resistance.

@@ -7,8 +7,8 @@
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::algorithm::kinematics::{self, Data};
-use crate::multibody::model::Model;
 use crate::ik::path::Target;
+use crate::multibody::model::Model;
 use crate::spatial::{inv_left_jacobian, rotation_log};
 use crate::task::Effector;
 

@@ -2,10 +2,10 @@
 //! redundancy resolvers (one system, or strict priority), joint-limit shaping, poses and the
 //! reach search.
 
-pub mod path;
 pub mod effector_rows;
-pub mod redundancy;
-pub mod priority;
 pub mod joint_limits;
-pub mod reach;
+pub mod path;
 pub mod pose;
+pub mod priority;
+pub mod reach;
+pub mod redundancy;

@@ -7,8 +7,8 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 use serde_json::{json, Value};
 
-use crate::error::{Error, Result};
 use crate::algorithm::kinematics::{self, Data};
+use crate::error::{Error, Result};
 use crate::multibody::model::{JointKind, Model};
 use crate::units::{parse_quantity, Dim};
 

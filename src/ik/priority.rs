@@ -46,12 +46,12 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::linalg::dense_cholesky::DenseCholesky;
+use crate::algorithm::kinematics::{self, Data};
 use crate::ik::effector_rows::EffectorRows;
 use crate::ik::joint_limits::{LimitMode, Shaper};
-use crate::algorithm::kinematics::{self, Data};
-use crate::multibody::model::Model;
 use crate::ik::redundancy::{Evaluation, Failure, StepInfo};
+use crate::linalg::dense_cholesky::DenseCholesky;
+use crate::multibody::model::Model;
 use crate::task::{Acceleration, Method, Task, Tasks};
 
 /// The damping of the levels below the first under `ordered` (same units as the singular

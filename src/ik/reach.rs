@@ -16,10 +16,10 @@ use std::path::Path;
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
 use serde_json::{json, Value};
 
-use crate::error::{Error, Result};
 use crate::algorithm::kinematics::{self, Data};
-use crate::multibody::model::{JointKind, Model};
+use crate::error::{Error, Result};
 use crate::ik::pose::parse_joint_values;
+use crate::multibody::model::{JointKind, Model};
 use crate::units::{parse_quantity, Dim};
 
 /// What reach is asked for.

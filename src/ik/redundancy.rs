@@ -32,10 +32,10 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 
 use crate::linalg::task_cholesky::Factor;
 
-use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::algorithm::kinematics::{self, Data};
-use crate::multibody::model::Model;
+use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::ik::path::Target;
+use crate::multibody::model::Model;
 use crate::spatial::{inv_left_jacobian, rotation_log, skew};
 use crate::task::{Acceleration, Method, Task};
 

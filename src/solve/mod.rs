@@ -7,9 +7,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::error::{Error, Result};
 use crate::algorithm::kane;
 use crate::algorithm::kinematics::{self, Data};
+use crate::error::{Error, Result};
 use crate::ik::path::Target;
 use crate::ik::priority::MultiResolver;
 use crate::ik::redundancy::{Evaluation, Failure, Resolver, StepInfo};

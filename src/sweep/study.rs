@@ -10,9 +10,9 @@ use serde_yaml::Value;
 
 use super::keys::{self, Key};
 use super::range::Grid;
-use crate::error::{Error, Result};
-use crate::assess::feasibility::{self, Verdict};
 use crate::algorithm::interface_loads::Wrench;
+use crate::assess::feasibility::{self, Verdict};
+use crate::error::{Error, Result};
 use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};

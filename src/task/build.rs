@@ -11,9 +11,9 @@ use super::paths::{build_path, vec3, Start};
 use super::raw::{PathFile, RedundancyFile, TaskFile};
 use super::reader::Reader;
 use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
-use crate::error::{Error, Result};
 use crate::algorithm::kane::{Loads, Wrench};
 use crate::algorithm::kinematics::{self, Data};
+use crate::error::{Error, Result};
 use crate::multibody::model::{did_you_mean, Model};
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.

@@ -9,8 +9,8 @@ use super::raw::{PathFile, TaskFile};
 use super::reader::Reader;
 use super::ROW_NAMES;
 use crate::error::Result;
-use crate::multibody::model::{JointKind, Model};
 use crate::ik::path::Path;
+use crate::multibody::model::{JointKind, Model};
 use crate::units::{Dim, Quantity};
 
 /// Refuses a unit of the wrong kind: a length written in degrees, a time in millimetres, a gain

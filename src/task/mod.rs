@@ -17,10 +17,10 @@
 
 use std::path::{Path as FsPath, PathBuf};
 
-use crate::error::{Error, Result};
 use crate::algorithm::kane::Loads;
-use crate::multibody::model::Model;
+use crate::error::{Error, Result};
 use crate::ik::path::Path;
+use crate::multibody::model::Model;
 
 mod build;
 pub mod builder;

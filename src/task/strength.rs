@@ -7,11 +7,11 @@ use serde_yaml::Value;
 
 use super::raw::TaskFile;
 use super::reader::{line_of, Reader};
-use crate::human::capacity::Capacity;
-use crate::error::Result;
 use crate::algorithm::interface_loads::Interfaces;
-use crate::multibody::model::Model;
+use crate::error::Result;
+use crate::human::capacity::Capacity;
 use crate::human::suit::Suit;
+use crate::multibody::model::Model;
 
 /// The three keys of `raw`, checked against `model`.
 pub(crate) fn read(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(Capacity, Suit, Interfaces)> {

@@ -2,8 +2,8 @@
 //! pair behind MATLAB's ode45), independent of the solver's fixed-step two-derivative
 //! Runge-Kutta method.
 
-use crate::error::{Error, Result};
 use crate::algorithm::kinematics::Data;
+use crate::error::{Error, Result};
 
 /// Dormand-Prince 5(4) with error control, fixed to reach the end of each interval exactly.
 pub struct DormandPrince {

@@ -8,9 +8,9 @@ use nalgebra::Vector3;
 
 use super::dormand_prince::DormandPrince;
 use super::interpolation::TorqueSpline;
-use crate::error::{Error, Result};
 use crate::algorithm::forward_dynamics;
 use crate::algorithm::kinematics::{self, Data};
+use crate::error::{Error, Result};
 use crate::solve::Solution;
 use crate::task::Task;
 

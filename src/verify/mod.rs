@@ -26,8 +26,8 @@ pub use growth::{Window, WindowSource};
 pub use kinematic::KinematicReplay;
 pub use report::{json, replay_csv, text};
 
-use crate::error::Result;
 use crate::algorithm::kinematics::{self, Data};
+use crate::error::Result;
 use crate::solve::Solution;
 use crate::task::Task;
 
