@@ -81,6 +81,7 @@ pub mod assess;
 pub mod verify;
 
 pub mod animation;
+pub mod plot;
 pub mod report;
 pub mod sweep;
 

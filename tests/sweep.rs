@@ -551,7 +551,7 @@ fn three_keys_draw_the_worst_margin_over_the_third() {
     assert!(svg.contains("worst over initial.knee"), "the title does not say so");
     let (meta, rows) = table::read(&out).unwrap();
     assert_eq!(rows.len(), 24);
-    let (cells, solved) = sweep::pictures::margin_cells(&meta, &rows);
+    let (cells, solved) = evasolve::plot::sweep::margin_cells(&meta, &rows);
     assert_eq!(cells.len(), 8);
     // Each cell against the smallest margin of the rows with its period and radius, found by
     // their values.
@@ -574,7 +574,7 @@ fn three_keys_draw_the_worst_margin_over_the_third() {
     // The knee matters (the worst case is not any one knee's), and the map spans the boundary.
     assert!(spread > 1.0, "the knee changes the margin by {spread} % at most");
     assert!(cells.iter().flatten().any(|&m| m < 0.0) && cells.iter().flatten().any(|&m| m > 0.0));
-    assert!(!sweep::pictures::zero_contour(&meta.values[0], &meta.values[1], &cells).is_empty());
+    assert!(!evasolve::plot::sweep::zero_contour(&meta.values[0], &meta.values[1], &cells).is_empty());
     // One key still draws the efforts, and no margin map.
     let one = tmp.path().join("one");
     run_ok(&["sweep", s(&path), "--vary", "path.period=9,20", "-o", s(&one)]);

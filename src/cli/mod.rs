@@ -9,8 +9,6 @@ pub mod bench;
 pub mod dynamics;
 pub mod inspect;
 pub mod opensim;
-pub mod plot;
-pub mod plot_feasibility;
 pub mod run;
 pub mod sweep;
 

@@ -141,15 +141,14 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::plot::solve::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
     // The feasibility plots draw on a thread of their own while the other files are prepared.
     let (plots, others) = std::thread::scope(|scope| {
-        let plots =
-            scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+        let plots = scope.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
         let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
         (plots.join().expect("plotting does not panic"), others)
     });
@@ -186,7 +185,7 @@ fn other_files(
         let csv = verify::replay_csv(task, solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
         if r.dynamic_ran {
-            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), task, solution, r)?);
+            files.extend(crate::plot::solve::verify_plots(&dir.join("plots"), task, solution, r)?);
         }
         text.push('\n');
         text.push_str(&verify::text(task, solution, r));

@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Error, Result};
+use crate::plot::sweep as pictures;
 use crate::report::output::Batch;
 use crate::sweep::table::{self, Meta};
-use crate::sweep::{self, find, pictures, range, Grid, Row, Shard, Study};
+use crate::sweep::{self, find, range, Grid, Row, Shard, Study};
 use crate::units::Dim;
 
 /// What `sweep` was given.

@@ -8,12 +8,11 @@
 //! scratch, and rows are collected by variant index, so the results do not depend on the number
 //! of threads. A sweep may be split into shards (variant index modulo N) run on several machines
 //! and joined again ([`table::merge`]), checked by a hash of the task and the ranges. [`find`]
-//! bisects one key for the feasibility boundary; [`pictures`] draws the results; [`warnings`]
+//! bisects one key for the feasibility boundary; [`crate::plot::sweep`] draws the results; [`warnings`]
 //! groups the warnings of variants that the task as written does not give.
 
 pub mod find;
 pub mod keys;
-pub mod pictures;
 pub mod range;
 pub mod study;
 pub mod table;

@@ -11,10 +11,10 @@
 use nalgebra::{DMatrix, Schur};
 
 use crate::algorithm::kinematics::Data;
+use crate::algorithm::{forward_dynamics, mass_matrix};
 use crate::error::Result;
 use crate::solve::Solution;
 use crate::task::Task;
-use crate::algorithm::{forward_dynamics, mass_matrix};
 
 /// The most an error may grow within one replay window: `e^GROWTH_EXPONENT` (about 20-fold).
 pub const GROWTH_EXPONENT: f64 = 3.0;

@@ -8,10 +8,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::find::display_unit;
-use super::study::Row;
-use super::table::Meta;
 use crate::error::{Error, Result};
+use crate::sweep::find::display_unit;
+use crate::sweep::study::Row;
+use crate::sweep::table::Meta;
 use crate::units::Dim;
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
@@ -433,7 +433,7 @@ mod tests {
 
     /// A solved row of margin `m` (or a failed one), with nothing else in it.
     fn row(variant: usize, m: Option<f64>) -> Row {
-        let metrics = |m| super::super::study::Metrics {
+        let metrics = |m| crate::sweep::study::Metrics {
             feasible: m >= 0.0,
             limiting: Vec::new(),
             tightest: None,

@@ -16,7 +16,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot::{
+use super::solve::{
     draw_curve, draw_mesh, legend, padded, render, thin_to, time_range, z, Area, DrawResult, Entry, Swatch, FONT,
     LEGEND_WIDTH, PALETTE, TITLE_SIZE, WIDTH,
 };
@@ -107,7 +107,7 @@ fn chart<'a, 'b>(
     ydesc: &str,
     time: &[f64],
     (lo, hi): (f64, f64),
-) -> DrawResult<super::plot::Chart<'a, 'b>> {
+) -> DrawResult<super::solve::Chart<'a, 'b>> {
     let (y0, y1) = padded(lo, hi, 0.08);
     let (t0, t1) = time_range(time);
     let mut chart = ChartBuilder::on(area)
@@ -131,7 +131,7 @@ fn without_flat_runs(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 }
 
 /// A shaded band between `lower` and `upper` over `time` (each thinned like a curve).
-fn band(chart: &mut super::plot::Chart<'_, '_>, time: &[f64], lower: &[f64], upper: &[f64]) -> DrawResult {
+fn band(chart: &mut super::solve::Chart<'_, '_>, time: &[f64], lower: &[f64], upper: &[f64]) -> DrawResult {
     let edge = |v: &[f64]| {
         without_flat_runs(thin_to(
             time.iter().copied().zip(v.iter().copied()).collect(),
