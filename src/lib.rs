@@ -130,11 +130,11 @@ pub use multibody::model;
 #[doc(hidden)]
 pub use multibody::payload;
 #[doc(hidden)]
+pub use multibody::sampling;
+#[doc(hidden)]
 pub use parsers::urdf;
 #[doc(hidden)]
-pub use report::output;
-#[doc(hidden)]
-pub use util::sampling;
+pub use util::io as output;
 
 pub use error::{Error, Result};
 pub use multibody::data::Data;

@@ -7,7 +7,7 @@ use clap::Parser;
 use evasolve::cli::{self, Cli};
 
 fn main() -> ExitCode {
-    evasolve::report::output::remove_temporaries_on_interrupt();
+    evasolve::util::io::remove_temporaries_on_interrupt();
     let parsed = match Cli::try_parse() {
         Ok(parsed) => parsed,
         Err(e) => {

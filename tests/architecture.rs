@@ -60,24 +60,12 @@ const LAYERS: &[(&str, u8)] = &[
 
 /// Today's known violations, as (from, to) file pairs under `src/`. Only ever shrinks.
 const ALLOWED: &[(&str, &str)] = &[
-    // The human model reads units and files through the task front end, and formats numbers
-    // with the output module's formatter.
-    ("src/human/mod.rs", "src/report/output.rs"),
-    ("src/human/mod.rs", "src/task/mod.rs"),
-    ("src/human/segment.rs", "src/task/mod.rs"),
-    ("src/human/spec.rs", "src/task/mod.rs"),
-    ("src/human/whole_body.rs", "src/task/mod.rs"),
     // Inverse kinematics configured by the task front end's enums and built from `&Task`.
     ("src/ik/effector_rows.rs", "src/task/mod.rs"),
     ("src/ik/priority.rs", "src/task/mod.rs"),
     ("src/ik/redundancy.rs", "src/task/mod.rs"),
     ("src/grasp/mod.rs", "src/solve/mod.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
-    // Number formatting and suggestions in the wrong layer.
-    ("src/assess/feasibility.rs", "src/report/output.rs"),
-    ("src/verify/report.rs", "src/report/output.rs"),
-    ("src/util/sampling.rs", "src/multibody/model.rs"),
-    ("src/linalg/tree_cholesky.rs", "src/multibody/model.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task
     // front end's path readers call each other.
     ("src/multibody/model.rs", "src/multibody/payload.rs"),

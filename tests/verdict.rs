@@ -10,7 +10,7 @@ use std::path::Path;
 use std::process::Output;
 
 use common::{evasolve, root};
-use evasolve::output::significant;
+use evasolve::util::fmt::significant;
 
 const JOINTS: [&str; 6] = ["ankle", "knee", "hip", "shoulder", "elbow", "wrist"];
 

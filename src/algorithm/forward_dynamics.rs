@@ -7,7 +7,7 @@ use crate::algorithm::mass_matrix::{bias_forces, composite};
 use crate::error::{Error, Result};
 use crate::linalg::tree_cholesky;
 use crate::multibody::data::Data;
-use crate::multibody::model::Model;
+use crate::multibody::model::{Model, Structure};
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
 /// `L^T D L` factorisation that keeps the tree's sparsity (Featherstone, Rigid Body Dynamics
@@ -34,8 +34,9 @@ pub fn forward_dynamics(
     data.tau_tmp = h;
     // M goes straight into the factor buffer and is factorised there: `data.mass` stays as it was.
     let mut factor = std::mem::take(&mut data.factor);
-    composite(model, data, tree_cholesky::needs_full(model), &mut factor);
-    let ok = tree_cholesky::factor_and_solve(model, &mut factor, qdd, &mut data.factor_scratch);
+    let form = factor_form(model);
+    composite(model, data, form.needs_full(), &mut factor);
+    let ok = tree_cholesky::factor_and_solve(form, &mut factor, qdd, &mut data.factor_scratch);
     data.factor = factor;
     if ok {
         Ok(())
@@ -67,6 +68,15 @@ fn singular_mass_error(model: &Model) -> Error {
         model: model.name.clone(),
         joints: massless.iter().map(|s| s.to_string()).collect(),
         msg: why,
+    }
+}
+
+/// The form of the mass matrix's factorisation for this model: tree-sparse for a branching tree
+/// without mimic joints, dense otherwise.
+fn factor_form(model: &Model) -> tree_cholesky::Form<'_> {
+    match model.structure {
+        Structure::Tree => tree_cholesky::Form::Tree(&model.parents),
+        Structure::Chain | Structure::Mimic => tree_cholesky::Form::Dense(model.nv()),
     }
 }
 

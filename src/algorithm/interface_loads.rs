@@ -60,7 +60,7 @@ impl Interfaces {
         let mut sides = Vec::with_capacity(joints.len());
         for name in joints {
             let Some(j) = model.joints.iter().find(|j| &j.name == name) else {
-                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
+                let hint = crate::util::suggest::did_you_mean(crate::util::suggest::closest(
                     name,
                     model.joints.iter().map(|j| j.name.as_str()),
                 ));

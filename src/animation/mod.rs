@@ -14,9 +14,9 @@ pub mod geometry;
 use std::path::Path;
 
 use crate::error::Result;
-use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::io::AtomicFile;
 use crate::verify::Replay;
 use data::{
     AnimationData, BodyData, DofData, FrameData, ModelData, OptionalData, PoseData, Series, SeriesData, TaskData,
@@ -263,9 +263,9 @@ pub fn data_block(page: &str) -> Option<&str> {
 }
 
 /// Writes `path` (the page of `task`'s solution) under a temporary name, to be committed with the
-/// run's other files ([`crate::report::output::Batch`]).
+/// run's other files ([`crate::util::io::Batch`]).
 pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>) -> Result<AtomicFile> {
-    crate::report::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
+    crate::util::io::prepare(path, page(&data(task, sol, replay)).as_bytes())
 }
 
 /// [`prepare`] with the base force and the efforts of every sample given ([`data_with_base`]).
@@ -277,7 +277,7 @@ pub fn prepare_with_base(
     base_force: &[nalgebra::Vector3<f64>],
     effort: &[f64],
 ) -> Result<AtomicFile> {
-    crate::report::output::prepare(
+    crate::util::io::prepare(
         path,
         page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
     )

@@ -282,9 +282,9 @@ fn angle_margin(model: &Model, sol: &Solution, d: usize, q: &[f64], m: &mut Join
     };
     let show = |v: f64| {
         if dof.kind.is_rotational() {
-            format!("{} deg", crate::report::output::significant(v.to_degrees()))
+            format!("{} deg", crate::util::fmt::significant(v.to_degrees()))
         } else {
-            format!("{} m", crate::report::output::significant(v))
+            format!("{} m", crate::util::fmt::significant(v))
         }
     };
     Some(Limiting {
@@ -336,8 +336,8 @@ fn velocity_margin(
         message: format!(
             "{} velocity {} {unit} is above its limit {} {unit} from t = {:.2} s for {:.2} s",
             dof.name,
-            crate::report::output::significant(qd[x.worst].abs() * scale),
-            crate::report::output::significant(limit * scale),
+            crate::util::fmt::significant(qd[x.worst].abs() * scale),
+            crate::util::fmt::significant(limit * scale),
             x.first_time,
             x.time_outside
         ),

@@ -16,10 +16,10 @@ use crate::algorithm::kinematics::{self, Data};
 use crate::error::{Error, Result};
 use crate::ik::redundancy::Resolver;
 use crate::multibody::model::Model;
+use crate::multibody::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
 use crate::task::builder::TaskBuilder;
 use crate::task::{Method, Task};
-use crate::util::sampling::Rng;
 
 /// One algorithm's timing.
 #[derive(Debug, Clone, PartialEq)]

@@ -25,7 +25,7 @@ use nalgebra::Vector3;
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics::Data;
 use crate::error::{Error, Result};
-use crate::multibody::model::{self, JointRole, Model};
+use crate::multibody::model::{JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,7 +253,7 @@ impl Layout {
                 },
                 None => {
                     let valid = valid_columns(model);
-                    let hint = model::closest(name, valid.iter().map(String::as_str))
+                    let hint = crate::util::suggest::closest(name, valid.iter().map(String::as_str))
                         .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                     return Err(Error::input(
                         file,

@@ -164,7 +164,7 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
 fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: f64, json: bool) -> Result<()> {
     let model = crate::parsers::urdf::load(robot)?;
     let f = model.frame(frame).ok_or_else(|| {
-        let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));
+        let hint = crate::util::suggest::did_you_mean(model.closest_frame(frame));
         Error::input(
             robot.display().to_string(),
             "--frame",
@@ -206,7 +206,7 @@ fn dynamics_command(
     }
     let csv = table.to_csv();
     match output {
-        Some(path) => crate::report::output::write_atomic(&path, csv.as_bytes()),
+        Some(path) => crate::util::io::write_atomic(&path, csv.as_bytes()),
         None => print_all(csv.as_bytes()),
     }
 }

@@ -28,9 +28,9 @@ use std::path::Path;
 use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
-use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::io::AtomicFile;
 
 /// The text of a Storage file: `name`, the header, the labels (time first) and the rows, each
 /// row `time` then `width` values taken from `values`.
@@ -98,8 +98,8 @@ pub fn torques_sto(task: &Task, sol: &Solution) -> String {
 /// Both files of a solve, under temporary names in `dir`, to be committed with the run's others.
 pub fn prepare(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
     Ok(vec![
-        crate::report::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
-        crate::report::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
+        crate::util::io::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
+        crate::util::io::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
     ])
 }
 
@@ -328,7 +328,7 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
                 _ => format!(
                     "'{label}' is no joint of robot '{}'{}",
                     model.name,
-                    crate::multibody::model::did_you_mean(model.closest_dof(label))
+                    crate::util::suggest::did_you_mean(model.closest_dof(label))
                 ),
             };
             return Err(Error::input(

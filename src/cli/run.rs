@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::report::output;
 use crate::report::{self, JointSummary};
 use crate::solve::{self, Solution};
 use crate::task::{self, Acceleration, Task};
+use crate::util::io as output;
 use crate::verify::{self, Replay};
 
 /// What a run produced.

@@ -8,10 +8,10 @@ use std::time::Instant;
 
 use crate::error::{Error, Result};
 use crate::plot::sweep as pictures;
-use crate::report::output::Batch;
 use crate::sweep::table::{self, Meta};
 use crate::sweep::{self, find, range, Grid, Row, Shard, Study};
 use crate::units::Dim;
+use crate::util::io::Batch;
 
 /// What `sweep` was given.
 #[derive(Debug, Clone, Default)]
@@ -130,14 +130,14 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     let mut files = Batch::default();
     let csv = table::csv(&meta.keys, &meta.joints, rows);
-    files.push(crate::report::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(crate::report::output::prepare(
+    files.push(crate::util::io::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(crate::util::io::prepare(
         &dir.join("sweep.json"),
         table::meta_json(meta, rows).as_bytes(),
     )?);
     if meta.shard.is_none() {
         for (name, svg) in pictures::draw(meta, rows)? {
-            files.push(crate::report::output::prepare(&dir.join(name), svg.as_bytes())?);
+            files.push(crate::util::io::prepare(&dir.join(name), svg.as_bytes())?);
         }
     }
     files.commit()
@@ -187,7 +187,7 @@ fn find_command(study: &Study, spec: &str, tolerance: Option<&str>, dir: &Path) 
     let tolerance = find::parse_tolerance(tolerance, a, b)?;
     let dim = study.dim_of(&key, given);
     let boundary = find::find(study, &key, a, b, tolerance, dim)?;
-    crate::report::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
+    crate::util::io::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
     print!("{}", boundary.text());
     println!("wrote {}", dir.join("find.json").display());
     Ok(())

@@ -112,7 +112,7 @@ impl Capacity {
                 continue;
             }
             let Some(d) = model.dof(name) else {
-                let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
+                let hint = crate::util::suggest::did_you_mean(model.closest_dof(name));
                 return Err(bad(format!(
                     "capacity for '{name}', which is not a degree of freedom of '{}'{hint}",
                     model.name

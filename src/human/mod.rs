@@ -34,7 +34,7 @@ use urdf_out::{num, Limit, Robot};
 
 /// Reads and builds the body file at `path`.
 pub fn load(path: &Path) -> Result<Robot> {
-    let (file, text) = crate::task::read_text(path)?;
+    let (file, text) = crate::util::io::read_text(path)?;
     let stem = path
         .file_name()
         .map(|s| s.to_string_lossy().into_owned())
@@ -78,7 +78,7 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     if let Some(name) = &raw.anthropometry {
         let table = Table::from_name(name).ok_or_else(|| {
             let hint =
-                crate::multibody::model::did_you_mean(crate::multibody::model::closest(name, Table::NAMES.into_iter()));
+                crate::util::suggest::did_you_mean(crate::util::suggest::closest(name, Table::NAMES.into_iter()));
             ctx.bad(
                 "anthropometry",
                 format!(
@@ -135,7 +135,7 @@ pub fn model(body: &Path, out: &Path) -> Result<Robot> {
     let text = urdf_out::write(&robot);
     // What is written must read back: the same checks every URDF gets.
     crate::parsers::urdf::parse(&text, &out.display().to_string())?;
-    crate::report::output::write_atomic(out, text.as_bytes())?;
+    crate::util::io::write_atomic(out, text.as_bytes())?;
     Ok(robot)
 }
 
@@ -206,7 +206,7 @@ pub fn limit(
 pub fn check_limit_keys(ctx: &Ctx, raw: &BodyFile, known: &[String]) -> Result<()> {
     for key in raw.joint_limits.keys() {
         if !known.iter().any(|k| k == key) {
-            let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
+            let hint = crate::util::suggest::did_you_mean(crate::util::suggest::closest(
                 key,
                 known.iter().map(String::as_str),
             ));
@@ -233,7 +233,7 @@ pub fn check_segment_keys(ctx: &Ctx, raw: &BodyFile, known: &[&str]) -> Result<(
         for key in keys {
             if !known.contains(&key.as_str()) {
                 let hint =
-                    crate::multibody::model::did_you_mean(crate::multibody::model::closest(key, known.iter().copied()));
+                    crate::util::suggest::did_you_mean(crate::util::suggest::closest(key, known.iter().copied()));
                 return Err(ctx.bad(
                     &format!("{prefix}.{key}"),
                     format!("no segment '{key}' in this layout{hint}"),
@@ -293,7 +293,7 @@ pub fn payload(ctx: &Ctx, p: &PayloadFile) -> Result<Payload> {
     if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&tensor) {
         return Err(ctx.bad("payload.inertia", format!("is not physical: {why}")));
     }
-    let vec3 = |v: Option<[crate::task::Quantity; 3]>, key: &str, angle: bool| -> Result<Vector3<f64>> {
+    let vec3 = |v: Option<[crate::units::Quantity; 3]>, key: &str, angle: bool| -> Result<Vector3<f64>> {
         let mut out = Vector3::zeros();
         if let Some(v) = v {
             for k in 0..3 {

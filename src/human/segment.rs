@@ -9,7 +9,7 @@ use super::spec::{ComFile, InertiaFile, SegmentFile, ShapeFile};
 use super::urdf_out::num;
 use crate::error::{Error, Result};
 use crate::multibody::model::Inertia;
-use crate::task::{Dim, Quantity};
+use crate::units::{Dim, Quantity};
 
 /// What the whole file says that every segment needs.
 pub struct Ctx<'a> {

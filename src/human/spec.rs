@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use crate::task::Quantity;
+use crate::units::Quantity;
 
 /// The whole body file.
 #[derive(Debug, Deserialize)]

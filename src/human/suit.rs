@@ -82,7 +82,7 @@ impl Suit {
             let place = crate::human::capacity::place_of(text, name);
             let bad = |msg: String| Error::input(file, place.clone(), msg);
             let Some(d) = model.dof(name) else {
-                let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
+                let hint = crate::util::suggest::did_you_mean(model.closest_dof(name));
                 return Err(bad(format!(
                     "suit resistance for '{name}', which is not a degree of freedom of '{}'{hint}",
                     model.name

@@ -256,7 +256,7 @@ fn check_keys(ctx: &Ctx, raw: &BodyFile) -> Result<()> {
 }
 
 /// A width from the file, or the Drillis-Contini fraction of the height.
-fn width(ctx: &Ctx, q: Option<crate::task::Quantity>, key: &str, fraction: f64) -> Result<(f64, String)> {
+fn width(ctx: &Ctx, q: Option<crate::units::Quantity>, key: &str, fraction: f64) -> Result<(f64, String)> {
     match (q, ctx.height) {
         (Some(q), _) => Ok((ctx.positive_length(q, key)?, "body file".into())),
         (None, Some(h)) => Ok((

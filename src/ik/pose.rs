@@ -39,7 +39,7 @@ pub fn parse_joint_values(model: &Model, file: &str, key: &str, text: &str) -> R
         };
         let name = name.trim();
         let k = model.dof(name).ok_or_else(|| {
-            let hint = crate::multibody::model::did_you_mean(model.closest_dof(name));
+            let hint = crate::util::suggest::did_you_mean(model.closest_dof(name));
             Error::input(
                 file,
                 key,

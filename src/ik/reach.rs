@@ -246,7 +246,7 @@ pub fn reach(model: &Model, goal: &Goal) -> (Vec<f64>, f64) {
         hi,
     };
     let mut best = search.descend(&goal.near);
-    let mut rng = crate::util::sampling::Rng::new(0x5eed_f1ea);
+    let mut rng = crate::multibody::sampling::Rng::new(0x5eed_f1ea);
     for _ in 0..60 {
         if best.1 < TOLERANCE * 1e-2 {
             break;
@@ -318,7 +318,7 @@ pub fn run(robot: &Path, frame: &str, to: &str, rows: &str, near: &str) -> Resul
     let model = crate::parsers::urdf::load(robot)?;
     let file = robot.display().to_string();
     let f = model.frame(frame).ok_or_else(|| {
-        let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));
+        let hint = crate::util::suggest::did_you_mean(model.closest_frame(frame));
         Error::input(&file, "--frame", format!("no link '{frame}'{hint}"))
     })?;
     let target = parse_target(to)?;

@@ -13,28 +13,36 @@ use faer::linalg::cholesky::llt::factor::cholesky_in_place;
 use faer::linalg::cholesky::llt::solve::solve_in_place_with_conj;
 use faer::{Conj, MatMut, MatRef, Par};
 
-use crate::multibody::model::{Model, Structure, NO_PARENT};
+/// The parent of a root in a parent list (the same value as `multibody::model::NO_PARENT`).
+pub(crate) const NO_PARENT: usize = usize::MAX;
 
-/// Whether the factorisation wants all of M ([`crate::algorithm::mass_matrix::composite`] with `full`):
-/// the blocked form reads the lower triangle, the others the upper one along the tree's paths.
-pub(crate) fn needs_full(model: &Model) -> bool {
-    model.structure != Structure::Tree && model.nv() >= LARGE
+/// Which form the factorisation takes, chosen by the caller from the model's structure.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Form<'a> {
+    /// A branching tree without mimic joints, whose body i is degree of freedom i, with its
+    /// parents ([`NO_PARENT`] for the base): the factors keep the tree's sparsity.
+    Tree(&'a [usize]),
+    /// Any other structure with `nv` degrees of freedom: dense, blocked from [`LARGE`] on.
+    Dense(usize),
+}
+
+impl Form<'_> {
+    /// Whether the factorisation wants all of M ([`crate::algorithm::mass_matrix::composite`]
+    /// with `full`): the blocked form reads the lower triangle, the others the upper one along
+    /// the tree's paths.
+    pub(crate) fn needs_full(self) -> bool {
+        matches!(self, Form::Dense(nv) if nv >= LARGE)
+    }
 }
 
 /// Factorises the column-major `mass` (M, as [`crate::algorithm::mass_matrix::composite`] wrote it for
-/// [`needs_full`]) in place and solves `M x = b` (b in, x out). False when M is not positive
+/// [`Form::needs_full`]) in place and solves `M x = b` (b in, x out). False when M is not positive
 /// definite.
-pub(crate) fn factor_and_solve(
-    model: &Model,
-    mass: &mut [f64],
-    b: &mut [f64],
-    scratch: &mut [MaybeUninit<u8>],
-) -> bool {
-    let nv = model.nv();
-    match model.structure {
-        Structure::Tree => solve_tree(&model.parents, mass, b),
-        _ if nv >= LARGE => solve_blocked(nv, mass, b, scratch),
-        Structure::Chain | Structure::Mimic => solve_dense(nv, mass, b),
+pub(crate) fn factor_and_solve(form: Form, mass: &mut [f64], b: &mut [f64], scratch: &mut [MaybeUninit<u8>]) -> bool {
+    match form {
+        Form::Tree(parents) => solve_tree(parents, mass, b),
+        Form::Dense(nv) if nv >= LARGE => solve_blocked(nv, mass, b, scratch),
+        Form::Dense(nv) => solve_dense(nv, mass, b),
     }
 }
 

@@ -5,3 +5,4 @@
 pub mod data;
 pub mod model;
 pub mod payload;
+pub mod sampling;

@@ -9,6 +9,9 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::spatial::Pose;
+// The suggestions once lived here; kept for outside code.
+#[doc(hidden)]
+pub use crate::util::suggest::{closest, did_you_mean};
 
 /// How a moving joint moves its child.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -200,6 +203,7 @@ pub enum Structure {
 
 /// Marks "no parent" (the fixed base) in [`Model::parents`].
 pub const NO_PARENT: usize = usize::MAX;
+const _: () = assert!(NO_PARENT == crate::linalg::tree_cholesky::NO_PARENT);
 
 /// The constant part of a robot: tree, inertias, limits, frames, and the constants the engines
 /// derive from them once. Per-computation scratch lives in [`crate::multibody::data::Data`].
@@ -401,35 +405,6 @@ impl Structure {
     }
 }
 
-/// ` (did you mean 'x'?)` for a close candidate, or nothing.
-pub fn did_you_mean(candidate: Option<&str>) -> String {
-    candidate.map(|c| format!(" (did you mean '{c}'?)")).unwrap_or_default()
-}
-
-/// The candidate with the smallest edit distance to `name`, if it is close enough to be a typo.
-pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    let best = candidates
-        .map(|c| (edit_distance(name, c), c))
-        .min_by_key(|(d, _)| *d)?;
-    (best.0 <= (name.len().max(3) / 2).max(2)).then_some(best.1)
-}
-
-/// Levenshtein distance between two strings, by characters.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,12 +425,5 @@ mod tests {
         assert!(c.com.norm() < 1e-15);
         // Two unit masses 1 m either side of the centre: I = 2 about y and z, 0 about x.
         assert!((c.tensor - Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0))).norm() < 1e-14);
-    }
-
-    #[test]
-    fn edit_distance_suggests_typos() {
-        assert_eq!(edit_distance("elbow", "elbw"), 1);
-        assert_eq!(closest("elbw", ["ankle", "elbow", "wrist"].into_iter()), Some("elbow"));
-        assert_eq!(closest("zzzzzz", ["ankle", "elbow"].into_iter()), None);
     }
 }

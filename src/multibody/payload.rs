@@ -183,8 +183,8 @@ impl Edit<'_> {
 
     /// `robot 'r' has no link 'x' (did you mean 'y'?)`.
     fn unknown_link(&self, name: &str) -> String {
-        let near = crate::multibody::model::closest(name, self.frames.iter().map(|f| f.name.as_str()));
-        let hint = crate::multibody::model::did_you_mean(near);
+        let near = crate::util::suggest::closest(name, self.frames.iter().map(|f| f.name.as_str()));
+        let hint = crate::util::suggest::did_you_mean(near);
         format!("robot '{}' has no link '{name}'{hint}", self.model.name)
     }
 

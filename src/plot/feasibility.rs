@@ -22,9 +22,9 @@ use super::solve::{
 };
 use crate::assess::feasibility::Assessment;
 use crate::error::Result;
-use crate::report::output::{significant, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::{fmt::significant, io::AtomicFile};
 
 /// Buckets a curve of a half-width panel is thinned to (about one per displayed pixel of its
 /// chart, first, lowest, highest and last point of each kept).

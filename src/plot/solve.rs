@@ -25,9 +25,9 @@ use crate::algorithm::kinematics::{self, Data};
 use crate::animation::geometry::PayloadBox;
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
-use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::{Task, ROW_NAMES};
+use crate::util::io::AtomicFile;
 use crate::verify::Replay;
 
 pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
@@ -81,7 +81,7 @@ const END_EFFECTOR: RGBColor = RGBColor(200, 30, 30);
 
 /// Draws `angles.svg`, `velocities.svg`, `accelerations.svg`, `torques.svg`, `path.svg` and
 /// `posture.svg` for a solved task into `dir`, each under a temporary name, to be committed with
-/// the run's other files ([`crate::report::output::Batch`]).
+/// the run's other files ([`crate::util::io::Batch`]).
 ///
 /// The six plots are drawn on two threads, three each.
 pub fn solve_plots(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
@@ -179,7 +179,7 @@ pub(super) fn render(path: &Path, size: (u32, u32), draw: impl FnOnce(&Area<'_>)
     if svg.contains("NaN") {
         return Err(fail("the plot would hold a value that is not a number".into()));
     }
-    crate::report::output::prepare(path, svg.as_bytes())
+    crate::util::io::prepare(path, svg.as_bytes())
 }
 
 /// Backend pixels for `v` displayed pixels.

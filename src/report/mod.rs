@@ -1,7 +1,9 @@
 //! Results of a solve: the trajectory CSV, the JSON summary with extremes and limit margins, and
 //! the table in the style of the paper's Tables 2 and 3 (degrees for people, radians in files).
 
-pub mod output;
+// The file writing once lived here; kept for outside code.
+#[doc(hidden)]
+pub use crate::util::io as output;
 
 use std::fmt::Write;
 
@@ -197,7 +199,7 @@ fn show(kind: JointKind, limited: Limited, v: f64) -> String {
         (Limited::Effort, true) => (v, "N m"),
         (Limited::Effort, false) => (v, "N"),
     };
-    format!("{} {unit}", crate::report::output::significant(v))
+    format!("{} {unit}", crate::util::fmt::significant(v))
 }
 
 /// The violation of `limit` by the samples `values` over `time`, if any: for [`Limited::Upper`]
@@ -433,7 +435,7 @@ pub fn format_rows(values: &[f64], width: usize, out: &mut String) {
             if i > 0 {
                 out.push(',');
             }
-            crate::report::output::push_number(out, &mut buf, v);
+            crate::util::fmt::push_number(out, &mut buf, v);
         }
         out.push('\n');
     }
@@ -455,7 +457,7 @@ pub struct TrajectoryWriter {
     recycled: std::sync::mpsc::Receiver<Vec<f64>>,
     /// A block could not be handed over: the thread stopped on a write error.
     stopped: bool,
-    thread: Option<std::thread::JoinHandle<crate::Result<crate::report::output::AtomicFile>>>,
+    thread: Option<std::thread::JoinHandle<crate::Result<crate::util::io::AtomicFile>>>,
 }
 
 /// Rows per block handed to the writing thread.
@@ -464,7 +466,7 @@ const BLOCK_ROWS: usize = 512;
 impl TrajectoryWriter {
     /// Opens the temporary file for `path` and writes the header of `task`'s trajectory.
     pub fn start(path: &std::path::Path, task: &Task) -> crate::Result<TrajectoryWriter> {
-        let mut file = crate::report::output::AtomicFile::create(path)?;
+        let mut file = crate::util::io::AtomicFile::create(path)?;
         file.write(csv_header(task).as_bytes())?;
         let rows = RowMaker::new(task);
         let width = rows.width();
@@ -530,7 +532,7 @@ impl TrajectoryWriter {
     }
 
     /// Writes what is queued and returns the complete file, not yet renamed into place.
-    pub fn finish(mut self) -> crate::Result<crate::report::output::AtomicFile> {
+    pub fn finish(mut self) -> crate::Result<crate::util::io::AtomicFile> {
         if !self.block.is_empty() {
             self.send();
         }
@@ -1134,13 +1136,13 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
         let angle = match m.angle {
             Some(a) => format!(
                 "{:>12} {:>8.2}",
-                format!("{} {unit}", crate::report::output::significant(a * conv)),
+                format!("{} {unit}", crate::util::fmt::significant(a * conv)),
                 m.angle_time
             ),
             None => format!("{:>12} {:>8}", "no limit", ""),
         };
         let velocity = match m.velocity {
-            Some(v) => format!("{} {unit}/s", crate::report::output::significant(v * conv)),
+            Some(v) => format!("{} {unit}/s", crate::util::fmt::significant(v * conv)),
             None => "no limit".into(),
         };
         let flag = if verdict.limiting.iter().any(|l| l.item == m.name) {
@@ -1174,7 +1176,7 @@ fn base_line(task: &Task, verdict: &Verdict, s: &mut String) {
 
 #[cfg(test)]
 mod tests {
-    use crate::report::output::significant;
+    use crate::util::fmt::significant;
 
     #[test]
     fn small_amounts_keep_their_size() {

@@ -64,7 +64,7 @@ pub fn verdict_text(row: &Row) -> String {
                 .map(|p| {
                     format!(
                         " (smallest margin {} %{})",
-                        crate::report::output::significant(p),
+                        crate::util::fmt::significant(p),
                         m.tightest.as_ref().map(|t| format!(", {t}")).unwrap_or_default()
                     )
                 })
@@ -75,7 +75,7 @@ pub fn verdict_text(row: &Row) -> String {
             "NOT FEASIBLE ({}{})",
             m.limiting.join(", "),
             m.min_margin_pct
-                .map(|p| format!("; smallest margin {} %", crate::report::output::significant(p)))
+                .map(|p| format!("; smallest margin {} %", crate::util::fmt::significant(p)))
                 .unwrap_or_default()
         ),
     }
@@ -168,7 +168,7 @@ impl Boundary {
     /// What the command prints.
     pub fn text(&self) -> String {
         let (scale, unit) = display_unit(self.dim);
-        let show = |v: f64| format!("{}{unit}", crate::report::output::significant(v * scale));
+        let show = |v: f64| format!("{}{unit}", crate::util::fmt::significant(v * scale));
         format!(
             "boundary of {} between {} and {} (tolerance {}, {} solves)\n  feasible at {}: {}\n  not feasible at {}: {}\n",
             self.key,

@@ -180,10 +180,8 @@ pub fn resolve(doc: &Value, name: &str, file: &str) -> Result<Key> {
 /// The error for a key the document does not hold, with the closest numeric key.
 fn not_in_task(doc: &Value, name: &str, file: &str) -> Error {
     let leaves = numeric_leaves(doc);
-    let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
-        name,
-        leaves.iter().map(String::as_str),
-    ));
+    let hint =
+        crate::util::suggest::did_you_mean(crate::util::suggest::closest(name, leaves.iter().map(String::as_str)));
     let hint = if hint.is_empty() && !leaves.is_empty() {
         let some: Vec<&str> = leaves.iter().take(6).map(String::as_str).collect();
         format!(" (its numeric keys include {})", some.join(", "))

@@ -67,7 +67,7 @@ fn field(s: &str) -> String {
 fn number(line: &mut String, buf: &mut zmij::Buffer, v: Option<f64>) {
     line.push(',');
     if let Some(v) = v.filter(|v| v.is_finite()) {
-        crate::report::output::push_number(line, buf, v);
+        crate::util::fmt::push_number(line, buf, v);
     }
 }
 

@@ -14,7 +14,8 @@ use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
 use crate::algorithm::kane::{Loads, Wrench};
 use crate::algorithm::kinematics::{self, Data};
 use crate::error::{Error, Result};
-use crate::multibody::model::{did_you_mean, Model};
+use crate::multibody::model::Model;
+use crate::util::suggest::did_you_mean;
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.
 pub(crate) fn build(

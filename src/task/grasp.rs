@@ -11,8 +11,9 @@ use super::Effector;
 use crate::algorithm::kinematics::{self, Data};
 use crate::error::Result;
 use crate::grasp::{split::MAX_HANDS, Grasp, Payload};
-use crate::multibody::model::{did_you_mean, Model};
+use crate::multibody::model::Model;
 use crate::spatial::rpy_matrix;
+use crate::util::suggest::did_you_mean;
 
 /// The grasp of the file, with each hand attached where it is at `q0`.
 pub(crate) fn read(g: &GraspFile, model: &Model, q0: &[f64], duration: f64, r: &Reader) -> Result<Grasp> {
@@ -206,10 +207,7 @@ fn weights(g: &GraspFile, r: &Reader) -> Result<Vec<f64>> {
     let mut w = vec![1.0; g.hands.len()];
     for (name, q) in &g.weights {
         let Some(k) = g.hands.iter().position(|h| h == name) else {
-            let hint = did_you_mean(crate::multibody::model::closest(
-                name,
-                g.hands.iter().map(String::as_str),
-            ));
+            let hint = did_you_mean(crate::util::suggest::closest(name, g.hands.iter().map(String::as_str)));
             return Err(r.bad("weights", format!("'{name}' is not one of the grasp's hands{hint}")));
         };
         if !(q.0 > 0.0 && q.0.is_finite()) {

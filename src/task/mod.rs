@@ -18,9 +18,10 @@
 use std::path::{Path as FsPath, PathBuf};
 
 use crate::algorithm::kane::Loads;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::ik::path::Path;
 use crate::multibody::model::Model;
+pub(crate) use crate::util::io::read_text;
 
 mod build;
 pub mod builder;
@@ -170,20 +171,6 @@ pub struct Overrides {
 /// Reads and checks the task file at `path`.
 pub fn load(path: &FsPath) -> Result<Task> {
     load_with(path, &Overrides::default())
-}
-
-/// The file at `path` as text, with its name as given for messages; a missing or unreadable file
-/// is one line naming it.
-pub(crate) fn read_text(path: &FsPath) -> Result<(String, String)> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let why = match e.kind() {
-            std::io::ErrorKind::NotFound => "no such file".to_string(),
-            _ => format!("cannot read the file ({e})"),
-        };
-        Error::input(&file, "", why)
-    })?;
-    Ok((file, text))
 }
 
 /// [`load`] with some of the file's values replaced; the replaced values are checked as the

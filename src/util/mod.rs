@@ -1,4 +1,6 @@
-//! L0: small tools with no knowledge of robots: the seeded random numbers of the sweeps and
-//! property checks.
+//! L0: small tools with no knowledge of robots: "did you mean" suggestions ([`suggest`]),
+//! numbers as text ([`fmt`]), and reading and atomically writing files ([`io`]).
 
-pub mod sampling;
+pub mod fmt;
+pub mod io;
+pub mod suggest;

@@ -148,7 +148,7 @@ pub fn replay_csv(task: &Task, sol: &Solution, replay: &Replay) -> String {
     }
     s.push_str(",kinematic_error\n");
     let mut buf = zmij::Buffer::new();
-    let push = crate::report::output::push_number;
+    let push = crate::util::fmt::push_number;
     let arrays: Vec<&Vec<f64>> = if dynamic {
         vec![&replay.q, &replay.qd, &replay.qdd, &replay.tau_mass_matrix]
     } else {

@@ -30,7 +30,7 @@ pub(super) fn mimics(r: &Reader, kinds: &[Option<JointKind>], warnings: &mut Vec
         }
         let problem = match r.joint_index.get(m.joint.as_str()) {
             None => {
-                let hint = crate::multibody::model::did_you_mean(crate::multibody::model::closest(
+                let hint = crate::util::suggest::did_you_mean(crate::util::suggest::closest(
                     &m.joint,
                     r.robot.joints.iter().map(|j| j.name.as_str()),
                 ));

@@ -290,7 +290,7 @@ fn check_joint_shape(node: Node, used: &[Node], place: &str, file: &str) -> Resu
         None => return Err(Error::input(file, place, "<joint> has no type attribute")),
         Some(t) if !JOINT_TYPES.contains(&t) => {
             let hint =
-                crate::multibody::model::did_you_mean(crate::multibody::model::closest(t, JOINT_TYPES.iter().copied()));
+                crate::util::suggest::did_you_mean(crate::util::suggest::closest(t, JOINT_TYPES.iter().copied()));
             return Err(Error::input(
                 file,
                 place,

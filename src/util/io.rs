@@ -1,7 +1,8 @@
 //! Writing result files atomically: each file goes to a temporary name in the same folder and
 //! is renamed when the whole run has succeeded ([`Batch::commit`]), so a failed run never leaves a
 //! half-written file and the previous results stay intact. An interrupted run (Ctrl-C, SIGTERM)
-//! removes its temporary files too, once [`remove_temporaries_on_interrupt`] is installed.
+//! removes its temporary files too, once [`remove_temporaries_on_interrupt`] is installed. And
+//! reading a file with a one-line error naming it ([`read_text`]).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -230,24 +231,16 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
     prepare(path, contents)?.commit()
 }
 
-/// Appends `v` to a CSV line in the shortest text that reads back to the same number (Schubfach,
-/// the `zmij` crate). Non-finite values are refused before anything is written, so they never
-/// reach this point; they would print as `NaN`/`inf`.
-#[inline]
-pub fn push_number(line: &mut String, buf: &mut zmij::Buffer, v: f64) {
-    line.push_str(buf.format(v));
-}
-
-/// `v` with at least three significant digits (and two decimals), scientific when tiny.
-pub fn significant(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && a < 1e-3 {
-        return format!("{v:.2e}");
-    }
-    let decimals = if a == 0.0 {
-        2
-    } else {
-        (2 - a.log10().floor() as i32).clamp(2, 6) as usize
-    };
-    format!("{v:.decimals$}")
+/// The file at `path` as text, with its name as given for messages; a missing or unreadable file
+/// is one line naming it.
+pub fn read_text(path: &Path) -> Result<(String, String)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            _ => format!("cannot read the file ({e})"),
+        };
+        Error::input(&file, "", why)
+    })?;
+    Ok((file, text))
 }
