@@ -1,6 +1,6 @@
-//! Draws `examples/limits_keep.svg`: the paper's task (`tasks/spartan_circle.yaml`, min-norm)
+//! Draws `docs/src/figures/limits_keep.svg`: the paper's task (`tasks/spartan_circle.yaml`, min-norm)
 //! against the same task with `limits: keep` (`tasks/spartan_circle_keep.yaml`), each joint's
-//! angle against time with its Table 2 range (and `examples/limits_keep_torques.svg`, the
+//! angle against time with its Table 2 range (and `docs/src/figures/limits_keep_torques.svg`, the
 //! torques both ways), and prints, for it and for the forward push
 //! (`tasks/paper_push_keep.yaml`), each joint's range and peak torque both ways as a Markdown
 //! table. Run from the repository root: `cargo run --release --example limits_keep`.
@@ -85,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &evasolve::solve::solve(&push_keep)?,
     );
 
-    let root = SVGBackend::new("examples/limits_keep.svg", (1000, 760)).into_drawing_area();
+    let root = SVGBackend::new("docs/src/figures/limits_keep.svg", (1000, 760)).into_drawing_area();
     root.fill(&WHITE)?;
     let (top, body) = root.split_vertically(40);
     top.titled(
@@ -133,14 +133,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         chart.draw_series(LineSeries::new(keep.time.iter().cloned().zip(b), BLUE.stroke_width(2)))?;
     }
     root.present()?;
-    println!("wrote examples/limits_keep.svg");
+    println!("wrote docs/src/figures/limits_keep.svg");
     torques(&keep_task, &report, &keep)?;
     Ok(())
 }
 
-/// `examples/limits_keep_torques.svg`: each joint's torque against time, both ways.
+/// `docs/src/figures/limits_keep_torques.svg`: each joint's torque against time, both ways.
 fn torques(task: &Task, report: &Solution, keep: &Solution) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new("examples/limits_keep_torques.svg", (1000, 760)).into_drawing_area();
+    let root = SVGBackend::new("docs/src/figures/limits_keep_torques.svg", (1000, 760)).into_drawing_area();
     root.fill(&WHITE)?;
     let (top, body) = root.split_vertically(40);
     top.titled(
@@ -168,6 +168,6 @@ fn torques(task: &Task, report: &Solution, keep: &Solution) -> Result<(), Box<dy
         chart.draw_series(LineSeries::new(b, BLUE.stroke_width(2)))?;
     }
     root.present()?;
-    println!("wrote examples/limits_keep_torques.svg");
+    println!("wrote docs/src/figures/limits_keep_torques.svg");
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! Draws `examples/replay_window.svg`: the dynamic replay's end-effector error against time on the
+//! Draws `docs/src/figures/replay_window.svg`: the dynamic replay's end-effector error against time on the
 //! standing astronaut under gravity (`tasks/spartan_circle_ground.yaml`, first 5 s), replayed in
 //! one window and with the automatic window. Run from the repository root:
 //! `cargo run --release --example replay_window`.
@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{label}: largest error {worst:.2e} m over {} samples", error.len());
         series.push((label, colour, error));
     }
-    let root = SVGBackend::new("examples/replay_window.svg", (900, 420)).into_drawing_area();
+    let root = SVGBackend::new("docs/src/figures/replay_window.svg", (900, 420)).into_drawing_area();
     root.fill(&WHITE)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(

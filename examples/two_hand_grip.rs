@@ -1,4 +1,4 @@
-//! Draws `examples/two_hand_grip.svg`: each hand's wrench on the box over time in
+//! Draws `docs/src/figures/two_hand_grip.svg`: each hand's wrench on the box over time in
 //! `tasks/two_hand_box.yaml` (the two-arm torso lifting, pushing and turning a 6 kg box with
 //! both hands), forces above and moments below, and prints the peak joint torques of the
 //! two-hand and one-hand Spartan carries for the README's table. Run from the repository root:
@@ -11,7 +11,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sol = evasolve::solve::solve(&task)?;
     let grasp = task.grasp.as_ref().expect("a grasp task");
     let k = grasp.hands.len();
-    let root = SVGBackend::new("examples/two_hand_grip.svg", (900, 640)).into_drawing_area();
+    let root = SVGBackend::new("docs/src/figures/two_hand_grip.svg", (900, 640)).into_drawing_area();
     root.fill(&WHITE)?;
     let (top, bottom) = root.split_vertically(330);
     let duration = task.duration;
@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .draw()?;
     }
     root.present()?;
-    println!("wrote examples/two_hand_grip.svg ({} samples)", sol.len());
+    println!("wrote docs/src/figures/two_hand_grip.svg ({} samples)", sol.len());
     peak_table()
 }
 

@@ -102,7 +102,16 @@ pub use solve::Solution;
 pub use task::Task;
 pub use verify::Replay as Verification;
 
-/// The README's Rust examples, compiled and run as doctests so that they stay true.
+/// The README's and the book's Rust examples (docs/src/), compiled and run as doctests so that
+/// they stay true: one item per chapter with Rust blocks (`.ci/check_book.py` checks the list).
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+/// docs/src/task/payload.md
+#[doc = include_str!("../docs/src/task/payload.md")]
+#[cfg(doctest)]
+pub struct BookTaskPayload;
+/// docs/src/task/program.md
+#[doc = include_str!("../docs/src/task/program.md")]
+#[cfg(doctest)]
+pub struct BookTaskProgram;

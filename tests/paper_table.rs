@@ -1,15 +1,16 @@
-//! The paper-reproduction table in README.md comes from solving tasks/spartan_circle.yaml: this
-//! test solves it again and fails if any torque or angle in the table drifts by more than 0.01.
+//! The paper-reproduction tables in docs/src/paper.md (the book's "Reproducing the paper") come
+//! from solving tasks/spartan_circle.yaml: this test solves it again and fails if any torque or
+//! angle in the tables drifts by more than 0.01.
 
 use std::path::PathBuf;
 
 use evasolve::report::summarise;
 
 fn readme_rows(header: &str) -> Vec<Vec<String>> {
-    let text = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let text = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("docs/src/paper.md")).unwrap();
     let start = text
         .find(header)
-        .unwrap_or_else(|| panic!("README.md has no table headed '{header}'"));
+        .unwrap_or_else(|| panic!("docs/src/paper.md has no table headed '{header}'"));
     text[start..]
         .lines()
         .skip(2)

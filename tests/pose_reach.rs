@@ -318,12 +318,15 @@ fn bad_pose_and_reach_options_exit_2_in_one_line() {
     }
 }
 
-/// The ```yaml block of README.md whose first line is `# <name>...`.
+const WALKTHROUGH: &str = "docs/src/new-task.md";
+
+/// The ```yaml block of the book's "A new task from scratch" (docs/src/new-task.md) whose first
+/// line is `# <name>...`.
 fn readme_block(name: &str) -> String {
-    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let text = std::fs::read_to_string(root().join(WALKTHROUGH)).unwrap();
     let start = text
         .find(&format!("```yaml\n# {name}"))
-        .unwrap_or_else(|| panic!("README has no block for {name}"));
+        .unwrap_or_else(|| panic!("{WALKTHROUGH} has no block for {name}"));
     let body = &text[start + "```yaml\n".len()..];
     body[..body.find("```").unwrap()].to_string()
 }
@@ -372,10 +375,10 @@ fn readme_walkthrough_from_scratch_runs() {
     let initial = out.lines().find(|l| l.starts_with("initial:")).unwrap();
     assert!(
         task.contains(initial),
-        "README's task does not hold what reach prints now: {initial}"
+        "{WALKTHROUGH}'s task does not hold what reach prints now: {initial}"
     );
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    assert!(readme.contains(initial), "README's reach output is stale");
+    let page = std::fs::read_to_string(root().join(WALKTHROUGH)).unwrap();
+    assert!(page.contains(initial), "{WALKTHROUGH}'s reach output is stale");
     let solved = run(&["solve", "scratch/new_task.yaml", "-o", "scratch/results"]);
     assert!(solved.contains("largest path error"), "{solved}");
     assert!(!solved.contains("LIMIT"), "a joint limit is broken: {solved}");
