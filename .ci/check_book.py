@@ -14,15 +14,15 @@ BOOK = ROOT / "docs" / "src"
 LINK = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\(([^)\s]+)\)")
 
 
-def prose(text):
-    """The text outside fenced code blocks and inline code."""
+def prose(text, inline=True):
+    """The text outside fenced code blocks, and outside inline code unless `inline` is false."""
     out, fence = [], False
     for line in text.split("\n"):
         if line.lstrip().startswith("```"):
             fence = not fence
             out.append("")
             continue
-        out.append("" if fence else re.sub(r"`[^`]*`", "", line))
+        out.append("" if fence else re.sub(r"`[^`]*`", "", line) if inline else line)
     return "\n".join(out)
 
 
@@ -33,7 +33,7 @@ def slug(heading):
 
 
 def anchors(path):
-    return {slug(m.group(1)) for m in re.finditer(r"^#+ (.*)$", prose(path.read_text()), re.M)}
+    return {slug(m.group(1)) for m in re.finditer(r"^#+ (.*)$", prose(path.read_text(), inline=False), re.M)}
 
 
 problems = []
