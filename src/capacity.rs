@@ -13,7 +13,10 @@
 //!
 //! An angle table is interpolated linearly and held constant beyond its ends. A joint without an
 //! entry falls back on its URDF `effort` limit, `[-effort, effort]`; a joint with neither has
-//! no limit.
+//! no strength data, and the verdict cannot be FEASIBLE while it moves
+//! ([`crate::feasibility`]). `hip_rotation: none  # not loaded in this task` waives a joint
+//! explicitly: its strength (and its range, when it has none) is not judged, and the verdict
+//! lists it as waived with the comment as the reason.
 
 use serde_yaml::Value;
 
@@ -65,6 +68,9 @@ pub struct JointCapacity {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Capacity {
     pub joints: Vec<Option<JointCapacity>>,
+    /// Per degree of freedom: waived explicitly (`joint: none`), with the reason given (the
+    /// entry's comment, or where it was waived).
+    pub waived: Vec<Option<String>>,
     /// Largest force magnitude the base (foot restraint) takes (N).
     pub base_force: Option<f64>,
     /// Largest moment magnitude the base takes (N m), about the root link's origin.
@@ -86,9 +92,17 @@ impl Capacity {
                     })
                 })
                 .collect(),
+            waived: vec![None; model.dofs.len()],
             base_force: None,
             base_moment: None,
         }
+    }
+
+    /// Waives degree of freedom `d`: no strength is judged there, and the verdict lists it
+    /// with `reason`.
+    pub fn waive(&mut self, d: usize, reason: String) {
+        self.joints[d] = None;
+        self.waived[d] = Some(reason);
     }
 
     /// A capacity mapping (a task's `capacity:` value or a crew file's content), over the
@@ -118,6 +132,11 @@ impl Capacity {
                     model.name
                 )));
             };
+            if is_none(entry) {
+                let reason = comment_of(text, name).unwrap_or_else(|| format!("waived in {file}"));
+                capacity.waive(d, reason);
+                continue;
+            }
             let rotational = model.dofs[d].kind.is_rotational();
             let joint = parse_joint(entry, rotational).map_err(|m| bad(format!("joint '{name}': {m}")))?;
             capacity.joints[d] = Some(joint);
@@ -148,6 +167,29 @@ pub(crate) fn read_yaml(path: &std::path::Path, what: &str) -> Result<(String, S
         Error::input(&file, place, msg.split(" at line ").next().unwrap_or(&msg).to_string())
     })?;
     Ok((file, text, value))
+}
+
+/// `none` (or an empty value): a waiver.
+pub(crate) fn is_none(v: &Value) -> bool {
+    match v {
+        Value::Null => true,
+        Value::String(s) => s.trim().eq_ignore_ascii_case("none"),
+        _ => false,
+    }
+}
+
+/// The comment on the line of key `name` in `text` (`hip: none  # not loaded` gives `not
+/// loaded`), when there is one.
+pub(crate) fn comment_of(text: &str, name: &str) -> Option<String> {
+    text.lines()
+        .find(|l| {
+            let code = l.split('#').next().unwrap_or("").trim_start();
+            code.strip_prefix(name)
+                .is_some_and(|rest| rest.trim_start().starts_with(':'))
+        })
+        .and_then(|l| l.split_once('#'))
+        .map(|(_, c)| c.trim().to_string())
+        .filter(|c| !c.is_empty())
 }
 
 /// `line N, key 'name'` when the key is found in `text`, else `key 'name'`.

@@ -14,6 +14,12 @@
 //!
 //! Each item that fails is reported with its first crossing and the total time it stays
 //! beyond (interpolated linearly between samples).
+//!
+//! The verdict is one of three ([`Status`]), never a silent one: `FEASIBLE` only when every
+//! degree of freedom was judged on its effort (a capacity) and on its angle (a finite range),
+//! or explicitly waived (`joint: none` in the crew file or the task's capacity, or the task's
+//! `waive:`), and nothing judged fails; `NOT FEASIBLE` when something judged fails;
+//! `UNDETERMINED` when nothing judged fails but something was not judged ([`Unjudged`]).
 
 use crate::capacity::Capacity;
 use crate::interface_loads::Wrench;
@@ -113,10 +119,80 @@ pub struct Limiting {
     pub message: String,
 }
 
+/// Which of the three verdicts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Every degree of freedom judged (or waived), nothing fails.
+    Feasible,
+    /// Something judged fails.
+    NotFeasible,
+    /// Nothing judged fails, but some joint's effort or angle could not be judged.
+    Undetermined,
+}
+
+impl Status {
+    /// `feasible`, `not_feasible` or `undetermined` (summary.json, sweep.csv).
+    pub fn key(self) -> &'static str {
+        match self {
+            Status::Feasible => "feasible",
+            Status::NotFeasible => "not_feasible",
+            Status::Undetermined => "undetermined",
+        }
+    }
+
+    /// The inverse of [`Status::key`].
+    pub fn from_key(key: &str) -> Option<Status> {
+        [Status::Feasible, Status::NotFeasible, Status::Undetermined]
+            .into_iter()
+            .find(|s| s.key() == key)
+    }
+}
+
+/// What of a joint could not be judged, or was waived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Judged {
+    /// Its effort: no capacity (no strength data).
+    Effort,
+    /// Its angle: no finite range (no measured range).
+    Angle,
+}
+
+impl Judged {
+    /// `effort` or `angle`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Judged::Effort => "effort",
+            Judged::Angle => "angle",
+        }
+    }
+}
+
+/// A joint's effort or angle that the verdict could not judge, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unjudged {
+    pub joint: String,
+    pub what: Judged,
+    pub reason: String,
+}
+
+/// A joint's effort or angle that the crew or task file waived, with the reason given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waived {
+    pub joint: String,
+    pub what: Judged,
+    pub reason: String,
+}
+
 /// The verdict over a whole solution.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
+    /// `status == Status::Feasible`.
     pub feasible: bool,
+    pub status: Status,
+    /// What could not be judged (effort before angle, in the joints' order).
+    pub unjudged: Vec<Unjudged>,
+    /// What the files waived.
+    pub waived: Vec<Waived>,
     pub joints: Vec<JointMargins>,
     /// Failing items in the joints' order (effort, angle, velocity of each), then the base.
     pub limiting: Vec<Limiting>,
@@ -195,13 +271,87 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
         limiting.extend(base_margins(sol, base, capacity));
     }
     let min_effort_margin_pct = joints.iter().filter_map(|j| j.effort_pct).reduce(f64::min);
+    let (unjudged, waived) = coverage(model, capacity);
+    let status = if !limiting.is_empty() {
+        Status::NotFeasible
+    } else if !unjudged.is_empty() {
+        Status::Undetermined
+    } else {
+        Status::Feasible
+    };
     Verdict {
-        feasible: limiting.is_empty(),
+        feasible: status == Status::Feasible,
+        status,
+        unjudged,
+        waived,
         joints,
         limiting,
         min_effort_margin_pct,
         base: base.map(|b| BaseMargins::of(sol, b, capacity)),
     }
+}
+
+/// What the verdict cannot judge in `model` with `capacity`, and what the files waived: a
+/// joint without a capacity has no strength data, one without a finite range no measured
+/// range; a waived joint's missing items are waived instead.
+pub fn coverage(model: &Model, capacity: &Capacity) -> (Vec<Unjudged>, Vec<Waived>) {
+    let (mut unjudged, mut waived) = (Vec::new(), Vec::new());
+    for (d, dof) in model.dofs.iter().enumerate() {
+        let mut missing = Vec::new();
+        if capacity.joints[d].is_none() {
+            missing.push((
+                Judged::Effort,
+                "no strength data: no capacity in the crew file or task, and no URDF effort limit",
+            ));
+        }
+        if !dof.has_position_limits() {
+            let why = match dof.kind {
+                crate::model::JointKind::Continuous => "no measured range: a continuous joint",
+                _ => "no measured range: the URDF gives no finite position limits",
+            };
+            missing.push((Judged::Angle, why));
+        }
+        for (what, reason) in missing {
+            match capacity.waived.get(d).cloned().flatten() {
+                Some(note) => waived.push(Waived {
+                    joint: dof.name.clone(),
+                    what,
+                    reason: note,
+                }),
+                None => unjudged.push(Unjudged {
+                    joint: dof.name.clone(),
+                    what,
+                    reason: reason.to_string(),
+                }),
+            }
+        }
+    }
+    unjudged.sort_by_key(|u| u.what == Judged::Angle);
+    (unjudged, waived)
+}
+
+/// `2 joints have no strength data (hip, ankle); 1 joint has no measured range (x)`.
+pub fn unjudged_words(unjudged: &[Unjudged]) -> String {
+    let mut parts = Vec::new();
+    for (what, noun) in [
+        (Judged::Effort, "no strength data"),
+        (Judged::Angle, "no measured range"),
+    ] {
+        let names: Vec<&str> = unjudged
+            .iter()
+            .filter(|u| u.what == what)
+            .map(|u| u.joint.as_str())
+            .collect();
+        if !names.is_empty() {
+            let (n, verb) = if names.len() == 1 {
+                ("1 joint".to_string(), "has")
+            } else {
+                (format!("{} joints", names.len()), "have")
+            };
+            parts.push(format!("{n} {verb} {noun} ({})", names.join(", ")));
+        }
+    }
+    parts.join("; ")
 }
 
 /// The effort margin (%) of effort `e` against the capacity `[lo, hi]` at that instant, and the
@@ -251,15 +401,19 @@ fn effort_margin(
         margin: pct[w],
         first_time: x.first_time,
         duration: x.time_outside,
-        message: format!(
-            "{} effort {:.1} {unit} is {:.0} % of its capacity {:.1} {unit} from t = {:.2} s for {:.2} s",
-            dof.name,
-            e[w],
-            100.0 - pct[w],
-            cap[w],
-            x.first_time,
-            x.time_outside
-        ),
+        message: {
+            let (effort, capacity) = crate::output::apart(e[w].abs(), cap[w].abs(), 1);
+            let sign = |v: f64, t: String| if v < 0.0 { format!("-{t}") } else { t };
+            format!(
+                "{} effort {} {unit} is {} % of its capacity {} {unit} from t = {:.2} s for {:.2} s",
+                dof.name,
+                sign(e[w], effort),
+                crate::output::share_pct(100.0 - pct[w], 0),
+                sign(cap[w], capacity),
+                x.first_time,
+                x.time_outside
+            )
+        },
     })
 }
 
@@ -367,9 +521,9 @@ fn base_margins(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> Vec<Lim
                 first_time: x.first_time,
                 duration: x.time_outside,
                 message: format!(
-                    "{quantity} {:.1} {unit} is {:.0} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
-                    pick(&base[x.worst]),
-                    100.0 - pct[x.worst],
+                    "{quantity} {} {unit} is {} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
+                    crate::output::apart(pick(&base[x.worst]), limit, 1).0,
+                    crate::output::share_pct(100.0 - pct[x.worst], 0),
                     x.first_time,
                     x.time_outside
                 ),
@@ -441,14 +595,34 @@ pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
 }
 
 impl Verdict {
-    /// The first line of the printed table: `FEASIBLE`, or `NOT FEASIBLE:` and the limiting
-    /// items.
+    /// The first line of the printed table: `FEASIBLE` (with what was waived), `NOT FEASIBLE:`
+    /// and the limiting items (and what was not judged), or `UNDETERMINED:` and what was not
+    /// judged.
     pub fn headline(&self) -> String {
-        if self.feasible {
-            return "FEASIBLE".into();
+        match self.status {
+            Status::Feasible if self.waived.is_empty() => "FEASIBLE".into(),
+            Status::Feasible => format!("FEASIBLE (waived: {})", self.waived_words()),
+            Status::Undetermined => format!("UNDETERMINED: {}", unjudged_words(&self.unjudged)),
+            Status::NotFeasible => {
+                let items: Vec<&str> = self.limiting.iter().map(|l| l.message.as_str()).collect();
+                let also = if self.unjudged.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (not judged: {})", unjudged_words(&self.unjudged))
+                };
+                format!("NOT FEASIBLE: {}{also}", items.join("; "))
+            }
         }
-        let items: Vec<&str> = self.limiting.iter().map(|l| l.message.as_str()).collect();
-        format!("NOT FEASIBLE: {}", items.join("; "))
+    }
+
+    /// `hip_rotation effort (not loaded in this task), ...`.
+    pub fn waived_words(&self) -> String {
+        let items: Vec<String> = self
+            .waived
+            .iter()
+            .map(|w| format!("{} {} ({})", w.joint, w.what.name(), w.reason))
+            .collect();
+        items.join(", ")
     }
 }
 

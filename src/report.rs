@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
-use crate::feasibility::Verdict;
+use crate::feasibility::{Judged, Verdict};
 use crate::model::{Dof, JointKind};
 use crate::solve::Solution;
 use crate::task::{Acceleration, Method, Task};
@@ -727,7 +727,7 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
         "max_damping": sol.max_damping,
         "violations": joints.iter().map(|j| j.violations.len()).sum::<usize>(),
         "feasible": verdict.feasible,
-        "verdict": verdict.headline(),
+        "verdict": verdict.status.key(),
         "limiting": limiting_json(task, verdict),
         "joint_margins": joint_margins_json(task, verdict),
         "base": base_json(task, verdict),
@@ -747,6 +747,9 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     // Beyond the macro's recursion limit in place: the map keeps its keys sorted anyway.
     summary["integration"] = integration_json(task, sol);
     summary["grip"] = grip_json(task, sol);
+    summary["headline"] = json!(verdict.headline());
+    summary["unjudged"] = unjudged_json(verdict);
+    summary["waived"] = waived_json(verdict);
     summary["units"]["grip"] = json!("in grip.units");
     summary
 }
@@ -874,6 +877,24 @@ fn effort_distance(task: &Task, sol: &Solution, d: usize) -> Value {
             .fold(f64::INFINITY, f64::min);
         json!(m)
     })
+}
+
+/// What the verdict could not judge: per joint and item (`effort`, `angle`), the reason.
+fn unjudged_json(verdict: &Verdict) -> Value {
+    verdict
+        .unjudged
+        .iter()
+        .map(|u| json!({"joint": u.joint, "item": u.what.name(), "reason": u.reason}))
+        .collect()
+}
+
+/// What the crew or task file waived: per joint and item, the reason given.
+fn waived_json(verdict: &Verdict) -> Value {
+    verdict
+        .waived
+        .iter()
+        .map(|w| json!({"joint": w.joint, "item": w.what.name(), "reason": w.reason}))
+        .collect()
 }
 
 /// The verdict's failing items with their units.
@@ -1127,7 +1148,7 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
                 format!("{:.1} {torque}", m.capacity_worst),
                 m.effort_time
             ),
-            None => format!("{:>10} {:>10} {:>11} {:>8}", "no limit", "", "", ""),
+            None => format!("{:>10} {:>10} {:>11} {:>8}", unjudged_cell(verdict, &m.name, Judged::Effort), "", "", ""),
         };
         let angle = match m.angle {
             Some(a) => format!(
@@ -1135,7 +1156,7 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
                 format!("{} {unit}", crate::output::significant(a * conv)),
                 m.angle_time
             ),
-            None => format!("{:>12} {:>8}", "no limit", ""),
+            None => format!("{:>12} {:>8}", unjudged_cell(verdict, &m.name, Judged::Angle), ""),
         };
         let velocity = match m.velocity {
             Some(v) => format!("{} {unit}/s", crate::output::significant(v * conv)),
@@ -1147,6 +1168,15 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
             ""
         };
         let _ = writeln!(s, "{:<width$} {effort}  {angle}  {velocity:>14}{flag}", m.name);
+    }
+}
+
+/// `waived` or `NOT JUDGED` for a joint's item without a limit.
+fn unjudged_cell(verdict: &Verdict, joint: &str, what: Judged) -> &'static str {
+    if verdict.waived.iter().any(|w| w.joint == joint && w.what == what) {
+        "waived"
+    } else {
+        "NOT JUDGED"
     }
 }
 

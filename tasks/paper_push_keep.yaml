@@ -2,6 +2,7 @@
 # law, holding the hand's orientation (rz), feet restrained, microgravity. Min-norm takes the wrist
 # about 3.5 deg past its -28.3 deg limit (Table 2); `limits: keep` finds a motion within the range.
 robot: ../robots/astronaut_emu.urdf
+capacity: ../robots/astronaut_emu.crew.yaml   # the paper's Table 3 strengths, Anderson et al. 2007 for hip and ankle
 end_effector: hand_com
 gravity: [0, 0, 0]
 duration: 10

@@ -2,6 +2,7 @@
 # 0.05 m up, with a minimum-jerk time law, keeping the hand's orientation (rz) fixed. The damped
 # method with a posture goal keeps the body near its initial posture through the move.
 robot: ../robots/astronaut_emu.urdf
+capacity: ../robots/astronaut_emu.crew.yaml   # the paper's Table 3 strengths, Anderson et al. 2007 for hip and ankle
 end_effector: hand_com
 duration: 30
 rate: 100

@@ -1,6 +1,7 @@
 # The paper's task: the suited astronaut moves the 1201.4 kg Spartan payload counter-clockwise
 # around a circle of radius 0.075 m in the sagittal plane in 20 s, feet restrained, microgravity.
 robot: ../robots/astronaut_emu.urdf
+capacity: ../robots/astronaut_emu.crew.yaml   # the paper's Table 3 strengths, Anderson et al. 2007 for hip and ankle
 end_effector: hand_com            # the hand's centre of mass, where the payload is held
 gravity: [0, 0, 0]                # microgravity
 duration: 20                      # s

@@ -2,6 +2,7 @@
 # 1201.4 kg Spartan payload the URDF holds. The task's payload replaces the inertial of the
 # URDF's `payload` link; its inertia is the uniform box's, m/12 (b^2 + c^2) and so on.
 robot: ../robots/astronaut_emu.urdf
+capacity: ../robots/astronaut_emu.crew.yaml   # the paper's Table 3 strengths, Anderson et al. 2007 for hip and ankle
 end_effector: hand_com            # the hand's centre of mass, where the payload is held
 gravity: [0, 0, 0]                # microgravity
 duration: 20                      # s

@@ -11,3 +11,5 @@ path:
   by: [0.12, -0.05, 0.10]
 task_space: [x, y, z]
 redundancy: { method: min-norm, posture: 0.5 }
+waive:
+  left_wrist: "a slip-ring wrist roll: continuous, no angle range to judge"

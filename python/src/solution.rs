@@ -23,6 +23,7 @@ pub struct PySolution {
     sol: Solution,
     /// The CSV's column names and its numbers, row-major (filled on first use).
     table: OnceLock<(Vec<String>, Vec<f64>)>,
+    verdict: OnceLock<evasolve::feasibility::Verdict>,
 }
 
 impl PySolution {
@@ -32,6 +33,7 @@ impl PySolution {
             owner,
             sol,
             table: OnceLock::new(),
+            verdict: OnceLock::new(),
         }
     }
 
@@ -46,6 +48,12 @@ impl PySolution {
             }
             (names, values)
         })
+    }
+
+    /// The feasibility verdict (computed on first use).
+    fn assessment(&self) -> &evasolve::feasibility::Verdict {
+        self.verdict
+            .get_or_init(|| evasolve::feasibility::assess_task(&self.task, &self.sol, None).verdict)
     }
 
     fn joints<'py>(&self, py: Python<'py>, flat: &[f64]) -> Bound<'py, PyArrayDyn<f64>> {
@@ -137,6 +145,20 @@ impl PySolution {
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let joints = evasolve::report::summarise(&self.task, &self.sol);
         to_python(py, &evasolve::report::summary_json(&self.task, &self.sol, &joints))
+    }
+
+    /// The verdict: `feasible` (every joint judged or waived, nothing fails), `not_feasible`
+    /// or `undetermined` (nothing judged fails, something was not judged); the reasons are in
+    /// `summary["headline"]` and `summary["unjudged"]`.
+    #[getter]
+    fn verdict(&self) -> &'static str {
+        self.assessment().status.key()
+    }
+
+    /// True only for the `feasible` verdict.
+    #[getter]
+    fn feasible(&self) -> bool {
+        self.assessment().feasible
     }
 
     /// Runs the checks of `evasolve verify` (kinematic replay, dynamic replay by an adaptive

@@ -117,6 +117,16 @@ pub fn sweep<'py>(
         .map(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible))
         .collect();
     out.set_item("feasible", PyArray1::from_vec(py, feasible))?;
+    let verdict: Vec<Option<&str>> = rows
+        .iter()
+        .map(|r| r.outcome.as_ref().ok().map(|m| m.status.key()))
+        .collect();
+    out.set_item("verdict", PyList::new(py, verdict)?)?;
+    let unjudged: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| r.outcome.as_ref().map(|m| m.unjudged.clone()).unwrap_or_default())
+        .collect();
+    out.set_item("unjudged", unjudged)?;
     let messages: Vec<Option<&str>> = rows
         .iter()
         .map(|r| r.outcome.as_ref().err().map(String::as_str))

@@ -265,6 +265,16 @@ pub struct OptionalData {
     /// The payload a `grasp` holds, its box at every sample.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub grasp_payload: Option<GraspPayload>,
+    /// The verdict, as the table's first line and summary.json give it.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub verdict: Option<VerdictData>,
+}
+
+/// The verdict on the page: `feasible`, `not_feasible` or `undetermined`, and the headline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VerdictData {
+    pub status: String,
+    pub headline: String,
 }
 
 /// A grasped payload: a box whose pose follows the payload's path.

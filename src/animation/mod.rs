@@ -79,7 +79,20 @@ pub fn data_with_base(
             capacity: Some(capacity_series(&task.capacity, sol)),
             share: Some(share_series(&task.capacity, sol, effort)),
             grasp_payload: task.grasp.as_ref().and_then(|g| grasp_payload(g, sol)),
+            verdict: Some(verdict_data(task, sol, effort)),
         },
+    }
+}
+
+/// The verdict of `sol` with `effort`, as the table's first line gives it (the base reaction
+/// is recomputed only when the task limits it).
+fn verdict_data(task: &Task, sol: &Solution, effort: &[f64]) -> data::VerdictData {
+    let has_base = task.capacity.base_force.is_some() || task.capacity.base_moment.is_some();
+    let base = has_base.then(|| crate::feasibility::base_reactions(task, sol));
+    let v = crate::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
+    data::VerdictData {
+        status: v.status.key().into(),
+        headline: v.headline(),
     }
 }
 

@@ -269,6 +269,14 @@
     if (a !== 0 && (a < 1e-3 || a >= 1e5)) return v.toExponential(2);
     return v.toFixed(digits);
   }
+  // A share in %, with the decimals it takes to show which side of 100 it is on (100.04).
+  function pct(v) {
+    for (var d = 0; d < 6; d++) {
+      var t = v.toFixed(d);
+      if (v === 100 || Number(t) !== 100) return t;
+    }
+    return v.toFixed(6);
+  }
   function axisName(v) {
     var names = ['x', 'y', 'z'];
     for (var i = 0; i < 3; i++) if (Math.abs(Math.abs(v[i]) - 1) < 1e-9) return (v[i] < 0 ? '-' : '') + names[i];
@@ -575,14 +583,15 @@
       var cells = tableCells[j];
       cells[0].textContent = fmt(effort, 2) + unitName;
       var limit;
-      if (CAP) {
-        // The capacity of the side the effort uses, at this angle.
-        var row = CAP.perSample ? current : 0;
-        limit = effort >= 0 ? '+' + fmt(CAP.positive[row * nv + j], 1) : '-' + fmt(CAP.negative[row * nv + j], 1);
-      } else limit = d.effort ? fmt(d.effort, 1) : 'none';
-      cells[1].textContent = limit;
       var s = share(current, j);
-      cells[2].textContent = s === null ? '-' : (100 * s).toFixed(0) + ' %';
+      if (CAP) {
+        // The capacity of the side the effort uses, at this angle; none judged: no limit.
+        var row = CAP.perSample ? current : 0;
+        if (s === null) limit = 'no limit';
+        else limit = effort >= 0 ? '+' + fmt(CAP.positive[row * nv + j], 1) : '-' + fmt(CAP.negative[row * nv + j], 1);
+      } else limit = d.effort ? fmt(d.effort, 1) : 'no limit';
+      cells[1].textContent = limit;
+      cells[2].textContent = s === null ? '-' : pct(100 * s) + ' %';
       cells[2].style.color = s !== null && s > 1 ? '#7a0a6e' : '';
       cells[2].style.fontWeight = s !== null && s > 1 ? 'bold' : '';
     });
@@ -644,6 +653,14 @@
 
   (function legend() {
     document.getElementById('title').textContent = D.task.name;
+    if (opt.verdict) {
+      // The verdict as the table's first line says it: FEASIBLE, NOT FEASIBLE or UNDETERMINED.
+      var verdict = document.createElement('div');
+      verdict.id = 'verdict';
+      verdict.className = 'verdict ' + opt.verdict.status;
+      verdict.textContent = opt.verdict.headline;
+      document.getElementById('title').parentNode.appendChild(verdict);
+    }
     var g = D.task.gravity;
     document.getElementById('subtitle').textContent = D.task.robot + ' · end-effector ' + D.task.end_effector + ' · ' +
       N + ' samples over ' + fmt(D.task.duration, 2) + ' s · gravity ' + (norm(g) > 0 ? '(' + g.join(', ') + ') m/s²' : 'none') +

@@ -167,11 +167,27 @@ fn summary(meta: &Meta, rows: &[Row]) -> String {
         ),
         None => format!("{} variants of {}\n", meta.variants, meta.keys.join(" x ")),
     };
+    let undetermined = rows
+        .iter()
+        .filter(|r| {
+            r.outcome
+                .as_ref()
+                .is_ok_and(|m| m.status == crate::feasibility::Status::Undetermined)
+        })
+        .count();
     s.push_str(&format!(
-        "{ok} solved ({feasible} feasible, {} not), {} failed\n",
-        ok - feasible,
+        "{ok} solved ({feasible} feasible, {} not, {undetermined} undetermined), {} failed\n",
+        ok - feasible - undetermined,
         rows.len() - ok
     ));
+    if let Some(m) = rows.iter().find_map(|r| {
+        r.outcome
+            .as_ref()
+            .ok()
+            .filter(|m| m.status == crate::feasibility::Status::Undetermined)
+    }) {
+        s.push_str(&format!("undetermined: not judged: {}\n", m.unjudged.join(", ")));
+    }
     if let Some((r, e)) = rows.iter().find_map(|r| r.outcome.as_ref().err().map(|e| (r, e))) {
         s.push_str(&format!("first failure, variant {}: {e}\n", r.variant));
     }

@@ -9,6 +9,7 @@ use serde_json::json;
 use super::study::{Row, Study};
 use super::Key;
 use crate::error::{Error, Result};
+use crate::feasibility::Status;
 use crate::units::{parse_quantity, Dim};
 
 /// The boundary found: the last feasible and the first infeasible value, each side's row.
@@ -58,6 +59,9 @@ pub fn parse_tolerance(text: Option<&str>, a: f64, b: f64) -> Result<f64> {
 pub fn verdict_text(row: &Row) -> String {
     match &row.outcome {
         Err(e) => format!("the solve failed: {e}"),
+        Ok(m) if m.status == Status::Undetermined => {
+            format!("UNDETERMINED (not judged: {})", m.unjudged.join(", "))
+        }
         Ok(m) if m.feasible => {
             let margin = m
                 .min_margin_pct
@@ -85,6 +89,23 @@ fn feasible(row: &Row) -> bool {
     row.outcome.as_ref().is_ok_and(|m| m.feasible)
 }
 
+/// A boundary needs a verdict at each value it tries: an undetermined one (something not
+/// judged) is refused with the joints it could not judge.
+fn refuse_undetermined(r: &Row, key: &Key) -> Result<()> {
+    match &r.outcome {
+        Ok(m) if m.status == Status::Undetermined => Err(Error::input(
+            "",
+            format!("--find {}", key.name),
+            format!(
+                "the verdict at {} is UNDETERMINED, so no boundary can be found: not judged: {} (give these joints a capacity and a range in the crew file or the robot, or waive them with `joint: none  # reason`)",
+                crate::output::significant(r.values[0]),
+                m.unjudged.join(", ")
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Bisects `key` between `a` and `b` to `tolerance`; refused when both ends have the same
 /// verdict (the message gives both).
 pub fn find(study: &Study, key: &Key, a: f64, b: f64, tolerance: f64, dim: Dim) -> Result<Boundary> {
@@ -96,6 +117,9 @@ pub fn find(study: &Study, key: &Key, a: f64, b: f64, tolerance: f64, dim: Dim) 
         study.evaluate(&mut scratch, keys, 0, &[v])
     };
     let (ra, rb) = (eval(a), eval(b));
+    for r in [&ra, &rb] {
+        refuse_undetermined(r, key)?;
+    }
     if feasible(&ra) == feasible(&rb) {
         return Err(Error::input(
             "",
@@ -116,6 +140,7 @@ pub fn find(study: &Study, key: &Key, a: f64, b: f64, tolerance: f64, dim: Dim) 
             break;
         }
         let r = eval(mid);
+        refuse_undetermined(&r, key)?;
         if feasible(&r) {
             good = r;
         } else {
@@ -139,6 +164,7 @@ impl Boundary {
             Ok(m) => json!({
                 "value": r.values[0],
                 "feasible": m.feasible,
+                "verdict": m.status.key(),
                 "min_margin_pct": m.min_margin_pct,
                 "tightest": m.tightest,
                 "limiting": m.limiting,

@@ -435,6 +435,12 @@ mod tests {
     fn row(variant: usize, m: Option<f64>) -> Row {
         let metrics = |m| super::super::study::Metrics {
             feasible: m >= 0.0,
+            status: if m >= 0.0 {
+                crate::feasibility::Status::Feasible
+            } else {
+                crate::feasibility::Status::NotFeasible
+            },
+            unjudged: Vec::new(),
             limiting: Vec::new(),
             tightest: None,
             min_margin_pct: Some(m),

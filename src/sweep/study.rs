@@ -49,7 +49,12 @@ pub struct Study {
 /// What one variant gave: its numbers, or the one line of its error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Metrics {
+    /// `status == Status::Feasible`.
     pub feasible: bool,
+    /// Which of the three verdicts.
+    pub status: feasibility::Status,
+    /// What could not be judged, `joint item` (`hip effort`, `ankle_inversion angle`).
+    pub unjudged: Vec<String>,
     /// The failing items, `joint quantity` (`knee effort`, `base force`), worst first.
     pub limiting: Vec<String>,
     /// The item with the smallest margin, feasible or not (`knee effort`).
@@ -261,6 +266,12 @@ impl Study {
             .map(|(item, _)| item.clone());
         Metrics {
             feasible: verdict.feasible,
+            status: verdict.status,
+            unjudged: verdict
+                .unjudged
+                .iter()
+                .map(|u| format!("{} {}", u.joint, u.what.name()))
+                .collect(),
             limiting: verdict
                 .limiting
                 .iter()

@@ -44,7 +44,7 @@ pub fn header(keys: &[String], joints: &[String]) -> String {
     for k in keys {
         let _ = write!(s, ",{}", field(k));
     }
-    s.push_str(",status,message,feasible,limiting,tightest,min_margin_pct");
+    s.push_str(",status,message,feasible,verdict,limiting,unjudged,tightest,min_margin_pct");
     for group in JOINT_COLUMNS {
         for j in joints {
             let _ = write!(s, ",{group}.{}", field(j));
@@ -79,15 +79,17 @@ pub fn line(row: &Row, joints: usize, buf: &mut zmij::Buffer) -> String {
     }
     match &row.outcome {
         Err(message) => {
-            let _ = write!(s, ",error,{},,,", field(message));
+            let _ = write!(s, ",error,{},,,,,", field(message));
             s.push_str(&",".repeat(1 + JOINT_COLUMNS.len() * joints + 1));
         }
         Ok(m) => {
             let _ = write!(
                 s,
-                ",ok,,{},{},{}",
+                ",ok,,{},{},{},{},{}",
                 m.feasible,
+                m.status.key(),
                 field(&m.limiting.join(";")),
+                field(&m.unjudged.join(";")),
                 field(m.tightest.as_deref().unwrap_or(""))
             );
             number(&mut s, buf, m.min_margin_pct);
@@ -139,7 +141,7 @@ pub fn read_csv(text: &str, file: &str, meta: &Meta) -> Result<Vec<Row>> {
 /// One record of `sweep.csv` back into its row.
 fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, String> {
     let (nk, nj) = (meta.keys.len(), meta.joints.len());
-    let width = 1 + nk + 6 + JOINT_COLUMNS.len() * nj + 1;
+    let width = 1 + nk + 8 + JOINT_COLUMNS.len() * nj + 1;
     if r.len() != width {
         return Err(format!("{} fields, not {width}", r.len()));
     }
@@ -165,7 +167,7 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
                 |t: &str| -> Vec<String> { t.split(';').filter(|s| !s.is_empty()).map(str::to_string).collect() };
             let group = |g: usize| {
                 (0..nj)
-                    .map(|j| num(at + 6 + g * nj + j))
+                    .map(|j| num(at + 8 + g * nj + j))
                     .collect::<std::result::Result<Vec<_>, _>>()
             };
             let required = |v: Vec<Option<f64>>| {
@@ -173,11 +175,15 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
                     .map(|x| x.ok_or("a peak is empty"))
                     .collect::<std::result::Result<Vec<_>, _>>()
             };
+            let status = crate::feasibility::Status::from_key(&r[at + 3])
+                .ok_or_else(|| format!("verdict '{}' is not feasible, not_feasible or undetermined", &r[at + 3]))?;
             Ok(Metrics {
                 feasible: &r[at + 2] == "true",
-                limiting: list(&r[at + 3]),
-                tightest: Some(r[at + 4].to_string()).filter(|s| !s.is_empty()),
-                min_margin_pct: num(at + 5)?,
+                status,
+                limiting: list(&r[at + 4]),
+                unjudged: list(&r[at + 5]),
+                tightest: Some(r[at + 6].to_string()).filter(|s| !s.is_empty()),
+                min_margin_pct: num(at + 7)?,
                 peak_tau: required(group(0)?)?,
                 peak_effort: required(group(1)?)?,
                 peak_capacity: group(2)?,
@@ -229,6 +235,14 @@ pub fn meta_json(meta: &Meta, rows: &[Row]) -> String {
         .iter()
         .filter(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible))
         .count();
+    let undetermined = rows
+        .iter()
+        .filter(|r| {
+            r.outcome
+                .as_ref()
+                .is_ok_and(|m| m.status == crate::feasibility::Status::Undetermined)
+        })
+        .count();
     let v = json!({
         "evasolve": env!("CARGO_PKG_VERSION"),
         "task": meta.task,
@@ -242,6 +256,7 @@ pub fn meta_json(meta: &Meta, rows: &[Row]) -> String {
         "rows": rows.len(),
         "ok": ok,
         "feasible": feasible,
+        "undetermined": undetermined,
         "failed": rows.len() - ok,
         "warnings": meta.warnings.iter().map(|w| json!({
             "count": w.count,

@@ -47,6 +47,8 @@ pub(crate) struct TaskFile {
     pub capacity: Option<serde_yaml::Value>,
     /// Suit resistance: a mapping, or a suit file's path (relative to the task).
     pub suit: Option<serde_yaml::Value>,
+    /// Joints explicitly not judged in this task: `{joint: reason}` or a list of joints.
+    pub waive: Option<serde_yaml::Value>,
     /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
     #[serde(default)]
     pub interface_loads: Vec<String>,
