@@ -14,7 +14,7 @@ pub mod geometry;
 use std::path::Path;
 
 use crate::error::Result;
-use crate::output::AtomicFile;
+use crate::report::output::AtomicFile;
 use crate::solve::Solution;
 use crate::task::Task;
 use crate::verify::Replay;
@@ -30,9 +30,9 @@ const SCRIPT: &str = include_str!("page.js");
 pub const DATA_ID: &str = "evasolve-data";
 
 /// The data block of a solved task (and of its verification, when there is one), with the
-/// efforts of the task's suit ([`crate::feasibility::efforts`]).
+/// efforts of the task's suit ([`crate::assess::feasibility::efforts`]).
 pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
-    let (_, effort) = crate::feasibility::efforts(sol, &task.suit);
+    let (_, effort) = crate::assess::feasibility::efforts(sol, &task.suit);
     data_with_base(task, sol, replay, &base_forces(task, sol), &effort)
 }
 
@@ -88,8 +88,8 @@ pub fn data_with_base(
 /// is recomputed only when the task limits it).
 fn verdict_data(task: &Task, sol: &Solution, effort: &[f64]) -> data::VerdictData {
     let has_base = task.capacity.base_force.is_some() || task.capacity.base_moment.is_some();
-    let base = has_base.then(|| crate::feasibility::base_reactions(task, sol));
-    let v = crate::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
+    let base = has_base.then(|| crate::assess::feasibility::base_reactions(task, sol));
+    let v = crate::assess::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
     data::VerdictData {
         status: v.status.key().into(),
         headline: v.headline(),
@@ -146,13 +146,13 @@ fn model_data(task: &Task) -> ModelData {
 }
 
 /// Each joint's effort share (%) at every sample for `optional.share`: `100 - margin` with the
-/// verdict's effort margin ([`crate::feasibility::effort_margin_at`]) against the capacity of
-/// the side used at that angle ([`crate::capacity::Capacity::at`]), so that the page's colour
+/// verdict's effort margin ([`crate::assess::feasibility::effort_margin_at`]) against the capacity of
+/// the side used at that angle ([`crate::human::capacity::Capacity::at`]), so that the page's colour
 /// and table say what the verdict judges; NaN for a joint without a capacity.
-pub fn share_series(capacity: &crate::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
+pub fn share_series(capacity: &crate::human::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
     let nv = sol.nv;
     let shares = (0..sol.len() * nv).map(|i| match capacity.at(i % nv, sol.q[i]) {
-        Some((lo, hi)) => 100.0 - crate::feasibility::effort_margin_at(effort[i], lo, hi).0,
+        Some((lo, hi)) => 100.0 - crate::assess::feasibility::effort_margin_at(effort[i], lo, hi).0,
         None => f64::NAN,
     });
     Series::new_f64(vec![sol.len(), nv], shares)
@@ -171,7 +171,7 @@ pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data
             (size, axes, "inertia")
         }
     };
-    let poses: Vec<crate::path::Target> = sol.time.iter().map(|&t| p.path.at(t, &p.rot0)).collect();
+    let poses: Vec<crate::ik::path::Target> = sol.time.iter().map(|&t| p.path.at(t, &p.rot0)).collect();
     let pos = Series::new_f64(
         vec![poses.len(), 3],
         poses.iter().flat_map(|m| [m.pos.x, m.pos.y, m.pos.z]),
@@ -191,9 +191,9 @@ pub fn grasp_payload(grasp: &crate::grasp::Grasp, sol: &Solution) -> Option<data
 
 /// The force the world exerts on the root link (the foot restraint, the mount) at every sample,
 /// world axes (N): Kane's pass at the sample's state under the task's loads, summed over the
-/// base by [`crate::interface_loads::Interfaces`].
+/// base by [`crate::algorithm::interface_loads::Interfaces`].
 pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
-    crate::feasibility::base_reactions(task, sol)
+    crate::assess::feasibility::base_reactions(task, sol)
         .iter()
         .map(|w| w.force)
         .collect()
@@ -203,13 +203,16 @@ pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
 /// `optional.capacity`, so that the page colours each joint by its effort against the capacity
 /// of the side used: `positive` the upper bound, `negative` minus the lower bound, 0 where the
 /// joint has no capacity or none in that direction (the page then shows no share).
-pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> data::Capacity {
+pub fn capacity_series(capacity: &crate::human::capacity::Capacity, sol: &Solution) -> data::Capacity {
     let nv = sol.nv;
     // Constant bounds (no angle tables) need one row, not one per sample.
     let constant = capacity.joints.iter().flatten().all(|c| {
         matches!(
             (&c.lower, &c.upper),
-            (crate::capacity::Bound::Constant(_), crate::capacity::Bound::Constant(_))
+            (
+                crate::human::capacity::Bound::Constant(_),
+                crate::human::capacity::Bound::Constant(_)
+            )
         )
     });
     let rows = if constant { 1.min(sol.len()) } else { sol.len() };
@@ -273,9 +276,9 @@ pub fn data_block(page: &str) -> Option<&str> {
 }
 
 /// Writes `path` (the page of `task`'s solution) under a temporary name, to be committed with the
-/// run's other files ([`crate::output::Batch`]).
+/// run's other files ([`crate::report::output::Batch`]).
 pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>) -> Result<AtomicFile> {
-    crate::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
+    crate::report::output::prepare(path, page(&data(task, sol, replay)).as_bytes())
 }
 
 /// [`prepare`] with the base force and the efforts of every sample given ([`data_with_base`]).
@@ -287,7 +290,7 @@ pub fn prepare_with_base(
     base_force: &[nalgebra::Vector3<f64>],
     effort: &[f64],
 ) -> Result<AtomicFile> {
-    crate::output::prepare(
+    crate::report::output::prepare(
         path,
         page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
     )

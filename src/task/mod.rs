@@ -12,15 +12,15 @@
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
 //! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
-//! - `payload`: the `payload` key, applied to the model ([`crate::payload`]);
+//! - `payload`: the `payload` key, applied to the model ([`crate::multibody::payload`]);
 //! - [`builder`]: tasks in memory.
 
 use std::path::{Path as FsPath, PathBuf};
 
+use crate::algorithm::kane::Loads;
 use crate::error::{Error, Result};
-use crate::kane::Loads;
-use crate::model::Model;
-use crate::path::Path;
+use crate::ik::path::Path;
+use crate::multibody::model::Model;
 
 mod build;
 pub mod builder;
@@ -69,7 +69,7 @@ pub enum Tasks {
     #[default]
     Stacked,
     /// Strict priority in list order: each end-effector acts in the null space of those before
-    /// it ([`crate::priority`]).
+    /// it ([`crate::ik::priority`]).
     Ordered,
 }
 
@@ -93,7 +93,7 @@ pub struct Effector {
 
 impl Effector {
     /// The target at time `t`: the one place where a path becomes a target.
-    pub fn target(&self, t: f64) -> crate::path::Target {
+    pub fn target(&self, t: f64) -> crate::ik::path::Target {
         self.path.at(t, &self.rot0)
     }
 }
@@ -127,7 +127,7 @@ pub struct Task {
     pub posture_gain: f64,
     pub limit_gain: f64,
     /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
-    pub limits: crate::joint_limits::LimitMode,
+    pub limits: crate::ik::joint_limits::LimitMode,
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,
@@ -145,11 +145,11 @@ pub struct Task {
     pub replay_window: Option<f64>,
     /// The astronaut's strength per joint and the base's limits (the URDF efforts where the
     /// task gives none).
-    pub capacity: crate::capacity::Capacity,
+    pub capacity: crate::human::capacity::Capacity,
     /// The suit's resistance per joint (none unless the task gives `suit`).
-    pub suit: crate::suit::Suit,
+    pub suit: crate::human::suit::Suit,
     /// The base and the joints whose wrenches the trajectory reports.
-    pub interfaces: crate::interface_loads::Interfaces,
+    pub interfaces: crate::algorithm::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
     pub grasp: Option<crate::grasp::Grasp>,
     /// Likely slips that did not stop the task (a period longer than the run...), one line

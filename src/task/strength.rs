@@ -7,11 +7,11 @@ use serde_yaml::Value;
 
 use super::raw::TaskFile;
 use super::reader::{line_of, Reader};
-use crate::capacity::Capacity;
+use crate::algorithm::interface_loads::Interfaces;
 use crate::error::Result;
-use crate::interface_loads::Interfaces;
-use crate::model::Model;
-use crate::suit::Suit;
+use crate::human::capacity::Capacity;
+use crate::human::suit::Suit;
+use crate::multibody::model::Model;
 
 /// The three keys of `raw`, checked against `model`.
 pub(crate) fn read(raw: &TaskFile, model: &Model, r: &Reader) -> Result<(Capacity, Suit, Interfaces)> {
@@ -41,7 +41,9 @@ fn waive(capacity: &mut Capacity, model: &Model, value: &Value, file: &str, text
         Value::Mapping(m) => m
             .iter()
             .map(|(k, v)| {
-                let reason = v.as_str().filter(|s| !crate::capacity::is_none(v) && !s.is_empty());
+                let reason = v
+                    .as_str()
+                    .filter(|s| !crate::human::capacity::is_none(v) && !s.is_empty());
                 (k.as_str().unwrap_or_default().to_string(), reason.map(str::to_string))
             })
             .collect(),
@@ -52,22 +54,22 @@ fn waive(capacity: &mut Capacity, model: &Model, value: &Value, file: &str, text
         _ => {
             return Err(crate::error::Error::input(
                 file,
-                crate::capacity::place_of(text, "waive"),
+                crate::human::capacity::place_of(text, "waive"),
                 "expected {joint: reason} or a list of joints",
             ))
         }
     };
     for (name, reason) in entries {
         let Some(d) = model.dof(&name) else {
-            let hint = crate::model::did_you_mean(model.closest_dof(&name));
+            let hint = crate::multibody::model::did_you_mean(model.closest_dof(&name));
             return Err(crate::error::Error::input(
                 file,
-                crate::capacity::place_of(text, &name),
+                crate::human::capacity::place_of(text, &name),
                 format!("waive: '{name}' is not a degree of freedom of '{}'{hint}", model.name),
             ));
         };
         let reason = reason
-            .or_else(|| crate::capacity::comment_of(text, &name))
+            .or_else(|| crate::human::capacity::comment_of(text, &name))
             .unwrap_or_else(|| format!("waived in {file}"));
         capacity.waive(d, reason);
     }
