@@ -435,6 +435,12 @@ mod tests {
     fn row(variant: usize, m: Option<f64>) -> Row {
         let metrics = |m| crate::sweep::study::Metrics {
             feasible: m >= 0.0,
+            status: if m >= 0.0 {
+                crate::assess::feasibility::Status::Feasible
+            } else {
+                crate::assess::feasibility::Status::NotFeasible
+            },
+            unjudged: Vec::new(),
             limiting: Vec::new(),
             tightest: None,
             min_margin_pct: Some(m),
