@@ -402,13 +402,13 @@ fn effort_margin(
         first_time: x.first_time,
         duration: x.time_outside,
         message: {
-            let (effort, capacity) = crate::report::output::apart(e[w].abs(), cap[w].abs(), 1);
+            let (effort, capacity) = crate::util::fmt::apart(e[w].abs(), cap[w].abs(), 1);
             let sign = |v: f64, t: String| if v < 0.0 { format!("-{t}") } else { t };
             format!(
                 "{} effort {} {unit} is {} % of its capacity {} {unit} from t = {:.2} s for {:.2} s",
                 dof.name,
                 sign(e[w], effort),
-                crate::report::output::share_pct(100.0 - pct[w], 0),
+                crate::util::fmt::share_pct(100.0 - pct[w], 0),
                 sign(cap[w], capacity),
                 x.first_time,
                 x.time_outside
@@ -522,8 +522,8 @@ fn base_margins(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> Vec<Lim
                 duration: x.time_outside,
                 message: format!(
                     "{quantity} {} {unit} is {} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
-                    crate::report::output::apart(pick(&base[x.worst]), limit, 1).0,
-                    crate::report::output::share_pct(100.0 - pct[x.worst], 0),
+                    crate::util::fmt::apart(pick(&base[x.worst]), limit, 1).0,
+                    crate::util::fmt::share_pct(100.0 - pct[x.worst], 0),
                     x.first_time,
                     x.time_outside
                 ),

@@ -98,7 +98,7 @@ fn refuse_undetermined(r: &Row, key: &Key) -> Result<()> {
             format!("--find {}", key.name),
             format!(
                 "the verdict at {} is UNDETERMINED, so no boundary can be found: not judged: {} (give these joints a capacity and a range in the crew file or the robot, or waive them with `joint: none  # reason`)",
-                crate::report::output::significant(r.values[0]),
+                crate::util::fmt::significant(r.values[0]),
                 m.unjudged.join(", ")
             ),
         )),

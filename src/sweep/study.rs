@@ -96,7 +96,7 @@ impl Study {
     /// that the task builds as it is.
     pub fn load(path: &Path) -> Result<Study> {
         let task = task::load(path)?;
-        let (file, text) = task::read_text(path)?;
+        let (file, text) = crate::util::io::read_text(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let original: Value = serde_yaml::from_str(&text)
             .map_err(|e| Error::input(&file, "", format!("cannot be read as YAML ({e})")))?;

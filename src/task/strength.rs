@@ -61,7 +61,7 @@ fn waive(capacity: &mut Capacity, model: &Model, value: &Value, file: &str, text
     };
     for (name, reason) in entries {
         let Some(d) = model.dof(&name) else {
-            let hint = crate::multibody::model::did_you_mean(model.closest_dof(&name));
+            let hint = crate::util::suggest::did_you_mean(model.closest_dof(&name));
             return Err(crate::error::Error::input(
                 file,
                 crate::human::capacity::place_of(text, &name),

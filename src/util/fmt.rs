@@ -22,3 +22,23 @@ pub fn significant(v: f64) -> String {
     };
     format!("{v:.decimals$}")
 }
+
+/// `a` and `b` with `min` decimals, or as many more (up to 9) as it takes for the two texts to
+/// differ when the numbers do: a failing effort must not read as equal to its capacity
+/// (`13.1005` against `13.1000`, not `13.1` against `13.1`).
+pub fn apart(a: f64, b: f64, min: usize) -> (String, String) {
+    let mut d = min;
+    loop {
+        let (x, y) = (format!("{a:.d$}"), format!("{b:.d$}"));
+        if x != y || a == b || d >= 9 {
+            return (x, y);
+        }
+        d += 1;
+    }
+}
+
+/// A share in % of a limit, with the decimals it takes to show which side of 100 it is on
+/// (`100.04`, not `100`), at least `min`.
+pub fn share_pct(share: f64, min: usize) -> String {
+    apart(share, 100.0, min).0
+}
