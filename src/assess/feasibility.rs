@@ -402,13 +402,13 @@ fn effort_margin(
         first_time: x.first_time,
         duration: x.time_outside,
         message: {
-            let (effort, capacity) = crate::report::output::apart(e[w].abs(), cap[w].abs(), 1);
+            let (effort, capacity) = crate::util::fmt::apart(e[w].abs(), cap[w].abs(), 1);
             let sign = |v: f64, t: String| if v < 0.0 { format!("-{t}") } else { t };
             format!(
                 "{} effort {} {unit} is {} % of its capacity {} {unit} from t = {:.2} s for {:.2} s",
                 dof.name,
                 sign(e[w], effort),
-                crate::report::output::share_pct(100.0 - pct[w], 0),
+                crate::util::fmt::share_pct(100.0 - pct[w], 0),
                 sign(cap[w], capacity),
                 x.first_time,
                 x.time_outside
@@ -436,9 +436,9 @@ fn angle_margin(model: &Model, sol: &Solution, d: usize, q: &[f64], m: &mut Join
     };
     let show = |v: f64| {
         if dof.kind.is_rotational() {
-            format!("{} deg", crate::report::output::significant(v.to_degrees()))
+            format!("{} deg", crate::util::fmt::significant(v.to_degrees()))
         } else {
-            format!("{} m", crate::report::output::significant(v))
+            format!("{} m", crate::util::fmt::significant(v))
         }
     };
     Some(Limiting {
@@ -490,8 +490,8 @@ fn velocity_margin(
         message: format!(
             "{} velocity {} {unit} is above its limit {} {unit} from t = {:.2} s for {:.2} s",
             dof.name,
-            crate::report::output::significant(qd[x.worst].abs() * scale),
-            crate::report::output::significant(limit * scale),
+            crate::util::fmt::significant(qd[x.worst].abs() * scale),
+            crate::util::fmt::significant(limit * scale),
             x.first_time,
             x.time_outside
         ),
@@ -522,8 +522,8 @@ fn base_margins(sol: &Solution, base: &[Wrench], capacity: &Capacity) -> Vec<Lim
                 duration: x.time_outside,
                 message: format!(
                     "{quantity} {} {unit} is {} % of its limit {limit} {unit} from t = {:.2} s for {:.2} s",
-                    crate::report::output::apart(pick(&base[x.worst]), limit, 1).0,
-                    crate::report::output::share_pct(100.0 - pct[x.worst], 0),
+                    crate::util::fmt::apart(pick(&base[x.worst]), limit, 1).0,
+                    crate::util::fmt::share_pct(100.0 - pct[x.worst], 0),
                     x.first_time,
                     x.time_outside
                 ),
