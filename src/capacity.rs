@@ -32,12 +32,69 @@ pub enum Bound {
         angle: Vec<f64>,
         value: Vec<f64>,
     },
+    /// A torque-angle-velocity curve ([`Curve`], Anderson et al. 2007).
+    Curve(Curve),
+}
+
+/// Anderson, Madigan and Nussbaum 2007 (J. Biomech. 40:3105, Eq. 1), one direction of one
+/// joint: `peak cos(c2 (theta - c3)) f(omega)`, with `theta = sign q + offset` the paper's
+/// angle (rad) and `omega` the joint rate in the torque's direction (concentric positive).
+/// `f` is the paper's concentric hyperbola (`f(c4) = 0.75`, `f(c5) = 0.5`), 0 beyond its
+/// zero; an eccentric motion is given the isometric torque (`f = 1`): the eccentric gain is
+/// not credited, a conservative choice. The angle term is 0 where the cosine is negative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Curve {
+    /// The peak isometric torque, signed as the URDF torque it acts with (N m), suit derating
+    /// included: `c1 m g h` times the derating.
+    pub peak: f64,
+    pub c2: f64,
+    /// The paper's angle of peak torque (rad).
+    pub c3: f64,
+    /// Rates at 75 % and 50 % of the isometric torque (rad/s).
+    pub c4: f64,
+    pub c5: f64,
+    /// The paper's angle from the URDF joint value: `theta = sign q + offset`.
+    pub sign: f64,
+    pub offset: f64,
+}
+
+impl Curve {
+    /// The torque available at joint value `q` and rate `qd`.
+    pub fn at(&self, q: f64, qd: f64) -> f64 {
+        let theta = self.sign * q + self.offset;
+        let shape = (self.c2 * (theta - self.c3)).cos().max(0.0);
+        self.peak * shape * self.velocity_factor(qd * self.peak.signum())
+    }
+
+    /// Anderson's torque-velocity factor at rate `w` in the torque's direction.
+    pub fn velocity_factor(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 1.0;
+        }
+        let (c4, c5) = (self.c4, self.c5);
+        let a = 2.0 * c4 * c5;
+        let den = a + w * (2.0 * c5 - 4.0 * c4);
+        if den <= 0.0 {
+            return 0.0;
+        }
+        ((a + w * (c5 - 3.0 * c4)) / den).max(0.0)
+    }
 }
 
 impl Bound {
-    /// The bound at joint value `q`: interpolated, held beyond the ends.
+    /// The bound at joint value `q` and rate `qd`: a curve's at that state, else [`Bound::at`].
+    pub fn at_rate(&self, q: f64, qd: f64) -> f64 {
+        match self {
+            Bound::Curve(c) => c.at(q, qd),
+            _ => self.at(q),
+        }
+    }
+
+    /// The bound at joint value `q` (isometric for a curve): interpolated, held beyond the
+    /// ends.
     pub fn at(&self, q: f64) -> f64 {
         match self {
+            Bound::Curve(c) => c.at(q, 0.0),
             Bound::Constant(v) => *v,
             Bound::Table { angle, value } => {
                 let n = angle.len();
@@ -98,10 +155,9 @@ impl Capacity {
         }
     }
 
-    /// Waives degree of freedom `d`: no strength is judged there, and the verdict lists it
-    /// with `reason`.
+    /// Waives degree of freedom `d`: what cannot be judged there (no capacity, no range) is
+    /// listed by the verdict as waived with `reason`; what can still is.
     pub fn waive(&mut self, d: usize, reason: String) {
-        self.joints[d] = None;
         self.waived[d] = Some(reason);
     }
 
@@ -134,6 +190,8 @@ impl Capacity {
             };
             if is_none(entry) {
                 let reason = comment_of(text, name).unwrap_or_else(|| format!("waived in {file}"));
+                // `none`: no strength here, not even the URDF effort's.
+                capacity.joints[d] = None;
                 capacity.waive(d, reason);
                 continue;
             }
@@ -150,9 +208,18 @@ impl Capacity {
         Capacity::parse(model, &value, &file, &text)
     }
 
-    /// `(lower, upper)` of degree of freedom `d` at joint value `q`, if it has a capacity.
+    /// `(lower, upper)` of degree of freedom `d` at joint value `q`, isometric, if it has a
+    /// capacity.
     pub fn at(&self, d: usize, q: f64) -> Option<(f64, f64)> {
         self.joints[d].as_ref().map(|c| (c.lower.at(q), c.upper.at(q)))
+    }
+
+    /// `(lower, upper)` of degree of freedom `d` at joint value `q` and rate `qd` (a curve's
+    /// velocity term applies), if it has a capacity. This is what the verdict judges.
+    pub fn at_rate(&self, d: usize, q: f64, qd: f64) -> Option<(f64, f64)> {
+        self.joints[d]
+            .as_ref()
+            .map(|c| (c.lower.at_rate(q, qd), c.upper.at_rate(q, qd)))
     }
 }
 
@@ -237,6 +304,24 @@ fn parse_joint(entry: &Value, rotational: bool) -> std::result::Result<JointCapa
             }
             (Bound::Constant(v[0]), Bound::Constant(v[1]))
         }
+        Value::Mapping(m) if !m.contains_key("angle") => {
+            let side = |k: &str| -> std::result::Result<Bound, String> {
+                match m.get(k) {
+                    None => Err(format!("needs '{k}'")),
+                    Some(Value::Mapping(c)) => parse_curve(c).map_err(|e| format!("{k}: {e}")),
+                    Some(v) => Ok(Bound::Constant(number(v, &format!("the {k} bound"))?)),
+                }
+            };
+            for k in m.keys() {
+                let k = k.as_str().unwrap_or_default();
+                if !["lower", "upper"].contains(&k) {
+                    return Err(format!(
+                        "unknown key '{k}' (use lower and upper, or angle, lower, upper)"
+                    ));
+                }
+            }
+            (side("lower")?, side("upper")?)
+        }
         Value::Mapping(m) => {
             for k in m.keys() {
                 let k = k.as_str().unwrap_or_default();
@@ -273,6 +358,9 @@ fn parse_joint(entry: &Value, rotational: bool) -> std::result::Result<JointCapa
         (Bound::Table { value: l, .. }, Bound::Table { value: u, .. }) => {
             l.iter().zip(u).map(|(a, b)| (*a, *b)).collect()
         }
+        (Bound::Curve(l), Bound::Curve(u)) => vec![(l.peak, u.peak)],
+        (Bound::Curve(l), u) => vec![(l.peak, u.at(0.0))],
+        (l, Bound::Curve(u)) => vec![(l.at(0.0), u.peak)],
         _ => vec![(lower.at(0.0), upper.at(0.0))],
     };
     if let Some((l, u)) = points.iter().find(|(l, u)| l > u) {
@@ -283,6 +371,39 @@ fn parse_joint(entry: &Value, rotational: bool) -> std::result::Result<JointCapa
         upper,
         source: "capacity",
     })
+}
+
+/// A curve side: `{ peak, c2, c3, c4, c5, sign, offset }` ([`Curve`]; `sign` 1 and `offset`
+/// 0 by default).
+fn parse_curve(m: &serde_yaml::Mapping) -> std::result::Result<Bound, String> {
+    const KEYS: [&str; 7] = ["peak", "c2", "c3", "c4", "c5", "sign", "offset"];
+    for k in m.keys() {
+        let k = k.as_str().unwrap_or_default();
+        if !KEYS.contains(&k) {
+            return Err(format!("unknown key '{k}' in a curve (use {})", KEYS.join(", ")));
+        }
+    }
+    let get = |k: &str, default: Option<f64>| match (m.get(k), default) {
+        (Some(v), _) => number(v, k),
+        (None, Some(d)) => Ok(d),
+        (None, None) => Err(format!("a curve needs '{k}'")),
+    };
+    let c = Curve {
+        peak: get("peak", None)?,
+        c2: get("c2", None)?,
+        c3: get("c3", None)?,
+        c4: get("c4", None)?,
+        c5: get("c5", None)?,
+        sign: get("sign", Some(1.0))?,
+        offset: get("offset", Some(0.0))?,
+    };
+    if c.c4 <= 0.0 || c.c5 <= c.c4 {
+        return Err(format!("c4 {} and c5 {} must satisfy 0 < c4 < c5 (rad/s)", c.c4, c.c5));
+    }
+    if c.sign.abs() != 1.0 {
+        return Err(format!("sign must be 1 or -1, not {}", c.sign));
+    }
+    Ok(Bound::Curve(c))
 }
 
 /// `base: { force: N, moment: N m }`.

@@ -257,7 +257,16 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
             capacity_source: capacity.joints[d].as_ref().map(|c| c.source),
         };
         if capacity.joints[d].is_some() {
-            limiting.extend(effort_margin(model, sol, d, &q, &column(effort, d), capacity, &mut m));
+            let state = (&q[..], &column(&sol.qd, d)[..]);
+            limiting.extend(effort_margin(
+                model,
+                sol,
+                d,
+                state,
+                &column(effort, d),
+                capacity,
+                &mut m,
+            ));
         }
         if dof.has_position_limits() {
             limiting.extend(angle_margin(model, sol, d, &q, &mut m));
@@ -371,13 +380,13 @@ pub fn effort_margin_at(e: f64, lo: f64, hi: f64) -> (f64, f64) {
     (margin, c)
 }
 
-/// Joint `d`'s effort margin at every sample, from the capacity of the side used; the worst into
-/// `m`, the failing stretch as the result.
+/// Joint `d`'s effort margin at every sample, from the capacity of the side used at that
+/// sample's angle and rate (`(q, qd)`); the worst into `m`, the failing stretch as the result.
 fn effort_margin(
     model: &Model,
     sol: &Solution,
     d: usize,
-    q: &[f64],
+    (q, qd): (&[f64], &[f64]),
     e: &[f64],
     capacity: &Capacity,
     m: &mut JointMargins,
@@ -386,7 +395,7 @@ fn effort_margin(
     let unit = if dof.kind.is_rotational() { "N m" } else { "N" };
     let (pct, cap): (Vec<f64>, Vec<f64>) = (0..sol.len())
         .map(|k| {
-            let (lo, hi) = capacity.at(d, q[k]).expect("a joint with a capacity");
+            let (lo, hi) = capacity.at_rate(d, q[k], qd[k]).expect("a joint with a capacity");
             effort_margin_at(e[k], lo, hi)
         })
         .unzip();

@@ -164,7 +164,13 @@ pub fn summarise_with(task: &Task, sol: &Solution, effort: &[f64]) -> Vec<JointS
                 }),
             }
             match &task.capacity.joints[j] {
-                Some(_) => violations.extend(effort_crossing(task, j, &column(effort), &column(&sol.q), &sol.time)),
+                Some(_) => violations.extend(effort_crossing(
+                    task,
+                    j,
+                    &column(effort),
+                    (&column(&sol.q), &column(&sol.qd)),
+                    &sol.time,
+                )),
                 None => unchecked.push(Unchecked {
                     limited: Limited::Effort,
                     reason: "no capacity given and the URDF gives no effort limit (effort 0 or none)",
@@ -242,11 +248,15 @@ fn crossing(d: &Dof, limited: Limited, limit: f64, values: &[f64], time: &[f64])
     })
 }
 
-/// The violation of joint `j`'s capacity by its efforts `e` (at joint values `q`), if any: how
-/// far each effort is beyond the bound of its side (N m or N).
-fn effort_crossing(task: &Task, j: usize, e: &[f64], q: &[f64], time: &[f64]) -> Option<Violation> {
+/// The violation of joint `j`'s capacity by its efforts `e` (at joint values and rates `q`,
+/// `qd`), if any: how far each effort is beyond the bound of its side (N m or N).
+fn effort_crossing(task: &Task, j: usize, e: &[f64], (q, qd): (&[f64], &[f64]), time: &[f64]) -> Option<Violation> {
     let d = &task.model.dofs[j];
-    let bounds: Vec<(f64, f64)> = q.iter().map(|&v| task.capacity.at(j, v).expect("a capacity")).collect();
+    let bounds: Vec<(f64, f64)> = q
+        .iter()
+        .zip(qd)
+        .map(|(&v, &w)| task.capacity.at_rate(j, v, w).expect("a capacity"))
+        .collect();
     let series: Vec<f64> = e
         .iter()
         .zip(&bounds)
@@ -859,6 +869,10 @@ fn capacity_json(task: &Task, d: usize) -> Value {
     let bound = |b: &crate::capacity::Bound| match b {
         crate::capacity::Bound::Constant(v) => json!(v),
         crate::capacity::Bound::Table { angle, value } => json!({"angle": angle, "value": value}),
+        crate::capacity::Bound::Curve(c) => json!({
+            "model": "anderson-2007", "peak": c.peak, "c2": c.c2, "c3": c.c3, "c4": c.c4, "c5": c.c5,
+            "sign": c.sign, "offset": c.offset,
+        }),
     };
     json!({"lower": bound(&c.lower), "upper": bound(&c.upper), "source": c.source, "unit": units_of(task, d).2})
 }
@@ -871,7 +885,10 @@ fn effort_distance(task: &Task, sol: &Solution, d: usize) -> Value {
         let m = (0..sol.len())
             .map(|k| {
                 let e = sol.tau[k * n + d] + task.suit.torque(d, sol.q[k * n + d], sol.qd[k * n + d]);
-                let (lo, hi) = task.capacity.at(d, sol.q[k * n + d]).expect("a capacity");
+                let (lo, hi) = task
+                    .capacity
+                    .at_rate(d, sol.q[k * n + d], sol.qd[k * n + d])
+                    .expect("a capacity");
                 (hi - e).min(e - lo)
             })
             .fold(f64::INFINITY, f64::min);
@@ -1080,6 +1097,7 @@ fn capacity_cell(task: &Task, d: usize) -> String {
         Some(c) => match (&c.lower, &c.upper) {
             (Bound::Constant(l), Bound::Constant(u)) if c.source == "effort" => format!("{l:.1} / {u:.1} URDF"),
             (Bound::Constant(l), Bound::Constant(u)) => format!("{l:.1} / {u:.1}"),
+            (Bound::Curve(l), Bound::Curve(u)) => format!("{:.1} / {:.1} peak, by angle and rate", l.peak, u.peak),
             _ => "by angle".into(),
         },
     }
@@ -1148,7 +1166,13 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
                 format!("{:.1} {torque}", m.capacity_worst),
                 m.effort_time
             ),
-            None => format!("{:>10} {:>10} {:>11} {:>8}", unjudged_cell(verdict, &m.name, Judged::Effort), "", "", ""),
+            None => format!(
+                "{:>10} {:>10} {:>11} {:>8}",
+                unjudged_cell(verdict, &m.name, Judged::Effort),
+                "",
+                "",
+                ""
+            ),
         };
         let angle = match m.angle {
             Some(a) => format!(

@@ -432,11 +432,44 @@ fn bad_body_files_are_refused_in_one_line() {
         ),
         (
             "layout: sagittal\nanthropometry: dempster\nheight: -1.8\nmass: 75\n",
-            &["height", "positive"],
+            &[
+                "line 3, key 'height'",
+                "height -1.8 m is not a human stature",
+                "ANSUR II",
+            ],
         ),
         (
             "layout: sagittal\nanthropometry: dempster\nheight: 1.8\nmass: 0\n",
-            &["mass", "positive"],
+            &["line 4, key 'mass'", "mass 0 kg is not a human body mass"],
+        ),
+        // Unit slips and typos: the stature in cm or mm without the unit, a mass with a zero
+        // too many, a body no survey holds; and a segment heavier than the whole body.
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: 188\nmass: 75\n",
+            &["line 3, key 'height': height 188 m: did you mean 188 cm?"],
+        ),
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: 1880\nmass: 75\n",
+            &["height 1880 m: did you mean 1880 mm?"],
+        ),
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: 1.88\nmass: 9800\n",
+            &[
+                "line 4, key 'mass'",
+                "mass 9800 kg is not a human body mass",
+                "35-150 kg",
+            ],
+        ),
+        (
+            "layout: sagittal\nanthropometry: dempster\nheight: 1.95\nmass: 40\n",
+            &["line 4, key 'mass'", "body mass index of 10.5"],
+        ),
+        (
+            &format!("{base}segments:\n  forearm:\n    mass: 80\n"),
+            &[
+                "line 7, key 'segments.forearm.mass'",
+                "80 kg is more than the whole body's mass 75 kg",
+            ],
         ),
         (
             &format!("{base}segments:\n  forearm: {{ mass: -1 }}\n"),

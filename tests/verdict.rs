@@ -228,7 +228,11 @@ fn the_paper_task_against_the_crew_file_with_margins_recomputed_from_the_traject
         ));
     }
     assert_eq!(stdout.lines().next().unwrap(), headline);
-    assert_eq!(summary["verdict"], headline);
+    assert_eq!(summary["headline"], headline);
+    assert_eq!(summary["verdict"], "not_feasible");
+    // Every joint was judged on its effort and its angle.
+    assert_eq!(summary["unjudged"], serde_json::json!([]));
+    assert_eq!(summary["waived"], serde_json::json!([]));
     // The base reaction's peak force, from the base.* columns.
     let (fx, fy, fz) = (csv.col("base.fx"), csv.col("base.fy"), csv.col("base.fz"));
     let force: Vec<f64> = (0..time.len())
@@ -247,7 +251,15 @@ fn the_paper_task_against_the_crew_file_with_margins_recomputed_from_the_traject
 /// The paper's task text with the robot path made absolute and `extra` keys added.
 fn paper_task(dir: &Path, name: &str, extra: &str) -> std::path::PathBuf {
     let text = std::fs::read_to_string(root().join("tasks/spartan_circle.yaml")).unwrap();
-    let text = text.replace("../robots", &root().join("robots").display().to_string());
+    let mut text = text.replace("../robots", &root().join("robots").display().to_string());
+    if extra.contains("capacity:") {
+        // The task's own capacity in place of the crew file's.
+        text = text
+            .lines()
+            .filter(|l| !l.starts_with("capacity:"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+    }
     let path = dir.join(format!("{name}.yaml"));
     std::fs::write(&path, format!("{text}{extra}")).unwrap();
     path
@@ -542,5 +554,160 @@ fn the_feasibility_plots_hold_the_bands_values() {
             .iter()
             .any(|l| l["quantity"] == "base force"),
         "the force stays below 20 N"
+    );
+}
+
+/// The paper's circle with joint ranges held (`limits: keep`), which is feasible against the
+/// crew file, with the capacity mapping `capacity` in place of the crew file.
+fn kept_circle(dir: &Path, name: &str, capacity: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("tasks/spartan_circle_keep.yaml")).unwrap();
+    let text = text.replace("../robots", &root().join("robots").display().to_string());
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("capacity:"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = dir.join(format!("{name}.yaml"));
+    std::fs::write(&path, format!("{text}{capacity}")).unwrap();
+    path
+}
+
+/// The crew file's strengths but the hip's, whose URDF effort is 0: no strength data there.
+const NO_HIP: &str = "capacity:\n  wrist: [-17.2, 13.1]\n  elbow: [-48.1, 45.6]\n  shoulder: [-66.4, 71.2]\n  knee: [-41.5, 65.1]\n  ankle: [-118.4, 41.1]\n";
+
+#[test]
+fn a_joint_without_strength_data_is_undetermined_never_feasible() {
+    let tmp = tempfile::tempdir().unwrap();
+    // With the whole crew file: every joint judged, nothing fails.
+    let whole = tmp.path().join("whole");
+    let o = solve(
+        &root().join("tasks/spartan_circle_keep.yaml"),
+        &whole,
+        &["--no-animation"],
+    );
+    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().next(), Some("FEASIBLE"));
+    assert_eq!(json(&whole.join("summary.json"))["verdict"], "feasible");
+    // Without the hip's strength the same motion is undetermined: on the first line, in the
+    // summary with the joint and the reason, on the animation page; --strict exits 1.
+    let task = kept_circle(tmp.path(), "nohip", NO_HIP);
+    let out = tmp.path().join("nohip");
+    let o = solve(&task, &out, &[]);
+    assert_eq!(o.status.code(), Some(0));
+    let stdout = String::from_utf8_lossy(&o.stdout).to_string();
+    let head = "UNDETERMINED: 1 joint has no strength data (hip)";
+    assert_eq!(stdout.lines().next(), Some(head), "{stdout}");
+    let hip_row = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("margins at the worst instant"))
+        .find(|l| l.starts_with("hip "))
+        .unwrap();
+    assert!(hip_row.contains("NOT JUDGED"), "{hip_row}");
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["verdict"], "undetermined");
+    assert_eq!(summary["feasible"], false);
+    assert_eq!(summary["headline"], head);
+    let unjudged = summary["unjudged"].as_array().unwrap();
+    assert_eq!(unjudged.len(), 1, "{unjudged:?}");
+    assert_eq!(unjudged[0]["joint"], "hip");
+    assert_eq!(unjudged[0]["item"], "effort");
+    assert!(unjudged[0]["reason"].as_str().unwrap().contains("no strength data"));
+    let page = std::fs::read_to_string(out.join("animation.html")).unwrap();
+    assert!(page.contains(
+        r#""verdict":{"status":"undetermined","headline":"UNDETERMINED: 1 joint has no strength data (hip)"}"#
+    ));
+    let o = solve(&task, &tmp.path().join("strict"), &["--strict", "--no-animation"]);
+    assert_eq!(o.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(stderr.trim_end(), format!("error: {head} (--strict)"));
+}
+
+#[test]
+fn a_waived_joint_is_listed_and_lets_the_verdict_be_feasible() {
+    let tmp = tempfile::tempdir().unwrap();
+    // In the capacity: `hip: none` with its comment as the reason.
+    let capacity = format!("{NO_HIP}  hip: none   # not loaded in this test\n");
+    let task = kept_circle(tmp.path(), "waived", &capacity);
+    let out = tmp.path().join("waived");
+    let o = solve(&task, &out, &["--strict", "--no-animation"]);
+    let stdout = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(o.status.code(), Some(0), "{stdout}");
+    assert_eq!(
+        stdout.lines().next(),
+        Some("FEASIBLE (waived: hip effort (not loaded in this test))")
+    );
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["verdict"], "feasible");
+    assert_eq!(
+        summary["waived"],
+        serde_json::json!([{"joint": "hip", "item": "effort", "reason": "not loaded in this test"}])
+    );
+    // The task's `waive:` does the same over a crew file.
+    let task = kept_circle(
+        tmp.path(),
+        "task_waive",
+        &format!("{NO_HIP}waive:\n  hip: the hip is braced\n"),
+    );
+    let o = solve(&task, &tmp.path().join("task_waive"), &["--no-animation"]);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().next(),
+        Some("FEASIBLE (waived: hip effort (the hip is braced))")
+    );
+    // A waiver of a joint the robot does not have: exit 2 naming the file, line and key.
+    let task = kept_circle(tmp.path(), "bad_waive", &format!("{NO_HIP}waive:\n  hipp: braced\n"));
+    let o = solve(&task, &tmp.path().join("bad"), &["--no-animation"]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    let line = std::fs::read_to_string(&task)
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("  hipp:"))
+        .unwrap()
+        + 1;
+    assert!(
+        stderr.contains("bad_waive.yaml")
+            && stderr.contains(&format!("line {line}, key 'hipp'"))
+            && stderr.contains("did you mean 'hip'"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn sweeps_and_find_carry_the_undetermined_verdict() {
+    let tmp = tempfile::tempdir().unwrap();
+    let task = kept_circle(tmp.path(), "nohip", NO_HIP);
+    let out = tmp.path().join("sweep");
+    let o = evasolve()
+        .args(["sweep"])
+        .arg(&task)
+        .args(["--vary", "path.period=18..20:2", "--jobs", "1", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[col("verdict")], "undetermined", "{line}");
+        assert_eq!(f[col("feasible")], "false", "{line}");
+        assert_eq!(f[col("unjudged")], "hip effort", "{line}");
+    }
+    let stdout = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(stdout.contains("0 feasible, 0 not, 2 undetermined"), "{stdout}");
+    // A bisection cannot stand on undetermined ends: refused, naming the joint.
+    let o = evasolve()
+        .args(["sweep"])
+        .arg(&task)
+        .args(["--find", "path.period=10..20", "-o"])
+        .arg(tmp.path().join("find"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(
+        stderr.contains("UNDETERMINED") && stderr.contains("hip effort"),
+        "{stderr}"
     );
 }

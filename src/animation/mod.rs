@@ -151,7 +151,7 @@ fn model_data(task: &Task) -> ModelData {
 /// and table say what the verdict judges; NaN for a joint without a capacity.
 pub fn share_series(capacity: &crate::capacity::Capacity, sol: &Solution, effort: &[f64]) -> Series {
     let nv = sol.nv;
-    let shares = (0..sol.len() * nv).map(|i| match capacity.at(i % nv, sol.q[i]) {
+    let shares = (0..sol.len() * nv).map(|i| match capacity.at_rate(i % nv, sol.q[i], sol.qd[i]) {
         Some((lo, hi)) => 100.0 - crate::feasibility::effort_margin_at(effort[i], lo, hi).0,
         None => f64::NAN,
     });
@@ -206,6 +206,7 @@ pub fn base_forces(task: &Task, sol: &Solution) -> Vec<nalgebra::Vector3<f64>> {
 pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> data::Capacity {
     let nv = sol.nv;
     // Constant bounds (no angle tables) need one row, not one per sample.
+    // Curves depend on the angle and the rate: one row per sample.
     let constant = capacity.joints.iter().flatten().all(|c| {
         matches!(
             (&c.lower, &c.upper),
@@ -216,7 +217,9 @@ pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> 
     let (mut positive, mut negative) = (Vec::with_capacity(rows * nv), Vec::with_capacity(rows * nv));
     for k in 0..rows {
         for d in 0..nv {
-            let (lo, hi) = capacity.at(d, sol.q[k * nv + d]).unwrap_or((0.0, 0.0));
+            let (lo, hi) = capacity
+                .at_rate(d, sol.q[k * nv + d], sol.qd[k * nv + d])
+                .unwrap_or((0.0, 0.0));
             positive.push(hi.max(0.0));
             negative.push((-lo).max(0.0));
         }

@@ -9,6 +9,7 @@
 //! comment saying where it comes from.
 
 pub mod anthropometry;
+pub mod plausible;
 pub mod sagittal;
 pub mod segment;
 pub mod shapes;
@@ -50,26 +51,28 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     })?;
     let mut ctx = Ctx {
         file,
+        text,
+        body_mass: None,
         table: None,
         height: None,
     };
     if let Some(h) = raw.height {
         let h = ctx.length(h, "height")?;
-        if h <= 0.0 {
-            return Err(ctx.bad("height", format!("must be positive (got {h} m)")));
-        }
+        plausible::height(h).map_err(|m| ctx.bad("height", m))?;
         ctx.height = Some(h);
     }
     let body_mass = match raw.mass {
         Some(m) => {
             let m = ctx.mass(m, "mass")?;
-            if m <= 0.0 {
-                return Err(ctx.bad("mass", format!("must be positive (got {m} kg)")));
-            }
+            plausible::mass(m).map_err(|m| ctx.bad("mass", m))?;
             Some(m)
         }
         None => None,
     };
+    if let (Some(h), Some(m)) = (ctx.height, body_mass) {
+        plausible::bmi(h, m).map_err(|msg| ctx.bad("mass", msg))?;
+    }
+    ctx.body_mass = body_mass;
     if let Some(name) = &raw.anthropometry {
         let table = Table::from_name(name).ok_or_else(|| {
             let hint = crate::model::did_you_mean(crate::model::closest(name, Table::NAMES.into_iter()));

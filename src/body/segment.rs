@@ -15,6 +15,10 @@ use crate::task::{Dim, Quantity};
 pub struct Ctx<'a> {
     /// The body file's name, for messages.
     pub file: &'a str,
+    /// The body file's text, where a message's key is looked up for its line.
+    pub text: &'a str,
+    /// The whole body's mass (kg), when given: no segment may weigh more.
+    pub body_mass: Option<f64>,
     /// The published table and the subject's height and mass, if the file names one.
     pub table: Option<(Table, f64, f64)>,
     /// The subject's height, if given (the foot needs it for the ankle height).
@@ -24,7 +28,10 @@ pub struct Ctx<'a> {
 impl Ctx<'_> {
     /// Bad input at `place`.
     pub fn bad(&self, place: &str, msg: impl Into<String>) -> Error {
-        Error::input(self.file, place, msg)
+        match line_of_path(self.text, place) {
+            Some(line) => Error::input(self.file, format!("line {line}, key '{place}'"), msg),
+            None => Error::input(self.file, place, msg),
+        }
     }
 
     /// A plain number or a length (m) at `place`.
@@ -158,6 +165,12 @@ pub fn body(ctx: &Ctx, part: Part, spec: Option<&SegmentFile>, place: &str, at: 
     if mass < 0.0 {
         return Err(ctx.bad(&format!("{place}.mass"), format!("is negative ({mass} kg)")));
     }
+    if let Some(bm) = ctx.body_mass.filter(|&bm| mass > bm) {
+        return Err(ctx.bad(
+            &format!("{place}.mass"),
+            format!("{} kg is more than the whole body's mass {} kg", num(mass), num(bm)),
+        ));
+    }
     let table_com = table.map(|(t, _, _, f)| (f.com, cite(t, f)));
     let table_gyr = table.map(|(t, _, _, f)| (f.gyration, cite(t, f)));
     let props = mass_properties(
@@ -192,6 +205,20 @@ pub fn suit(ctx: &Ctx, part: Part, spec: &SegmentFile, place: &str, at: Placemen
         inertia: props,
         notes,
     })
+}
+
+/// The line (1-based) of the dotted key `path` (`segments.upper_arm.mass`) in YAML `text`:
+/// each part looked up after the line of the one before; `None` when a part is not there.
+pub fn line_of_path(text: &str, path: &str) -> Option<usize> {
+    let mut from = 1;
+    let mut line = None;
+    for part in path.split('.') {
+        let part = part.split('[').next().unwrap_or(part);
+        let l = crate::task::line_of(text, part, from)?;
+        line = Some(l);
+        from = l;
+    }
+    line
 }
 
 fn cite(t: Table, f: anthropometry::Fractions) -> String {

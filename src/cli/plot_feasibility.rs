@@ -182,9 +182,14 @@ fn effort_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d:
     let effort = column(&a.effort, nv, d);
     let tau = column(&sol.tau, nv, d);
     let q = column(&sol.q, nv, d);
-    let bounds: Option<(Vec<f64>, Vec<f64>)> = task.capacity.joints[d]
-        .as_ref()
-        .map(|_| q.iter().map(|&v| task.capacity.at(d, v).expect("a capacity")).unzip());
+    let qd = column(&sol.qd, nv, d);
+    // The band the verdict judges: at each sample's angle and rate.
+    let bounds: Option<(Vec<f64>, Vec<f64>)> = task.capacity.joints[d].as_ref().map(|_| {
+        q.iter()
+            .zip(&qd)
+            .map(|(&v, &w)| task.capacity.at_rate(d, v, w).expect("a capacity"))
+            .unzip()
+    });
     let margin = &a.verdict.joints[d];
     let caption = match (&bounds, margin.effort_pct) {
         (Some((lo, hi)), Some(p)) => format!(
@@ -193,7 +198,7 @@ fn effort_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d:
             range_text(lo, hi),
             significant(p)
         ),
-        _ => format!("{}: no limit", dof.name),
+        _ => format!("{}: no strength data, not judged", dof.name),
     };
     let suit = !task.suit.is_empty();
     let mut all: Vec<&[f64]> = vec![&effort];

@@ -118,9 +118,18 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(count as u64);
-    let style =
-        indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} variants, {per_sec}, {eta} left")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    // indicatif's own {per_sec} prints four decimals (162.9568/s); three digits are what the
+    // eye needs.
+    let style = indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} variants, {rate}, {eta} left")
+        .map(|s| {
+            s.with_key(
+                "rate",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{}/s", crate::output::rounded(state.per_sec(), 3));
+                },
+            )
+        })
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar
 }

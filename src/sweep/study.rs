@@ -255,7 +255,7 @@ impl Study {
             let e = effort[k * n + d];
             peak_capacity.push(
                 task.capacity
-                    .at(d, sol.q[k * n + d])
+                    .at_rate(d, sol.q[k * n + d], sol.qd[k * n + d])
                     .map(|(lo, hi)| if e >= 0.0 { hi.abs() } else { lo.abs() }),
             );
         }

@@ -38,6 +38,7 @@ pub use build::{DEFAULT_STEP, DEFAULT_STEP_TOLERANCE};
 pub use builder::TaskBuilder;
 pub use samples::SampleFiles;
 
+pub(crate) use reader::line_of;
 use reader::Reader;
 
 /// How the joint velocities are chosen among all that realise the task velocity (Eq. 15).
