@@ -61,15 +61,15 @@
   <!--
     right_ankle_inversion: right_foot -> right_ankle_inversion_link (reversed: the chain runs up
       the right leg, so the axis is negated to keep the anatomical sign)
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range unknown: no published suited range was found, so it is not judged (give lower
+      and upper under joint_limits); effort 0 = no limit; velocity 2 rad/s, an assumption
   -->
-  <joint name="right_ankle_inversion" type="revolute">
+  <joint name="right_ankle_inversion" type="continuous">
     <parent link="right_foot"/>
     <child link="right_ankle_inversion_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -141,15 +141,16 @@
   <!--
     right_hip_rotation: right_upper_leg -> right_hip_rotation_link (reversed: the chain runs up the
       right leg, so the axis is negated to keep the anatomical sign)
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -5 .. 5 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): internal 5 / external 5; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="right_hip_rotation" type="revolute">
     <parent link="right_upper_leg"/>
     <child link="right_hip_rotation_link"/>
     <origin xyz="0 0.4222 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.0872664626" upper="0.0872664626" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -161,15 +162,16 @@
     right_hip_abduction: right_hip_rotation_link -> right_hip_abduction_link (reversed: the chain
       runs up the right leg, so the axis is negated to keep the anatomical sign); same centre as the
       joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -20 .. 20 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): abduction 20 / adduction 20; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="right_hip_abduction" type="revolute">
     <parent link="right_hip_rotation_link"/>
     <child link="right_hip_abduction_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.3490658504" upper="0.3490658504" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -301,15 +303,16 @@
   <!--
     left_hip_abduction: left_hip_flexion_link -> left_hip_abduction_link; same centre as the joint
       before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -20 .. 20 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): abduction 20 / adduction 20; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="left_hip_abduction" type="revolute">
     <parent link="left_hip_flexion_link"/>
     <child link="left_hip_abduction_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.3490658504" upper="0.3490658504" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -320,15 +323,16 @@
   <!--
     left_hip_rotation: left_hip_abduction_link -> left_upper_leg; same centre as the joint before
       it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -5 .. 5 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): internal 5 / external 5; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="left_hip_rotation" type="revolute">
     <parent link="left_hip_abduction_link"/>
     <child link="left_upper_leg"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.0872664626" upper="0.0872664626" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -396,15 +400,15 @@
 
   <!--
     left_ankle_inversion: left_ankle_flexion_link -> left_foot; same centre as the joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range unknown: no published suited range was found, so it is not judged (give lower
+      and upper under joint_limits); effort 0 = no limit; velocity 2 rad/s, an assumption
   -->
-  <joint name="left_ankle_inversion" type="revolute">
+  <joint name="left_ankle_inversion" type="continuous">
     <parent link="left_ankle_flexion_link"/>
     <child link="left_foot"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -444,15 +448,16 @@
   <!--
     left_shoulder_abduction: left_shoulder_flexion_link -> left_shoulder_abduction_link; same
       centre as the joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range 0 .. 110 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): abduction 110 / adduction 0; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="left_shoulder_abduction" type="revolute">
     <parent link="left_shoulder_flexion_link"/>
     <child link="left_shoulder_abduction_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="0" upper="1.9198621772" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -463,15 +468,16 @@
   <!--
     left_shoulder_rotation: left_shoulder_abduction_link -> left_upper_arm; same centre as the
       joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -25 .. 60 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): medial 60 / lateral 25; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="left_shoulder_rotation" type="revolute">
     <parent link="left_shoulder_abduction_link"/>
     <child link="left_upper_arm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.436332313" upper="1.0471975512" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -521,15 +527,16 @@
 
   <!--
     left_forearm_rotation: left_forearm -> left_wrist
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -80 .. 80 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): pronation 80 / supination 80; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="left_forearm_rotation" type="revolute">
     <parent link="left_forearm"/>
     <child link="left_wrist"/>
     <origin xyz="0 -0.2689 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-1.3962634016" upper="1.3962634016" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -558,15 +565,16 @@
 
   <!--
     left_wrist_deviation: left_wrist_flexion_link -> left_hand; same centre as the joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -25 .. 25 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): radial 25 / ulnar 25; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="left_wrist_deviation" type="revolute">
     <parent link="left_wrist_flexion_link"/>
     <child link="left_hand"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="-1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.436332313" upper="0.436332313" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -618,15 +626,16 @@
   <!--
     right_shoulder_abduction: right_shoulder_flexion_link -> right_shoulder_abduction_link; same
       centre as the joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range 0 .. 110 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): abduction 110 / adduction 0; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="right_shoulder_abduction" type="revolute">
     <parent link="right_shoulder_flexion_link"/>
     <child link="right_shoulder_abduction_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="0" upper="1.9198621772" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -637,15 +646,16 @@
   <!--
     right_shoulder_rotation: right_shoulder_abduction_link -> right_upper_arm; same centre as the
       joint before it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -25 .. 60 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): medial 60 / lateral 25; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="right_shoulder_rotation" type="revolute">
     <parent link="right_shoulder_abduction_link"/>
     <child link="right_upper_arm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.436332313" upper="1.0471975512" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -695,15 +705,16 @@
 
   <!--
     right_forearm_rotation: right_forearm -> right_wrist
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -80 .. 80 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): pronation 80 / supination 80; effort 0 = no
+      limit); velocity 2 rad/s, an assumption
   -->
   <joint name="right_forearm_rotation" type="revolute">
     <parent link="right_forearm"/>
     <child link="right_wrist"/>
     <origin xyz="0 -0.2689 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-1.3962634016" upper="1.3962634016" effort="0" velocity="2"/>
   </joint>
 
   <!--
@@ -733,15 +744,16 @@
   <!--
     right_wrist_deviation: right_wrist_flexion_link -> right_hand; same centre as the joint before
       it
-    default: range -180 .. 180 deg, effort 0 N m (no published range in the paper: give it under
-      joint_limits; effort 0 = no limit); velocity 2 rad/s, an assumption
+    default: range -25 .. 25 deg, effort 0 N m (NASA OCHMO-HB-004 Rev A Tables 5-7, suited
+      pressurised (a suited reference, not the EMU): radial 25 / ulnar 25; effort 0 = no limit);
+      velocity 2 rad/s, an assumption
   -->
   <joint name="right_wrist_deviation" type="revolute">
     <parent link="right_wrist_flexion_link"/>
     <child link="right_hand"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-3.1415926536" upper="3.1415926536" effort="0" velocity="2"/>
+    <limit lower="-0.436332313" upper="0.436332313" effort="0" velocity="2"/>
   </joint>
 
   <!--

@@ -181,6 +181,10 @@ impl Capacity {
                 parse_base(entry, &mut capacity).map_err(bad)?;
                 continue;
             }
+            if name == "body" {
+                // The body the file was made for (sex, age, height, mass): a record.
+                continue;
+            }
             let Some(d) = model.dof(name) else {
                 let hint = crate::model::did_you_mean(model.closest_dof(name));
                 return Err(bad(format!(

@@ -315,7 +315,9 @@ pub fn coverage(model: &Model, capacity: &Capacity) -> (Vec<Unjudged>, Vec<Waive
         }
         if !dof.has_position_limits() {
             let why = match dof.kind {
-                crate::model::JointKind::Continuous => "no measured range: a continuous joint",
+                crate::model::JointKind::Continuous => {
+                    "no measured range: a continuous joint (a generated model's unknown range)"
+                }
                 _ => "no measured range: the URDF gives no finite position limits",
             };
             missing.push((Judged::Angle, why));

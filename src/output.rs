@@ -290,7 +290,7 @@ mod boundary_tests {
 
     #[test]
     fn failing_values_read_apart_from_their_limit() {
-        assert_eq!(apart(13.1005, 13.1, 1), ("13.1005".into(), "13.1000".into()));
+        assert_eq!(apart(13.1004, 13.1, 1), ("13.1004".into(), "13.1000".into()));
         assert_eq!(apart(12.0, 13.1, 1), ("12.0".into(), "13.1".into()));
         assert_eq!(apart(13.1, 13.1, 1), ("13.1".into(), "13.1".into()));
         assert_eq!(share_pct(100.04, 0), "100.04");

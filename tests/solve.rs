@@ -1139,27 +1139,24 @@ fn cli_writes_the_trajectory_and_the_summary() {
     assert!(!stdout.contains(" ok"), "{stdout}");
     assert!(stdout.starts_with("NOT FEASIBLE: elbow angle 130.64 deg"), "{stdout}");
     assert!(stdout.contains("! elbow above its upper limit 130.00 deg"), "{stdout}");
-    // The hip and ankle have no effort limit: said, never `ok`.
-    for name in ["hip", "ankle"] {
+    // The hip and ankle are judged against the crew file's Anderson et al. 2007 strengths
+    // (the URDF gives them no effort): every joint judged, so the verdict is a real one.
+    for (name, cell) in [("hip", "-140.9 / 200.7"), ("ankle", "-118.4 / 41.1")] {
         let l = line(name);
-        assert!(l.ends_with(" no limit"), "{l}");
-        assert!(margin_line(name).contains(" no limit "), "{stdout}");
+        assert!(l.ends_with(cell), "{l}");
+        assert!(margin_line(name).contains(" %"), "{stdout}");
         let js = summary["joints"]
             .as_array()
             .unwrap()
             .iter()
             .find(|j| j["name"] == name)
             .unwrap();
-        let unchecked = js["unchecked"].as_array().unwrap();
-        assert!(
-            unchecked
-                .iter()
-                .any(|u| u["limit"] == "effort" && u["check"] == "no limit" && u["reason"].as_str().is_some()),
-            "{js}"
-        );
+        assert_eq!(js["capacity"]["source"], "capacity", "{js}");
         assert_eq!(js["units"]["tau"], "N m");
     }
-    assert!(stdout.contains("no effort limit, not checked: ankle, hip"), "{stdout}");
+    assert!(!stdout.contains("not checked"), "{stdout}");
+    assert_eq!(summary["verdict"], "not_feasible");
+    assert_eq!(summary["unjudged"], serde_json::json!([]));
 
     // --strict: the same run, exit 1: not feasible.
     let strict_out = dir.path().join("strict");

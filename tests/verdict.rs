@@ -496,7 +496,7 @@ fn the_feasibility_plots_hold_the_bands_values() {
     );
     assert!(efforts.contains(&caption), "no '{caption}' in efforts.svg");
     assert!(efforts.contains("knee: capacity -65.10 / 65.10 N m, margin "));
-    assert!(efforts.contains("ankle: no limit"));
+    assert!(efforts.contains("ankle: no strength data, not judged"));
     assert!(efforts.contains("Joint efforts against capacity — bands"));
     // One band per joint with a capacity: the knee, shoulder, elbow and wrist.
     assert_eq!(efforts.matches("<polygon").count(), 4, "bands in efforts.svg");

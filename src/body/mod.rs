@@ -14,6 +14,7 @@ pub mod sagittal;
 pub mod segment;
 pub mod shapes;
 pub mod spec;
+pub mod strength;
 pub mod urdf_out;
 pub mod whole_body;
 
@@ -131,9 +132,92 @@ pub fn model(body: &Path, out: &Path) -> Result<Robot> {
     let robot = load(body)?;
     let text = urdf_out::write(&robot);
     // What is written must read back: the same checks every URDF gets.
-    crate::urdf::parse(&text, &out.display().to_string())?;
-    crate::output::write_atomic(out, text.as_bytes())?;
+    let model = crate::urdf::parse(&text, &out.display().to_string())?;
+    let crew = crew_text(body, out, &model)?;
+    let mut files = crate::output::Batch::default();
+    files.push(crate::output::prepare(out, text.as_bytes())?);
+    if let Some((path, crew)) = crew {
+        // The crew file must read back against the model it is for.
+        let value: serde_yaml::Value = serde_yaml::from_str(&crew).expect("the crew file is YAML");
+        crate::capacity::Capacity::parse(&model, &value, &path.display().to_string(), &crew)?;
+        files.push(crate::output::prepare(&path, crew.as_bytes())?);
+    }
+    files.commit()?;
     Ok(robot)
+}
+
+/// The crew file's path (`ROBOT.crew.yaml` beside `ROBOT.urdf`) and text for the body file at
+/// `body`, when its body has a height and a mass and its `strength` is not `none`.
+fn crew_text(body: &Path, out: &Path, model: &crate::model::Model) -> Result<Option<(std::path::PathBuf, String)>> {
+    let (file, text) = crate::task::read_text(body)?;
+    let raw: BodyFile = serde_yaml::from_str(&text).map_err(|e| Error::input(&file, "", e.to_string()))?;
+    let ctx = Ctx {
+        file: &file,
+        text: &text,
+        body_mass: None,
+        table: None,
+        height: None,
+    };
+    let (Some(h), Some(m)) = (raw.height, raw.mass) else {
+        return Ok(None);
+    };
+    let (h, m) = (ctx.length(h, "height")?, ctx.mass(m, "mass")?);
+    let s = raw.strength.clone().unwrap_or_default();
+    if s.model.as_deref() == Some("none") {
+        return Ok(None);
+    }
+    if let Some(other) = s.model.as_deref().filter(|m| *m != "anderson-2007") {
+        return Err(ctx.bad(
+            "strength.model",
+            format!("unknown strength model '{other}' (anderson-2007 or none)"),
+        ));
+    }
+    let default_sex = if raw.anthropometry.as_deref() == Some("de-leva-female") {
+        "female"
+    } else {
+        "male"
+    };
+    let sex = match s.sex.as_deref().unwrap_or(default_sex) {
+        "male" => strength::Sex::Male,
+        "female" => strength::Sex::Female,
+        other => return Err(ctx.bad("strength.sex", format!("'{other}' is neither male nor female"))),
+    };
+    let age = s.age.as_deref().unwrap_or("18-25");
+    let age = strength::Age::from_name(age).ok_or_else(|| {
+        ctx.bad(
+            "strength.age",
+            format!("unknown age group '{age}' (18-25, 55-65 or over-65)"),
+        )
+    })?;
+    let suited = match &s.suited {
+        None => strength::Suited::Emu,
+        Some(serde_yaml::Value::String(w)) if w == "emu" => strength::Suited::Emu,
+        Some(serde_yaml::Value::String(w)) if w == "none" => strength::Suited::None,
+        Some(serde_yaml::Value::Number(n)) if n.as_f64().is_some_and(|f| f > 0.0 && f <= 1.0) => {
+            strength::Suited::Factor(n.as_f64().unwrap_or(1.0))
+        }
+        Some(v) => {
+            return Err(ctx.bad(
+                "strength.suited",
+                format!("{v:?} is not emu, none or a factor in (0, 1]"),
+            ))
+        }
+    };
+    let b = strength::Body {
+        sex,
+        age,
+        height: h,
+        mass: m,
+        suited,
+    };
+    let joints: Vec<String> = model.dofs.iter().map(|d| d.name.clone()).collect();
+    let urdf = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let stem = urdf.trim_end_matches(".urdf");
+    let path = out.with_file_name(format!("{stem}.crew.yaml"));
+    Ok(Some((path, strength::crew_file(&b, &joints, &urdf))))
 }
 
 /// A joint's default limits and the note saying where they come from.

@@ -34,6 +34,22 @@ pub struct BodyFile {
     /// Lines copied into the URDF's header comment (what the model is, its sources).
     #[serde(default)]
     pub notes: Vec<String>,
+    /// The strength model of the crew file `evasolve model` writes beside the URDF.
+    pub strength: Option<StrengthFile>,
+}
+
+/// `strength: {model: anderson-2007, sex, age, suited}` ([`super::strength`]).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrengthFile {
+    /// `anderson-2007` (the only one), or `none` for no crew file.
+    pub model: Option<String>,
+    /// `male` or `female`; default the anthropometry's.
+    pub sex: Option<String>,
+    /// `18-25` (default), `55-65` or `over-65`.
+    pub age: Option<String>,
+    /// `emu` (default), `none`, or a factor in (0, 1].
+    pub suited: Option<serde_yaml::Value>,
 }
 
 /// One segment's mass properties (or the suit's addition to it).

@@ -176,21 +176,35 @@ fn link(out: &mut String, l: &Link) {
 fn joint(out: &mut String, j: &Joint) {
     out.push('\n');
     comment(out, "  ", &j.notes);
-    let kind = if j.limit.is_some() { "revolute" } else { "fixed" };
+    // A joint whose range is unknown is written continuous: no angle limits to judge.
+    let kind = match &j.limit {
+        Some(l) if !(l.lower.is_finite() && l.upper.is_finite()) => "continuous",
+        Some(_) => "revolute",
+        None => "fixed",
+    };
     let _ = writeln!(out, "  <joint name=\"{}\" type=\"{kind}\">", j.name);
     let _ = writeln!(out, "    <parent link=\"{}\"/>", j.parent);
     let _ = writeln!(out, "    <child link=\"{}\"/>", j.child);
     let _ = writeln!(out, "    <origin xyz=\"{}\" rpy=\"{}\"/>", vec3(&j.xyz), vec3(&j.rpy));
     if let Some(l) = &j.limit {
         let _ = writeln!(out, "    <axis xyz=\"{}\"/>", vec3(&j.axis));
-        let _ = writeln!(
-            out,
-            "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"{}\"/>",
-            num(l.lower),
-            num(l.upper),
-            num(l.effort),
-            num(l.velocity)
-        );
+        if kind == "continuous" {
+            let _ = writeln!(
+                out,
+                "    <limit effort=\"{}\" velocity=\"{}\"/>",
+                num(l.effort),
+                num(l.velocity)
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "    <limit lower=\"{}\" upper=\"{}\" effort=\"{}\" velocity=\"{}\"/>",
+                num(l.lower),
+                num(l.upper),
+                num(l.effort),
+                num(l.velocity)
+            );
+        }
     }
     let _ = writeln!(out, "  </joint>");
 }

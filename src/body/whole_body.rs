@@ -66,12 +66,15 @@ pub fn default_limit(joint: &str) -> DefaultLimit {
         "shoulder_flexion" => (0.0, 180.0, 71.2, format!("{t2}; effort: Table 3 +71.2 / -66.4 N m")),
         "elbow" => (0.0, 130.0, 48.1, format!("{t2}; effort: Table 3 +45.6 / -48.1 N m")),
         "wrist_flexion" => (-28.3, 22.8, 17.2, format!("{t2}; effort: Table 3 +13.1 / -17.2 N m")),
-        _ => (
-            -180.0,
-            180.0,
-            0.0,
-            "no published range in the paper: give it under joint_limits".into(),
-        ),
+        // NASA OCHMO-HB-004 Rev A (2023) Tables 5-7, suited and pressurised: a suited
+        // reference (the tables do not name the suit; not the EMU's own figures).
+        "shoulder_abduction" => (0.0, 110.0, 0.0, format!("{OCHMO}: abduction 110 / adduction 0")),
+        "shoulder_rotation" => (-25.0, 60.0, 0.0, format!("{OCHMO}: medial 60 / lateral 25")),
+        "forearm_rotation" => (-80.0, 80.0, 0.0, format!("{OCHMO}: pronation 80 / supination 80")),
+        "wrist_deviation" => (-25.0, 25.0, 0.0, format!("{OCHMO}: radial 25 / ulnar 25")),
+        "hip_abduction" => (-20.0, 20.0, 0.0, format!("{OCHMO}: abduction 20 / adduction 20")),
+        "hip_rotation" => (-5.0, 5.0, 0.0, format!("{OCHMO}: internal 5 / external 5")),
+        _ => return unknown_range(),
     };
     DefaultLimit {
         limit: Limit {
@@ -86,6 +89,23 @@ pub fn default_limit(joint: &str) -> DefaultLimit {
             num(hi),
             num(effort)
         ),
+    }
+}
+
+/// Where the suited ranges of the joints the paper does not give come from.
+const OCHMO: &str = "NASA OCHMO-HB-004 Rev A Tables 5-7, suited pressurised (a suited reference, not the EMU)";
+
+/// A joint with no published suited range (ankle inversion): the range is unknown, written as
+/// a continuous joint, which the verdict reports as not judged until `joint_limits` gives it.
+fn unknown_range() -> DefaultLimit {
+    DefaultLimit {
+        limit: Limit {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            effort: 0.0,
+            velocity: 2.0,
+        },
+        note: "range unknown: no published suited range was found, so it is not judged (give lower and upper under joint_limits); effort 0 = no limit; velocity 2 rad/s, an assumption".into(),
     }
 }
 
