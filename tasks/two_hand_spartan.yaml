@@ -8,6 +8,7 @@
 # least-norm split (README "Two-hand carrying"). 18 rows over the 26 joints.
 # two_hand_spartan_one_hand.yaml is the same carry with the payload in the right hand alone.
 robot: ../robots/astronaut_two_hand.urdf
+capacity: ../robots/astronaut_two_hand.crew.yaml   # written by evasolve model from the body file
 gravity: [0, 0, 0]
 duration: 30
 rate: 50

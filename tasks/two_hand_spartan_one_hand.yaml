@@ -3,6 +3,7 @@
 # hand follows the same line, holding its orientation, and the left hand is free. For the
 # comparison of peak torques in README "Two-hand carrying".
 robot: ../robots/astronaut_whole_body.urdf
+capacity: ../robots/astronaut_whole_body.crew.yaml   # written by evasolve model from the body file
 gravity: [0, 0, 0]
 duration: 30
 rate: 50
