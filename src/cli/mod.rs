@@ -9,8 +9,6 @@ pub mod bench;
 pub mod dynamics;
 pub mod inspect;
 pub mod opensim;
-pub mod plot;
-pub mod plot_feasibility;
 pub mod run;
 pub mod sweep;
 
@@ -76,7 +74,7 @@ pub fn execute(cli: Cli) -> Result<()> {
 }
 
 fn model_command(body: &Path, output: &Path) -> Result<()> {
-    let robot = crate::body::model(body, output)?;
+    let robot = crate::human::model(body, output)?;
     println!(
         "wrote {} ({} links, {} joints, {:.4} kg)",
         output.display(),
@@ -88,7 +86,7 @@ fn model_command(body: &Path, output: &Path) -> Result<()> {
 }
 
 fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
-    let pose = crate::pose::run(robot, set.unwrap_or(""))?;
+    let pose = crate::ik::pose::run(robot, set.unwrap_or(""))?;
     if json {
         println!("{}", pretty(&pose.json()));
     } else {
@@ -98,7 +96,7 @@ fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
 }
 
 fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&str>, json: bool) -> Result<()> {
-    let reached = crate::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
+    let reached = crate::ik::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
     if json {
         println!("{}", pretty(&reached.json()));
     } else {
@@ -112,16 +110,16 @@ fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&
 
 /// Reads a robot for a command: its warnings go to stderr, or with `strict` the first is the
 /// error (exit 2).
-fn robot(path: &Path, strict: bool) -> Result<crate::model::Model> {
-    let model = crate::urdf::load(path)?;
+fn robot(path: &Path, strict: bool) -> Result<crate::multibody::model::Model> {
+    let model = crate::parsers::urdf::load(path)?;
     warn_or_refuse(&model, &path.display().to_string(), strict)?;
     Ok(model)
 }
 
 /// Prints `model`'s warnings on stderr, one line each, or refuses the model with `strict`.
-pub(crate) fn warn_or_refuse(model: &crate::model::Model, file: &str, strict: bool) -> Result<()> {
+pub(crate) fn warn_or_refuse(model: &crate::multibody::model::Model, file: &str, strict: bool) -> Result<()> {
     if strict {
-        return crate::urdf::refuse_warnings(model, file);
+        return crate::parsers::urdf::refuse_warnings(model, file);
     }
     for w in &model.warnings {
         eprintln!("warning: {file}: {w}");
@@ -164,9 +162,9 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
 }
 
 fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: f64, json: bool) -> Result<()> {
-    let model = crate::urdf::load(robot)?;
+    let model = crate::parsers::urdf::load(robot)?;
     let f = model.frame(frame).ok_or_else(|| {
-        let hint = crate::model::did_you_mean(model.closest_frame(frame));
+        let hint = crate::multibody::model::did_you_mean(model.closest_frame(frame));
         Error::input(
             robot.display().to_string(),
             "--frame",
@@ -208,7 +206,7 @@ fn dynamics_command(
     }
     let csv = table.to_csv();
     match output {
-        Some(path) => crate::output::write_atomic(&path, csv.as_bytes()),
+        Some(path) => crate::report::output::write_atomic(&path, csv.as_bytes()),
         None => print_all(csv.as_bytes()),
     }
 }

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::output;
+use crate::report::output;
 use crate::report::{self, JointSummary};
 use crate::solve::{self, Solution};
 use crate::task::{self, Acceleration, Task};
@@ -18,7 +18,7 @@ pub struct Outcome {
     pub joints: Vec<JointSummary>,
     pub replay: Option<Replay>,
     /// The feasibility verdict: efforts against capacities, angles, rates, the base reaction.
-    pub assessment: crate::feasibility::Assessment,
+    pub assessment: crate::assess::feasibility::Assessment,
     pub dir: PathBuf,
     /// The text to print.
     pub text: String,
@@ -133,7 +133,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
     let joints = report::summarise_with(&task, &solution, &assessment.effort);
     let verdict = &assessment.verdict;
     let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
@@ -141,15 +141,14 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::plot::solve::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
     // The feasibility plots draw on a thread of their own while the other files are prepared.
     let (plots, others) = std::thread::scope(|scope| {
-        let plots =
-            scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+        let plots = scope.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
         let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
         (plots.join().expect("plotting does not panic"), others)
     });
@@ -175,7 +174,7 @@ fn other_files(
     task: &Task,
     solution: &Solution,
     replay: Option<&Replay>,
-    assessment: &crate::feasibility::Assessment,
+    assessment: &crate::assess::feasibility::Assessment,
     options: &RunOptions,
     text: &mut String,
 ) -> Result<Vec<output::AtomicFile>> {
@@ -186,7 +185,7 @@ fn other_files(
         let csv = verify::replay_csv(task, solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
         if r.dynamic_ran {
-            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), task, solution, r)?);
+            files.extend(crate::plot::solve::verify_plots(&dir.join("plots"), task, solution, r)?);
         }
         text.push('\n');
         text.push_str(&verify::text(task, solution, r));

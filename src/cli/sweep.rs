@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Error, Result};
-use crate::output::Batch;
+use crate::plot::sweep as pictures;
+use crate::report::output::Batch;
 use crate::sweep::table::{self, Meta};
-use crate::sweep::{self, find, pictures, range, Grid, Row, Shard, Study};
+use crate::sweep::{self, find, range, Grid, Row, Shard, Study};
 use crate::units::Dim;
 
 /// What `sweep` was given.
@@ -125,7 +126,7 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
             s.with_key(
                 "rate",
                 |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                    let _ = write!(w, "{}/s", crate::output::rounded(state.per_sec(), 3));
+                    let _ = write!(w, "{}/s", crate::report::output::rounded(state.per_sec(), 3));
                 },
             )
         })
@@ -138,14 +139,14 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     let mut files = Batch::default();
     let csv = table::csv(&meta.keys, &meta.joints, rows);
-    files.push(crate::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(crate::output::prepare(
+    files.push(crate::report::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(crate::report::output::prepare(
         &dir.join("sweep.json"),
         table::meta_json(meta, rows).as_bytes(),
     )?);
     if meta.shard.is_none() {
         for (name, svg) in pictures::draw(meta, rows)? {
-            files.push(crate::output::prepare(&dir.join(name), svg.as_bytes())?);
+            files.push(crate::report::output::prepare(&dir.join(name), svg.as_bytes())?);
         }
     }
     files.commit()
@@ -181,7 +182,7 @@ fn summary(meta: &Meta, rows: &[Row]) -> String {
         .filter(|r| {
             r.outcome
                 .as_ref()
-                .is_ok_and(|m| m.status == crate::feasibility::Status::Undetermined)
+                .is_ok_and(|m| m.status == crate::assess::feasibility::Status::Undetermined)
         })
         .count();
     s.push_str(&format!(
@@ -193,7 +194,7 @@ fn summary(meta: &Meta, rows: &[Row]) -> String {
         r.outcome
             .as_ref()
             .ok()
-            .filter(|m| m.status == crate::feasibility::Status::Undetermined)
+            .filter(|m| m.status == crate::assess::feasibility::Status::Undetermined)
     }) {
         s.push_str(&format!("undetermined: not judged: {}\n", m.unjudged.join(", ")));
     }
@@ -211,7 +212,7 @@ fn find_command(study: &Study, spec: &str, tolerance: Option<&str>, dir: &Path) 
     let tolerance = find::parse_tolerance(tolerance, a, b)?;
     let dim = study.dim_of(&key, given);
     let boundary = find::find(study, &key, a, b, tolerance, dim)?;
-    crate::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
+    crate::report::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
     print!("{}", boundary.text());
     println!("wrote {}", dir.join("find.json").display());
     Ok(())

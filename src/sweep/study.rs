@@ -10,10 +10,10 @@ use serde_yaml::Value;
 
 use super::keys::{self, Key};
 use super::range::Grid;
+use crate::algorithm::interface_loads::Wrench;
+use crate::assess::feasibility::{self, Verdict};
 use crate::error::{Error, Result};
-use crate::feasibility::{self, Verdict};
-use crate::interface_loads::Wrench;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};
 use crate::units::{dim_of_key, Dim};
@@ -103,7 +103,7 @@ impl Study {
         let mut doc = original.clone();
         for key in ["capacity", "suit"] {
             if let Some(Value::String(name)) = doc.get(key) {
-                let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
+                let (_, _, value) = crate::human::capacity::read_yaml(&dir.join(name), key)?;
                 doc[key] = value;
             }
         }
@@ -237,7 +237,7 @@ impl Study {
         if cap.base_force.is_none() && cap.base_moment.is_none() {
             return None;
         }
-        Some(crate::feasibility::base_reactions(task, sol))
+        Some(crate::assess::feasibility::base_reactions(task, sol))
     }
 
     /// The row's numbers from a solution.
