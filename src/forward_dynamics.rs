@@ -11,7 +11,7 @@ use crate::tree_cholesky;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`: solves `M qdd = tau - h` by an
 /// `L^T D L` factorisation that keeps the tree's sparsity (Featherstone, Rigid Body Dynamics
-/// Algorithms, Sec. 6.5), left in `data` ([`crate::tree_cholesky`]); `data.mass` is not touched
+/// Algorithms, Sec. 6.5), left in `data` (`tree_cholesky`); `data.mass` is not touched
 /// ([`crate::mass_matrix::mass_matrix`] gives M). Fails when M is not positive definite (a moving body with no mass and no massive
 /// children).
 pub fn forward_dynamics(

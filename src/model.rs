@@ -185,13 +185,13 @@ pub struct JointInfo {
 }
 
 /// How the bodies map onto the degrees of freedom, which decides the pattern of the mass matrix
-/// M(q) and how [`crate::tree_cholesky`] factorises it.
+/// M(q) and how `tree_cholesky` factorises it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Structure {
     /// Body i is degree of freedom i and the tree is one chain: M is dense, and the bodies on
     /// the path of body i to the base are 0..=i.
     Chain,
-    /// Body i is degree of freedom i in a branching tree: M[i][j] is zero unless one of i, j
+    /// Body i is degree of freedom i in a branching tree: `M[i][j]` is zero unless one of i, j
     /// lies on the other's path to the base, and the factors of M keep that pattern.
     Tree,
     /// Mimic joints: several bodies share a degree of freedom, M has no pattern to use.

@@ -26,7 +26,7 @@
 //! `z' = F' qd z0 + F z0' + p'(q) qd`.
 //!
 //! The m x m system is held in a fixed 6 x 6 frame and solved by a Cholesky factorisation of its
-//! size ([`crate::task_cholesky`]), so nothing is allocated per sample.
+//! size (`task_cholesky`), so nothing is allocated per sample.
 
 use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
 
@@ -101,7 +101,7 @@ pub struct Resolver {
     /// an acceleration to use).
     ready: bool,
     /// The task rows over all six: the frame Jacobian's linear rows (world axes) and the
-    /// rotational task rows `J_l^-1(e) E J_w` ([`Resolver::task_error`]), and their derivative.
+    /// rotational task rows `J_l^-1(e) E J_w` (`Resolver::task_error`), and their derivative.
     pub jac: Matrix6xX<f64>,
     pub jdot: Matrix6xX<f64>,
     /// The frame Jacobian's angular rows `J_w` (world angular velocity).

@@ -42,7 +42,7 @@ pub struct PayloadBox {
 }
 
 /// The boxes of the links whose name contains `payload` ([`PayloadBox`]), and of the task's
-/// payloads ([`task_box`]), which take the place of the robot file's box of the same link.
+/// payloads (`task_box`), which take the place of the robot file's box of the same link.
 pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
     let mut boxes = file_boxes(task);
     boxes.retain(|b| !task.model.payloads.iter().any(|p| p.frame == b.frame));

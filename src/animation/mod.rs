@@ -36,7 +36,7 @@ pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationDa
     data_with_base(task, sol, replay, &base_forces(task, sol), &effort)
 }
 
-/// [`data`] with the base force of every sample given (world axes, N) and the muscles' efforts
+/// [`data`](fn@data) with the base force of every sample given (world axes, N) and the muscles' efforts
 /// `tau + suit` (samples x nv), as the run already has them from the trajectory's rows and the
 /// verdict.
 pub fn data_with_base(

@@ -21,7 +21,7 @@ pub struct Cli {
 pub struct TaskArgs {
     /// The task file (YAML).
     pub task: PathBuf,
-    /// Output folder; default results/<task name>.
+    /// Output folder; default `results/<task name>`.
     #[arg(short = 'o', long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// Override the task's acceleration: consistent or paper.
@@ -145,7 +145,7 @@ pub enum Command {
         /// Width of the interval --find stops at (default a thousandth of the range).
         #[arg(long, value_name = "STEP", requires = "find")]
         tolerance: Option<String>,
-        /// Output folder; default results/<task name>-sweep.
+        /// Output folder; default `results/<task name>-sweep`.
         #[arg(short = 'o', long, value_name = "DIR")]
         output: Option<PathBuf>,
         /// Threads (0: one per core).
@@ -168,7 +168,7 @@ pub enum Command {
     Dynamics {
         /// The URDF file.
         robot: PathBuf,
-        /// CSV with a header: q.<joint> per degree of freedom, qd.<joint> and qdd.<joint> (or a
+        /// CSV with a header: `q.<joint>` per degree of freedom, `qd.<joint>` and `qdd.<joint>` (or a
         /// time column to differentiate q), in any order.
         motion: PathBuf,
         /// Gravity in world axes (m/s^2), e.g. 0,0,-9.81; default 0,0,0 (microgravity).

@@ -764,7 +764,7 @@ pub struct Given {
 }
 
 /// Takes out of `motion` the columns a solve writes that are not motion: `tau.<joint>` of a
-/// degree of freedom (kept in [`Given`] for comparison) and [`is_solve_output`] columns.
+/// degree of freedom (kept in [`Given`] for comparison) and `is_solve_output` columns.
 pub fn split_solve_outputs(model: &Model, motion: &mut Motion) -> Given {
     let mut given = Given::default();
     let mut keep = Vec::with_capacity(motion.columns.len());

@@ -5,7 +5,7 @@
 //! initial pose relative to the payload, so each hand's target is a frame carried by the payload
 //! ([`crate::path::Path::Carried`]). The dynamics close the loop in three steps:
 //!
-//! 1. [`payload::required_wrench`]: the wrench the hands together must apply to the payload,
+//! 1. [`payload::Payload::required_wrench`]: the wrench the hands together must apply to the payload,
 //!    `m (a_c - g)` and `I alpha + w x I w` about its centre of mass (Newton-Euler, world axes);
 //! 2. [`split`]: how the hands share it. With `w_i` the wrench hand i exerts on the payload
 //!    (force, moment about the hand frame's origin `p_i`, world axes) and the grasp matrix

@@ -5,9 +5,9 @@
 //! A task comes from a file ([`load`]), from YAML text ([`parse`], or [`parse_with_model`]
 //! against a robot already loaded), from a YAML document ([`from_value`], for programs that set
 //! keys before building) or from values in memory ([`TaskBuilder`]). All four run the same
-//! checks, in [`build`].
+//! checks, in `build`.
 //!
-//! - [`units`]: numbers with units (`30 deg`, `20 s`, `1 kHz`);
+//! - [`units`](crate::units): numbers with units (`30 deg`, `20 s`, `1 kHz`);
 //! - `raw`: the file's mappings as serde reads them;
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;

@@ -4,12 +4,12 @@
 //! mimic of an unknown joint, a revolute joint without `<limit>` and NaN numbers, and its own
 //! errors carry no line. So the XML is first read with roxmltree (line numbers, which elements
 //! are present), only the elements that matter to dynamics are handed to urdf-rs
-//! ([`source`]), and the tree is checked here; every message names the file and the link or
+//! (`source`), and the tree is checked here; every message names the file and the link or
 //! joint with its line.
 //!
-//! The phases, one module each: the XML and the elements read ([`source`]), the link tree and
-//! its depth-first order ([`topology`]), what each joint is ([`joints`]), degrees of freedom and
-//! mimic joints ([`mimic`]), and the bodies with their lumped inertia and the frames ([`lump`]).
+//! The phases, one module each: the XML and the elements read (`source`), the link tree and
+//! its depth-first order (`topology`), what each joint is (`joints`), degrees of freedom and
+//! mimic joints (`mimic`), and the bodies with their lumped inertia and the frames (`lump`).
 //!
 //! Some problems do not stop the model: an inertia tensor no rigid body can have, revolute
 //! limits that look like degrees, a floating or planar joint (held fixed), a mimic of a joint
