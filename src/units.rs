@@ -49,6 +49,19 @@ impl Dim {
         }
     }
 
+    /// The SI unit values of this kind are kept in (`rad`, `m`, `s`, `Hz`, `kg`; empty for a
+    /// plain number).
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Dim::Angle => "rad",
+            Dim::Length => "m",
+            Dim::Time => "s",
+            Dim::Rate => "Hz",
+            Dim::Mass => "kg",
+            Dim::Plain => "",
+        }
+    }
+
     /// The kind in words, with its article.
     pub fn noun(self) -> &'static str {
         match self {

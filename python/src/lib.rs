@@ -11,6 +11,12 @@ mod task;
 
 use pyo3::prelude::*;
 
+/// The function of `evasolve._pickle` that builds a `kind` of object again from its bytes: what
+/// a `__reduce__` names, so that pickle finds it by its module.
+pub(crate) fn restorer<'py>(py: Python<'py>, kind: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("evasolve._pickle")?.getattr(kind)
+}
+
 /// The compiled part of the `evasolve` package; import `evasolve` instead.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -18,7 +24,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<task::PyTask>()?;
     m.add_class::<solution::PySolution>()?;
-    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_class::<sweep::PySweepPlan>()?;
+    m.add_function(wrap_pyfunction!(sweep::write_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;
     m.add("Error", py.get_type::<errors::Error>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add("SolveError", py.get_type::<errors::SolveError>())?;

@@ -10,10 +10,14 @@ use evasolve::Data;
 use evasolve::Model;
 use nalgebra::Matrix6xX;
 use numpy::{PyArray1, PyArrayDyn};
+use evasolve::sweep::portable::{Reader, Writer};
 use pyo3::prelude::*;
+use pyo3::types::PyBytes;
 
 use crate::arrays::{batch_shape, output, same_count, states, vector3, States};
 use crate::errors::{bad_argument, to_py, to_py_at, Stage};
+use crate::restorer;
+use crate::task::PyTask;
 
 type Arg<'py> = Bound<'py, PyAny>;
 type Vec3Arg<'a, 'py> = Option<&'a Bound<'py, PyAny>>;
@@ -30,16 +34,58 @@ pub struct PyModel {
     /// Scratch for single calls, so that they allocate nothing in the engines; a call that finds
     /// it in use (another thread) takes fresh scratch.
     data: Mutex<Data>,
+    /// What pickling sends: the URDF text, or the task whose robot this is (with its payload).
+    origin: Origin,
+}
+
+/// Where a model came from, as pickling sends it.
+enum Origin {
+    Urdf(Arc<String>),
+    Task(PyTask),
 }
 
 impl PyModel {
-    pub(crate) fn from_model(model: Model, file: String) -> PyModel {
+    fn with_origin(model: Model, file: String, origin: Origin) -> PyModel {
         let data = Mutex::new(Data::new(&model));
         PyModel {
             model: Arc::new(model),
             file,
             data,
+            origin,
         }
+    }
+
+    /// The robot of `task` (its payload on), named by its URDF `file`.
+    pub(crate) fn of_task(task: PyTask, file: String) -> PyModel {
+        PyModel::with_origin(task.task.model.clone(), file, Origin::Task(task))
+    }
+
+    /// The model as bytes: its file's name, and its URDF text or its task's bytes.
+    fn state(&self) -> evasolve::Result<Vec<u8>> {
+        let mut w = Writer::new("model");
+        w.str(&self.file);
+        match &self.origin {
+            Origin::Urdf(text) => w.u64(0).str(text),
+            Origin::Task(task) => w.u64(1).bytes(&task.state()?),
+        };
+        Ok(w.finish())
+    }
+
+    /// The model that [`PyModel::state`] wrote, built without reading a file.
+    fn from_state(bytes: &[u8]) -> evasolve::Result<PyModel> {
+        let mut r = Reader::new(bytes, "model")?;
+        let file = r.str()?;
+        let model = match r.u64()? {
+            0 => {
+                let text = r.str()?;
+                let model = evasolve::urdf::parse(&text, &file)?;
+                PyModel::with_origin(model, file, Origin::Urdf(Arc::new(text)))
+            }
+            1 => PyModel::of_task(PyTask::from_state(r.bytes()?)?, file),
+            other => return Err(r.bad(&format!("origin {other} is unknown"))),
+        };
+        r.end()?;
+        Ok(model)
     }
 
     fn frame_index(&self, frame: &str) -> PyResult<usize> {
@@ -114,10 +160,28 @@ impl PyModel {
     #[new]
     fn new(py: Python<'_>, path: PathBuf) -> PyResult<PyModel> {
         let file = path.display().to_string();
-        let model = py
-            .detach(|| evasolve::urdf::load(&path))
+        let (model, text) = py
+            .detach(|| {
+                let model = evasolve::urdf::load(&path)?;
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| evasolve::Error::input(&file, "", format!("cannot read the file again ({e})")))?;
+                Ok::<_, evasolve::Error>((model, text))
+            })
             .map_err(|e| to_py(e, Stage::Read))?;
-        Ok(PyModel::from_model(model, file))
+        Ok(PyModel::with_origin(model, file, Origin::Urdf(Arc::new(text))))
+    }
+
+    /// Pickling: the model as bytes (its URDF text, or the task it is the robot of), so that a
+    /// process without the file (a Dask or Ray worker) builds the same model.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let state = py.detach(|| self.state()).map_err(|e| to_py(e, Stage::Read))?;
+        Ok((restorer(py, "model")?, (PyBytes::new(py, &state),)))
+    }
+
+    /// The model that pickling wrote (`pickle` calls this).
+    #[staticmethod]
+    fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyModel> {
+        py.detach(|| PyModel::from_state(state)).map_err(|e| to_py(e, Stage::Read))
     }
 
     /// The `<robot name>` of the URDF.

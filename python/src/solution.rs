@@ -3,15 +3,17 @@
 
 use std::sync::{Arc, OnceLock};
 
-use evasolve::solve::Solution;
+use evasolve::solve::{Solution, Track};
+use evasolve::sweep::portable::{Reader, Writer};
 use evasolve::task::Task;
 use numpy::{PyArray1, PyArrayDyn};
 use pyo3::exceptions::{PyImportError, PyKeyError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 
 use crate::arrays::output;
 use crate::errors::{to_py, Stage};
+use crate::restorer;
 use crate::task::PyTask;
 
 /// A solved task, sample by sample: `time` (k), `q`, `qd`, `qdd`, `tau` (k x dof), and every
@@ -56,6 +58,88 @@ impl PySolution {
         let (names, values) = self.table();
         PyArray1::from_vec(py, values.iter().skip(c).step_by(names.len()).copied().collect())
     }
+}
+
+/// Appends 3-vectors (or 6-vectors) to `w` as one list of numbers.
+fn write_points<const N: usize>(w: &mut Writer, v: &[nalgebra::SVector<f64, N>]) {
+    let flat: Vec<f64> = v.iter().flat_map(|p| p.iter().copied()).collect();
+    w.f64s(&flat);
+}
+
+/// The vectors that [`write_points`] wrote.
+fn read_points<const N: usize>(r: &mut Reader<'_>) -> evasolve::Result<Vec<nalgebra::SVector<f64, N>>> {
+    let flat = r.f64s()?;
+    if flat.len() % N != 0 {
+        return Err(r.bad(&format!("{} numbers are not {N}-vectors", flat.len())));
+    }
+    Ok(flat.chunks_exact(N).map(nalgebra::SVector::from_column_slice).collect())
+}
+
+/// A solution as bytes: every series and number, by their exact bits.
+fn write_solution(w: &mut Writer, s: &Solution) {
+    w.len(s.nv);
+    for v in [&s.time, &s.q, &s.qd, &s.qdd, &s.tau, &s.position_error, &s.orientation_error] {
+        w.f64s(v);
+    }
+    write_points(w, &s.ee);
+    write_points(w, &s.target);
+    w.f64(s.sigma_min).f64(s.sigma_min_time).f64(s.max_damping);
+    w.len(s.effectors.len());
+    for t in &s.effectors {
+        w.str(&t.link);
+        write_points(w, &t.ee);
+        write_points(w, &t.target);
+        w.f64s(&t.position_error).f64s(&t.orientation_error);
+    }
+    write_points(w, &s.grip);
+    w.len(s.steps).len(s.most_substeps);
+}
+
+/// The solution that [`write_solution`] wrote.
+fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
+    let nv = r.len()?;
+    let mut series = Vec::with_capacity(7);
+    for _ in 0..7 {
+        series.push(r.f64s()?);
+    }
+    let [time, q, qd, qdd, tau, position_error, orientation_error]: [Vec<f64>; 7] =
+        series.try_into().expect("seven series");
+    let (ee, target) = (read_points(r)?, read_points(r)?);
+    let (sigma_min, sigma_min_time, max_damping) = (r.f64()?, r.f64()?, r.f64()?);
+    let mut effectors = Vec::new();
+    for _ in 0..r.len()? {
+        effectors.push(Track {
+            link: r.str()?,
+            ee: read_points(r)?,
+            target: read_points(r)?,
+            position_error: r.f64s()?,
+            orientation_error: r.f64s()?,
+        });
+    }
+    let grip = read_points(r)?;
+    let (steps, most_substeps) = (r.len()?, r.len()?);
+    if [&q, &qd, &qdd, &tau].iter().any(|v| v.len() != time.len() * nv) {
+        return Err(r.bad("the joint series do not have samples x dof numbers"));
+    }
+    Ok(Solution {
+        nv,
+        time,
+        q,
+        qd,
+        qdd,
+        tau,
+        ee,
+        target,
+        position_error,
+        orientation_error,
+        sigma_min,
+        sigma_min_time,
+        max_damping,
+        effectors,
+        grip,
+        steps,
+        most_substeps,
+    })
 }
 
 /// A JSON value as the Python object `json.loads` gives.
@@ -135,8 +219,11 @@ impl PySolution {
     /// facts, per-joint extremes with their times, limits, margins and violations.
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let joints = evasolve::report::summarise(&self.task, &self.sol);
-        to_python(py, &evasolve::report::summary_json(&self.task, &self.sol, &joints))
+        let json = py.detach(|| {
+            let joints = evasolve::report::summarise(&self.task, &self.sol);
+            evasolve::report::summary_json(&self.task, &self.sol, &joints)
+        });
+        to_python(py, &json)
     }
 
     /// Runs the checks of `evasolve verify` (kinematic replay, dynamic replay by an adaptive
@@ -165,6 +252,33 @@ impl PySolution {
             columns.set_item(name, self.column_at(py, c))?;
         }
         pandas.call_method1("DataFrame", (columns,))
+    }
+
+    /// Pickling: the task's bytes (with its files) and every series by its exact bits, so that
+    /// a solution solved on a worker comes back whole without being solved again.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let state = py
+            .detach(|| {
+                let mut w = Writer::new("solution");
+                w.bytes(&self.owner.state()?);
+                write_solution(&mut w, &self.sol);
+                Ok::<_, evasolve::Error>(w.finish())
+            })
+            .map_err(|e| to_py(e, Stage::Read))?;
+        Ok((restorer(py, "solution")?, (PyBytes::new(py, &state),)))
+    }
+
+    /// The solution that pickling wrote (`pickle` calls this).
+    #[staticmethod]
+    fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PySolution> {
+        py.detach(|| {
+            let mut r = Reader::new(state, "solution")?;
+            let task = PyTask::from_state(r.bytes()?)?;
+            let sol = read_solution(&mut r)?;
+            r.end()?;
+            Ok(PySolution::new(task, sol))
+        })
+        .map_err(|e| to_py(e, Stage::Read))
     }
 
     fn __repr__(&self) -> String {

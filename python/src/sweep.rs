@@ -1,16 +1,20 @@
-//! `evasolve.sweep`: many variants of a task file at once, on every core, as `evasolve sweep`
-//! solves them, with the rows as numpy arrays.
+//! `evasolve.SweepPlan`: a task file and the grid of its variants, read once, that solves any
+//! list of its variants (without the GIL) and pickles into bytes that carry the task's files,
+//! so that a Dask or Ray worker solves its chunk without them; and the sweep's two files, the
+//! same bytes `evasolve sweep` writes. `evasolve.sweep` (evasolve/_sweep.py) drives it.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
-use evasolve::sweep::{parse_range, run, Axis, Grid, Metrics, Row, Shard, Study};
+use evasolve::sweep::portable::{self, Reader, Writer};
+use evasolve::sweep::table::{self, Meta};
+use evasolve::sweep::{self, parse_range, Axis, Grid, Key, Shard, Study};
 use evasolve::units::Dim;
-use numpy::{PyArray1, PyArrayDyn};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyBytes, PyDict, PyString};
 
-use crate::arrays::output;
 use crate::errors::{bad_argument, to_py, Stage};
+use crate::restorer;
 
 /// One `vary` entry: a range as the command line writes it (`"15..25:11"`, `"40deg..50deg:3"`,
 /// `"1..100:5:log"`, `"0.05,0.1"`) or a sequence of numbers (SI).
@@ -20,9 +24,10 @@ fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
         return parse_range(key, &text).map_err(|e| to_py(e, Stage::Read));
     }
     let values: Vec<f64> = value.extract().map_err(|_| {
+        let kind = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
         bad_argument(
             &format!("vary['{key}']"),
-            "expected a range such as '15..25:11' or a sequence of numbers",
+            format!("a value of type {kind}, where a range such as '15..25:11' or a sequence of numbers is expected"),
         )
     })?;
     if values.is_empty() {
@@ -41,42 +46,8 @@ fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
     })
 }
 
-/// A per-variant column, NaN where the variant failed or the value is missing.
-fn column(rows: &[Row], f: impl Fn(&Metrics) -> Option<f64>) -> Vec<f64> {
-    rows.iter()
-        .map(|r| r.outcome.as_ref().ok().and_then(&f).unwrap_or(f64::NAN))
-        .collect()
-}
-
-/// A per-variant, per-joint table (`variants x joints`), NaN where missing.
-fn table<'py>(
-    py: Python<'py>,
-    rows: &[Row],
-    nv: usize,
-    f: impl Fn(&Metrics, usize) -> Option<f64>,
-) -> Bound<'py, PyArrayDyn<f64>> {
-    let mut v = Vec::with_capacity(rows.len() * nv);
-    for r in rows {
-        for d in 0..nv {
-            v.push(r.outcome.as_ref().ok().and_then(|m| f(m, d)).unwrap_or(f64::NAN));
-        }
-    }
-    output(py, v, &[rows.len(), nv])
-}
-
-/// Solves every variant of the task file `task` over the grid of `vary` (a dictionary of
-/// dotted keys to ranges, in grid order: the last key varies fastest) on `jobs` threads (0: one
-/// per core), without the GIL, each as `evasolve sweep` would, and returns the rows as a
-/// dictionary of arrays (NaN where a variant failed).
-#[pyfunction]
-#[pyo3(signature = (task, vary, jobs = 0))]
-pub fn sweep<'py>(
-    py: Python<'py>,
-    task: PathBuf,
-    vary: &Bound<'py, PyDict>,
-    jobs: usize,
-) -> PyResult<Bound<'py, PyDict>> {
-    let study = py.detach(|| Study::load(&task)).map_err(|e| to_py(e, Stage::Read))?;
+/// The grid of `vary`, in its order (the last key varies fastest).
+fn grid_of(vary: &Bound<'_, PyDict>) -> PyResult<Grid> {
     let mut axes = Vec::with_capacity(vary.len());
     for (k, v) in vary.iter() {
         let key: String = k
@@ -87,57 +58,168 @@ pub fn sweep<'py>(
     if axes.is_empty() {
         return Err(bad_argument("vary", "nothing to vary: give at least one key"));
     }
-    let grid = Grid::new(axes).map_err(|e| to_py(e, Stage::Read))?;
-    let keys = study.keys(&grid).map_err(|e| to_py(e, Stage::Read))?;
-    let rows = py
-        .detach(|| run(&study, &grid, &keys, Shard::whole(), jobs, &|| {}))
-        .map_err(|e| to_py(e, Stage::Read))?;
-    let nv = study.model.nv();
-    let out = PyDict::new(py);
-    out.set_item("keys", grid.keys())?;
-    out.set_item("joints", study.joints())?;
-    out.set_item(
-        "variant",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.variant as i64).collect()),
-    )?;
-    let values = PyDict::new(py);
-    for (k, name) in grid.keys().iter().enumerate() {
-        values.set_item(
-            *name,
-            PyArray1::from_vec(py, rows.iter().map(|r| r.values[k]).collect()),
-        )?;
+    Grid::new(axes).map_err(|e| to_py(e, Stage::Read))
+}
+
+/// A sweep ready to run anywhere: the task file read once, the grid, its keys checked.
+#[pyclass(name = "SweepPlan", module = "evasolve", frozen)]
+pub struct PySweepPlan {
+    study: Arc<Study>,
+    grid: Grid,
+    keys: Vec<Key>,
+    meta: Meta,
+}
+
+impl PySweepPlan {
+    fn build(study: Study, grid: Grid) -> evasolve::Result<PySweepPlan> {
+        let keys = study.keys(&grid)?;
+        let meta = portable::meta(&study, &grid, &keys)?;
+        Ok(PySweepPlan {
+            study: Arc::new(study),
+            grid,
+            keys,
+            meta,
+        })
     }
-    out.set_item("values", values)?;
-    out.set_item(
-        "ok",
-        PyArray1::from_vec(py, rows.iter().map(|r| r.outcome.is_ok()).collect()),
-    )?;
-    let feasible: Vec<bool> = rows
-        .iter()
-        .map(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible))
-        .collect();
-    out.set_item("feasible", PyArray1::from_vec(py, feasible))?;
-    let messages: Vec<Option<&str>> = rows
-        .iter()
-        .map(|r| r.outcome.as_ref().err().map(String::as_str))
-        .collect();
-    out.set_item("message", PyList::new(py, messages)?)?;
-    let limiting: Vec<Vec<String>> = rows
-        .iter()
-        .map(|r| r.outcome.as_ref().map(|m| m.limiting.clone()).unwrap_or_default())
-        .collect();
-    out.set_item("limiting", limiting)?;
-    out.set_item(
-        "min_margin_pct",
-        PyArray1::from_vec(py, column(&rows, |m| m.min_margin_pct)),
-    )?;
-    out.set_item(
-        "max_path_error",
-        PyArray1::from_vec(py, column(&rows, |m| Some(m.max_path_error))),
-    )?;
-    out.set_item("peak_tau", table(py, &rows, nv, |m, d| Some(m.peak_tau[d])))?;
-    out.set_item("peak_effort", table(py, &rows, nv, |m, d| Some(m.peak_effort[d])))?;
-    out.set_item("peak_capacity", table(py, &rows, nv, |m, d| m.peak_capacity[d]))?;
-    out.set_item("effort_margin_pct", table(py, &rows, nv, |m, d| m.effort_margin_pct[d]))?;
-    Ok(out)
+
+    fn state(&self) -> evasolve::Result<Vec<u8>> {
+        let mut w = Writer::new("sweep plan");
+        w.bytes(&self.study.to_bytes()?).bytes(&portable::grid_to_bytes(&self.grid));
+        Ok(w.finish())
+    }
+
+    fn from_state(bytes: &[u8]) -> evasolve::Result<PySweepPlan> {
+        let mut r = Reader::new(bytes, "sweep plan")?;
+        let study = Study::from_bytes(r.bytes()?)?;
+        let grid = portable::grid_from_bytes(r.bytes()?)?;
+        r.end()?;
+        PySweepPlan::build(study, grid)
+    }
+}
+
+#[pymethods]
+impl PySweepPlan {
+    /// Reads the task file `task` (and its robot, crew, suit and samples files) and checks the
+    /// keys and ranges of `vary` against it; raises InputError naming what is wrong.
+    #[new]
+    fn new(py: Python<'_>, task: PathBuf, vary: &Bound<'_, PyDict>) -> PyResult<PySweepPlan> {
+        let grid = grid_of(vary)?;
+        py.detach(|| PySweepPlan::build(Study::load(&task)?, grid))
+            .map_err(|e| to_py(e, Stage::Read))
+    }
+
+    /// Number of variants in the grid.
+    #[getter]
+    fn variants(&self) -> usize {
+        self.grid.len()
+    }
+
+    /// The varied keys, in grid order.
+    #[getter]
+    fn keys(&self) -> Vec<String> {
+        self.meta.keys.clone()
+    }
+
+    /// The joints, in the order of the per-joint columns.
+    #[getter]
+    fn joints(&self) -> Vec<String> {
+        self.meta.joints.clone()
+    }
+
+    /// The header line of `sweep.csv` (the columns, in order).
+    #[getter]
+    fn header(&self) -> String {
+        table::header(&self.meta.keys, &self.meta.joints)
+    }
+
+    /// Solves the variants at `variants` (indices into the grid) one after the other, without
+    /// the GIL, and returns their rows as bytes for [`PySweepPlan::files`].
+    fn solve<'py>(&self, py: Python<'py>, variants: Vec<usize>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = py
+            .detach(|| {
+                let rows = portable::run_variants(&self.study, &self.grid, &self.keys, &variants)?;
+                Ok::<_, evasolve::Error>(portable::rows_to_bytes(&rows, self.meta.joints.len()))
+            })
+            .map_err(|e| to_py(e, Stage::Read))?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    /// Solves every variant here on `jobs` threads (0: one per core), without the GIL, and
+    /// returns the texts of `sweep.csv` and `sweep.json`.
+    fn run(&self, py: Python<'_>, jobs: usize) -> PyResult<(String, String)> {
+        py.detach(|| {
+            let rows = sweep::run(&self.study, &self.grid, &self.keys, Shard::whole(), jobs, &|| {})?;
+            portable::files(&self.meta, rows)
+        })
+        .map_err(|e| to_py(e, Stage::Read))
+    }
+
+    /// The texts of `sweep.csv` and `sweep.json` from the rows of `parts` (what
+    /// [`PySweepPlan::solve`] returned, in any order); raises InputError when a variant is
+    /// missing or given twice.
+    fn files(&self, py: Python<'_>, parts: Vec<Vec<u8>>) -> PyResult<(String, String)> {
+        py.detach(|| {
+            let mut rows = Vec::with_capacity(self.grid.len());
+            for p in &parts {
+                rows.extend(portable::rows_from_bytes(p, &self.meta)?);
+            }
+            portable::files(&self.meta, rows)
+        })
+        .map_err(|e| to_py(e, Stage::Read))
+    }
+
+    /// Pickling: the task with every file it read, and the grid, as bytes.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let state = py.detach(|| self.state()).map_err(|e| to_py(e, Stage::Read))?;
+        Ok((restorer(py, "sweep_plan")?, (PyBytes::new(py, &state),)))
+    }
+
+    /// The plan that pickling wrote (`pickle` calls this).
+    #[staticmethod]
+    fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PySweepPlan> {
+        py.detach(|| PySweepPlan::from_state(state))
+            .map_err(|e| to_py(e, Stage::Read))
+    }
+
+    fn __repr__(&self) -> String {
+        let sizes: Vec<String> = self.grid.axes.iter().map(|a| a.values.len().to_string()).collect();
+        format!(
+            "<evasolve.SweepPlan of {}: {} variants of {} ({})>",
+            self.study.file,
+            self.grid.len(),
+            self.meta.keys.join(" x "),
+            sizes.join(" x ")
+        )
+    }
+}
+
+/// Writes `sweep.csv` and `sweep.json` into `dir` (made when missing), together: both or
+/// neither.
+#[pyfunction]
+pub fn write_sweep(py: Python<'_>, dir: PathBuf, csv: &str, json: &str) -> PyResult<()> {
+    py.detach(|| write_files(&dir, csv, json)).map_err(|e| to_py(e, Stage::Read))
+}
+
+fn write_files(dir: &std::path::Path, csv: &str, json: &str) -> evasolve::Result<()> {
+    let mut files = evasolve::output::Batch::default();
+    files.push(evasolve::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(evasolve::output::prepare(&dir.join("sweep.json"), json.as_bytes())?);
+    files.commit()
+}
+
+/// `evasolve sweep-merge`: joins the shards in `dirs` (each an `evasolve sweep --shard` or
+/// `to_csv` folder) into `output`'s `sweep.csv` and `sweep.json`, and returns their texts.
+#[pyfunction]
+pub fn sweep_merge(py: Python<'_>, dirs: Vec<PathBuf>, output: PathBuf) -> PyResult<(String, String)> {
+    py.detach(|| {
+        let dirs: Vec<&std::path::Path> = dirs.iter().map(PathBuf::as_path).collect();
+        let (meta, rows) = table::merge(&dirs)?;
+        let texts = (
+            table::csv(&meta.keys, &meta.joints, &rows),
+            table::meta_json(&meta, &rows),
+        );
+        write_files(&output, &texts.0, &texts.1)?;
+        Ok(texts)
+    })
+    .map_err(|e| to_py(e, Stage::Read))
 }

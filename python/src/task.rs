@@ -4,12 +4,14 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use evasolve::task::Task;
+use evasolve::sweep::portable::{self, Reader, Writer};
+use evasolve::task::{SampleFiles, Task};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value;
 
 use crate::errors::{bad_argument, to_py, Stage};
+use crate::restorer;
 use crate::model::PyModel;
 use crate::solution::PySolution;
 
@@ -34,6 +36,50 @@ impl PyTask {
             doc: Arc::clone(&self.doc),
             dir: self.dir.clone(),
         }
+    }
+}
+
+impl PyTask {
+    /// The task as bytes that carry every file it reads (its robot, crew, suit and samples
+    /// files), read here; the warnings as they are, so that the task built again from them
+    /// gives the same summary.
+    pub(crate) fn state(&self) -> evasolve::Result<Vec<u8>> {
+        let doc = portable::inline_files(&self.doc, &self.dir)?;
+        let samples = SampleFiles::of_document(&doc, &self.dir);
+        let robot = &self.task.robot_file;
+        let robot_text = std::fs::read_to_string(robot).map_err(|e| {
+            evasolve::Error::input(
+                robot.display().to_string(),
+                "",
+                format!("cannot be read to send the task to another process ({e})"),
+            )
+        })?;
+        let mut w = Writer::new("task");
+        w.str(&self.task.file).str(&self.dir.to_string_lossy());
+        w.str(&serde_yaml::to_string(&doc).unwrap_or_default());
+        w.str(&robot.to_string_lossy()).str(&robot_text);
+        portable::write_samples(&mut w, &samples)?;
+        w.strs(&self.task.warnings);
+        Ok(w.finish())
+    }
+
+    /// The task that [`PyTask::state`] wrote, built without reading a file.
+    pub(crate) fn from_state(bytes: &[u8]) -> evasolve::Result<PyTask> {
+        let mut r = Reader::new(bytes, "task")?;
+        let (file, dir, doc_text) = (r.str()?, PathBuf::from(r.str()?), r.str()?);
+        let (robot_file, robot_text) = (r.str()?, r.str()?);
+        let samples = portable::read_samples(&mut r)?;
+        let warnings = r.strs()?;
+        r.end()?;
+        let doc: serde_yaml::Value = serde_yaml::from_str(&doc_text).map_err(|e| r.bad(&e.to_string()))?;
+        let robot = evasolve::urdf::parse(&robot_text, &robot_file)?;
+        let mut task = evasolve::task::from_value_with(&doc, &file, &dir, Some(&robot), &samples)?;
+        task.warnings = warnings;
+        Ok(PyTask {
+            task: Arc::new(task),
+            doc: Arc::new(doc),
+            dir,
+        })
     }
 }
 
@@ -227,6 +273,19 @@ impl PyTask {
         Ok(PySolution::new(self.share(), sol))
     }
 
+    /// Pickling: the task as bytes that carry its robot, crew, suit and samples files, so that
+    /// a process without them (a Dask or Ray worker) builds the same task.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let state = py.detach(|| self.state()).map_err(|e| to_py(e, Stage::Read))?;
+        Ok((restorer(py, "task")?, (PyBytes::new(py, &state),)))
+    }
+
+    /// The task that pickling wrote (`pickle` calls this).
+    #[staticmethod]
+    fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyTask> {
+        py.detach(|| PyTask::from_state(state)).map_err(|e| to_py(e, Stage::Read))
+    }
+
     /// The task's name (the file stem unless the task gives `name`).
     #[getter]
     fn name(&self) -> &str {
@@ -248,7 +307,7 @@ impl PyTask {
     /// The robot, as `Model` reads it.
     #[getter]
     fn model(&self) -> PyModel {
-        PyModel::from_model(self.task.model.clone(), self.robot_file())
+        PyModel::of_task(self.share(), self.robot_file())
     }
 
     /// The controlled frame.

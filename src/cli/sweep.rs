@@ -90,18 +90,7 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
 /// The unit kind of an axis, refusing values in a unit the key does not take; a warning when
 /// the values carry no unit but the task writes the key with one.
 fn check_units(study: &Study, axis: &sweep::Axis, key: &sweep::Key) -> Result<Dim> {
-    let takes = study.dim_of(key, Dim::Plain);
-    if axis.dim != Dim::Plain && takes != Dim::Plain && axis.dim != takes {
-        return Err(Error::input(
-            "",
-            format!("--vary {}", key.name),
-            format!(
-                "the values are {}, but the key takes {}",
-                axis.dim.noun(),
-                takes.takes()
-            ),
-        ));
-    }
+    let dim = sweep::portable::axis_dim(study, axis, key)?;
     if axis.dim == Dim::Plain && key.dim != Dim::Plain {
         eprintln!(
             "warning: --vary {}: the values carry no unit, so they are SI ({}); the task writes this key with a unit",
@@ -109,7 +98,7 @@ fn check_units(study: &Study, axis: &sweep::Axis, key: &sweep::Key) -> Result<Di
             pictures::unit_of_dim(key.dim)
         );
     }
-    Ok(study.dim_of(key, axis.dim))
+    Ok(dim)
 }
 
 /// A progress bar on standard error when it is a terminal, hidden otherwise.

@@ -9,11 +9,13 @@
 //! of threads. A sweep may be split into shards (variant index modulo N) run on several machines
 //! and joined again ([`table::merge`]), checked by a hash of the task and the ranges. [`find`]
 //! bisects one key for the feasibility boundary; [`pictures`] draws the results; [`warnings`]
-//! groups the warnings of variants that the task as written does not give.
+//! groups the warnings of variants that the task as written does not give; [`portable`] sends a
+//! study to another process or machine and solves a chosen list of its variants there.
 
 pub mod find;
 pub mod keys;
 pub mod pictures;
+pub mod portable;
 pub mod range;
 pub mod study;
 pub mod table;

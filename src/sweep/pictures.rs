@@ -38,14 +38,7 @@ pub fn dim_of_unit(unit: &str) -> Dim {
 
 /// The SI unit name of a unit kind.
 pub fn unit_of_dim(dim: Dim) -> &'static str {
-    match dim {
-        Dim::Angle => "rad",
-        Dim::Length => "m",
-        Dim::Time => "s",
-        Dim::Rate => "Hz",
-        Dim::Mass => "kg",
-        Dim::Plain => "",
-    }
+    dim.si_unit()
 }
 
 /// An axis title and the factor its SI values are shown with.

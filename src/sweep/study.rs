@@ -34,16 +34,16 @@ pub struct Study {
     /// The task as given (checked: it builds).
     pub task: Task,
     /// The task document, crew and suit files in place of their names.
-    doc: Value,
+    pub(super) doc: Value,
     /// The document with the files in place, as YAML, for the sweep's hash.
     pub doc_text: String,
     /// The task's original document, for the keys' checks (a key into a file is named so).
-    original: Value,
+    pub(super) original: Value,
     /// The samples files the task's paths name, read once for every variant.
-    samples: task::SampleFiles,
+    pub(super) samples: task::SampleFiles,
     /// The warnings of the document as it is, built as the variants are (their texts name keys,
     /// not lines): a variant's warning among them is not its own.
-    base_warnings: Vec<String>,
+    pub(super) base_warnings: Vec<String>,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -95,13 +95,7 @@ impl Study {
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let original: Value = serde_yaml::from_str(&text)
             .map_err(|e| Error::input(&file, "", format!("cannot be read as YAML ({e})")))?;
-        let mut doc = original.clone();
-        for key in ["capacity", "suit"] {
-            if let Some(Value::String(name)) = doc.get(key) {
-                let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
-                doc[key] = value;
-            }
-        }
+        let doc = super::portable::inline_files(&original, &dir)?;
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
         let samples = task::SampleFiles::of_document(&doc, &dir);

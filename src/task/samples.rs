@@ -58,6 +58,19 @@ impl SampleFiles {
         self.tables.is_empty()
     }
 
+    /// The paths of the files kept, in order.
+    pub fn paths(&self) -> impl Iterator<Item = &FsPath> {
+        self.tables.keys().map(PathBuf::as_path)
+    }
+
+    /// Keeps the samples file at `path` from its `text` (a study sent to another machine
+    /// carries its samples files' texts, see [`crate::sweep::portable`]).
+    pub fn insert_text(&mut self, path: PathBuf, text: &str) -> Result<()> {
+        let table = parse_table(text, path.display().to_string())?;
+        self.tables.insert(path, table);
+        Ok(())
+    }
+
     /// The parsed file at `path`, when it is kept.
     pub(crate) fn get(&self, path: &FsPath) -> Option<&SampleTable> {
         self.tables.get(path)
