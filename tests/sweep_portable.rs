@@ -61,9 +61,16 @@ fn a_study_from_bytes_reads_no_file_and_gives_the_same_rows_in_any_chunks() {
     let grid = grid();
     let keys = study.keys(&grid).unwrap();
     let whole = sweep::run(&study, &grid, &keys, Shard::whole(), 1, &|| {}).unwrap();
-    for r in &whole { eprintln!("{:?} {:?}", r.values, r.outcome.as_ref().map(|m| (m.feasible, m.min_margin_pct))); }
-    assert!(whole.iter().any(|r| r.outcome.as_ref().is_ok_and(|m| m.feasible)));
-    assert!(whole.iter().any(|r| r.outcome.as_ref().is_ok_and(|m| !m.feasible)));
+    // Every variant solved, each gravity giving its own margins: rows that would tell a wrong
+    // variant or a lost samples file.
+    let margins: Vec<u64> = whole
+        .iter()
+        .map(|r| r.outcome.as_ref().unwrap().min_margin_pct.unwrap().to_bits())
+        .collect();
+    let mut distinct = margins.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), margins.len());
     let bytes = study.to_bytes().unwrap();
     let grid_bytes = portable::grid_to_bytes(&grid);
     std::fs::remove_dir_all(&dir).unwrap();

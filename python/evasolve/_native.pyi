@@ -172,11 +172,29 @@ class Solution:
     def to_pandas(self) -> Any:
         """The columns as a pandas DataFrame; ImportError without pandas."""
 
-def sweep(task: StrPath, vary: dict[str, Union[str, Sequence[float]]], jobs: int = 0) -> dict[str, Any]:
-    """Solves every variant of the task file over the grid of `vary` (dotted keys to ranges such
-    as "15..25:11", "40deg..50deg:3", "1..100:5:log", "0.05,0.1", or sequences of SI numbers; the
-    last key varies fastest) on `jobs` threads (0: one per core), without the GIL, as
-    `evasolve sweep` does. Returns `keys`, `joints`, `variant`, `values` (key -> array), `ok`,
-    `feasible`, `message` (None where solved), `limiting`, `min_margin_pct`, `max_path_error`, and
-    `peak_tau`, `peak_effort`, `peak_capacity`, `effort_margin_pct` (variants x joints), NaN where a
-    variant failed or has no value."""
+class SweepPlan:
+    """A task file and the grid of its variants, read and checked once; pickles into bytes that
+    carry the task's files, so a worker solves its chunk without them (evasolve.sweep drives it)."""
+
+    def __init__(self, task: StrPath, vary: dict[str, Union[str, Sequence[float]]]) -> None: ...
+    @property
+    def variants(self) -> int: ...
+    @property
+    def keys(self) -> list[str]: ...
+    @property
+    def joints(self) -> list[str]: ...
+    @property
+    def header(self) -> str:
+        """The header line of sweep.csv."""
+    def solve(self, variants: Sequence[int]) -> bytes:
+        """The rows of these variants (indices into the grid), as bytes for `files`."""
+    def run(self, jobs: int = 0) -> tuple[str, str]:
+        """Every variant here on `jobs` threads: the texts of sweep.csv and sweep.json."""
+    def files(self, parts: Sequence[bytes]) -> tuple[str, str]:
+        """The texts of sweep.csv and sweep.json from the rows of every part, in any order."""
+
+def write_sweep(dir: StrPath, csv: str, json: str) -> None:
+    """Writes sweep.csv and sweep.json into `dir`, both or neither."""
+
+def sweep_merge(dirs: Sequence[StrPath], output: StrPath) -> tuple[str, str]:
+    """`evasolve sweep-merge`: the shards joined into output's sweep.csv and sweep.json."""

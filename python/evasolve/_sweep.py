@@ -20,6 +20,9 @@ CHUNKS_PER_WORKER = 4
 #: Variants the client solves first to time one (their rows are kept).
 PILOT = 2
 
+# pandas reads every number back exactly: by default from pandas 3 on, with "round_trip" before.
+_EXACT = {} if int(pandas.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+
 # The keys of the dictionary `sweep` returned before it returned a table, still answered.
 _ARRAYS = ("keys", "joints", "values", "ok", "peak_tau", "peak_effort", "peak_capacity", "effort_margin_pct")
 
@@ -92,9 +95,9 @@ def _array(table, key):
 
 def _frame(csv, meta):
     """The table of a sweep's two files."""
-    frame = pandas.read_csv(io.StringIO(csv), keep_default_na=False, na_values=[""], float_precision="round_trip")
+    frame = pandas.read_csv(io.StringIO(csv), keep_default_na=False, na_values=[""], **_EXACT)
     table = SweepTable(frame)
-    table._evasolve_files = (csv, meta)
+    object.__setattr__(table, "_evasolve_files", (csv, meta))
     return table
 
 
@@ -121,7 +124,7 @@ def sweep_merge(folders, output):
 
 def _dask_client(client):
     """`client` checked: a dask.distributed Client that is running."""
-    if not (hasattr(client, "submit") and hasattr(client, "scheduler_info")):
+    if not (hasattr(client, "submit") and hasattr(client, "nthreads")):
         raise TypeError(
             f"client= takes a dask.distributed.Client, not a {type(client).__name__} "
             "(pass a concurrent.futures executor as executor=)"
@@ -147,9 +150,7 @@ def _executor(executor):
 def _workers(client, executor):
     """How many workers the engine has (at least 1)."""
     if client is not None:
-        info = client.scheduler_info()
-        workers = info.get("workers", {})
-        return max(1, sum(w.get("nthreads", 1) for w in workers.values()))
+        return max(1, sum(client.nthreads().values()))
     return max(1, int(getattr(executor, "_max_workers", 0) or getattr(executor, "workers", 0) or os.cpu_count() or 1))
 
 

@@ -17,14 +17,15 @@ give --scheduler ADDRESS for a running one, e.g. a dask_jobqueue.SLURMCluster's)
    Madigan and Nussbaum 2007 (J. Biomech. 40(14):3105-3113: peak torque c1 m g h), with their
    female-to-male c1 ratios for the hip, knee and ankle (18-25 years) and 1 for the arm's joints,
    for which that source has no female data.
-3. For each member and each payload mass, solve the paper's circle (tasks/spartan_circle_crew.yaml's
-   motion) on their body with the payload in the hand, and judge it by the feasibility verdict.
+3. For each member and each payload mass, solve the paper's circle (from the start posture of
+   tasks/spartan_circle_envelope.yaml, inside every joint range, one turn in 8 s) on their body
+   with a 0.6 x 0.5 x 0.4 m payload box at the hand, and judge it by the feasibility verdict.
    Each member's Task is pickled to a worker with their URDF inside it.
 4. Report, per payload mass, the feasible share with a 95 % Wilson score interval, and plot it.
 
 Run from the repository root, after `pip install ./python[dask]` and `cargo build --release`:
 
-    python python/examples/crew_monte_carlo.py --members 200 --masses 0,100,200,400,800
+    python python/examples/crew_monte_carlo.py --members 200 --masses 0,200,400,600,800
 
 It writes results/crew_monte_carlo/{members.csv,share.csv,share.svg} (the plot needs
 matplotlib; without it the CSV files are still written).
@@ -58,9 +59,11 @@ FEMALE_RATIO = {
     "knee": (0.080 / 0.087, 0.159 / 0.163),
     "ankle": (0.104 / 0.095, 0.027 / 0.033),
 }
-# The paper's circle task, its start posture and motion (tasks/spartan_circle_crew.yaml).
-INITIAL = {"ankle": "21 deg", "knee": "47 deg", "hip": "-52 deg", "shoulder": "44 deg", "elbow": "130 deg",
-           "wrist": "-28 deg"}
+# The paper's circle from inside every joint range (tasks/spartan_circle_envelope.yaml's start).
+INITIAL = {"ankle": "21 deg", "knee": "47 deg", "hip": "-52 deg", "shoulder": "44 deg", "elbow": "120 deg",
+           "wrist": "-20 deg"}
+# One turn of the circle in 8 s (the paper's takes 20 s: at that pace even 1600 kg is feasible).
+PERIOD = 8
 CREW = {"wrist": [-17.2, 13.1], "elbow": [-48.1, 45.6], "shoulder": [-66.4, 71.2], "hip": [-140.9, 200.7],
         "knee": [-41.5, 65.1], "ankle": [-118.4, 41.1]}
 
@@ -112,10 +115,10 @@ def member_task(urdf, sex, height, mass):
         "robot": str(urdf),
         "end_effector": "hand_com",
         "gravity": [0, 0, 0],
-        "duration": 20,
+        "duration": PERIOD,
         "rate": 50,
         "initial": INITIAL,
-        "path": {"kind": "circle", "radius": 0.075, "period": 20, "plane": "xy", "direction": "ccw"},
+        "path": {"kind": "circle", "radius": 0.075, "period": PERIOD, "plane": "xy", "direction": "ccw"},
         "task_space": ["x", "y"],
         "redundancy": {"method": "min-norm"},
         "capacity": strength(sex, height, mass),
@@ -149,7 +152,7 @@ def wilson(k, n, z=1.96):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--members", type=int, default=100)
-    ap.add_argument("--masses", default="0,100,200,400,800", help="payload masses, kg")
+    ap.add_argument("--masses", default="0,200,400,600,800", help="payload masses, kg")
     ap.add_argument("--female-share", type=float, default=0.5)
     ap.add_argument("--seed", type=int, default=2026)
     ap.add_argument("--scheduler", help="a running Dask scheduler's address (default: a LocalCluster)")

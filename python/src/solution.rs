@@ -77,7 +77,7 @@ fn read_points<const N: usize>(r: &mut Reader<'_>) -> evasolve::Result<Vec<nalge
 
 /// A solution as bytes: every series and number, by their exact bits.
 fn write_solution(w: &mut Writer, s: &Solution) {
-    w.len(s.nv);
+    w.u64(s.nv as u64);
     for v in [&s.time, &s.q, &s.qd, &s.qdd, &s.tau, &s.position_error, &s.orientation_error] {
         w.f64s(v);
     }
@@ -92,12 +92,12 @@ fn write_solution(w: &mut Writer, s: &Solution) {
         w.f64s(&t.position_error).f64s(&t.orientation_error);
     }
     write_points(w, &s.grip);
-    w.len(s.steps).len(s.most_substeps);
+    w.u64(s.steps as u64).u64(s.most_substeps as u64);
 }
 
 /// The solution that [`write_solution`] wrote.
 fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
-    let nv = r.len()?;
+    let nv = r.u64()? as usize;
     let mut series = Vec::with_capacity(7);
     for _ in 0..7 {
         series.push(r.f64s()?);
@@ -117,7 +117,7 @@ fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
         });
     }
     let grip = read_points(r)?;
-    let (steps, most_substeps) = (r.len()?, r.len()?);
+    let (steps, most_substeps) = (r.u64()? as usize, r.u64()? as usize);
     if [&q, &qd, &qdd, &tau].iter().any(|v| v.len() != time.len() * nv) {
         return Err(r.bad("the joint series do not have samples x dof numbers"));
     }

@@ -23,13 +23,7 @@ fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
         let text: String = value.extract()?;
         return parse_range(key, &text).map_err(|e| to_py(e, Stage::Read));
     }
-    let values: Vec<f64> = value.extract().map_err(|_| {
-        let kind = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
-        bad_argument(
-            &format!("vary['{key}']"),
-            format!("a value of type {kind}, where a range such as '15..25:11' or a sequence of numbers is expected"),
-        )
-    })?;
+    let values: Vec<f64> = value.extract().map_err(|_| not_numbers(key, value))?;
     if values.is_empty() {
         return Err(bad_argument(&format!("vary['{key}']"), "no values"));
     }
@@ -44,6 +38,28 @@ fn axis(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Axis> {
         values,
         dim: Dim::Plain,
     })
+}
+
+/// The error for a `vary` value that is neither a range nor numbers, naming the first item of a
+/// sequence that is not a number.
+fn not_numbers(key: &str, value: &Bound<'_, PyAny>) -> PyErr {
+    let kind = |v: &Bound<'_, PyAny>| v.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    let expected = "where a range such as '15..25:11' or a sequence of numbers is expected";
+    if !value.is_instance_of::<PyString>() {
+        if let Ok(items) = value.try_iter() {
+            for (i, item) in items.enumerate() {
+                match item {
+                    Ok(item) if item.extract::<f64>().is_err() => {
+                        let what = format!("a value of type {}, {expected}", kind(&item));
+                        return bad_argument(&format!("vary['{key}'][{i}]"), what);
+                    }
+                    Err(e) => return e,
+                    Ok(_) => {}
+                }
+            }
+        }
+    }
+    bad_argument(&format!("vary['{key}']"), format!("a value of type {}, {expected}", kind(value)))
 }
 
 /// The grid of `vary`, in its order (the last key varies fastest).

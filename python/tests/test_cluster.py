@@ -76,7 +76,7 @@ def test_worker_processes_give_the_command_lines_files(in_root, reference, tmp_p
     assert table["feasible"].eq(True).any() and table["feasible"].eq(False).any()
     same_files(table, reference, tmp_path)
     cli_table = pd.read_csv(ROOT / "target/cluster_tests/cli/sweep.csv", keep_default_na=False,
-                            na_values=[""], float_precision="round_trip")
+                            na_values=[""], **evasolve._sweep._EXACT)
     pd.testing.assert_frame_equal(pd.DataFrame(table), cli_table, check_exact=True)
     assert list(table.columns) == reference[0].decode().splitlines()[0].split(",")
 
@@ -170,8 +170,8 @@ def test_bad_input_is_refused_before_anything_is_submitted(in_root):
     with Recorder(1) as pool:
         with pytest.raises(evasolve.InputError, match=r"vary\['path.period'\]: a value of type function"):
             evasolve.sweep(PAPER, {"path.period": lambda: 1}, executor=pool)
-        with pytest.raises(evasolve.InputError, match="type Lock"):
-            evasolve.sweep(PAPER, {"path.period": [threading.Lock()]}, executor=pool)
+        with pytest.raises(evasolve.InputError, match=r"vary\['path.period'\]\[1\]: a value of type lock"):
+            evasolve.sweep(PAPER, {"path.period": [10.0, threading.Lock()]}, executor=pool)
         with pytest.raises(evasolve.InputError, match="did you mean 'path.period'"):
             evasolve.sweep(PAPER, {"path.perod": "10..20:3"}, executor=pool)
         with pytest.raises(ValueError, match="chunk=0"):

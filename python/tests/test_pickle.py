@@ -28,7 +28,7 @@ def side_files_task(folder):
     sol = evasolve.Task(str(folder / "circle.yaml")).solve()
     # The circle's own trace (its path error is below 1e-9 m) as a samples file.
     trace = zip(sol.time, sol["ee.x"], sol["ee.y"], sol["ee.z"])
-    rows = ["time,x,y,z"] + [f"{t!r},{x!r},{y!r},{z!r}" for t, x, y, z in trace]
+    rows = ["time,x,y,z"] + [",".join(repr(float(v)) for v in row) for row in trace]
     (folder / "trace.csv").write_text("\n".join(rows) + "\n")
     text = base.replace(
         "path: { kind: circle, radius: 0.075, period: 20, plane: xy, direction: ccw }",

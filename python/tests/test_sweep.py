@@ -47,3 +47,28 @@ def test_bad_keys_and_ranges_are_input_errors():
         evasolve.sweep(str(TASK), {"path.period": [10.0, float("nan")]})
     with pytest.raises(evasolve.InputError, match="nothing to vary"):
         evasolve.sweep(str(TASK), {})
+
+
+def test_the_table_and_its_files_are_the_command_lines(cli, in_root, tmp_path):
+    flags = ["--vary", "path.period=10..20:3", "--vary", "path.radius=0.05,6"]
+    task = "tasks/spartan_circle_envelope.yaml"
+    assert cli("sweep", task, *flags, "-o", tmp_path / "cli").returncode == 0
+    table = evasolve.sweep(task, {"path.period": "10..20:3", "path.radius": "0.05,6"}, jobs=2)
+    assert isinstance(table, evasolve.SweepTable)
+    header = (tmp_path / "cli" / "sweep.csv").read_text().splitlines()[0]
+    assert ",".join(table.columns) == header
+    assert list(table["status"]) == ["ok", "error"] * 3
+    table.to_csv(tmp_path / "py")
+    for name in ("sweep.csv", "sweep.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    table.to_csv(tmp_path / "alone.csv")
+    assert (tmp_path / "alone.csv").read_bytes() == (tmp_path / "cli" / "sweep.csv").read_bytes()
+    back = evasolve.read_sweep(tmp_path / "cli")
+    assert back.equals(table) and back.meta == table.meta
+    for k in (0, 1):
+        assert cli("sweep", task, *flags, "--shard", f"{k}/2", "-o", tmp_path / f"s{k}").returncode == 0
+    merged = evasolve.sweep_merge([tmp_path / "s1", tmp_path / "s0"], tmp_path / "merged")
+    assert merged.csv == table.csv
+    assert (tmp_path / "merged" / "sweep.json").read_bytes() == (tmp_path / "cli" / "sweep.json").read_bytes()
+    with pytest.raises(evasolve.InputError, match="missing"):
+        evasolve.sweep_merge([tmp_path / "s1"], tmp_path / "bad")

@@ -45,7 +45,7 @@ impl Writer {
         self
     }
 
-    /// A count or index.
+    /// A count (of bytes, numbers or texts; [`Reader::len`] checks it against the bytes left).
     pub fn len(&mut self, v: usize) -> &mut Self {
         self.u64(v as u64)
     }
@@ -138,7 +138,7 @@ impl<'a> Reader<'a> {
         Ok(u64::from_le_bytes(b.try_into().expect("8 bytes")))
     }
 
-    /// A count or index, refused when larger than the bytes left could hold.
+    /// A count (of bytes, numbers or texts), refused when larger than the bytes left could hold.
     pub fn len(&mut self) -> Result<usize> {
         let v = self.u64()?;
         if v > (self.bytes.len() - self.at) as u64 {
@@ -368,7 +368,7 @@ pub fn rows_to_bytes(rows: &[Row], joints: usize) -> Vec<u8> {
     let mut buf = zmij::Buffer::new();
     w.len(rows.len());
     for r in rows {
-        w.len(r.variant).str(&table::line(r, joints, &mut buf)).strs(&r.warnings);
+        w.u64(r.variant as u64).str(&table::line(r, joints, &mut buf)).strs(&r.warnings);
     }
     w.finish()
 }
@@ -380,7 +380,7 @@ pub fn rows_from_bytes(bytes: &[u8], meta: &Meta) -> Result<Vec<Row>> {
     let mut text = table::header(&meta.keys, &meta.joints);
     let mut extra = Vec::with_capacity(n);
     for _ in 0..n {
-        let variant = r.len()?;
+        let variant = r.u64()? as usize;
         text.push_str(&r.str()?);
         extra.push((variant, r.strs()?));
     }
