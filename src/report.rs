@@ -1148,7 +1148,13 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
                 format!("{:.1} {torque}", m.capacity_worst),
                 m.effort_time
             ),
-            None => format!("{:>10} {:>10} {:>11} {:>8}", unjudged_cell(verdict, &m.name, Judged::Effort), "", "", ""),
+            None => format!(
+                "{:>10} {:>10} {:>11} {:>8}",
+                unjudged_cell(verdict, &m.name, Judged::Effort),
+                "",
+                "",
+                ""
+            ),
         };
         let angle = match m.angle {
             Some(a) => format!(

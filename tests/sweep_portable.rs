@@ -113,7 +113,14 @@ fn rows_from_bytes_and_files_are_the_command_lines() {
     let out = scratch("cli");
     let status = Command::new(env!("CARGO_BIN_EXE_evasolve"))
         .args(["sweep", task.to_str().unwrap(), "--vary", "path.period=14..18:3"])
-        .args(["--vary", "path.radius=0.05,6", "-o", out.to_str().unwrap(), "--jobs", "2"])
+        .args([
+            "--vary",
+            "path.radius=0.05,6",
+            "-o",
+            out.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ])
         .output()
         .unwrap();
     assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
@@ -132,7 +139,11 @@ fn bytes_of_another_kind_or_version_or_cut_short_are_refused() {
     let study = Study::load(&root().join("tasks").join("spartan_circle_envelope.yaml")).unwrap();
     let bytes = study.to_bytes().unwrap();
     let msg = |b: &[u8]| Study::from_bytes(b).unwrap_err().to_string();
-    assert!(msg(&bytes[..bytes.len() - 3]).contains("cut short"), "{}", msg(&bytes[..10]));
+    assert!(
+        msg(&bytes[..bytes.len() - 3]).contains("cut short"),
+        "{}",
+        msg(&bytes[..10])
+    );
     assert!(msg(&portable::grid_to_bytes(&grid())).contains("not the bytes of an evasolve object"));
     assert!(msg(b"").contains("not the bytes"));
     let mut w = Writer::new("study");

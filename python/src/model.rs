@@ -6,11 +6,11 @@ use std::sync::{Arc, Mutex};
 
 use evasolve::kane::Loads;
 use evasolve::kinematics;
+use evasolve::sweep::portable::{Reader, Writer};
 use evasolve::Data;
 use evasolve::Model;
 use nalgebra::Matrix6xX;
 use numpy::{PyArray1, PyArrayDyn};
-use evasolve::sweep::portable::{Reader, Writer};
 use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
@@ -181,7 +181,8 @@ impl PyModel {
     /// The model that pickling wrote (`pickle` calls this).
     #[staticmethod]
     fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyModel> {
-        py.detach(|| PyModel::from_state(state)).map_err(|e| to_py(e, Stage::Read))
+        py.detach(|| PyModel::from_state(state))
+            .map_err(|e| to_py(e, Stage::Read))
     }
 
     /// The `<robot name>` of the URDF.

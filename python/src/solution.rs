@@ -86,7 +86,15 @@ fn read_points<const N: usize>(r: &mut Reader<'_>) -> evasolve::Result<Vec<nalge
 /// A solution as bytes: every series and number, by their exact bits.
 fn write_solution(w: &mut Writer, s: &Solution) {
     w.u64(s.nv as u64);
-    for v in [&s.time, &s.q, &s.qd, &s.qdd, &s.tau, &s.position_error, &s.orientation_error] {
+    for v in [
+        &s.time,
+        &s.q,
+        &s.qd,
+        &s.qdd,
+        &s.tau,
+        &s.position_error,
+        &s.orientation_error,
+    ] {
         w.f64s(v);
     }
     write_points(w, &s.ee);

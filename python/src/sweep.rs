@@ -59,7 +59,10 @@ fn not_numbers(key: &str, value: &Bound<'_, PyAny>) -> PyErr {
             }
         }
     }
-    bad_argument(&format!("vary['{key}']"), format!("a value of type {}, {expected}", kind(value)))
+    bad_argument(
+        &format!("vary['{key}']"),
+        format!("a value of type {}, {expected}", kind(value)),
+    )
 }
 
 /// The grid of `vary`, in its order (the last key varies fastest).
@@ -100,7 +103,8 @@ impl PySweepPlan {
 
     fn state(&self) -> evasolve::Result<Vec<u8>> {
         let mut w = Writer::new("sweep plan");
-        w.bytes(&self.study.to_bytes()?).bytes(&portable::grid_to_bytes(&self.grid));
+        w.bytes(&self.study.to_bytes()?)
+            .bytes(&portable::grid_to_bytes(&self.grid));
         Ok(w.finish())
     }
 
@@ -213,7 +217,8 @@ impl PySweepPlan {
 /// neither.
 #[pyfunction]
 pub fn write_sweep(py: Python<'_>, dir: PathBuf, csv: &str, json: &str) -> PyResult<()> {
-    py.detach(|| write_files(&dir, csv, json)).map_err(|e| to_py(e, Stage::Read))
+    py.detach(|| write_files(&dir, csv, json))
+        .map_err(|e| to_py(e, Stage::Read))
 }
 
 fn write_files(dir: &std::path::Path, csv: &str, json: &str) -> evasolve::Result<()> {

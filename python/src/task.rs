@@ -11,8 +11,8 @@ use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyT
 use serde_json::Value;
 
 use crate::errors::{bad_argument, to_py, Stage};
-use crate::restorer;
 use crate::model::PyModel;
+use crate::restorer;
 use crate::solution::PySolution;
 
 /// What `from_dict` calls the dictionary in messages, in place of a file name.
@@ -283,7 +283,8 @@ impl PyTask {
     /// The task that pickling wrote (`pickle` calls this).
     #[staticmethod]
     fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<PyTask> {
-        py.detach(|| PyTask::from_state(state)).map_err(|e| to_py(e, Stage::Read))
+        py.detach(|| PyTask::from_state(state))
+            .map_err(|e| to_py(e, Stage::Read))
     }
 
     /// The task's name (the file stem unless the task gives `name`).

@@ -142,7 +142,10 @@ impl<'a> Reader<'a> {
     pub fn len(&mut self) -> Result<usize> {
         let v = self.u64()?;
         if v > (self.bytes.len() - self.at) as u64 {
-            return Err(self.bad(&format!("a count of {v} at byte {} is more than the bytes left", self.at)));
+            return Err(self.bad(&format!(
+                "a count of {v} at byte {} is more than the bytes left",
+                self.at
+            )));
         }
         Ok(v as usize)
     }
@@ -368,7 +371,9 @@ pub fn rows_to_bytes(rows: &[Row], joints: usize) -> Vec<u8> {
     let mut buf = zmij::Buffer::new();
     w.len(rows.len());
     for r in rows {
-        w.u64(r.variant as u64).str(&table::line(r, joints, &mut buf)).strs(&r.warnings);
+        w.u64(r.variant as u64)
+            .str(&table::line(r, joints, &mut buf))
+            .strs(&r.warnings);
     }
     w.finish()
 }
