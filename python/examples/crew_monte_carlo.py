@@ -127,15 +127,16 @@ def member_task(urdf, sex, height, mass):
 
 
 def judge(task, masses):
-    """On a worker: for each payload mass, True when the verdict is feasible, False when not,
-    None when the task cannot be solved (out of reach, singular)."""
+    """On a worker: for each payload mass, True when the verdict is feasible, False when it is
+    not, None when it is undetermined (something not judged) or the task cannot be solved (out
+    of reach, singular): those are left out of the share and counted."""
     out = []
     for m in masses:
         try:
-            s = task.with_values({"payload.mass": max(m, 1e-3)}).solve()
-            out.append(bool(s.summary["feasible"]))
+            verdict = task.with_values({"payload.mass": max(m, 1e-3)}).solve().verdict
         except evasolve.SolveError:
-            out.append(None)
+            verdict = None
+        out.append({"feasible": True, "not_feasible": False}.get(verdict))
     return out
 
 
@@ -185,11 +186,12 @@ def main():
         lo, hi = wilson(k, n)
         rows.append((m, k, n, len(verdicts) - n, k / n if n else math.nan, lo, hi))
     with open(out / "share.csv", "w") as f:
-        f.write("payload_mass,feasible,judged,unsolved,share,ci95_low,ci95_high\n")
+        f.write("payload_mass,feasible,judged,not_judged,share,ci95_low,ci95_high\n")
         for r in rows:
             f.write(",".join(f"{x:.6g}" if isinstance(x, float) else str(x) for x in r) + "\n")
     for m, k, n, u, share, lo, hi in rows:
-        print(f"payload {m:6.0f} kg: {k}/{n} feasible = {share:.1%} (95 % CI {lo:.1%} - {hi:.1%}), {u} unsolved")
+        print(f"payload {m:6.0f} kg: {k}/{n} feasible = {share:.1%} (95 % CI {lo:.1%} - {hi:.1%}), "
+              f"{u} unsolved or undetermined")
     try:
         import matplotlib
 
