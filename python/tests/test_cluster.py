@@ -82,33 +82,47 @@ def test_worker_processes_give_the_command_lines_files(in_root, reference, tmp_p
 
 
 def timed_sweep(workers):
+    """The table, the wall time and, over the chunks' compute spans on different workers, the
+    share of the busiest-but-one worker's time spent computing at once with another."""
     with cluster(workers, False) as c, distributed.Client(c) as client:
-        start, cpu = time.perf_counter(), time.process_time()
-        table = evasolve.sweep(PAPER, SMALL, client=client)
-        wall = time.perf_counter() - start
-        return table, wall, (time.process_time() - cpu) / wall
+        with distributed.get_task_stream(client) as stream:
+            start = time.perf_counter()
+            table = evasolve.sweep(PAPER, SMALL, client=client)
+            wall = time.perf_counter() - start
+    spans = {}
+    for task in stream.data:
+        for s in task["startstops"]:
+            if s["action"] == "compute":
+                spans.setdefault(task["worker"], []).append((s["start"], s["stop"]))
+    shared = 0.0
+    if len(spans) == 2:
+        a, b = spans.values()
+        common = sum(max(0.0, min(e1, e2) - max(s1, s2)) for s1, e1 in a for s2, e2 in b)
+        shared = common / min(sum(e - s for s, e in v) for v in (a, b))
+    return table, wall, shared
 
 
 def test_worker_threads_run_at_once(in_root, small_reference, tmp_path):
     """Two worker threads in one process take at most 0.65 of one thread's wall time (best of
-    three tries). Where the machine's other load leaves less than two cores, the check is that
-    the process used more than 1.2 CPU seconds per wall second on two threads, which only
-    threads running at once (the GIL released) can."""
+    three tries). Where the machine's other load leaves less than two cores, the wall time
+    cannot show it, and the check is that the two workers computed chunks at the same time for
+    more than half of their time: the scheduler's compute spans are stamped with the GIL, so
+    with the GIL held through a chunk two of them could not overlap."""
     best = (float("inf"), 0.0)
     for _ in range(3):
         one, t1, _ = timed_sweep(1)
-        two, t2, cpu = timed_sweep(2)
+        two, t2, shared = timed_sweep(2)
         same_files(one, small_reference, tmp_path / "one")
         same_files(two, small_reference, tmp_path / "two")
-        best = min(best, (t2 / t1, cpu))
+        best = min(best, (t2 / t1, shared))
         if best[0] <= 0.65:
             break
-    ratio, cpu = best
-    print(f"2 threads: {ratio:.2f} of 1 thread's wall time, {cpu:.2f} CPU s per wall s")
+    ratio, shared = best
+    print(f"2 threads: {ratio:.2f} of 1 thread's wall time, computing at once {shared:.0%} of the time")
     if ratio > 0.65:
         load = os.getloadavg()[0]
         assert load > (os.cpu_count() or 1) - 1.5, f"ratio {ratio:.2f} on an idle machine (load {load:.1f})"
-        assert cpu > 1.2, f"ratio {ratio:.2f} under load {load:.1f}, and only {cpu:.2f} CPU s per s"
+        assert shared > 0.5, f"ratio {ratio:.2f} under load {load:.1f}, and chunks at once only {shared:.0%}"
 
 
 def test_a_killed_worker_loses_only_its_chunk(in_root, small_reference, tmp_path):

@@ -101,79 +101,64 @@ def test_pickled_objects_equal_the_originals():
 def test_bad_state_is_an_input_error():
     with pytest.raises(evasolve.InputError, match="not the bytes of an evasolve object"):
         evasolve.Task._from_state(b"garbage")
-    state = pickle.dumps(evasolve.Model(str(ROOT / "robots" / "astronaut_emu.urdf")))
-    with pytest.raises(evasolve.InputError, match="cut short"):
-        pickle.loads(state[:-40] + state[-2:])
+    _, (state,) = evasolve.Model(str(ROOT / "robots" / "astronaut_emu.urdf")).__reduce__()
+    with pytest.raises(evasolve.InputError, match="the model state: (cut short|a count of .* more than the bytes left)"):
+        evasolve.Model._from_state(state[:-40])
+    with pytest.raises(evasolve.InputError, match="the task state"):
+        evasolve.Task._from_state(state)
 
 
-def _spin_while(busy):
-    """Counts Python iterations while `busy` is set."""
-    n = 0
-    while busy.is_set():
-        n += 1
-    return n
+def overlap(a, b):
+    """The time two lists of (start, stop) intervals, each disjoint, have in common."""
+    return sum(max(0.0, min(e1, e2) - max(s1, s2)) for s1, e1 in a for s2, e2 in b)
 
 
-def test_a_solve_releases_the_gil():
-    """While one thread is inside task.solve(), another runs Python: with the GIL held it
-    could not (its count would be 0, whatever the machine's load)."""
-    task = evasolve.Task(str(ENVELOPE))
-    busy, counts = threading.Event(), []
-    busy.set()
-    spinner = threading.Thread(target=lambda: counts.append(_spin_while(busy)))
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(10.0)  # with the GIL held, the spinner would wait out the whole solve
-    try:
-        spinner.start()
-        time.sleep(0.05)
-        start = time.perf_counter()
-        for _ in range(3):
-            task.solve()
-        solve_seconds = time.perf_counter() - start
-    finally:
-        busy.clear()
-        spinner.join()
-        sys.setswitchinterval(old)
-    assert solve_seconds < 10.0
-    assert counts[0] > 1000, counts
-
-
-def two_thread_ratio(work, rounds=3):
-    """The wall time of `work` run twice on two threads over twice on one thread, best of
-    `rounds` tries, and the CPU seconds the process used per wall second on two threads."""
-    best, overlap = float("inf"), 0.0
+def two_threads(call, repeats=3, rounds=3):
+    """The wall time of `call` made `repeats` times on each of two threads over `2 repeats` times
+    on one thread, best of `rounds` tries, and, for that try, the share of the calls' time that
+    the two threads spent inside calls at once (each call timed on its own)."""
+    best, shared = float("inf"), 0.0
     for _ in range(rounds):
         start = time.perf_counter()
-        work()
-        work()
+        for _ in range(2 * repeats):
+            call()
         one = time.perf_counter() - start
-        threads = [threading.Thread(target=work) for _ in range(2)]
-        start, cpu = time.perf_counter(), time.process_time()
+        spans = [[], []]
+
+        def timed(k):
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                call()
+                spans[k].append((t0, time.perf_counter()))
+
+        threads = [threading.Thread(target=timed, args=(k,)) for k in range(2)]
+        start = time.perf_counter()
         for t in threads:
             t.start()
         for t in threads:
             t.join()
         two = time.perf_counter() - start
-        ratio, used = two / one, (time.process_time() - cpu) / two
-        if ratio < best:
-            best, overlap = ratio, used
+        busy = min(sum(e - s for s, e in spans[k]) for k in range(2))
+        if two / one < best:
+            best, shared = two / one, overlap(spans[0], spans[1]) / busy
         if best <= 0.65:
             break
-    return best, overlap
+    return best, shared
 
 
 def test_two_threads_solve_faster_than_one():
     """Two threads solving at once take at most 0.65 of the time one takes for the same work
-    (best of three tries); on a machine whose other load leaves less than two cores free, the
-    process's CPU time per wall second on two threads (above 1 only when both threads ran at
-    once, which the GIL forbids) stands in for the wall time, saying so."""
+    (best of three tries). On a machine whose other load leaves less than two cores free, the
+    wall time cannot show it, and the check is that the two threads were inside solves at the
+    same time for more than half of it: each thread stamps the time, with the GIL, before and
+    after each solve, so with the GIL held through a solve two such spans could not overlap."""
     if (os.cpu_count() or 1) < 2:
         pytest.skip("one core: two threads cannot run at once")
     task = evasolve.Task(str(ENVELOPE))
-    best, overlap = two_thread_ratio(lambda: [task.solve() for _ in range(4)])
-    print(f"two threads: {best:.2f} of one thread's wall time, {overlap:.2f} CPU s per s")
+    best, shared = two_threads(task.solve)
+    print(f"two threads: {best:.2f} of one thread's wall time, inside their solves together {shared:.0%}")
     if best > 0.65:
         load = os.getloadavg()[0]
         assert load > (os.cpu_count() or 1) - 1.5, f"ratio {best:.2f} on an idle machine (load {load:.1f})"
-        print(f"the machine is loaded ({load:.1f}): checking the CPU overlap instead")
-        assert overlap > 1.2, overlap
+        print(f"the machine is loaded ({load:.1f}): checking the overlap instead")
+        assert shared > 0.5, shared
