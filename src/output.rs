@@ -251,3 +251,130 @@ pub fn significant(v: f64) -> String {
     };
     format!("{v:.decimals$}")
 }
+
+/// Appends `x` exactly as `format!("{x}")` would for magnitudes in [1e-4, 1e15) and zero, and as
+/// `format!("{x:e}")` otherwise (`1.5e-7`), so that no number spells out hundreds of zeros: the
+/// shortest digits that read back to the same `f64`, found by `zmij` (Schubfach) instead of the
+/// standard library's Grisu, about five times faster, and laid out the standard library's way so
+/// the files keep their bytes. `tests/number_text.rs` compares the two on millions of values.
+pub fn push_shortest(out: &mut String, buf: &mut zmij::Buffer, x: f64) {
+    if x == 0.0 {
+        out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
+        return;
+    }
+    if !x.is_finite() {
+        out.push_str(buf.format(x));
+        return;
+    }
+    let (digits, point) = decimal_digits(buf.format_finite(x));
+    let mut line = [0u8; 48];
+    let mut n = 0;
+    let mut put = |bytes: &[u8]| {
+        line[n..n + bytes.len()].copy_from_slice(bytes);
+        n += bytes.len();
+    };
+    if x < 0.0 {
+        put(b"-");
+    }
+    let d = &digits.0[..digits.1];
+    let len = d.len() as i32;
+    if (1e-4..1e15).contains(&x.abs()) {
+        if point <= 0 {
+            put(b"0.");
+            for _ in 0..-point {
+                put(b"0");
+            }
+            put(d);
+        } else if point >= len {
+            put(d);
+            for _ in 0..point - len {
+                put(b"0");
+            }
+        } else {
+            put(&d[..point as usize]);
+            put(b".");
+            put(&d[point as usize..]);
+        }
+    } else {
+        put(&d[..1]);
+        if len > 1 {
+            put(b".");
+            put(&d[1..]);
+        }
+        put(b"e");
+        let mut exp = itoa_buffer(point - 1);
+        put(exp.text());
+    }
+    out.push_str(std::str::from_utf8(&line[..n]).expect("ASCII digits"));
+}
+
+/// The significant digits (no leading or trailing zeros) of a finite, nonzero number's text as
+/// `zmij` writes it (`-1.25`, `1.5e-7`, `12e20`), and where the decimal point goes: the value is
+/// `0.DIGITS × 10^point`.
+fn decimal_digits(text: &str) -> (([u8; 24], usize), i32) {
+    let text = text.strip_prefix('-').unwrap_or(text);
+    let (mantissa, exp) = match text.find(['e', 'E']) {
+        Some(at) => (
+            &text[..at],
+            text[at + 1..].parse::<i32>().expect("zmij writes an integer exponent"),
+        ),
+        None => (text, 0),
+    };
+    let mut digits = [0u8; 24];
+    let mut len = 0;
+    let mut point = exp;
+    let mut before_point = true;
+    for &c in mantissa.as_bytes() {
+        if c == b'.' {
+            before_point = false;
+            continue;
+        }
+        if len == 0 && c == b'0' {
+            // A leading zero: after the point it moves the point left, before it it is nothing.
+            if !before_point {
+                point -= 1;
+            }
+            continue;
+        }
+        if before_point {
+            point += 1;
+        }
+        digits[len] = c;
+        len += 1;
+    }
+    while len > 1 && digits[len - 1] == b'0' {
+        len -= 1;
+    }
+    ((digits, len), point)
+}
+
+/// A small signed integer's decimal text, without allocating.
+struct SmallInt {
+    bytes: [u8; 8],
+    start: usize,
+}
+
+impl SmallInt {
+    fn text(&mut self) -> &[u8] {
+        &self.bytes[self.start..]
+    }
+}
+
+fn itoa_buffer(v: i32) -> SmallInt {
+    let mut bytes = [0u8; 8];
+    let mut at = bytes.len();
+    let mut m = v.unsigned_abs();
+    loop {
+        at -= 1;
+        bytes[at] = b'0' + (m % 10) as u8;
+        m /= 10;
+        if m == 0 {
+            break;
+        }
+    }
+    if v < 0 {
+        at -= 1;
+        bytes[at] = b'-';
+    }
+    SmallInt { bytes, start: at }
+}

@@ -294,3 +294,23 @@ pub struct AnimationData {
     pub series: SeriesData,
     pub optional: OptionalData,
 }
+
+impl AnimationData {
+    /// The length of every series' base64 text together: most of the block's JSON, what a
+    /// writer reserves before serialising it.
+    pub fn series_bytes(&self) -> usize {
+        let s = &self.series;
+        let o = &self.optional;
+        let main = [&s.time, &s.q, &s.tau, &s.effort, &s.ee, &s.target];
+        let capacity = o.capacity.iter().flat_map(|c| [&c.positive, &c.negative]);
+        let grasp = o.grasp_payload.iter().flat_map(|g| [&g.pos, &g.rot]);
+        main.into_iter()
+            .chain(o.replayed_ee.iter())
+            .chain(o.base_force.iter())
+            .chain(capacity)
+            .chain(o.share.iter())
+            .chain(grasp)
+            .map(|series| series.data.len())
+            .sum()
+    }
+}

@@ -216,9 +216,16 @@ pub fn capacity_series(capacity: &crate::capacity::Capacity, sol: &Solution) -> 
 
 /// The page for `data`: the template with the style, the script and the data block put in.
 pub fn page(data: &AnimationData) -> String {
-    let json = serde_json::to_string(data).expect("JSON of plain values");
-    // Inside <script>, "</" could end the element early: every '<' is written as its JSON escape.
-    let json = json.replace('<', "\\u003c");
+    // The series' base64 text dominates the block: room for it up front spares the copies of a
+    // growing buffer.
+    let mut bytes = Vec::with_capacity(data.series_bytes() + (64 << 10));
+    serde_json::to_writer(&mut bytes, data).expect("JSON of plain values");
+    let mut json = String::from_utf8(bytes).expect("serde_json writes UTF-8");
+    // Inside <script>, "</" could end the element early: every '<' is written as its JSON escape
+    // (base64 has none, so the common case copies nothing).
+    if json.contains('<') {
+        json = json.replace('<', "\\u003c");
+    }
     let title = html_escape(&format!("{} — evasolve animation", data.task.name));
     fill(
         TEMPLATE,

@@ -73,11 +73,19 @@ pub enum Command {
     },
     /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
     Bench {
-        /// The URDF file.
-        robot: PathBuf,
+        /// The URDF file (not with --job).
+        #[arg(required_unless_present = "job")]
+        robot: Option<PathBuf>,
         /// The frame (URDF link) for the Jacobian and the solver step.
-        #[arg(long, value_name = "LINK")]
-        frame: String,
+        #[arg(long, value_name = "LINK", required_unless_present = "job")]
+        frame: Option<String>,
+        /// Time the whole `solve` job of a task instead, phase by phase: load, solve, Kane's
+        /// loads, the verdict, each output file, and end to end.
+        #[arg(long, value_name = "TASK.yaml", conflicts_with_all = ["robot", "frame"])]
+        job: Option<PathBuf>,
+        /// With --job: output samples per second in place of the task's `rate`.
+        #[arg(long, value_name = "HZ", requires = "job")]
+        rate: Option<f64>,
         /// Task rows for ikid_step and solve_step, e.g. vx,vy,wz; default all six.
         #[arg(long, value_name = "ROWS", default_value = "vx,vy,vz,wx,wy,wz")]
         rows: String,

@@ -17,7 +17,6 @@
 //! Every problem is an [`Error::input`] naming the file, the line and the column, so that a bad
 //! cell in a ten-thousand-row recording is found without searching.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -637,12 +636,7 @@ impl Table {
 /// [1e-4, 1e15) and zero, scientific notation (`1.5e-7`) otherwise, so that no number spells
 /// out hundreds of zeros.
 pub fn format_number(s: &mut String, x: f64) {
-    let a = x.abs();
-    if a == 0.0 || (1e-4..1e15).contains(&a) {
-        let _ = write!(s, "{x}");
-    } else {
-        let _ = write!(s, "{x:e}");
-    }
+    crate::output::push_shortest(s, &mut zmij::Buffer::new(), x);
 }
 
 /// The `time` column (index `k`) of `motion`, refused unless it increases strictly.

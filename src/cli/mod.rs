@@ -8,6 +8,7 @@ pub mod args;
 pub mod bench;
 pub mod dynamics;
 pub mod inspect;
+pub mod job_bench;
 pub mod opensim;
 pub mod plot;
 pub mod plot_feasibility;
@@ -34,7 +35,13 @@ pub fn execute(cli: Cli) -> Result<()> {
             reps,
             target_ms,
             json,
-        } => bench_command(&robot, &frame, &rows, reps, target_ms, json),
+            job,
+            rate,
+        } => match (job, robot, frame) {
+            (Some(job), _, _) => job_bench_command(&job, rate, reps),
+            (None, Some(robot), Some(frame)) => bench_command(&robot, &frame, &rows, reps, target_ms, json),
+            _ => Err(Error::input("", "bench", "give a URDF and --frame, or --job TASK.yaml")),
+        },
         Command::Dynamics {
             robot,
             motion,
@@ -160,6 +167,15 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
     if let Some(verdict) = outcome.not_feasible().filter(|_| strict) {
         return Err(Error::Check(format!("{verdict} (--strict)")));
     }
+    Ok(())
+}
+
+fn job_bench_command(task: &Path, rate: Option<f64>, reps: usize) -> Result<()> {
+    if reps == 0 {
+        return Err(Error::input("", "--reps", "must be positive"));
+    }
+    let phases = job_bench::run(task, rate, reps)?;
+    print!("{}", job_bench::text(task, rate, &phases));
     Ok(())
 }
 

@@ -25,10 +25,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::dynamics::{format_number, Motion};
+use super::dynamics::Motion;
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::output::AtomicFile;
+use crate::output::{push_shortest, AtomicFile};
 use crate::solve::Solution;
 use crate::task::Task;
 
@@ -49,11 +49,12 @@ fn storage(name: &str, in_degrees: bool, labels: &[String], time: &[f64], values
         s.push_str(l);
     }
     s.push('\n');
+    let mut buf = zmij::Buffer::new();
     for (k, &t) in time.iter().enumerate() {
-        format_number(&mut s, t);
+        push_shortest(&mut s, &mut buf, t);
         for &v in &values[k * width..(k + 1) * width] {
             s.push('\t');
-            format_number(&mut s, v);
+            push_shortest(&mut s, &mut buf, v);
         }
         s.push('\n');
     }
@@ -96,10 +97,18 @@ pub fn torques_sto(task: &Task, sol: &Solution) -> String {
 }
 
 /// Both files of a solve, under temporary names in `dir`, to be committed with the run's others.
+/// The two are formatted at once, the torques on a thread of their own.
 pub fn prepare(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
+    let (motion, torques) = std::thread::scope(|scope| {
+        let torques = scope.spawn(|| torques_sto(task, sol));
+        (
+            motion_mot(task, sol),
+            torques.join().expect("formatting does not panic"),
+        )
+    });
     Ok(vec![
-        crate::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
-        crate::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
+        crate::output::prepare(&dir.join("motion.mot"), motion.as_bytes())?,
+        crate::output::prepare(&dir.join("torques.sto"), torques.as_bytes())?,
     ])
 }
 

@@ -126,8 +126,14 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let mut writer = report::TrajectoryWriter::start(&dir.join("trajectory.csv"), &task)?;
     let solved = solve::solve_observed(&task, &mut |sol, rows| writer.push(sol, rows));
     let base = writer.take_base();
-    let trajectory = writer.finish()?;
-    let solution = solved?;
+    let solution = match solved {
+        Ok(solution) => solution,
+        // A write error stopped the solve: that error is the one to report.
+        Err(e) => {
+            writer.finish()?;
+            return Err(e);
+        }
+    };
     let replay = if verify {
         Some(verify::verify(&task, &solution)?)
     } else {
@@ -138,23 +144,36 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let verdict = &assessment.verdict;
     let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
         .expect("JSON of plain values");
-    let mut files = output::Batch::default();
-    files.push(trajectory);
-    files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    let summary = output::prepare(&dir.join("summary.json"), summary.as_bytes())?;
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
     }
-    // The feasibility plots draw on a thread of their own while the other files are prepared.
-    let (plots, others) = std::thread::scope(|scope| {
-        let plots =
+    // The plots, the feasibility plots and the animation page are prepared on threads of their
+    // own while this one formats the OpenSim and verification files.
+    let (plots, feasibility, page, others) = std::thread::scope(|scope| {
+        let plots = scope.spawn(|| crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution));
+        let feasibility =
             scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
-        let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
-        (plots.join().expect("plotting does not panic"), others)
+        let page = scope.spawn(|| animation_page(&dir, &task, &solution, replay.as_ref(), &assessment, options));
+        let others = other_files(&dir, &task, &solution, replay.as_ref(), &mut text);
+        let joined = "preparing a file does not panic";
+        (
+            plots.join().expect(joined),
+            feasibility.join().expect(joined),
+            page.join().expect(joined),
+            others,
+        )
     });
+    // The trajectory's rows are still being formatted on the writer's thread while the other
+    // files are prepared: it is waited for only now.
+    let mut files = output::Batch::default();
+    files.push(writer.finish()?);
+    files.push(summary);
     files.extend(plots?);
+    files.extend(feasibility?);
     files.extend(others?);
+    files.extend(page?);
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
     Ok(Outcome {
@@ -168,15 +187,13 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     })
 }
 
-/// The OpenSim files, the verification's files and plots (their text appended to `text`) and
-/// the animation page, each under a temporary name.
+/// The OpenSim files and the verification's files and plots (their text appended to `text`),
+/// each under a temporary name.
 fn other_files(
     dir: &Path,
     task: &Task,
     solution: &Solution,
     replay: Option<&Replay>,
-    assessment: &crate::feasibility::Assessment,
-    options: &RunOptions,
     text: &mut String,
 ) -> Result<Vec<output::AtomicFile>> {
     let mut files = crate::cli::opensim::prepare(dir, task, solution)?;
@@ -191,17 +208,29 @@ fn other_files(
         text.push('\n');
         text.push_str(&verify::text(task, solution, r));
     }
-    if !options.no_animation {
-        let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
-        let page = crate::animation::prepare_with_base(
-            &dir.join("animation.html"),
-            task,
-            solution,
-            replay,
-            &forces,
-            &assessment.effort,
-        )?;
-        files.push(page);
-    }
     Ok(files)
+}
+
+/// The animation page under a temporary name, unless `--no-animation`.
+fn animation_page(
+    dir: &Path,
+    task: &Task,
+    solution: &Solution,
+    replay: Option<&Replay>,
+    assessment: &crate::feasibility::Assessment,
+    options: &RunOptions,
+) -> Result<Option<output::AtomicFile>> {
+    if options.no_animation {
+        return Ok(None);
+    }
+    let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
+    crate::animation::prepare_with_base(
+        &dir.join("animation.html"),
+        task,
+        solution,
+        replay,
+        &forces,
+        &assessment.effort,
+    )
+    .map(Some)
 }
