@@ -266,6 +266,16 @@ pub fn push_shortest(out: &mut String, buf: &mut zmij::Buffer, x: f64) {
         out.push_str(buf.format(x));
         return;
     }
+    if ambiguous(x) {
+        // The standard library and Schubfach break exact ties differently (up, and to even):
+        // the rare number where a tie can occur is written by the standard library itself.
+        if (1e-4..1e15).contains(&x.abs()) {
+            let _ = std::fmt::Write::write_fmt(out, format_args!("{x}"));
+        } else {
+            let _ = std::fmt::Write::write_fmt(out, format_args!("{x:e}"));
+        }
+        return;
+    }
     let (digits, point) = decimal_digits(buf.format_finite(x));
     let mut line = [0u8; 48];
     let mut n = 0;
@@ -377,4 +387,42 @@ fn itoa_buffer(v: i32) -> SmallInt {
         bytes[at] = b'-';
     }
     SmallInt { bytes, start: at }
+}
+
+/// True when the shortest digits of `x` might be decided by an exact tie: `x` itself, or the
+/// midpoint to a neighbouring `f64`, has a decimal expansion of at most 18 significant digits
+/// (a short dyadic fraction such as 0.5, or a large integer). Everywhere else the shortest
+/// round-tripping digits closest to `x` are unique, so any correct algorithm writes the same.
+fn ambiguous(x: f64) -> bool {
+    let a = x.abs();
+    if a >= 9_007_199_254_740_992.0 {
+        return true;
+    }
+    let bits = a.to_bits();
+    let (raw_exp, fraction) = ((bits >> 52) as i32, bits & ((1 << 52) - 1));
+    let (m, k) = if raw_exp == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), raw_exp - 1075)
+    };
+    (k < 0 && short_decimal(m, k)) || short_decimal(2 * m + 1, k - 1) || short_decimal(2 * m - 1, k - 1)
+}
+
+/// True when `m · 2^k` has at most 18 significant decimal digits (conservatively true for
+/// `k ≥ 0`).
+fn short_decimal(m: u64, k: i32) -> bool {
+    if m == 0 {
+        return false;
+    }
+    let zeros = m.trailing_zeros();
+    let (m, k) = (m >> zeros, k + zeros as i32);
+    if k >= 0 {
+        return true;
+    }
+    // m odd: m · 2^k = m · 5^j / 10^j, whose digits are those of m · 5^j (no trailing zero).
+    let j = k.unsigned_abs();
+    5u128
+        .checked_pow(j)
+        .and_then(|p| p.checked_mul(u128::from(m)))
+        .is_some_and(|v| v < 1_000_000_000_000_000_000)
 }

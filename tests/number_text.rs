@@ -90,3 +90,56 @@ fn the_numbers_a_result_file_holds_read_as_the_standard_library_writes_them() {
         check(x.next_down(), &mut buf, &mut out);
     }
 }
+
+#[test]
+fn exact_ties_are_broken_upwards_as_the_standard_library_breaks_them() {
+    let (mut buf, mut out) = (zmij::Buffer::new(), String::new());
+    for x in [
+        72273832993.078125,
+        1658206780088562.25,
+        0.5,
+        0.125,
+        2.5,
+        1e-4 + 0.0,
+        4503599627370497.5,
+    ] {
+        check(x, &mut buf, &mut out);
+        check(-x, &mut buf, &mut out);
+    }
+}
+
+/// The whole `torques.sto` and `motion.mot` of a bundled task, data rows rebuilt here with the
+/// standard library's formatting: the files keep their bytes.
+#[test]
+fn storage_files_of_a_bundled_task_keep_the_standard_library_text() {
+    let overrides = evasolve::task::Overrides { rate: Some(20.0) };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks/spartan_circle.yaml");
+    let task = evasolve::task::load_with(&path, &overrides).unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let nv = sol.nv;
+    let rows = |text: &str, values: &dyn Fn(usize, usize) -> f64| {
+        let body: Vec<&str> = text.lines().skip_while(|l| *l != "endheader").skip(2).collect();
+        assert_eq!(body.len(), sol.len());
+        for (k, line) in body.iter().enumerate() {
+            let mut want = reference(sol.time[k]);
+            for j in 0..nv {
+                want.push('\t');
+                want.push_str(&reference(values(k, j)));
+            }
+            assert_eq!(*line, want, "row {k}");
+        }
+    };
+    let rotational = |j: usize| task.model.dofs[j].kind.is_rotational();
+    let motion = evasolve::cli::opensim::motion_mot(&task, &sol);
+    rows(&motion, &|k, j| {
+        let q = sol.q[k * nv + j];
+        if rotational(j) {
+            q.to_degrees()
+        } else {
+            q
+        }
+    });
+    rows(&evasolve::cli::opensim::torques_sto(&task, &sol), &|k, j| {
+        sol.tau[k * nv + j]
+    });
+}
