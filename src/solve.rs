@@ -792,6 +792,36 @@ pub fn sample(
     Ok(info)
 }
 
+/// Recomputes the torques (and, with a grasp, the hands' wrenches) of `sol` for `task`, whose
+/// motion must be `sol`'s: a task that differs from the solved one only in what changes the
+/// torques (gravity, loads, payload inertia). The same calls as [`sample`] in the same order,
+/// so the numbers are those `task`'s own solve gives, to the last bit.
+pub fn retorque(task: &Task, sol: &mut Solution) {
+    let model = &task.model;
+    let nv = sol.nv;
+    let mut data = Data::new(model);
+    let hands = if sol.is_empty() { 0 } else { sol.grip.len() / sol.len() };
+    let mut grip = vec![nalgebra::Vector6::zeros(); hands];
+    for k in 0..sol.len() {
+        let rows = k * nv..(k + 1) * nv;
+        kinematics::positions(model, &mut data, &sol.q[rows.clone()]);
+        let tau = &mut sol.tau[rows.clone()];
+        kane::inverse_dynamics_at_poses(
+            model,
+            &mut data,
+            &sol.qd[rows.clone()],
+            &sol.qdd[rows],
+            &task.loads,
+            tau,
+        );
+        if let Some(g) = &task.grasp {
+            g.grip(sol.time[k], &task.loads.gravity, &mut grip);
+            g.add_torques(model, &data, &grip, tau);
+            sol.grip[k * hands..(k + 1) * hands].copy_from_slice(&grip);
+        }
+    }
+}
+
 /// The joint velocities and their consistent acceleration at an integration stage between
 /// samples (only the controlled chain is placed).
 pub fn stage(

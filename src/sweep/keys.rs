@@ -200,6 +200,32 @@ impl Key {
         matches!(self.steps.first(), Some(Step::Key(k)) if FROM_FILES.contains(&k.as_str()))
     }
 
+    /// True for a key that changes only the torques, never the motion: the gravity (the base
+    /// is fixed: a floating joint is held fixed), the external `loads`, and a payload's mass,
+    /// inertia, box and centre of mass (its link's frame stays where it is). A sweep reuses the
+    /// motion of such variants and recomputes only their torques ([`crate::solve::retorque`]).
+    pub fn dynamics_only(&self) -> bool {
+        let names: Vec<&str> = self
+            .steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Key(k) => Some(k.as_str()),
+                Step::Index(_) => None,
+            })
+            .collect();
+        match names.as_slice() {
+            ["gravity", ..] | ["loads", ..] => true,
+            ["payload", field, ..] => matches!(*field, "mass" | "inertia" | "size" | "com"),
+            _ => false,
+        }
+    }
+
+    /// True for a key that may change the motion (neither [`Key::judges_only`] nor
+    /// [`Key::dynamics_only`]).
+    pub fn changes_motion(&self) -> bool {
+        !self.judges_only() && !self.dynamics_only()
+    }
+
     /// Sets this key of `doc` (a copy of the document it was resolved in) to `value` (SI).
     pub fn set(&self, doc: &mut Value, value: f64) {
         let mut at = doc;

@@ -181,21 +181,25 @@ impl Study {
     }
 
     /// Solves and judges one variant. The capacity and the suit judge a motion without
-    /// changing it, so a variant whose other keys have the values of the thread's previous one
-    /// (a strength swept fastest, the last `--vary`) takes that variant's solution, which is
-    /// the one its own solve would give.
+    /// changing it, and the gravity, the loads and a payload's inertial values change only its
+    /// torques ([`Key::dynamics_only`]), so a variant whose other keys have the values of the
+    /// thread's previous one (a sweep over those keys alone, or with them swept fastest) takes
+    /// that variant's motion, with its torques recomputed when needed: what its own solve
+    /// would give, to the last bit.
     pub fn evaluate(&self, scratch: &mut Scratch, keys: &[Key], variant: usize, values: &[f64]) -> Row {
         let motion: Vec<u64> = keys
             .iter()
             .zip(values)
-            .filter(|(k, _)| !k.judges_only())
+            .filter(|(k, _)| k.changes_motion())
             .map(|(_, v)| v.to_bits())
             .collect();
+        let dynamics = keys.iter().any(Key::dynamics_only);
         let (outcome, warnings) = match self.variant_task(scratch, keys, values) {
             Err(e) => (Err(e.to_string()), Vec::new()),
             Ok(mut task) => {
                 let warnings = self.own_warnings(&mut task);
-                (self.judge(scratch, &task, motion).map_err(|e| e.to_string()), warnings)
+                let outcome = self.judge(scratch, &task, motion, dynamics);
+                (outcome.map_err(|e| e.to_string()), warnings)
             }
         };
         Row {
@@ -208,9 +212,16 @@ impl Study {
 
     /// Solves `task` (or takes the thread's previous solution when `motion`, the values of the
     /// keys that change the motion, are the previous variant's) and judges it.
-    fn judge(&self, scratch: &mut Scratch, task: &Task, motion: Vec<u64>) -> Result<Metrics> {
+    /// With `dynamics` (a key that changes only the torques), a reused motion has its torques
+    /// recomputed for `task`, exactly as its own solve computes them.
+    fn judge(&self, scratch: &mut Scratch, task: &Task, motion: Vec<u64>, dynamics: bool) -> Result<Metrics> {
         let sol = match scratch.last.take() {
-            Some((m, sol)) if m == motion => sol,
+            Some((m, mut sol)) if m == motion => {
+                if dynamics {
+                    crate::solve::retorque(task, &mut sol);
+                }
+                sol
+            }
             _ => crate::solve::solve(task)?,
         };
         let metrics = self.metrics(task, &sol);
