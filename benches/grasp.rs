@@ -10,7 +10,6 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::Vector6;
 
 use evasolve::kinematics::Data;
-use evasolve::priority::MultiResolver;
 use evasolve::redundancy::Evaluation;
 use evasolve::task::Acceleration;
 
@@ -25,7 +24,7 @@ fn grasp_sample(c: &mut Criterion) {
         let model = &task.model;
         let n = model.nv();
         let mut data = Data::new(model);
-        let mut resolver = MultiResolver::new(&task);
+        let mut resolver = task.multi_resolver();
         let (mut qd, mut qdd, mut tau, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let hands = task.grasp.as_ref().map_or(0, |g| g.hands.len());
         let mut grip = vec![Vector6::zeros(); hands];

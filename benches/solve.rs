@@ -8,7 +8,6 @@ use std::path::PathBuf;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
 use evasolve::kinematics::{self, Data};
-use evasolve::redundancy::Resolver;
 use evasolve::solve::{sample, stage};
 
 fn root() -> PathBuf {
@@ -68,7 +67,7 @@ fn solver_step(c: &mut Criterion) {
         let task = evasolve::task::load(&root().join(format!("tasks/{name}.yaml"))).expect("task");
         let model = &task.model;
         let mut data = Data::new(model);
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         kinematics::positions(model, &mut data, &task.q0);
         let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
         let n = model.nv();
@@ -92,7 +91,6 @@ fn solver_step(c: &mut Criterion) {
 /// stacked and ordered, and of the same robot with its left hand alone (6 rows, the
 /// one-end-effector resolver): the ratio is the cost of the second hand.
 fn two_hand_step(c: &mut Criterion) {
-    use evasolve::priority::MultiResolver;
     use evasolve::redundancy::Evaluation;
     use evasolve::task::Acceleration;
     let mut g = c.benchmark_group("two_hand_step");
@@ -106,7 +104,7 @@ fn two_hand_step(c: &mut Criterion) {
     {
         let model = &task.model;
         let mut data = Data::new(model);
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         kinematics::positions(model, &mut data, &task.q0);
         let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
         let n = model.nv();
@@ -128,7 +126,7 @@ fn two_hand_step(c: &mut Criterion) {
         let task = evasolve::task::parse(&text, "two_hands.yaml", &dir, "two_hands").expect("task");
         let model = &task.model;
         let mut data = Data::new(model);
-        let mut resolver = MultiResolver::new(&task);
+        let mut resolver = task.multi_resolver();
         let n = model.nv();
         let (mut qd, mut qdd, mut tau, mut k) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut t = 0.0;
@@ -161,7 +159,7 @@ fn limits_step(c: &mut Criterion) {
         let task = evasolve::task::load(&root().join(format!("tasks/{name}.yaml"))).expect("task");
         let model = &task.model;
         let mut data = Data::new(model);
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         kinematics::positions(model, &mut data, &task.q0);
         let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
         let n = model.nv();

@@ -60,10 +60,7 @@ const LAYERS: &[(&str, u8)] = &[
 
 /// Today's known violations, as (from, to) file pairs under `src/`. Only ever shrinks.
 const ALLOWED: &[(&str, &str)] = &[
-    // Inverse kinematics configured by the task front end's enums and built from `&Task`.
-    ("src/ik/effector_rows.rs", "src/task/mod.rs"),
-    ("src/ik/priority.rs", "src/task/mod.rs"),
-    ("src/ik/redundancy.rs", "src/task/mod.rs"),
+    // The grip loads built from `&Task` and a `Solution` inside the grasp (IK) layer.
     ("src/grasp/mod.rs", "src/solve/mod.rs"),
     ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task

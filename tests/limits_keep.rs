@@ -382,7 +382,7 @@ fn report_is_the_default_and_other_values_are_refused() {
 #[test]
 fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
     use evasolve::kinematics::{self, Data};
-    use evasolve::redundancy::{Evaluation, Resolver};
+    use evasolve::redundancy::Evaluation;
     use evasolve::task::Acceleration;
     for redundancy in [
         "{ method: min-norm, limits: keep, posture: 0.3, joint_limits: 0.2 }",
@@ -396,7 +396,7 @@ fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
         let model = &task.model;
         let n = model.nv();
         let mut data = Data::new(model);
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         kinematics::positions(model, &mut data, &task.q0);
         let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
         // The elbow 2 deg and the wrist 1.5 deg inside their limits, off the path a little.

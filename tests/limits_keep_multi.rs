@@ -8,8 +8,7 @@ mod common;
 use evasolve::error::Error;
 use evasolve::joint_limits::{LimitMode, Zone, TOLERANCE};
 use evasolve::kinematics::{self, Data};
-use evasolve::priority::MultiResolver;
-use evasolve::redundancy::{Evaluation, Resolver};
+use evasolve::redundancy::Evaluation;
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Acceleration, Task};
 
@@ -182,7 +181,7 @@ fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
         let model = &task.model;
         let n = model.nv();
         let mut data = Data::new(model);
-        let mut resolver = MultiResolver::new(&task);
+        let mut resolver = task.multi_resolver();
         let q = in_the_zones(&task);
         for t in [0.5, 1.7, 3.1] {
             let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
@@ -241,8 +240,8 @@ fn the_stacked_resolver_agrees_with_the_one_end_effector_resolver() {
         let mut q = task.q0.clone();
         q[model.dof("elbow").unwrap()] -= 2f64.to_radians();
         q[model.dof("wrist").unwrap()] += 1.2f64.to_radians();
-        let mut one = Resolver::new(&task);
-        let mut many = MultiResolver::new(&task);
+        let mut one = task.resolver();
+        let mut many = task.multi_resolver();
         for t in [0.0, 0.37 * task.duration, 0.8 * task.duration] {
             let target = task.path.at(t, &rot0);
             let (mut qd1, mut qdd1, mut qd2, mut qdd2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -417,16 +416,18 @@ fn a_singular_system_from_a_held_joint_names_it_in_both_resolvers() {
         Failure::JointLimit { joint, value, .. } => (joint, value),
         other => panic!("expected the limit, got {other:?}"),
     };
-    let one = Resolver::new(&task)
+    let one = task
+        .resolver()
         .velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd)
         .unwrap_err();
-    let many = MultiResolver::new(&task)
+    let many = task
+        .multi_resolver()
         .velocity(model, &mut data, &task.q0, 0.3, Evaluation::Sample, &mut qd)
         .unwrap_err();
     assert_eq!(held(one), (1, std::f64::consts::FRAC_PI_2));
     assert_eq!(held(many), (1, std::f64::consts::FRAC_PI_2));
     let clear = [0.0, 60f64.to_radians()];
-    MultiResolver::new(&task)
+    task.multi_resolver()
         .velocity(model, &mut data, &clear, 0.3, Evaluation::Sample, &mut qd)
         .unwrap();
 }

@@ -9,7 +9,7 @@ mod common;
 
 use evasolve::kinematics::{self, Data};
 use evasolve::priority::MultiResolver;
-use evasolve::redundancy::{Evaluation, Resolver};
+use evasolve::redundancy::Evaluation;
 use evasolve::task::{Acceleration, Task};
 use nalgebra::{DMatrix, DVector};
 
@@ -84,7 +84,7 @@ fn stack(blocks: &[(DMatrix<f64>, DVector<f64>)]) -> (DMatrix<f64>, DVector<f64>
 }
 
 fn multi_velocity(task: &Task, q: &[f64], t: f64) -> (Vec<f64>, MultiResolver) {
-    let mut resolver = MultiResolver::new(task);
+    let mut resolver = task.multi_resolver();
     let mut data = Data::new(&task.model);
     let mut qd = vec![0.0; q.len()];
     resolver
@@ -246,7 +246,7 @@ fn consistent_acceleration_is_the_derivative_of_the_velocity() {
         let q = moved(task);
         let n = q.len();
         let t = 1.1;
-        let mut resolver = MultiResolver::new(task);
+        let mut resolver = task.multi_resolver();
         let mut data = Data::new(&task.model);
         let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
         let info = resolver
@@ -289,12 +289,12 @@ fn the_new_resolver_agrees_with_the_one_end_effector_resolver() {
         let mut data = Data::new(model);
         kinematics::positions(model, &mut data, &task.q0);
         let target = task.path.at(t, &kinematics::frame_pose(model, &data, task.frame).rot);
-        let mut one = Resolver::new(&task);
+        let mut one = task.resolver();
         let (mut qd1, mut qdd1) = (vec![0.0; n], vec![0.0; n]);
         one.velocity(model, &mut data, &q, &target, Evaluation::Sample, &mut qd1)
             .unwrap();
         one.acceleration(model, &mut data, &q, &qd1, &target, Acceleration::Consistent, &mut qdd1);
-        let mut many = MultiResolver::new(&task);
+        let mut many = task.multi_resolver();
         let (mut qd2, mut qdd2) = (vec![0.0; n], vec![0.0; n]);
         many.velocity(model, &mut data, &q, t, Evaluation::Sample, &mut qd2)
             .unwrap();

@@ -5,7 +5,6 @@
 mod common;
 
 use evasolve::kinematics::{self, Data};
-use evasolve::redundancy::Resolver;
 use evasolve::task::Acceleration;
 use std::path::PathBuf;
 
@@ -39,7 +38,7 @@ fn a_solver_sample_allocates_nothing() {
         let model = &task.model;
         let n = model.nv();
         let mut data = Data::new(model);
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         kinematics::positions(model, &mut data, &task.q0);
         let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
         let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -106,7 +105,6 @@ fn a_streamed_solve_allocates_a_fixed_amount_whatever_its_length() {
 /// the limit zones.
 #[test]
 fn a_two_hand_sample_allocates_nothing() {
-    use evasolve::priority::MultiResolver;
     use evasolve::redundancy::Evaluation;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let damped = std::fs::read_to_string(root.join("tasks/two_arm_reach.yaml"))
@@ -133,7 +131,7 @@ fn a_two_hand_sample_allocates_nothing() {
         }
         let q = &q;
         let mut data = Data::new(model);
-        let mut resolver = MultiResolver::new(task);
+        let mut resolver = task.multi_resolver();
         let (mut qd, mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut step = |t: f64| {
             resolver

@@ -13,7 +13,7 @@ use evasolve::kane::{inverse_dynamics, Loads};
 use evasolve::kinematics::{self, Data};
 use evasolve::model::{JointKind, Model};
 use evasolve::path::{Path, Target};
-use evasolve::redundancy::{Evaluation, Resolver};
+use evasolve::redundancy::Evaluation;
 use evasolve::spatial::{axis_angle, rotation_log, Pose};
 use evasolve::task::{Acceleration, Method, Task};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
@@ -256,7 +256,7 @@ proptest! {
             omega: Vector3::new(v[3], v[4], v[5]),
             alpha: Vector3::zeros(),
         };
-        let mut resolver = Resolver::new(&task);
+        let mut resolver = task.resolver();
         let mut qd = vec![0.0; n];
         let step = resolver.velocity(&model, &mut data, &q, &target, Evaluation::Sample, &mut qd);
         prop_assert!(step.is_ok(), "resolver: {:?}", step);

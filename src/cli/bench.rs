@@ -14,7 +14,6 @@ use serde_json::{json, Value};
 use crate::algorithm::kane::{self, Loads};
 use crate::algorithm::kinematics::{self, Data};
 use crate::error::{Error, Result};
-use crate::ik::redundancy::Resolver;
 use crate::multibody::model::Model;
 use crate::multibody::sampling::Rng;
 use crate::spatial::{rotation_log, Pose};
@@ -310,7 +309,7 @@ fn solve_step<'a>(
 ) -> Result<impl FnMut(usize) + 'a> {
     let n = model.nv();
     let task = bench_task(model, frame, rows, &ins.q[0], loads)?;
-    let mut resolver = Resolver::new(&task);
+    let mut resolver = task.resolver();
     let mut data = Data::new(model);
     let (mut qd, mut qdd, mut qn, mut out) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     Ok(move |i: usize| {

@@ -7,10 +7,10 @@
 use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::algorithm::kinematics::{self, Data};
+use crate::ik::effector::Effector;
 use crate::ik::path::Target;
 use crate::multibody::model::Model;
 use crate::spatial::{inv_left_jacobian, rotation_log};
-use crate::task::Effector;
 
 /// One end-effector's rows and their scratch, allocated once.
 #[derive(Debug, Clone)]

@@ -2,6 +2,7 @@
 //! redundancy resolvers (one system, or strict priority), joint-limit shaping, poses and the
 //! reach search.
 
+pub mod effector;
 pub mod effector_rows;
 pub mod joint_limits;
 pub mod path;
@@ -9,3 +10,4 @@ pub mod pose;
 pub mod priority;
 pub mod reach;
 pub mod redundancy;
+pub mod settings;

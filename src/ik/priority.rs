@@ -47,12 +47,13 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::algorithm::kinematics::{self, Data};
+use crate::ik::effector::Effector;
 use crate::ik::effector_rows::EffectorRows;
 use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::ik::redundancy::{Evaluation, Failure, StepInfo};
+use crate::ik::settings::{Acceleration, Method, RedundancySettings, Tasks};
 use crate::linalg::dense_cholesky::DenseCholesky;
 use crate::multibody::model::Model;
-use crate::task::{Acceleration, Method, Task, Tasks};
 
 /// The damping of the levels below the first under `ordered` (same units as the singular
 /// values of the task rows: m/rad for position rows, 1 for rotational ones).
@@ -196,52 +197,51 @@ pub struct MultiResolver {
 }
 
 impl MultiResolver {
-    /// Scratch for `task` (any number of end-effectors).
-    pub fn new(task: &Task) -> MultiResolver {
-        let model = &task.model;
+    /// Scratch for any number of end-effectors on `model`, resolved by `settings`, with `q0`
+    /// the posture the null-space goal pulls towards.
+    pub fn new(model: &Model, effectors: &[Effector], settings: &RedundancySettings, q0: &[f64]) -> MultiResolver {
         let n = model.nv();
-        let rows: Vec<EffectorRows> = task.effectors.iter().map(|e| EffectorRows::new(e, n)).collect();
-        let groups: Vec<Vec<usize>> = match task.tasks {
+        let rows: Vec<EffectorRows> = effectors.iter().map(|e| EffectorRows::new(e, n)).collect();
+        let groups: Vec<Vec<usize>> = match settings.tasks {
             Tasks::Stacked => vec![(0..rows.len()).collect()],
             Tasks::Ordered => (0..rows.len()).map(|k| vec![k]).collect(),
         };
         let levels: Vec<Level> = groups
             .into_iter()
             .map(|g| {
-                let m = g.iter().map(|&k| task.effectors[k].rows.len()).sum();
+                let m = g.iter().map(|&k| effectors[k].rows.len()).sum();
                 Level::new(g, m, n)
             })
             .collect();
         let m0 = levels[0].a.nrows();
-        let mut chain: Vec<usize> = task
-            .effectors
+        let mut chain: Vec<usize> = effectors
             .iter()
             .flat_map(|e| kinematics::chain_to(model, e.frame))
             .collect();
         chain.sort_unstable();
         chain.dedup();
         let mid = crate::ik::redundancy::mid_range(model);
-        let keep = task.limits == LimitMode::Keep;
+        let keep = settings.limits == LimitMode::Keep;
         assert!(
             !keep || levels.len() == 1,
             "limits: keep is refused under tasks: ordered when the task is read"
         );
-        let winv0: Vec<f64> = task.weights.iter().map(|w| 1.0 / w).collect();
+        let winv0: Vec<f64> = settings.weights.iter().map(|w| 1.0 / w).collect();
         MultiResolver {
-            method: task.method.clone(),
-            tasks: task.tasks,
+            method: settings.method.clone(),
+            tasks: settings.tasks,
             d: if keep {
                 vec![1.0; n]
             } else {
-                task.weights.iter().map(|w| 1.0 / w.sqrt()).collect()
+                settings.weights.iter().map(|w| 1.0 / w.sqrt()).collect()
             },
             keep,
             winv: winv0.clone(),
             limits: Shaper::new(model, winv0),
-            posture_gain: task.posture_gain,
-            limit_gain: task.limit_gain,
-            feedback: task.feedback,
-            q0: task.q0.clone(),
+            posture_gain: settings.posture_gain,
+            limit_gain: settings.limit_gain,
+            feedback: settings.feedback,
+            q0: q0.to_vec(),
             mid,
             chain,
             rows,

@@ -33,11 +33,12 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6, Matrix6xX, SymmetricEigen, Vector3, 
 use crate::linalg::task_cholesky::Factor;
 
 use crate::algorithm::kinematics::{self, Data};
+use crate::ik::effector::Effector;
 use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::ik::path::Target;
+use crate::ik::settings::{Acceleration, Method, RedundancySettings};
 use crate::multibody::model::Model;
 use crate::spatial::{inv_left_jacobian, rotation_log, skew};
-use crate::task::{Acceleration, Method, Task};
 
 /// Why a velocity could not be computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,25 +128,26 @@ pub struct Resolver {
 }
 
 impl Resolver {
-    /// Scratch for `task`.
-    pub fn new(task: &Task) -> Resolver {
-        let model = &task.model;
+    /// Scratch for one end-effector's rows on `model`, resolved by `settings`, with `q0` the
+    /// posture the null-space goal pulls towards.
+    pub fn new(model: &Model, effector: &Effector, settings: &RedundancySettings, q0: &[f64]) -> Resolver {
         let n = model.nv();
         let mid = mid_range(model);
+        let winv: Vec<f64> = settings.weights.iter().map(|w| 1.0 / w).collect();
         Resolver {
-            rows: task.rows.clone(),
-            method: task.method.clone(),
-            winv: task.weights.iter().map(|w| 1.0 / w).collect(),
-            keep: task.limits == LimitMode::Keep,
-            limits: Shaper::new(model, task.weights.iter().map(|w| 1.0 / w).collect()),
-            posture_gain: task.posture_gain,
-            limit_gain: task.limit_gain,
-            feedback: task.feedback,
-            q0: task.q0.clone(),
+            rows: effector.rows.clone(),
+            method: settings.method.clone(),
+            winv: winv.clone(),
+            keep: settings.limits == LimitMode::Keep,
+            limits: Shaper::new(model, winv),
+            posture_gain: settings.posture_gain,
+            limit_gain: settings.limit_gain,
+            feedback: settings.feedback,
+            q0: q0.to_vec(),
             mid,
-            frame: task.frame,
-            chain: kinematics::chain_to(model, task.frame),
-            rotation_rows: task.rows.iter().any(|&r| r >= 3),
+            frame: effector.frame,
+            chain: kinematics::chain_to(model, effector.frame),
+            rotation_rows: effector.rows.iter().any(|&r| r >= 3),
             ready: false,
             jac: Matrix6xX::zeros(n),
             jdot: Matrix6xX::zeros(n),
@@ -155,7 +157,7 @@ impl Resolver {
             z: vec![0.0; n],
             zd: vec![0.0; n],
             a: Matrix6::zeros(),
-            factor: Factor::identity(task.rows.len()),
+            factor: Factor::identity(effector.rows.len()),
             y: Vector6::zeros(),
             e_rot: Vector3::zeros(),
             rel: Matrix3::identity(),

@@ -235,7 +235,7 @@ pub fn start_warning(task: &Task) -> Option<String> {
     let mut data = Data::new(model);
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
-    let mut resolver = Resolver::new(task);
+    let mut resolver = task.resolver();
     let mut qd = vec![0.0; model.nv()];
     let target = task.path.at(0.0, &rot0);
     let sigma = match resolver.velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd) {
@@ -482,11 +482,11 @@ pub fn solve_observed(
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
     if task.effectors.len() > 1 {
-        let mut many = Many(MultiResolver::new(task));
+        let mut many = Many(task.multi_resolver());
         return run(task, &mut many, &mut data, &rot0, observe);
     }
     let mut one = One {
-        resolver: Resolver::new(task),
+        resolver: task.resolver(),
         target: task.path.at(0.0, &rot0),
         rot0,
     };

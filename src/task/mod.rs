@@ -41,63 +41,8 @@ pub use samples::SampleFiles;
 
 use reader::Reader;
 
-/// How the joint velocities are chosen among all that realise the task velocity (Eq. 15).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Method {
-    /// `qd = J+ v`: the least joint velocity, the paper's choice.
-    MinNorm,
-    /// Damped least squares, damping `lambda^2 = max^2 (1 - (sigma/threshold)^2)` below the
-    /// threshold singular value, zero above it.
-    Damped { max: f64, threshold: f64 },
-    /// Least `qd^T W qd` for a positive diagonal W (a large weight makes a joint move less).
-    Weighted,
-}
-
-/// Which joint accelerations go to the torques.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Acceleration {
-    /// The exact time derivative of the solved joint velocities.
-    Consistent,
-    /// The paper's Eq. 16 with phi-dot from the null-space goals only:
-    /// `J+ (v-dot - J-dot qd) + (I - J+ J) z-dot`.
-    Paper,
-}
-
-/// How the rows of several end-effectors are resolved together (`redundancy.tasks`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Tasks {
-    /// All rows as one system, solved by the task's [`Method`].
-    #[default]
-    Stacked,
-    /// Strict priority in list order: each end-effector acts in the null space of those before
-    /// it ([`crate::ik::priority`]).
-    Ordered,
-}
-
-/// One controlled link with its own path and rows. A task holds one or more; the solver asks
-/// each for its target through [`Effector::target`], whatever kind its path is.
-#[derive(Debug, Clone)]
-pub struct Effector {
-    /// The link's name, as in the URDF (and in the output columns).
-    pub link: String,
-    /// Its frame index in the model.
-    pub frame: usize,
-    /// Its path, resolved against its own initial pose.
-    pub path: Path,
-    /// Its orientation at t = 0, which rotational rows hold where the path gives none.
-    pub rot0: nalgebra::Matrix3<f64>,
-    /// Its task-space rows, indices into `[x, y, z, rx, ry, rz]`, sorted.
-    pub rows: Vec<usize>,
-    /// Its rows' weight in the stacked least squares (1 unless given).
-    pub weight: f64,
-}
-
-impl Effector {
-    /// The target at time `t`: the one place where a path becomes a target.
-    pub fn target(&self, t: f64) -> crate::ik::path::Target {
-        self.path.at(t, &self.rot0)
-    }
-}
+pub use crate::ik::effector::Effector;
+pub use crate::ik::settings::{Acceleration, Method, RedundancySettings, Tasks};
 
 /// A task ready to solve.
 #[derive(Debug, Clone)]
@@ -156,6 +101,36 @@ pub struct Task {
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,
+}
+
+impl Task {
+    /// The redundancy settings the task gives (`redundancy:`), for building a resolver.
+    pub fn redundancy(&self) -> RedundancySettings {
+        RedundancySettings {
+            method: self.method.clone(),
+            tasks: self.tasks,
+            weights: self.weights.clone(),
+            posture_gain: self.posture_gain,
+            limit_gain: self.limit_gain,
+            limits: self.limits,
+            feedback: self.feedback,
+        }
+    }
+
+    /// The resolver of the first end-effector (its `frame` and `rows` as the task holds them).
+    pub fn resolver(&self) -> crate::ik::redundancy::Resolver {
+        let first = Effector {
+            frame: self.frame,
+            rows: self.rows.clone(),
+            ..self.effectors[0].clone()
+        };
+        crate::ik::redundancy::Resolver::new(&self.model, &first, &self.redundancy(), &self.q0)
+    }
+
+    /// The resolver of all the end-effectors together, as `redundancy.tasks` says.
+    pub fn multi_resolver(&self) -> crate::ik::priority::MultiResolver {
+        crate::ik::priority::MultiResolver::new(&self.model, &self.effectors, &self.redundancy(), &self.q0)
+    }
 }
 
 /// Row names of the task space, in order.
