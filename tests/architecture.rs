@@ -60,14 +60,9 @@ const LAYERS: &[(&str, u8)] = &[
 
 /// Today's known violations, as (from, to) file pairs under `src/`. Only ever shrinks.
 const ALLOWED: &[(&str, &str)] = &[
-    // The grip loads built from `&Task` and a `Solution` inside the grasp (IK) layer.
-    ("src/grasp/mod.rs", "src/solve/mod.rs"),
-    ("src/grasp/mod.rs", "src/task/mod.rs"),
     // Circles: the model stores its edit history; the two CLI parsers share a type; the task
     // front end's path readers call each other.
-    ("src/multibody/model.rs", "src/multibody/payload.rs"),
     ("src/cli/opensim.rs", "src/cli/dynamics.rs"),
-    ("src/task/samples.rs", "src/task/paths.rs"),
 ];
 
 fn main_check() -> Vec<String> {

@@ -572,7 +572,7 @@ pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
     let model = &task.model;
     let interfaces = crate::algorithm::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
     let mut data = crate::multibody::data::Data::new(model);
-    let mut loads = crate::grasp::GripLoads::new(task);
+    let mut loads = crate::assess::grip_loads::GripLoads::new(&task.loads, task.grasp.as_ref());
     let mut tau = vec![0.0; sol.nv];
     let nv = sol.nv;
     (0..sol.len())

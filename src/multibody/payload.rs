@@ -52,32 +52,7 @@ pub enum Shape {
     Scaled { com: Option<Vector3<f64>> },
 }
 
-/// A payload as applied, kept on the model ([`Model::payloads`]) for reports and plots.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AppliedPayload {
-    /// The link's name.
-    pub link: String,
-    /// The link it is fixed to, `None` when it replaced a link of the robot file.
-    pub attached_to: Option<String>,
-    /// Its frame's index in [`Model::frames`].
-    pub frame: usize,
-    /// The mass properties, in the link frame.
-    pub inertia: Inertia,
-    /// The box's sides (m) and its centre and axes in the link frame, when a box was given.
-    pub size: Option<[f64; 3]>,
-    pub box_frame: Pose,
-    /// The link's own inertia before it was replaced (`None` for a new link).
-    pub replaced: Option<Inertia>,
-    /// The robot file's warnings about the replaced inertia, which no longer apply.
-    pub dropped_warnings: Vec<ModelWarning>,
-}
-
-impl AppliedPayload {
-    /// The mass of the link in the robot file before it was replaced.
-    pub fn replaced_mass(&self) -> Option<f64> {
-        self.replaced.map(|i| i.mass)
-    }
-}
+pub use crate::multibody::model::AppliedPayload;
 
 /// Why a payload cannot be applied: the payload's index, the key at fault and what is wrong.
 #[derive(Debug, Clone, PartialEq)]

@@ -346,7 +346,7 @@ pub fn csv_header(task: &Task) -> String {
 pub struct RowMaker {
     model: crate::multibody::model::Model,
     /// The task's loads and the payload's push back on the hands.
-    loads: crate::grasp::GripLoads,
+    loads: crate::assess::grip_loads::GripLoads,
     suit: crate::human::suit::Suit,
     interfaces: crate::algorithm::interface_loads::Interfaces,
     data: crate::multibody::data::Data,
@@ -364,7 +364,7 @@ impl RowMaker {
     pub fn new(task: &Task) -> RowMaker {
         RowMaker {
             model: task.model.clone(),
-            loads: crate::grasp::GripLoads::new(task),
+            loads: crate::assess::grip_loads::GripLoads::new(&task.loads, task.grasp.as_ref()),
             suit: task.suit.clone(),
             interfaces: task.interfaces.clone(),
             data: crate::multibody::data::Data::new(&task.model),

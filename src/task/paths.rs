@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
-use super::samples::{place, read_table};
+use super::samples::{checked_turn, place, read_table, turn_to};
 use crate::error::Result;
 use crate::ik::path::{Path, Spline};
 use crate::spatial::rpy_matrix;
@@ -256,21 +256,4 @@ fn normal_plane(n: Vector3<f64>) -> std::result::Result<(Vector3<f64>, Vector3<f
     }
     let u = u.normalize();
     Ok((u, n.cross(&u)))
-}
-
-/// The rotation vector psi with `exp(psi) R0 = target`, refused beyond 179 degrees, where it
-/// would wrap and the spline through it would turn the long way.
-pub(crate) fn turn_to(target: Matrix3<f64>, rot0: &Matrix3<f64>) -> std::result::Result<Vector3<f64>, String> {
-    checked_turn(crate::spatial::rotation_log(&(target * rot0.transpose())))
-}
-
-/// A turn of at most 179 degrees.
-fn checked_turn(psi: Vector3<f64>) -> std::result::Result<Vector3<f64>, String> {
-    if psi.norm() > 179f64.to_radians() {
-        return Err(format!(
-            "the orientation is {:.1} deg from the initial one; evasolve follows turns of up to 179 deg",
-            psi.norm().to_degrees()
-        ));
-    }
-    Ok(psi)
 }

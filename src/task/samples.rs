@@ -5,7 +5,6 @@ use std::path::{Path as FsPath, PathBuf};
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::paths::turn_to;
 use crate::error::{Error, Result};
 use crate::spatial::rpy_matrix;
 
@@ -234,4 +233,21 @@ fn start_at(
         turns[0] = Vector3::zeros();
     }
     Ok(())
+}
+
+/// The rotation vector psi with `exp(psi) R0 = target`, refused beyond 179 degrees, where it
+/// would wrap and the spline through it would turn the long way.
+pub(crate) fn turn_to(target: Matrix3<f64>, rot0: &Matrix3<f64>) -> std::result::Result<Vector3<f64>, String> {
+    checked_turn(crate::spatial::rotation_log(&(target * rot0.transpose())))
+}
+
+/// A turn of at most 179 degrees.
+pub(super) fn checked_turn(psi: Vector3<f64>) -> std::result::Result<Vector3<f64>, String> {
+    if psi.norm() > 179f64.to_radians() {
+        return Err(format!(
+            "the orientation is {:.1} deg from the initial one; evasolve follows turns of up to 179 deg",
+            psi.norm().to_degrees()
+        ));
+    }
+    Ok(psi)
 }
