@@ -58,12 +58,8 @@ const LAYERS: &[(&str, u8)] = &[
     // Old flat modules, until the folder moves land (each line goes with its move).
 ];
 
-/// Today's known violations, as (from, to) file pairs under `src/`. Only ever shrinks.
-const ALLOWED: &[(&str, &str)] = &[
-    // Circles: the model stores its edit history; the two CLI parsers share a type; the task
-    // front end's path readers call each other.
-    ("src/cli/opensim.rs", "src/cli/dynamics.rs"),
-];
+/// Known violations, as (from, to) file pairs under `src/`: none any more, and it only shrinks.
+const ALLOWED: &[(&str, &str)] = &[];
 
 fn main_check() -> Vec<String> {
     let mut sources = Vec::new();

@@ -25,11 +25,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
+use crate::parsers::motion::Motion;
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::fmt::format_number;
 use crate::util::io::AtomicFile;
 
 /// The text of a Storage file: `name`, the header, the labels (time first) and the rows, each

@@ -1,3 +1,5 @@
-//! L1: readers that build a [`crate::multibody::model::Model`] from a file: URDF.
+//! L1: readers of files: URDF into a [`crate::multibody::model::Model`], and motion tables
+//! ([`motion`]).
 
+pub mod motion;
 pub mod urdf;

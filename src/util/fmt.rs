@@ -42,3 +42,16 @@ pub fn apart(a: f64, b: f64, min: usize) -> (String, String) {
 pub fn share_pct(share: f64, min: usize) -> String {
     apart(share, 100.0, min).0
 }
+
+/// Appends `x` in the shortest form that reads back exactly: plain decimals for magnitudes in
+/// [1e-4, 1e15) and zero, scientific notation (`1.5e-7`) otherwise, so that no number spells
+/// out hundreds of zeros.
+pub fn format_number(s: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e15).contains(&a) {
+        let _ = write!(s, "{x}");
+    } else {
+        let _ = write!(s, "{x:e}");
+    }
+}
