@@ -539,7 +539,7 @@ fn parse(file: &str, text: &str) -> Parsed {
                     .find(|&k| toks[k].0 == Tok::Punct(';'))
                     .unwrap_or(toks.len());
                 let mut leaves = Vec::new();
-                use_tree(&toks[i + 1..end], &mut Vec::new(), &mut leaves);
+                use_tree(&toks[i + 1..end], &[], &mut leaves);
                 for (segs, alias, line) in leaves {
                     let Some(abs) = absolute(&segs, &cur, &children, &aliases, is_main) else {
                         continue;
@@ -659,8 +659,8 @@ fn absolute(
 
 /// Expands a `use` tree (`a::{b, c::{self, d as e}, f::*}`) into its leaves: the segments, the
 /// name the leaf brings in (none for a glob) and the line.
-fn use_tree(toks: &[(Tok, usize)], prefix: &mut Vec<String>, out: &mut Vec<(Vec<String>, Option<String>, usize)>) {
-    let mut segs = prefix.clone();
+fn use_tree(toks: &[(Tok, usize)], prefix: &[String], out: &mut Vec<(Vec<String>, Option<String>, usize)>) {
+    let mut segs = prefix.to_vec();
     let mut i = 0;
     let mut line = toks.first().map_or(0, |t| t.1);
     while i < toks.len() {
@@ -668,29 +668,27 @@ fn use_tree(toks: &[(Tok, usize)], prefix: &mut Vec<String>, out: &mut Vec<(Vec<
             Tok::Ident(w) if w == "as" => {
                 if let Some((Tok::Ident(name), _)) = toks.get(i + 1) {
                     out.push((segs.clone(), Some(name.clone()), line));
-                    segs = prefix.clone();
+                    segs = prefix.to_vec();
                     i += 2;
                     continue;
                 }
             }
-            Tok::Ident(w) => {
-                if segs.len() == prefix.len() || toks[i - 1].0 == Tok::Colons {
-                    segs.push(w.clone());
-                    line = toks[i].1;
-                }
+            Tok::Ident(w) if segs.len() == prefix.len() || toks[i - 1].0 == Tok::Colons => {
+                segs.push(w.clone());
+                line = toks[i].1;
             }
             Tok::Punct('{') => {
                 let close = matching(toks, i);
                 for member in split_top(&toks[i + 1..close]) {
-                    use_tree(member, &mut segs.clone(), out);
+                    use_tree(member, &segs, out);
                 }
-                segs = prefix.clone();
+                segs = prefix.to_vec();
                 i = close + 1;
                 continue;
             }
             Tok::Punct('*') => {
                 out.push((segs.clone(), None, line));
-                segs = prefix.clone();
+                segs = prefix.to_vec();
             }
             Tok::Punct('(') => {
                 // `pub(crate)`, `pub(super)`: a visibility, not a path.
