@@ -25,9 +25,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::dynamics::Motion;
 use crate::error::{Error, Result};
 use crate::multibody::model::Model;
+use crate::parsers::motion::Motion;
 use crate::solve::Solution;
 use crate::task::Task;
 use crate::util::io::{push_shortest, AtomicFile};
