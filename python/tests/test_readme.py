@@ -32,6 +32,10 @@ def test_readme_example_runs_and_torque_grows_with_mass(in_root, monkeypatch):
     (masses, peaks), = plotted
     assert masses == [100, 400, 800, 1201.4, 1600]
     assert np.all(np.diff(peaks) > 0), peaks
-    # The sweep block: 11 periods by 2 radii, one row each.
-    rows = namespace["rows"]
+    # The sweep block: 11 periods by 2 radii, one row each; the cluster block: 200 variants
+    # written as the command line's files.
+    rows = namespace["table"]
     assert len(rows["variant"]) == 22 and rows["feasible"].shape == (22,)
+    envelope = namespace["envelope"]
+    assert len(envelope) == 200 and set(envelope["status"]) == {"ok", "error"}
+    assert (ROOT / "results" / "envelope" / "sweep.csv").read_text() == envelope.csv

@@ -22,10 +22,10 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
+use crate::algorithm::kane::{self, Loads};
+use crate::algorithm::kinematics::Data;
 use crate::error::{Error, Result};
-use crate::kane::{self, Loads};
-use crate::kinematics::Data;
-use crate::model::{self, JointRole, Model};
+use crate::multibody::model::{JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,7 +253,7 @@ impl Layout {
                 },
                 None => {
                     let valid = valid_columns(model);
-                    let hint = model::closest(name, valid.iter().map(String::as_str))
+                    let hint = crate::util::suggest::closest(name, valid.iter().map(String::as_str))
                         .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                     return Err(Error::input(
                         file,
@@ -948,7 +948,7 @@ mod tests {
     #[test]
     fn columns_of_fixed_and_mimic_joints_are_explained() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/twin_arm_torso.urdf");
-        let model = crate::urdf::load(&path).unwrap();
+        let model = crate::parsers::urdf::load(&path).unwrap();
         let header: Vec<String> = model.dofs.iter().map(|d| format!("q.{}", d.name)).collect();
         let row = vec!["0"; header.len() + 1].join(",");
         let layout_err = |extra: &str| {

@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::error::{Error, Result};
-use crate::output::Batch;
+use crate::plot::sweep as pictures;
 use crate::sweep::table::{self, Meta};
-use crate::sweep::{self, find, pictures, range, Grid, Row, Shard, Study};
+use crate::sweep::{self, find, range, Grid, Row, Shard, Study};
 use crate::units::Dim;
+use crate::util::io::Batch;
 
 /// What `sweep` was given.
 #[derive(Debug, Clone, Default)]
@@ -90,18 +91,7 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
 /// The unit kind of an axis, refusing values in a unit the key does not take; a warning when
 /// the values carry no unit but the task writes the key with one.
 fn check_units(study: &Study, axis: &sweep::Axis, key: &sweep::Key) -> Result<Dim> {
-    let takes = study.dim_of(key, Dim::Plain);
-    if axis.dim != Dim::Plain && takes != Dim::Plain && axis.dim != takes {
-        return Err(Error::input(
-            "",
-            format!("--vary {}", key.name),
-            format!(
-                "the values are {}, but the key takes {}",
-                axis.dim.noun(),
-                takes.takes()
-            ),
-        ));
-    }
+    let dim = sweep::portable::axis_dim(study, axis, key)?;
     if axis.dim == Dim::Plain && key.dim != Dim::Plain {
         eprintln!(
             "warning: --vary {}: the values carry no unit, so they are SI ({}); the task writes this key with a unit",
@@ -109,7 +99,7 @@ fn check_units(study: &Study, axis: &sweep::Axis, key: &sweep::Key) -> Result<Di
             pictures::unit_of_dim(key.dim)
         );
     }
-    Ok(study.dim_of(key, axis.dim))
+    Ok(dim)
 }
 
 /// A progress bar on standard error when it is a terminal, hidden otherwise.
@@ -118,9 +108,18 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(count as u64);
-    let style =
-        indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} variants, {per_sec}, {eta} left")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    // indicatif's own {per_sec} prints four decimals (162.9568/s); three digits are what the
+    // eye needs.
+    let style = indicatif::ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} variants, {rate}, {eta} left")
+        .map(|s| {
+            s.with_key(
+                "rate",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{}/s", crate::util::io::rounded(state.per_sec(), 3));
+                },
+            )
+        })
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     bar
 }
@@ -129,14 +128,14 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
 fn write(dir: &Path, meta: &Meta, rows: &[Row]) -> Result<()> {
     let mut files = Batch::default();
     let csv = table::csv(&meta.keys, &meta.joints, rows);
-    files.push(crate::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(crate::output::prepare(
+    files.push(crate::util::io::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(crate::util::io::prepare(
         &dir.join("sweep.json"),
         table::meta_json(meta, rows).as_bytes(),
     )?);
     if meta.shard.is_none() {
         for (name, svg) in pictures::draw(meta, rows)? {
-            files.push(crate::output::prepare(&dir.join(name), svg.as_bytes())?);
+            files.push(crate::util::io::prepare(&dir.join(name), svg.as_bytes())?);
         }
     }
     files.commit()
@@ -172,7 +171,7 @@ fn summary(meta: &Meta, rows: &[Row]) -> String {
         .filter(|r| {
             r.outcome
                 .as_ref()
-                .is_ok_and(|m| m.status == crate::feasibility::Status::Undetermined)
+                .is_ok_and(|m| m.status == crate::assess::feasibility::Status::Undetermined)
         })
         .count();
     s.push_str(&format!(
@@ -184,7 +183,7 @@ fn summary(meta: &Meta, rows: &[Row]) -> String {
         r.outcome
             .as_ref()
             .ok()
-            .filter(|m| m.status == crate::feasibility::Status::Undetermined)
+            .filter(|m| m.status == crate::assess::feasibility::Status::Undetermined)
     }) {
         s.push_str(&format!("undetermined: not judged: {}\n", m.unjudged.join(", ")));
     }
@@ -202,7 +201,7 @@ fn find_command(study: &Study, spec: &str, tolerance: Option<&str>, dir: &Path) 
     let tolerance = find::parse_tolerance(tolerance, a, b)?;
     let dim = study.dim_of(&key, given);
     let boundary = find::find(study, &key, a, b, tolerance, dim)?;
-    crate::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
+    crate::util::io::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
     print!("{}", boundary.text());
     println!("wrote {}", dir.join("find.json").display());
     Ok(())

@@ -3,7 +3,7 @@
 //! The payload is a free rigid body. Its centre of mass follows a path and its orientation is
 //! held or follows the path's own turn ([`Payload`]); each hand stays rigidly attached at its
 //! initial pose relative to the payload, so each hand's target is a frame carried by the payload
-//! ([`crate::path::Path::Carried`]). The dynamics close the loop in three steps:
+//! ([`crate::ik::path::Path::Carried`]). The dynamics close the loop in three steps:
 //!
 //! 1. [`payload::Payload::required_wrench`]: the wrench the hands together must apply to the payload,
 //!    `m (a_c - g)` and `I alpha + w x I w` about its centre of mass (Newton-Euler, world axes);
@@ -24,8 +24,8 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 pub use payload::Payload;
 
-use crate::kinematics::{self, Data};
-use crate::model::Model;
+use crate::algorithm::kinematics::{self, Data};
+use crate::multibody::model::Model;
 
 /// One hand of a grasp: its frame, and where it holds the payload.
 #[derive(Debug, Clone, PartialEq)]
@@ -82,8 +82,8 @@ impl Grasp {
     }
 
     /// The path of hand `i`: a frame carried by the payload.
-    pub fn hand_path(&self, i: usize) -> crate::path::Path {
-        crate::path::Path::Carried {
+    pub fn hand_path(&self, i: usize) -> crate::ik::path::Path {
+        crate::ik::path::Path::Carried {
             body: Box::new(self.payload.path.clone()),
             body_rot0: self.payload.rot0,
             offset: self.hands[i].offset,
@@ -120,7 +120,7 @@ impl Grasp {
 #[derive(Debug, Clone)]
 pub struct GripLoads {
     /// The task's loads, followed by one wrench per hand once [`GripLoads::set`] has run.
-    pub loads: crate::kane::Loads,
+    pub loads: crate::algorithm::kane::Loads,
     /// The task's own external loads.
     own: usize,
     /// The hands' frames, in the grasp's order.
@@ -153,10 +153,10 @@ impl GripLoads {
 
     /// Sets the hands' loads from the grip wrenches `grip` of one sample (hand i on the
     /// payload); allocates nothing.
-    pub fn set(&mut self, grip: &[Vector6<f64>]) -> &crate::kane::Loads {
+    pub fn set(&mut self, grip: &[Vector6<f64>]) -> &crate::algorithm::kane::Loads {
         self.loads.external.truncate(self.own);
         for (&frame, w) in self.hands.iter().zip(grip) {
-            self.loads.external.push(crate::kane::Wrench {
+            self.loads.external.push(crate::algorithm::kane::Wrench {
                 frame,
                 force: -w.fixed_rows::<3>(0).into_owned(),
                 moment: -w.fixed_rows::<3>(3).into_owned(),

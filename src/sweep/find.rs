@@ -8,8 +8,8 @@ use serde_json::json;
 
 use super::study::{Row, Study};
 use super::Key;
+use crate::assess::feasibility::Status;
 use crate::error::{Error, Result};
-use crate::feasibility::Status;
 use crate::units::{parse_quantity, Dim};
 
 /// The boundary found: the last feasible and the first infeasible value, each side's row.
@@ -68,7 +68,7 @@ pub fn verdict_text(row: &Row) -> String {
                 .map(|p| {
                     format!(
                         " (smallest margin {} %{})",
-                        crate::output::significant(p),
+                        crate::util::fmt::significant(p),
                         m.tightest.as_ref().map(|t| format!(", {t}")).unwrap_or_default()
                     )
                 })
@@ -79,7 +79,7 @@ pub fn verdict_text(row: &Row) -> String {
             "NOT FEASIBLE ({}{})",
             m.limiting.join(", "),
             m.min_margin_pct
-                .map(|p| format!("; smallest margin {} %", crate::output::significant(p)))
+                .map(|p| format!("; smallest margin {} %", crate::util::fmt::significant(p)))
                 .unwrap_or_default()
         ),
     }
@@ -98,7 +98,7 @@ fn refuse_undetermined(r: &Row, key: &Key) -> Result<()> {
             format!("--find {}", key.name),
             format!(
                 "the verdict at {} is UNDETERMINED, so no boundary can be found: not judged: {} (give these joints a capacity and a range in the crew file or the robot, or waive them with `joint: none  # reason`)",
-                crate::output::significant(r.values[0]),
+                crate::util::fmt::significant(r.values[0]),
                 m.unjudged.join(", ")
             ),
         )),
@@ -194,7 +194,7 @@ impl Boundary {
     /// What the command prints.
     pub fn text(&self) -> String {
         let (scale, unit) = display_unit(self.dim);
-        let show = |v: f64| format!("{}{unit}", crate::output::significant(v * scale));
+        let show = |v: f64| format!("{}{unit}", crate::util::fmt::significant(v * scale));
         format!(
             "boundary of {} between {} and {} (tolerance {}, {} solves)\n  feasible at {}: {}\n  not feasible at {}: {}\n",
             self.key,

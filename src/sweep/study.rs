@@ -10,10 +10,10 @@ use serde_yaml::Value;
 
 use super::keys::{self, Key};
 use super::range::Grid;
+use crate::algorithm::interface_loads::Wrench;
+use crate::assess::feasibility::{self, Verdict};
 use crate::error::{Error, Result};
-use crate::feasibility::{self, Verdict};
-use crate::interface_loads::Wrench;
-use crate::model::Model;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::{self, Task};
 use crate::units::{dim_of_key, Dim};
@@ -34,16 +34,16 @@ pub struct Study {
     /// The task as given (checked: it builds).
     pub task: Task,
     /// The task document, crew and suit files in place of their names.
-    doc: Value,
+    pub(super) doc: Value,
     /// The document with the files in place, as YAML, for the sweep's hash.
     pub doc_text: String,
     /// The task's original document, for the keys' checks (a key into a file is named so).
-    original: Value,
+    pub(super) original: Value,
     /// The samples files the task's paths name, read once for every variant.
-    samples: task::SampleFiles,
+    pub(super) samples: task::SampleFiles,
     /// The warnings of the document as it is, built as the variants are (their texts name keys,
     /// not lines): a variant's warning among them is not its own.
-    base_warnings: Vec<String>,
+    pub(super) base_warnings: Vec<String>,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -96,17 +96,11 @@ impl Study {
     /// that the task builds as it is.
     pub fn load(path: &Path) -> Result<Study> {
         let task = task::load(path)?;
-        let (file, text) = task::read_text(path)?;
+        let (file, text) = crate::util::io::read_text(path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let original: Value = serde_yaml::from_str(&text)
             .map_err(|e| Error::input(&file, "", format!("cannot be read as YAML ({e})")))?;
-        let mut doc = original.clone();
-        for key in ["capacity", "suit"] {
-            if let Some(Value::String(name)) = doc.get(key) {
-                let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
-                doc[key] = value;
-            }
-        }
+        let doc = super::portable::inline_files(&original, &dir)?;
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
         let samples = task::SampleFiles::of_document(&doc, &dir);
@@ -237,7 +231,7 @@ impl Study {
         if cap.base_force.is_none() && cap.base_moment.is_none() {
             return None;
         }
-        Some(crate::feasibility::base_reactions(task, sol))
+        Some(crate::assess::feasibility::base_reactions(task, sol))
     }
 
     /// The row's numbers from a solution.
@@ -255,7 +249,7 @@ impl Study {
             let e = effort[k * n + d];
             peak_capacity.push(
                 task.capacity
-                    .at(d, sol.q[k * n + d])
+                    .at_rate(d, sol.q[k * n + d], sol.qd[k * n + d])
                     .map(|(lo, hi)| if e >= 0.0 { hi.abs() } else { lo.abs() }),
             );
         }
