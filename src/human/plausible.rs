@@ -44,7 +44,10 @@ pub fn mass(m: f64) -> Result<(), String> {
     let hint = if (MASS.0..=MASS.1).contains(&(m / 1000.0)) {
         format!(": did you mean {shown} g?")
     } else if (MASS.0..=MASS.1).contains(&(m * 0.453_592_37)) {
-        format!(": in pounds that is {} kg", crate::util::io::rounded(m * 0.453_592_37, 3))
+        format!(
+            ": in pounds that is {} kg",
+            crate::util::io::rounded(m * 0.453_592_37, 3)
+        )
     } else {
         " is not a human body mass".into()
     };
