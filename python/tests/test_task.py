@@ -88,6 +88,7 @@ PAYLOAD = {
     "path": {"kind": "line", "by": [0.15, 0.05, 0]},
     "task_space": ["x", "y", "rz"],
     "redundancy": {"method": "damped", "damping": 0.05, "threshold": 0.05, "posture": 0.2},
+    "capacity": "robots/astronaut_emu.crew.yaml",
 }
 
 
