@@ -100,7 +100,7 @@ fn write_solution(w: &mut Writer, s: &Solution) {
     write_points(w, &s.ee);
     write_points(w, &s.target);
     w.f64(s.sigma_min).f64(s.sigma_min_time).f64(s.max_damping);
-    w.len(s.effectors.len());
+    w.count(s.effectors.len());
     for t in &s.effectors {
         w.str(&t.link);
         write_points(w, &t.ee);
@@ -123,7 +123,7 @@ fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
     let (ee, target) = (read_points(r)?, read_points(r)?);
     let (sigma_min, sigma_min_time, max_damping) = (r.f64()?, r.f64()?, r.f64()?);
     let mut effectors = Vec::new();
-    for _ in 0..r.len()? {
+    for _ in 0..r.count()? {
         effectors.push(Track {
             link: r.str()?,
             ee: read_points(r)?,

@@ -45,8 +45,8 @@ impl Writer {
         self
     }
 
-    /// A count (of bytes, numbers or texts; [`Reader::len`] checks it against the bytes left).
-    pub fn len(&mut self, v: usize) -> &mut Self {
+    /// A count (of bytes, numbers or texts; [`Reader::count`] checks it against the bytes left).
+    pub fn count(&mut self, v: usize) -> &mut Self {
         self.u64(v as u64)
     }
 
@@ -56,7 +56,7 @@ impl Writer {
     }
 
     pub fn f64s(&mut self, v: &[f64]) -> &mut Self {
-        self.len(v.len());
+        self.count(v.len());
         v.iter().for_each(|&x| {
             self.f64(x);
         });
@@ -64,20 +64,20 @@ impl Writer {
     }
 
     pub fn str(&mut self, s: &str) -> &mut Self {
-        self.len(s.len());
+        self.count(s.len());
         self.buf.extend_from_slice(s.as_bytes());
         self
     }
 
     /// Another byte form, nested.
     pub fn bytes(&mut self, b: &[u8]) -> &mut Self {
-        self.len(b.len());
+        self.count(b.len());
         self.buf.extend_from_slice(b);
         self
     }
 
     pub fn strs(&mut self, v: &[String]) -> &mut Self {
-        self.len(v.len());
+        self.count(v.len());
         v.iter().for_each(|s| {
             self.str(s);
         });
@@ -139,7 +139,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A count (of bytes, numbers or texts), refused when larger than the bytes left could hold.
-    pub fn len(&mut self) -> Result<usize> {
+    pub fn count(&mut self) -> Result<usize> {
         let v = self.u64()?;
         if v > (self.bytes.len() - self.at) as u64 {
             return Err(self.bad(&format!(
@@ -155,24 +155,24 @@ impl<'a> Reader<'a> {
     }
 
     pub fn f64s(&mut self) -> Result<Vec<f64>> {
-        let n = self.len()?;
+        let n = self.count()?;
         (0..n).map(|_| self.f64()).collect()
     }
 
     pub fn str(&mut self) -> Result<String> {
-        let n = self.len()?;
+        let n = self.count()?;
         let at = self.at;
         let b = self.take(n)?;
         String::from_utf8(b.to_vec()).map_err(|_| self.bad(&format!("the text at byte {at} is not UTF-8")))
     }
 
     pub fn bytes(&mut self) -> Result<&'a [u8]> {
-        let n = self.len()?;
+        let n = self.count()?;
         self.take(n)
     }
 
     pub fn strs(&mut self) -> Result<Vec<String>> {
-        let n = self.len()?;
+        let n = self.count()?;
         (0..n).map(|_| self.str()).collect()
     }
 
@@ -252,7 +252,7 @@ pub fn inline_files(doc: &serde_yaml::Value, dir: &Path) -> Result<serde_yaml::V
 /// The texts of the samples files `samples` holds, read again, by their path.
 pub fn write_samples(w: &mut Writer, samples: &SampleFiles) -> Result<()> {
     let paths: Vec<&Path> = samples.paths().collect();
-    w.len(paths.len());
+    w.count(paths.len());
     for p in paths {
         let (_, text) = task::read_text(p)?;
         w.str(&path_text(p)).str(&text);
@@ -263,7 +263,7 @@ pub fn write_samples(w: &mut Writer, samples: &SampleFiles) -> Result<()> {
 /// The samples files that [`write_samples`] wrote, parsed.
 pub fn read_samples(r: &mut Reader<'_>) -> Result<SampleFiles> {
     let mut samples = SampleFiles::default();
-    for _ in 0..r.len()? {
+    for _ in 0..r.count()? {
         let (path, text) = (r.str()?, r.str()?);
         samples.insert_text(PathBuf::from(path), &text)?;
     }
@@ -287,7 +287,7 @@ const DIMS: [Dim; 6] = [Dim::Plain, Dim::Angle, Dim::Length, Dim::Time, Dim::Rat
 /// A grid as bytes: each key with its values' exact bits and unit kind.
 pub fn grid_to_bytes(grid: &Grid) -> Vec<u8> {
     let mut w = Writer::new("grid");
-    w.len(grid.axes.len());
+    w.count(grid.axes.len());
     for a in &grid.axes {
         w.str(&a.key).f64s(&a.values).u64(dim_code(a.dim));
     }
@@ -298,7 +298,7 @@ pub fn grid_to_bytes(grid: &Grid) -> Vec<u8> {
 pub fn grid_from_bytes(bytes: &[u8]) -> Result<Grid> {
     let mut r = Reader::new(bytes, "grid")?;
     let mut axes = Vec::new();
-    for _ in 0..r.len()? {
+    for _ in 0..r.count()? {
         let (key, values) = (r.str()?, r.f64s()?);
         let code = r.u64()?;
         let dim = *DIMS
@@ -369,7 +369,7 @@ pub fn run_variants(study: &Study, grid: &Grid, keys: &[Key], variants: &[usize]
 pub fn rows_to_bytes(rows: &[Row], joints: usize) -> Vec<u8> {
     let mut w = Writer::new("rows");
     let mut buf = zmij::Buffer::new();
-    w.len(rows.len());
+    w.count(rows.len());
     for r in rows {
         w.u64(r.variant as u64)
             .str(&table::line(r, joints, &mut buf))
@@ -381,7 +381,7 @@ pub fn rows_to_bytes(rows: &[Row], joints: usize) -> Vec<u8> {
 /// The rows that [`rows_to_bytes`] wrote, read against `meta` (its keys and joints).
 pub fn rows_from_bytes(bytes: &[u8], meta: &Meta) -> Result<Vec<Row>> {
     let mut r = Reader::new(bytes, "rows")?;
-    let n = r.len()?;
+    let n = r.count()?;
     let mut text = table::header(&meta.keys, &meta.joints);
     let mut extra = Vec::with_capacity(n);
     for _ in 0..n {
