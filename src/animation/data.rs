@@ -234,7 +234,7 @@ pub struct SeriesData {
     pub time: Series,
     pub q: Series,
     pub tau: Series,
-    /// The muscles' efforts `tau + suit` ([`crate::feasibility::efforts`]).
+    /// The muscles' efforts `tau + suit` ([`crate::assess::feasibility::efforts`]).
     pub effort: Series,
     pub ee: Series,
     pub target: Series,
@@ -303,4 +303,24 @@ pub struct AnimationData {
     pub boxes: Vec<BoxData>,
     pub series: SeriesData,
     pub optional: OptionalData,
+}
+
+impl AnimationData {
+    /// The length of every series' base64 text together: most of the block's JSON, what a
+    /// writer reserves before serialising it.
+    pub fn series_bytes(&self) -> usize {
+        let s = &self.series;
+        let o = &self.optional;
+        let main = [&s.time, &s.q, &s.tau, &s.effort, &s.ee, &s.target];
+        let capacity = o.capacity.iter().flat_map(|c| [&c.positive, &c.negative]);
+        let grasp = o.grasp_payload.iter().flat_map(|g| [&g.pos, &g.rot]);
+        main.into_iter()
+            .chain(o.replayed_ee.iter())
+            .chain(o.base_force.iter())
+            .chain(capacity)
+            .chain(o.share.iter())
+            .chain(grasp)
+            .map(|series| series.data.len())
+            .sum()
+    }
 }

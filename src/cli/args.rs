@@ -21,7 +21,7 @@ pub struct Cli {
 pub struct TaskArgs {
     /// The task file (YAML).
     pub task: PathBuf,
-    /// Output folder; default results/<task name>.
+    /// Output folder; default `results/<task name>`.
     #[arg(short = 'o', long, value_name = "DIR")]
     pub output: Option<PathBuf>,
     /// Override the task's acceleration: consistent or paper.
@@ -73,11 +73,19 @@ pub enum Command {
     },
     /// Time the engines and one solver step on a URDF (ns per call, median and minimum).
     Bench {
-        /// The URDF file.
-        robot: PathBuf,
+        /// The URDF file (not with --job).
+        #[arg(required_unless_present = "job")]
+        robot: Option<PathBuf>,
         /// The frame (URDF link) for the Jacobian and the solver step.
-        #[arg(long, value_name = "LINK")]
-        frame: String,
+        #[arg(long, value_name = "LINK", required_unless_present = "job")]
+        frame: Option<String>,
+        /// Time the whole `solve` job of a task instead, phase by phase: load, solve, Kane's
+        /// loads, the verdict, each output file, and end to end.
+        #[arg(long, value_name = "TASK.yaml", conflicts_with_all = ["robot", "frame"])]
+        job: Option<PathBuf>,
+        /// With --job: output samples per second in place of the task's `rate`.
+        #[arg(long, value_name = "HZ", requires = "job")]
+        rate: Option<f64>,
         /// Task rows for ikid_step and solve_step, e.g. vx,vy,wz; default all six.
         #[arg(long, value_name = "ROWS", default_value = "vx,vy,vz,wx,wy,wz")]
         rows: String,
@@ -145,7 +153,7 @@ pub enum Command {
         /// Width of the interval --find stops at (default a thousandth of the range).
         #[arg(long, value_name = "STEP", requires = "find")]
         tolerance: Option<String>,
-        /// Output folder; default results/<task name>-sweep.
+        /// Output folder; default `results/<task name>-sweep`.
         #[arg(short = 'o', long, value_name = "DIR")]
         output: Option<PathBuf>,
         /// Threads (0: one per core).
@@ -168,7 +176,7 @@ pub enum Command {
     Dynamics {
         /// The URDF file.
         robot: PathBuf,
-        /// CSV with a header: q.<joint> per degree of freedom, qd.<joint> and qdd.<joint> (or a
+        /// CSV with a header: `q.<joint>` per degree of freedom, `qd.<joint>` and `qdd.<joint>` (or a
         /// time column to differentiate q), in any order.
         motion: PathBuf,
         /// Gravity in world axes (m/s^2), e.g. 0,0,-9.81; default 0,0,0 (microgravity).

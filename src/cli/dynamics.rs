@@ -17,15 +17,14 @@
 //! Every problem is an [`Error::input`] naming the file, the line and the column, so that a bad
 //! cell in a ten-thousand-row recording is found without searching.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
 use nalgebra::Vector3;
 
+use crate::algorithm::kane::{self, Loads};
+use crate::algorithm::kinematics::Data;
 use crate::error::{Error, Result};
-use crate::kane::{self, Loads};
-use crate::kinematics::Data;
-use crate::model::{self, JointRole, Model};
+use crate::multibody::model::{JointRole, Model};
 
 /// A motion table as read: column names and numeric rows, each row as long as the header.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,7 +252,7 @@ impl Layout {
                 },
                 None => {
                     let valid = valid_columns(model);
-                    let hint = model::closest(name, valid.iter().map(String::as_str))
+                    let hint = crate::util::suggest::closest(name, valid.iter().map(String::as_str))
                         .map_or(String::new(), |c| format!(" (did you mean '{c}'?)"));
                     return Err(Error::input(
                         file,
@@ -637,12 +636,7 @@ impl Table {
 /// [1e-4, 1e15) and zero, scientific notation (`1.5e-7`) otherwise, so that no number spells
 /// out hundreds of zeros.
 pub fn format_number(s: &mut String, x: f64) {
-    let a = x.abs();
-    if a == 0.0 || (1e-4..1e15).contains(&a) {
-        let _ = write!(s, "{x}");
-    } else {
-        let _ = write!(s, "{x:e}");
-    }
+    crate::util::io::push_shortest(s, &mut zmij::Buffer::new(), x);
 }
 
 /// The `time` column (index `k`) of `motion`, refused unless it increases strictly.
@@ -764,7 +758,7 @@ pub struct Given {
 }
 
 /// Takes out of `motion` the columns a solve writes that are not motion: `tau.<joint>` of a
-/// degree of freedom (kept in [`Given`] for comparison) and [`is_solve_output`] columns.
+/// degree of freedom (kept in [`Given`] for comparison) and `is_solve_output` columns.
 pub fn split_solve_outputs(model: &Model, motion: &mut Motion) -> Given {
     let mut given = Given::default();
     let mut keep = Vec::with_capacity(motion.columns.len());
@@ -948,7 +942,7 @@ mod tests {
     #[test]
     fn columns_of_fixed_and_mimic_joints_are_explained() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/twin_arm_torso.urdf");
-        let model = crate::urdf::load(&path).unwrap();
+        let model = crate::parsers::urdf::load(&path).unwrap();
         let header: Vec<String> = model.dofs.iter().map(|d| format!("q.{}", d.name)).collect();
         let row = vec!["0"; header.len() + 1].join(",");
         let layout_err = |extra: &str| {

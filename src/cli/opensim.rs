@@ -25,12 +25,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::dynamics::{format_number, Motion};
+use super::dynamics::Motion;
 use crate::error::{Error, Result};
-use crate::model::Model;
-use crate::output::AtomicFile;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::io::{push_shortest, AtomicFile};
 
 /// The text of a Storage file: `name`, the header, the labels (time first) and the rows, each
 /// row `time` then `width` values taken from `values`.
@@ -49,11 +49,12 @@ fn storage(name: &str, in_degrees: bool, labels: &[String], time: &[f64], values
         s.push_str(l);
     }
     s.push('\n');
+    let mut buf = zmij::Buffer::new();
     for (k, &t) in time.iter().enumerate() {
-        format_number(&mut s, t);
+        push_shortest(&mut s, &mut buf, t);
         for &v in &values[k * width..(k + 1) * width] {
             s.push('\t');
-            format_number(&mut s, v);
+            push_shortest(&mut s, &mut buf, v);
         }
         s.push('\n');
     }
@@ -96,10 +97,18 @@ pub fn torques_sto(task: &Task, sol: &Solution) -> String {
 }
 
 /// Both files of a solve, under temporary names in `dir`, to be committed with the run's others.
+/// The two are formatted at once, the torques on a thread of their own.
 pub fn prepare(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
+    let (motion, torques) = std::thread::scope(|scope| {
+        let torques = scope.spawn(|| torques_sto(task, sol));
+        (
+            motion_mot(task, sol),
+            torques.join().expect("formatting does not panic"),
+        )
+    });
     Ok(vec![
-        crate::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
-        crate::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
+        crate::util::io::prepare(&dir.join("motion.mot"), motion.as_bytes())?,
+        crate::util::io::prepare(&dir.join("torques.sto"), torques.as_bytes())?,
     ])
 }
 
@@ -319,14 +328,16 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
         }
         if model.dof(label).is_none() {
             let what = match model.joints.iter().find(|j| j.name == label).map(|j| &j.role) {
-                Some(crate::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
-                Some(crate::model::JointRole::Mimic { joint, .. }) => {
+                Some(crate::multibody::model::JointRole::Fixed) => {
+                    format!("'{label}' is a fixed joint, not a degree of freedom")
+                }
+                Some(crate::multibody::model::JointRole::Mimic { joint, .. }) => {
                     format!("'{label}' is a mimic joint that follows '{joint}', not a degree of freedom")
                 }
                 _ => format!(
                     "'{label}' is no joint of robot '{}'{}",
                     model.name,
-                    crate::model::did_you_mean(model.closest_dof(label))
+                    crate::util::suggest::did_you_mean(model.closest_dof(label))
                 ),
             };
             return Err(Error::input(
@@ -363,7 +374,7 @@ mod tests {
 
     fn model() -> Model {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/astronaut_emu.urdf");
-        crate::urdf::load(&path).unwrap()
+        crate::parsers::urdf::load(&path).unwrap()
     }
 
     const HEADER: &str = "time\tankle\tknee\thip\tshoulder\telbow\twrist\n";

@@ -180,7 +180,8 @@ pub fn resolve(doc: &Value, name: &str, file: &str) -> Result<Key> {
 /// The error for a key the document does not hold, with the closest numeric key.
 fn not_in_task(doc: &Value, name: &str, file: &str) -> Error {
     let leaves = numeric_leaves(doc);
-    let hint = crate::model::did_you_mean(crate::model::closest(name, leaves.iter().map(String::as_str)));
+    let hint =
+        crate::util::suggest::did_you_mean(crate::util::suggest::closest(name, leaves.iter().map(String::as_str)));
     let hint = if hint.is_empty() && !leaves.is_empty() {
         let some: Vec<&str> = leaves.iter().take(6).map(String::as_str).collect();
         format!(" (its numeric keys include {})", some.join(", "))
@@ -198,6 +199,32 @@ impl Key {
     /// True for a key of `capacity` or `suit`, which judge the motion but do not change it.
     pub fn judges_only(&self) -> bool {
         matches!(self.steps.first(), Some(Step::Key(k)) if FROM_FILES.contains(&k.as_str()))
+    }
+
+    /// True for a key that changes only the torques, never the motion: the gravity (the base
+    /// is fixed: a floating joint is held fixed), the external `loads`, and a payload's mass,
+    /// inertia, box and centre of mass (its link's frame stays where it is). A sweep reuses the
+    /// motion of such variants and recomputes only their torques ([`crate::solve::retorque`]).
+    pub fn dynamics_only(&self) -> bool {
+        let names: Vec<&str> = self
+            .steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Key(k) => Some(k.as_str()),
+                Step::Index(_) => None,
+            })
+            .collect();
+        match names.as_slice() {
+            ["gravity", ..] | ["loads", ..] => true,
+            ["payload", field, ..] => matches!(*field, "mass" | "inertia" | "size" | "com"),
+            _ => false,
+        }
+    }
+
+    /// True for a key that may change the motion (neither [`Key::judges_only`] nor
+    /// [`Key::dynamics_only`]).
+    pub fn changes_motion(&self) -> bool {
+        !self.judges_only() && !self.dynamics_only()
     }
 
     /// Sets this key of `doc` (a copy of the document it was resolved in) to `value` (SI).

@@ -217,7 +217,7 @@ impl Study {
         };
         let original = yaml(&text, "")?;
         let doc = yaml(&doc_text, "the document with its files in place")?;
-        let robot = crate::urdf::parse(&robot_text, &robot_file)?;
+        let robot = crate::parsers::urdf::parse(&robot_text, &robot_file)?;
         let task = task::from_value_with(&doc, &file, &dir, Some(&robot), &samples)?;
         let base_warnings = task::from_value_with(&doc, &file, &dir, Some(&task.model), &samples)?.warnings;
         Ok(Study {
@@ -242,7 +242,7 @@ pub fn inline_files(doc: &serde_yaml::Value, dir: &Path) -> Result<serde_yaml::V
     let mut doc = doc.clone();
     for key in ["capacity", "suit"] {
         if let Some(serde_yaml::Value::String(name)) = doc.get(key) {
-            let (_, _, value) = crate::capacity::read_yaml(&dir.join(name), key)?;
+            let (_, _, value) = crate::human::capacity::read_yaml(&dir.join(name), key)?;
             doc[key] = value;
         }
     }

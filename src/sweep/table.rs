@@ -67,7 +67,7 @@ fn field(s: &str) -> String {
 fn number(line: &mut String, buf: &mut zmij::Buffer, v: Option<f64>) {
     line.push(',');
     if let Some(v) = v.filter(|v| v.is_finite()) {
-        crate::output::push_number(line, buf, v);
+        crate::util::fmt::push_number(line, buf, v);
     }
 }
 
@@ -175,7 +175,7 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
                     .map(|x| x.ok_or("a peak is empty"))
                     .collect::<std::result::Result<Vec<_>, _>>()
             };
-            let status = crate::feasibility::Status::from_key(&r[at + 3])
+            let status = crate::assess::feasibility::Status::from_key(&r[at + 3])
                 .ok_or_else(|| format!("verdict '{}' is not feasible, not_feasible or undetermined", &r[at + 3]))?;
             Ok(Metrics {
                 feasible: &r[at + 2] == "true",
@@ -240,7 +240,7 @@ pub fn meta_json(meta: &Meta, rows: &[Row]) -> String {
         .filter(|r| {
             r.outcome
                 .as_ref()
-                .is_ok_and(|m| m.status == crate::feasibility::Status::Undetermined)
+                .is_ok_and(|m| m.status == crate::assess::feasibility::Status::Undetermined)
         })
         .count();
     let v = json!({

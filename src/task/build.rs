@@ -11,10 +11,11 @@ use super::paths::{build_path, vec3, Start};
 use super::raw::{PathFile, RedundancyFile, TaskFile};
 use super::reader::Reader;
 use super::{Acceleration, Effector, Method, Overrides, Task, Tasks, ROW_NAMES};
+use crate::algorithm::kane::{Loads, Wrench};
+use crate::algorithm::kinematics::{self, Data};
 use crate::error::{Error, Result};
-use crate::kane::{Loads, Wrench};
-use crate::kinematics::{self, Data};
-use crate::model::{did_you_mean, Model};
+use crate::multibody::model::Model;
+use crate::util::suggest::did_you_mean;
 
 /// Checks `raw` and builds the task; `model` is loaded from `raw.robot` when not given.
 pub(crate) fn build(
@@ -51,7 +52,7 @@ pub(crate) fn build(
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
     let limits = limit_mode(&raw.redundancy, r)?;
-    if limits == crate::joint_limits::LimitMode::Keep && tasks == Tasks::Ordered && effectors.len() > 1 {
+    if limits == crate::ik::joint_limits::LimitMode::Keep && tasks == Tasks::Ordered && effectors.len() > 1 {
         return Err(r.bad(
             "limits",
             "limits: keep works with several end_effectors under redundancy: {tasks: stacked}, not under tasks: ordered",
@@ -120,7 +121,7 @@ fn robot(raw: &TaskFile, r: &Reader, model: Option<Model>) -> Result<(PathBuf, M
             ),
         ));
     }
-    Ok((robot_file.clone(), crate::urdf::load(&robot_file)?))
+    Ok((robot_file.clone(), crate::parsers::urdf::load(&robot_file)?))
 }
 
 /// The controlled frame: a link that some joint moves.
@@ -434,8 +435,8 @@ fn null_space_gains(red: &RedundancyFile, r: &Reader) -> Result<(f64, f64)> {
 }
 
 /// `redundancy.limits`: `report` (the default) or `keep`.
-fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::joint_limits::LimitMode> {
-    use crate::joint_limits::LimitMode;
+fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::ik::joint_limits::LimitMode> {
+    use crate::ik::joint_limits::LimitMode;
     match red.limits.as_deref() {
         None | Some("report") => Ok(LimitMode::Report),
         Some("keep") => Ok(LimitMode::Keep),

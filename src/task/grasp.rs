@@ -8,11 +8,12 @@ use super::paths::{build_path, vec3, Start};
 use super::raw::{GraspFile, GraspPayloadFile, PathFile};
 use super::reader::Reader;
 use super::Effector;
+use crate::algorithm::kinematics::{self, Data};
 use crate::error::Result;
 use crate::grasp::{split::MAX_HANDS, Grasp, Payload};
-use crate::kinematics::{self, Data};
-use crate::model::{did_you_mean, Model};
+use crate::multibody::model::Model;
 use crate::spatial::rpy_matrix;
+use crate::util::suggest::did_you_mean;
 
 /// The grasp of the file, with each hand attached where it is at `q0`.
 pub(crate) fn read(g: &GraspFile, model: &Model, q0: &[f64], duration: f64, r: &Reader) -> Result<Grasp> {
@@ -165,7 +166,7 @@ fn mass_properties(p: &GraspPayloadFile, r: &Reader) -> Result<(f64, Matrix3<f64
             let v = |q: Option<crate::units::Quantity>| q.map_or(0.0, |q| q.0);
             let (xy, xz, yz) = (v(i.ixy), v(i.ixz), v(i.iyz));
             let t = Matrix3::new(i.ixx.0, xy, xz, xy, i.iyy.0, yz, xz, yz, i.izz.0);
-            if let Err(why) = crate::urdf::check_inertia_tensor(&t) {
+            if let Err(why) = crate::parsers::urdf::check_inertia_tensor(&t) {
                 return Err(r.bad("inertia", format!("the payload's inertia is not physical: {why}")));
             }
             t
@@ -206,7 +207,7 @@ fn weights(g: &GraspFile, r: &Reader) -> Result<Vec<f64>> {
     let mut w = vec![1.0; g.hands.len()];
     for (name, q) in &g.weights {
         let Some(k) = g.hands.iter().position(|h| h == name) else {
-            let hint = did_you_mean(crate::model::closest(name, g.hands.iter().map(String::as_str)));
+            let hint = did_you_mean(crate::util::suggest::closest(name, g.hands.iter().map(String::as_str)));
             return Err(r.bad("weights", format!("'{name}' is not one of the grasp's hands{hint}")));
         };
         if !(q.0 > 0.0 && q.0.is_finite()) {

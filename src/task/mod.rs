@@ -5,22 +5,23 @@
 //! A task comes from a file ([`load`]), from YAML text ([`parse`], or [`parse_with_model`]
 //! against a robot already loaded), from a YAML document ([`from_value`], for programs that set
 //! keys before building) or from values in memory ([`TaskBuilder`]). All four run the same
-//! checks, in [`build`].
+//! checks, in `build`.
 //!
-//! - [`units`]: numbers with units (`30 deg`, `20 s`, `1 kHz`);
+//! - [`units`](crate::units): numbers with units (`30 deg`, `20 s`, `1 kHz`);
 //! - `raw`: the file's mappings as serde reads them;
 //! - `reader`: the file name, text and folder behind every message;
 //! - `paths`: one function per path kind; `samples`: the CSV of a `samples` path;
 //! - `checks`: checks across keys and against the model; `build`: the checked [`Task`];
-//! - `payload`: the `payload` key, applied to the model ([`crate::payload`]);
+//! - `payload`: the `payload` key, applied to the model ([`crate::multibody::payload`]);
 //! - [`builder`]: tasks in memory.
 
 use std::path::{Path as FsPath, PathBuf};
 
-use crate::error::{Error, Result};
-use crate::kane::Loads;
-use crate::model::Model;
-use crate::path::Path;
+use crate::algorithm::kane::Loads;
+use crate::error::Result;
+use crate::ik::path::Path;
+use crate::multibody::model::Model;
+pub(crate) use crate::util::io::read_text;
 
 mod build;
 pub mod builder;
@@ -38,6 +39,7 @@ pub use build::{DEFAULT_STEP, DEFAULT_STEP_TOLERANCE};
 pub use builder::TaskBuilder;
 pub use samples::SampleFiles;
 
+pub(crate) use reader::line_of;
 use reader::Reader;
 
 /// How the joint velocities are chosen among all that realise the task velocity (Eq. 15).
@@ -69,7 +71,7 @@ pub enum Tasks {
     #[default]
     Stacked,
     /// Strict priority in list order: each end-effector acts in the null space of those before
-    /// it ([`crate::priority`]).
+    /// it ([`crate::ik::priority`]).
     Ordered,
 }
 
@@ -93,7 +95,7 @@ pub struct Effector {
 
 impl Effector {
     /// The target at time `t`: the one place where a path becomes a target.
-    pub fn target(&self, t: f64) -> crate::path::Target {
+    pub fn target(&self, t: f64) -> crate::ik::path::Target {
         self.path.at(t, &self.rot0)
     }
 }
@@ -127,7 +129,7 @@ pub struct Task {
     pub posture_gain: f64,
     pub limit_gain: f64,
     /// Whether the resolution keeps the joints within their limits (`redundancy.limits`).
-    pub limits: crate::joint_limits::LimitMode,
+    pub limits: crate::ik::joint_limits::LimitMode,
     /// Closed-loop gain on the task error (1/s); 0 for open loop.
     pub feedback: f64,
     pub acceleration: Acceleration,
@@ -145,11 +147,11 @@ pub struct Task {
     pub replay_window: Option<f64>,
     /// The astronaut's strength per joint and the base's limits (the URDF efforts where the
     /// task gives none).
-    pub capacity: crate::capacity::Capacity,
+    pub capacity: crate::human::capacity::Capacity,
     /// The suit's resistance per joint (none unless the task gives `suit`).
-    pub suit: crate::suit::Suit,
+    pub suit: crate::human::suit::Suit,
     /// The base and the joints whose wrenches the trajectory reports.
-    pub interfaces: crate::interface_loads::Interfaces,
+    pub interfaces: crate::algorithm::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
     pub grasp: Option<crate::grasp::Grasp>,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
@@ -170,20 +172,6 @@ pub struct Overrides {
 /// Reads and checks the task file at `path`.
 pub fn load(path: &FsPath) -> Result<Task> {
     load_with(path, &Overrides::default())
-}
-
-/// The file at `path` as text, with its name as given for messages; a missing or unreadable file
-/// is one line naming it.
-pub(crate) fn read_text(path: &FsPath) -> Result<(String, String)> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let why = match e.kind() {
-            std::io::ErrorKind::NotFound => "no such file".to_string(),
-            _ => format!("cannot read the file ({e})"),
-        };
-        Error::input(&file, "", why)
-    })?;
-    Ok((file, text))
 }
 
 /// [`load`] with some of the file's values replaced; the replaced values are checked as the

@@ -1,0 +1,11 @@
+//! L3: inverse kinematics: paths and targets, the task-space rows of the end-effectors, the two
+//! redundancy resolvers (one system, or strict priority), joint-limit shaping, poses and the
+//! reach search.
+
+pub mod effector_rows;
+pub mod joint_limits;
+pub mod path;
+pub mod pose;
+pub mod priority;
+pub mod reach;
+pub mod redundancy;
