@@ -78,7 +78,7 @@ impl PyModel {
         let model = match r.u64()? {
             0 => {
                 let text = r.str()?;
-                let model = evasolve::urdf::parse(&text, &file)?;
+                let model = evasolve::parsers::urdf::parse(&text, &file)?;
                 PyModel::with_origin(model, file, Origin::Urdf(Arc::new(text)))
             }
             1 => PyModel::of_task(PyTask::from_state(r.bytes()?)?, file),
@@ -162,7 +162,7 @@ impl PyModel {
         let file = path.display().to_string();
         let (model, text) = py
             .detach(|| {
-                let model = evasolve::urdf::load(&path)?;
+                let model = evasolve::parsers::urdf::load(&path)?;
                 let text = std::fs::read_to_string(&path)
                     .map_err(|e| evasolve::Error::input(&file, "", format!("cannot read the file again ({e})")))?;
                 Ok::<_, evasolve::Error>((model, text))

@@ -222,9 +222,9 @@ pub fn write_sweep(py: Python<'_>, dir: PathBuf, csv: &str, json: &str) -> PyRes
 }
 
 fn write_files(dir: &std::path::Path, csv: &str, json: &str) -> evasolve::Result<()> {
-    let mut files = evasolve::output::Batch::default();
-    files.push(evasolve::output::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
-    files.push(evasolve::output::prepare(&dir.join("sweep.json"), json.as_bytes())?);
+    let mut files = evasolve::util::io::Batch::default();
+    files.push(evasolve::util::io::prepare(&dir.join("sweep.csv"), csv.as_bytes())?);
+    files.push(evasolve::util::io::prepare(&dir.join("sweep.json"), json.as_bytes())?);
     files.commit()
 }
 

@@ -44,7 +44,7 @@ impl PyTask {
     /// files), read here; the warnings as they are, so that the task built again from them
     /// gives the same summary.
     pub(crate) fn state(&self) -> evasolve::Result<Vec<u8>> {
-        let doc = portable::inline_files(&self.doc, &self.dir)?;
+        let doc = evasolve::sweep::study::inline_files(&self.doc, &self.dir)?;
         let samples = SampleFiles::of_document(&doc, &self.dir);
         let robot = &self.task.robot_file;
         let robot_text = std::fs::read_to_string(robot).map_err(|e| {
@@ -72,7 +72,7 @@ impl PyTask {
         let warnings = r.strs()?;
         r.end()?;
         let doc: serde_yaml::Value = serde_yaml::from_str(&doc_text).map_err(|e| r.bad(&e.to_string()))?;
-        let robot = evasolve::urdf::parse(&robot_text, &robot_file)?;
+        let robot = evasolve::parsers::urdf::parse(&robot_text, &robot_file)?;
         let mut task = evasolve::task::from_value_with(&doc, &file, &dir, Some(&robot), &samples)?;
         task.warnings = warnings;
         Ok(PyTask {

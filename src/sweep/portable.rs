@@ -236,19 +236,6 @@ impl Study {
     }
 }
 
-/// `doc` with the crew and suit files it names (`capacity`, `suit`, relative to `dir`) put in
-/// place of their names, so that it reads no file but its robot and samples files.
-pub fn inline_files(doc: &serde_yaml::Value, dir: &Path) -> Result<serde_yaml::Value> {
-    let mut doc = doc.clone();
-    for key in ["capacity", "suit"] {
-        if let Some(serde_yaml::Value::String(name)) = doc.get(key) {
-            let (_, _, value) = crate::human::capacity::read_yaml(&dir.join(name), key)?;
-            doc[key] = value;
-        }
-    }
-    Ok(doc)
-}
-
 /// The texts of the samples files `samples` holds, read again, by their path.
 pub fn write_samples(w: &mut Writer, samples: &SampleFiles) -> Result<()> {
     let paths: Vec<&Path> = samples.paths().collect();

@@ -100,7 +100,7 @@ impl Study {
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let original: Value = serde_yaml::from_str(&text)
             .map_err(|e| Error::input(&file, "", format!("cannot be read as YAML ({e})")))?;
-        let doc = super::portable::inline_files(&original, &dir)?;
+        let doc = inline_files(&original, &dir)?;
         let doc_text = serde_yaml::to_string(&doc).unwrap_or_default();
         let robot_text = std::fs::read_to_string(&task.robot_file).unwrap_or_default();
         let samples = task::SampleFiles::of_document(&doc, &dir);
@@ -326,4 +326,17 @@ pub fn margin_pct(task: &Task, verdict: &Verdict, base: Option<&[Wrench]>) -> Ve
         }
     }
     out
+}
+
+/// `doc` with the crew and suit files it names (`capacity`, `suit`, relative to `dir`) put in
+/// place of their names, so that it reads no file but its robot and samples files.
+pub fn inline_files(doc: &Value, dir: &Path) -> Result<Value> {
+    let mut doc = doc.clone();
+    for key in ["capacity", "suit"] {
+        if let Some(Value::String(name)) = doc.get(key) {
+            let (_, _, value) = crate::human::capacity::read_yaml(&dir.join(name), key)?;
+            doc[key] = value;
+        }
+    }
+    Ok(doc)
 }
