@@ -8,9 +8,10 @@
 # astronaut_emu.body.yaml. The EMU's per-segment mass properties (Yang et al., the paper's
 # Ref. 8) are not available here: put them under suit.segments when known, e.g.
 #   suit: { segments: { upper_arm: { mass: 1.2, com: 0.5, gyration: [0.3, 0.15, 0.3] } } }
-# Joint ranges: the paper's Table 2 where it has the joint; the other joints (abduction,
-# rotation, deviation, inversion) keep +-180 deg until measured suited ranges are given under
-# joint_limits.
+# Joint ranges: the paper's Table 2 where it has the joint; abduction, rotation and deviation
+# from NASA OCHMO-HB-004 Rev A's suited pressurised ranges; ankle inversion unknown (not judged)
+# until a measured suited range is given under joint_limits. `evasolve model` also writes the
+# crew file (strength scaled to this body) beside the URDF; `strength:` chooses its model.
 name: astronaut_whole_body
 layout: whole-body
 anthropometry: de-leva-male

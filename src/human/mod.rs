@@ -154,7 +154,11 @@ pub fn model(body: &Path, out: &Path) -> Result<Robot> {
 
 /// The crew file's path (`ROBOT.crew.yaml` beside `ROBOT.urdf`) and text for the body file at
 /// `body`, when its body has a height and a mass and its `strength` is not `none`.
-fn crew_text(body: &Path, out: &Path, model: &crate::multibody::model::Model) -> Result<Option<(std::path::PathBuf, String)>> {
+fn crew_text(
+    body: &Path,
+    out: &Path,
+    model: &crate::multibody::model::Model,
+) -> Result<Option<(std::path::PathBuf, String)>> {
     let (file, text) = crate::task::read_text(body)?;
     let raw: BodyFile = serde_yaml::from_str(&text).map_err(|e| Error::input(&file, "", e.to_string()))?;
     let ctx = Ctx {
