@@ -88,8 +88,8 @@ fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
         assert!((got - want).abs() < 2e-3, "payload box {size:?}");
     }
     assert!(data.optional.replayed_ee.is_none());
-    // The task gives no capacity: the URDF efforts stand in, per joint and direction (0 where
-    // a joint has none, as the hip and ankle).
+    // The task's crew file gives constant capacities per joint and direction: the page holds
+    // the upper ones (and minus the lower ones) in one row.
     let capacity = data.optional.capacity.as_ref().expect("capacities from the efforts");
     let task =
         evasolve::task::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks/spartan_circle.yaml"))
@@ -99,7 +99,7 @@ fn the_planar_page_holds_the_whole_motion_the_payload_box_and_the_plane() {
     for (d, dof) in task.model.dofs.iter().enumerate() {
         assert_eq!(
             positive[d] as f64,
-            dof.effort.unwrap_or(0.0) as f32 as f64,
+            task.capacity.at(d, 0.0).map_or(0.0, |(_, hi)| hi.max(0.0)) as f32 as f64,
             "{}",
             dof.name
         );

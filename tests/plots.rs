@@ -116,7 +116,11 @@ fn the_posture_plot_draws_the_payload_links_own_box() {
     std::fs::write(dir.path().join("robot.urdf"), urdf).unwrap();
     let task = std::fs::read_to_string(root.join("tasks/spartan_circle.yaml"))
         .unwrap()
-        .replace("../robots/astronaut_emu.urdf", "robot.urdf");
+        .replace("../robots/astronaut_emu.urdf", "robot.urdf")
+        .replace(
+            "../robots/astronaut_emu.crew.yaml",
+            &root.join("robots/astronaut_emu.crew.yaml").display().to_string(),
+        );
     std::fs::write(dir.path().join("task.yaml"), task).unwrap();
     let out = dir.path().join("out");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_evasolve"))

@@ -1056,10 +1056,15 @@ fn cli_writes_the_trajectory_and_the_summary() {
         let lower = js["margins"]["lower"].as_f64().unwrap();
         assert!((upper - (d.upper - col[kmax])).abs() < 1e-15, "{name}");
         assert!((lower - (col[kmin] - d.lower)).abs() < 1e-15, "{name}");
-        let peak = tau[tmin].abs().max(tau[tmax].abs());
-        if let Some(e) = d.effort {
-            assert!((js["margins"]["effort"].as_f64().unwrap() - (e - peak)).abs() < 1e-12);
-        }
+        // The effort margin: the smallest distance to the crew file's capacity on either side
+        // (no suit: the efforts are the torques).
+        let cap = &js["capacity"];
+        let (lo, hi) = (cap["lower"].as_f64().unwrap(), cap["upper"].as_f64().unwrap());
+        let deepest = tau.iter().fold(f64::INFINITY, |a, &x| a.min((hi - x).min(x - lo)));
+        assert!(
+            (js["margins"]["effort"].as_f64().unwrap() - deepest).abs() < 1e-12,
+            "{name}"
+        );
         let violations = js["violations"].as_array().unwrap();
         match name {
             // It starts on its 130 deg upper limit and goes past it.

@@ -126,7 +126,12 @@ fn a_swept_strength_judges_the_same_motion_as_separate_solves() {
     let tmp = tempfile::tempdir().unwrap();
     let (_, text) = envelope_task(tmp.path());
     let crew = text.lines().find(|l| l.starts_with("capacity:")).unwrap().to_string();
-    let text = text.replace(&crew, "capacity: { wrist: [-17.2, 13.1], knee: [-41.5, 65.1] }");
+    // Every joint with a strength (hip and ankle as in the crew file), so that the verdict is
+    // a judged one.
+    let text = text.replace(
+        &crew,
+        "capacity: { wrist: [-17.2, 13.1], knee: [-41.5, 65.1], hip: [-140.9, 200.7], ankle: [-118.4, 41.1] }",
+    );
     let path = tmp.path().join("inline.yaml");
     std::fs::write(&path, &text).unwrap();
     let study = Study::load(&path).unwrap();
