@@ -199,7 +199,10 @@ fn parse_joint(entry: &Value, rotational: bool) -> std::result::Result<JointCapa
             for k in m.keys() {
                 let k = k.as_str().unwrap_or_default();
                 if !["angle", "lower", "upper"].contains(&k) {
-                    return Err(format!("unknown key '{k}' (use angle, lower, upper)"));
+                    return Err(format!(
+                        "unknown key '{k}'{} (use angle, lower, upper)",
+                        crate::model::suggest(k, &["angle", "lower", "upper"])
+                    ));
                 }
             }
             let get = |k: &str| m.get(k).ok_or_else(|| format!("an angle table needs '{k}'"));
@@ -257,7 +260,12 @@ fn parse_base(entry: &Value, capacity: &mut Capacity) -> std::result::Result<(),
         match k {
             "force" => capacity.base_force = Some(x),
             "moment" => capacity.base_moment = Some(x),
-            _ => return Err(format!("base: unknown key '{k}' (use force, moment)")),
+            _ => {
+                return Err(format!(
+                    "base: unknown key '{k}'{} (use force, moment)",
+                    crate::model::suggest(k, &["force", "moment"])
+                ))
+            }
         }
     }
     Ok(())

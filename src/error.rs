@@ -126,7 +126,46 @@ fn timed(file: &str, time: f64, msg: &str) -> String {
 
 /// Folds a message onto one line, so that every error stays one line however it was built.
 fn one_line(msg: &str) -> String {
-    msg.split_whitespace().collect::<Vec<_>>().join(" ")
+    scientific(&msg.split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// The message with every number of more than 17 digits (an absurd input such as `1e300`
+/// printed by `{}` as 301 digits) in scientific notation, shortest round-trip (`1e300`).
+fn scientific(msg: &str) -> String {
+    let mut out = String::with_capacity(msg.len());
+    let mut rest = msg;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let tail = &rest[start..];
+        let mut end = tail.find(|c: char| !c.is_ascii_digit()).unwrap_or(tail.len());
+        if tail[end..].starts_with('.') && tail[end + 1..].starts_with(|c: char| c.is_ascii_digit()) {
+            end += 1 + tail[end + 1..]
+                .find(|c: char| !c.is_ascii_digit())
+                .unwrap_or(tail.len() - end - 1);
+        }
+        let number = &tail[..end];
+        let digits = number.bytes().filter(u8::is_ascii_digit).count();
+        match number.parse::<f64>() {
+            Ok(x) if digits > 17 && x.is_finite() => out.push_str(&format!("{x:e}")),
+            _ => out.push_str(number),
+        }
+        rest = &tail[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A note for a CSV cell or header that holds another separator: ` (the file separates its
+/// values with ';', evasolve reads comma-separated CSV: write 0.1,0.2 rather than 0.1;0.2)`,
+/// or nothing.
+pub fn separator_hint(text: &str) -> String {
+    [(';', "';'"), ('\t', "tabs"), ('|', "'|'")]
+        .iter()
+        .find(|(c, _)| text.contains(*c))
+        .map(|(_, name)| {
+            format!(" (the file separates its values with {name}; evasolve reads comma-separated CSV: separate them with ',')")
+        })
+        .unwrap_or_default()
 }
 
 /// Result with evasolve's error.
@@ -135,6 +174,21 @@ pub type Result<T> = std::result::Result<T, Error>;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn absurd_numbers_print_in_scientific_notation() {
+        let huge = format!("mass must be at most 1e6 kg, not {}", 1e300);
+        let e = Error::input("t.yaml", "line 3", format!("{huge} (or {} m)", -2.5e40));
+        assert_eq!(
+            e.to_string(),
+            "t.yaml: line 3: mass must be at most 1e6 kg, not 1e300 (or -2.5e40 m)"
+        );
+        let plain = Error::input("t.yaml", "line 12", "0.075 m at t = 12.25 s, 1234567890123 ns");
+        assert_eq!(
+            plain.to_string(),
+            "t.yaml: line 12: 0.075 m at t = 12.25 s, 1234567890123 ns"
+        );
+    }
 
     #[test]
     fn every_kind_prints_on_one_line_with_its_place() {

@@ -406,6 +406,15 @@ pub fn did_you_mean(candidate: Option<&str>) -> String {
     candidate.map(|c| format!(" (did you mean '{c}'?)")).unwrap_or_default()
 }
 
+/// ` (did you mean 'x'?)` for the value among `names` closest to `given`, or nothing: the
+/// message of every key that takes one of a few words.
+pub fn suggest(given: &str, names: &[&str]) -> String {
+    let prefix = (given.len() >= 3)
+        .then(|| names.iter().copied().find(|n| n.starts_with(given)))
+        .flatten();
+    did_you_mean(prefix.or_else(|| closest(given, names.iter().copied())))
+}
+
 /// The candidate with the smallest edit distance to `name`, if it is close enough to be a typo.
 pub fn closest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<&'a str> {
     let best = candidates

@@ -145,6 +145,13 @@ fn failure_error(task: &Task, t: f64, f: Failure, start_sigma: f64) -> Error {
         Failure::Singular { sigma } => sigma,
         Failure::JointLimit { joint, value, .. } => return limit_error(task, t, joint, value),
     };
+    let unmoved = task
+        .effectors
+        .iter()
+        .find_map(|e| crate::task::checks::unmoved_row(&task.model, e.frame, &e.rows, &task.q0));
+    if let Some(msg) = unmoved {
+        return Error::input(&task.file, "key 'task_space'", msg);
+    }
     let s = if sigma.is_finite() {
         format!(" (smallest singular value {sigma:.2e})")
     } else {

@@ -123,7 +123,10 @@ fn parse_joint(entry: &Value) -> std::result::Result<JointSuit, String> {
     for k in m.keys() {
         let k = k.as_str().unwrap_or_default();
         if !["angle", "torque", "damping"].contains(&k) {
-            return Err(format!("unknown key '{k}' (use angle, torque, damping)"));
+            return Err(format!(
+                "unknown key '{k}'{} (use angle, torque, damping)",
+                crate::model::suggest(k, &["angle", "torque", "damping"])
+            ));
         }
     }
     let damping = match m.get("damping") {

@@ -96,7 +96,15 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
     let mut robot = match raw.layout.as_str() {
         "sagittal" => sagittal::build(&ctx, &raw)?,
         "whole-body" => whole_body::build(&ctx, &raw)?,
-        other => return Err(ctx.bad("layout", format!("unknown layout '{other}' (sagittal or whole-body)"))),
+        other => {
+            return Err(ctx.bad(
+                "layout",
+                format!(
+                    "unknown layout '{other}'{} (sagittal or whole-body)",
+                    crate::model::suggest(other, &["sagittal", "whole-body"])
+                ),
+            ))
+        }
     };
     robot.name = name;
     let mut header = vec![

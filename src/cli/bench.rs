@@ -53,7 +53,10 @@ pub fn parse_rows(s: &str) -> Result<Vec<usize>> {
                 return Err(Error::input(
                     "",
                     "--rows",
-                    format!("unknown row '{other}' (use vx,vy,vz,wx,wy,wz)"),
+                    format!(
+                        "unknown row '{other}'{} (use vx,vy,vz,wx,wy,wz)",
+                        crate::model::suggest(other, &["vx", "vy", "vz", "wx", "wy", "wz"])
+                    ),
                 ))
             }
         };

@@ -109,9 +109,10 @@ impl Motion {
                     file,
                     format!("line {line}, column {col}"),
                     format!(
-                        "{what}: expected {} values (one per header column), found {}",
+                        "{what}: expected {} values (one per header column), found {}{}",
                         columns.len(),
-                        record.len()
+                        record.len(),
+                        crate::error::separator_hint(record.get(0).unwrap_or_default())
                     ),
                 ));
             }
@@ -122,7 +123,7 @@ impl Motion {
                     let what = if cell.is_empty() {
                         "empty cell".to_string()
                     } else {
-                        format!("'{cell}' is not a number")
+                        format!("'{cell}' is not a number{}", crate::error::separator_hint(cell))
                     };
                     Error::input(file, place(), what)
                 })?;
@@ -258,7 +259,10 @@ impl Layout {
                     return Err(Error::input(
                         file,
                         place,
-                        format!("unknown column: expected time, q.<joint>, qd.<joint> or qdd.<joint>{hint}"),
+                        format!(
+                            "unknown column: expected time, q.<joint>, qd.<joint> or qdd.<joint>{hint}{}",
+                            crate::error::separator_hint(name)
+                        ),
                     ));
                 }
             }

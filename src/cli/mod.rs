@@ -4,6 +4,21 @@
 //! This is the binary's side of the crate, not part of the library's API: it may change from
 //! one release to the next. Programs use the types at the crate root instead.
 
+/// `println!` to standard output that ends quietly on a closed pipe (`| head`) and returns
+/// any other write error from the enclosing function.
+macro_rules! outln {
+    ($($t:tt)*) => {
+        $crate::cli::print_all(format!("{}\n", format_args!($($t)*)).as_bytes())?
+    };
+}
+
+/// `print!` to standard output, as [`outln!`].
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::cli::print_all(format!($($t)*).as_bytes())?
+    };
+}
+
 pub mod args;
 pub mod bench;
 pub mod dynamics;
@@ -77,7 +92,7 @@ pub fn execute(cli: Cli) -> Result<()> {
 
 fn model_command(body: &Path, output: &Path) -> Result<()> {
     let robot = crate::body::model(body, output)?;
-    println!(
+    outln!(
         "wrote {} ({} links, {} joints, {:.4} kg)",
         output.display(),
         robot.links.len(),
@@ -90,9 +105,9 @@ fn model_command(body: &Path, output: &Path) -> Result<()> {
 fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
     let pose = crate::pose::run(robot, set.unwrap_or(""))?;
     if json {
-        println!("{}", pretty(&pose.json()));
+        outln!("{}", pretty(&pose.json()));
     } else {
-        print!("{}", pose.text());
+        out!("{}", pose.text());
     }
     Ok(())
 }
@@ -100,9 +115,9 @@ fn pose_command(robot: &Path, set: Option<&str>, json: bool) -> Result<()> {
 fn reach_command(robot: &Path, frame: &str, to: &str, rows: &str, near: Option<&str>, json: bool) -> Result<()> {
     let reached = crate::reach::run(robot, frame, to, rows, near.unwrap_or(""))?;
     if json {
-        println!("{}", pretty(&reached.json()));
+        outln!("{}", pretty(&reached.json()));
     } else {
-        print!("{}", reached.text());
+        out!("{}", reached.text());
     }
     match reached.failure() {
         Some(failed) => Err(Error::Check(failed)),
@@ -132,9 +147,9 @@ pub(crate) fn warn_or_refuse(model: &crate::model::Model, file: &str, strict: bo
 fn inspect_command(path: &Path, json: bool, strict: bool) -> Result<()> {
     let model = robot(path, strict)?;
     if json {
-        println!("{}", pretty(&inspect::json(&model)));
+        outln!("{}", pretty(&inspect::json(&model)));
     } else {
-        print!("{}", inspect::text(&model));
+        out!("{}", inspect::text(&model));
     }
     Ok(())
 }
@@ -150,7 +165,7 @@ fn solve_command(args: TaskArgs, verify: bool, strict: bool) -> Result<()> {
         strict_robot: strict,
     };
     let outcome = run::solve(&args.task, &options)?;
-    print!("{}", outcome.text);
+    out!("{}", outcome.text);
     if let Some(failed) = outcome.failed_checks() {
         return Err(Error::Check(failed));
     }
@@ -183,9 +198,9 @@ fn bench_command(robot: &Path, frame: &str, rows: &str, reps: usize, target_ms: 
     };
     let timings = bench::run(&model, f, &opts)?;
     if json {
-        println!("{}", pretty(&bench::json(&model, &timings)));
+        outln!("{}", pretty(&bench::json(&model, &timings)));
     } else {
-        print!("{}", bench::text(&model, &timings));
+        out!("{}", bench::text(&model, &timings));
     }
     Ok(())
 }
@@ -214,7 +229,7 @@ fn dynamics_command(
 }
 
 /// Writes to standard output; a closed pipe (`| head`) is not an error.
-fn print_all(bytes: &[u8]) -> Result<()> {
+pub(crate) fn print_all(bytes: &[u8]) -> Result<()> {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     match out.write_all(bytes).and_then(|()| out.flush()) {

@@ -87,6 +87,36 @@ fn velocity_share_line(task: &Task, sol: &Solution) -> String {
     )
 }
 
+/// Under `limits: report`, the joint that goes furthest past a position limit, with a hint to
+/// try `limits: keep`, which holds every joint within its limits and lets the others take over.
+fn limits_hint(task: &Task, sol: &Solution) -> Option<String> {
+    if task.limits != crate::joint_limits::LimitMode::Report {
+        return None;
+    }
+    let n = sol.nv;
+    let mut worst: Option<(f64, usize, f64)> = None;
+    for (k, q) in sol.q.chunks(n).enumerate() {
+        for (d, dof) in task.model.dofs.iter().enumerate() {
+            let past = (dof.lower - q[d]).max(q[d] - dof.upper);
+            if dof.has_position_limits() && past > 1e-9 && worst.is_none_or(|w| past > w.0) {
+                worst = Some((past, d, sol.time[k]));
+            }
+        }
+    }
+    let (past, d, t) = worst?;
+    let dof = &task.model.dofs[d];
+    let by = if dof.kind == crate::model::JointKind::Prismatic {
+        format!("{} m", crate::output::significant(past))
+    } else {
+        format!("{} deg", crate::output::significant(past.to_degrees()))
+    };
+    Some(format!(
+        "hint: joint '{}' goes {by} past its limits (furthest at t = {t:.2} s) under limits: report; \
+         set `limits: keep` in {} to hold every joint within its limits while the other joints carry the task\n",
+        dof.name, task.file
+    ))
+}
+
 /// Solves the task file at `path` with `options`, writes every output file and says what
 /// happened.
 pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
@@ -108,7 +138,10 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
             return Err(Error::input(
                 "",
                 "--acceleration",
-                format!("unknown acceleration '{other}' (use consistent or paper)"),
+                format!(
+                    "unknown acceleration '{other}'{} (use consistent or paper)",
+                    crate::model::suggest(other, &["consistent", "paper"])
+                ),
             ))
         }
     }
@@ -145,6 +178,9 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
+    }
+    if let Some(hint) = limits_hint(&task, &solution) {
+        text.push_str(&hint);
     }
     // The feasibility plots draw on a thread of their own while the other files are prepared.
     let (plots, others) = std::thread::scope(|scope| {

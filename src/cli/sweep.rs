@@ -78,12 +78,12 @@ pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
     meta.warnings = sweep::warnings::collect(&rows);
     write(&dir, &meta, &rows)?;
     print_warnings(&meta);
-    print!("{}", summary(&meta, &rows));
-    println!(
+    out!("{}", summary(&meta, &rows));
+    outln!(
         "{count} variants in {seconds:.2} s ({:.0} variants/s) on {threads} thread(s)",
         count as f64 / seconds.max(1e-9)
     );
-    println!("wrote {}", dir.display());
+    outln!("wrote {}", dir.display());
     Ok(())
 }
 
@@ -187,8 +187,8 @@ fn find_command(study: &Study, spec: &str, tolerance: Option<&str>, dir: &Path) 
     let dim = study.dim_of(&key, given);
     let boundary = find::find(study, &key, a, b, tolerance, dim)?;
     crate::output::write_atomic(&dir.join("find.json"), boundary.json(&study.file).as_bytes())?;
-    print!("{}", boundary.text());
-    println!("wrote {}", dir.join("find.json").display());
+    out!("{}", boundary.text());
+    outln!("wrote {}", dir.join("find.json").display());
     Ok(())
 }
 
@@ -198,7 +198,7 @@ pub fn merge_command(dirs: &[PathBuf], output: &Path) -> Result<()> {
     let (meta, rows) = table::merge(&dirs)?;
     write(output, &meta, &rows)?;
     print_warnings(&meta);
-    print!("{}", summary(&meta, &rows));
-    println!("merged {} shard(s); wrote {}", dirs.len(), output.display());
+    out!("{}", summary(&meta, &rows));
+    outln!("merged {} shard(s); wrote {}", dirs.len(), output.display());
     Ok(())
 }

@@ -285,7 +285,10 @@ fn tasks_of(red: &RedundancyFile, r: &Reader) -> Result<Tasks> {
         "ordered" => Ok(Tasks::Ordered),
         other => Err(r.bad(
             "tasks",
-            format!("unknown redundancy tasks '{other}' (use stacked or ordered)"),
+            format!(
+                "unknown redundancy tasks '{other}'{} (use stacked or ordered)",
+                crate::model::suggest(other, &["stacked", "ordered"])
+            ),
         )),
     }
 }
@@ -339,7 +342,10 @@ fn rows(names: &[String], r: &Reader) -> Result<Vec<usize>> {
         let Some(k) = ROW_NAMES.iter().position(|n| n == name) else {
             return Err(r.bad(
                 "task_space",
-                format!("unknown task-space row '{name}' (use x, y, z, rx, ry, rz)"),
+                format!(
+                    "unknown task-space row '{name}'{} (use x, y, z, rx, ry, rz)",
+                    crate::model::suggest(name, &ROW_NAMES)
+                ),
             ));
         };
         if rows.contains(&k) {
@@ -399,7 +405,10 @@ fn redundancy(red: &RedundancyFile, model: &Model, r: &Reader) -> Result<(Method
         other => {
             return Err(r.bad(
                 "method",
-                format!("unknown redundancy method '{other}' (use min-norm, damped or weighted)"),
+                format!(
+                    "unknown redundancy method '{other}'{} (use min-norm, damped or weighted)",
+                    crate::model::suggest(other, &["min-norm", "damped", "weighted"])
+                ),
             ))
         }
     };
@@ -439,7 +448,13 @@ fn limit_mode(red: &RedundancyFile, r: &Reader) -> Result<crate::joint_limits::L
     match red.limits.as_deref() {
         None | Some("report") => Ok(LimitMode::Report),
         Some("keep") => Ok(LimitMode::Keep),
-        Some(other) => Err(r.bad("limits", format!("unknown limits '{other}' (use keep or report)"))),
+        Some(other) => Err(r.bad(
+            "limits",
+            format!(
+                "unknown limits '{other}'{} (use keep or report)",
+                crate::model::suggest(other, &["keep", "report"])
+            ),
+        )),
     }
 }
 
@@ -464,7 +479,10 @@ fn options(raw: &TaskFile, duration: f64, rate: f64, r: &Reader) -> Result<Optio
         other => {
             return Err(r.bad(
                 "acceleration",
-                format!("unknown acceleration '{other}' (use consistent or paper)"),
+                format!(
+                    "unknown acceleration '{other}'{} (use consistent or paper)",
+                    crate::model::suggest(other, &["consistent", "paper"])
+                ),
             ))
         }
     };

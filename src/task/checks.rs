@@ -160,6 +160,55 @@ pub(crate) fn check_rows_fit_chain(model: &Model, frame: usize, rows: &[usize], 
     ))
 }
 
+/// A row of `task_space` that no joint moves, said as the message of a singular solve: a row
+/// whose Jacobian row is zero at the initial posture and at three postures around it (every
+/// joint turned by up to 0.5 rad or moved by up to 0.05 m), such as `z` on a planar chain. Such
+/// a row makes the task Jacobian singular at every posture; under `damped` it is merely never
+/// followed, so it is named when the solve fails rather than refused when the task is read.
+pub fn unmoved_row(model: &Model, frame: usize, rows: &[usize], q0: &[f64]) -> Option<String> {
+    let n = model.nv();
+    let mut data = crate::kinematics::Data::new(model);
+    let mut jac = nalgebra::Matrix6xX::zeros(n);
+    let mut moved = [false; 6];
+    for probe in 0..4 {
+        let q: Vec<f64> = (0..n)
+            .map(|j| {
+                q0[j]
+                    + if probe == 0 {
+                        0.0
+                    } else {
+                        0.5 * ((probe * 7 + j * 3) as f64).sin() * step(model, j)
+                    }
+            })
+            .collect();
+        crate::kinematics::positions(model, &mut data, &q);
+        crate::kinematics::frame_jacobian(model, &data, frame, &mut jac);
+        for (k, m) in moved.iter_mut().enumerate() {
+            *m |= jac.row(k).amax() > 1e-12;
+        }
+    }
+    let &k = rows.iter().find(|&&k| !moved[k])?;
+    let what = if k < 3 { "moves" } else { "turns" };
+    let along = if k < 3 { "along" } else { "about" };
+    Some(format!(
+        "no joint of the chain from the root '{}' {what} the end-effector '{}' {along} {} (task_space lists '{}'): remove '{}' from task_space",
+        model.root,
+        model.frames[frame].name,
+        ["x", "y", "z"][k % 3],
+        ROW_NAMES[k],
+        ROW_NAMES[k]
+    ))
+}
+
+/// The size of a probe's change of coordinate `j`: 1 rad for a turning joint, 0.1 m for a
+/// sliding one.
+fn step(model: &Model, j: usize) -> f64 {
+    match model.dofs.get(j).map(|d| d.kind) {
+        Some(JointKind::Prismatic) => 0.1,
+        _ => 1.0,
+    }
+}
+
 /// Each joint value in `initial` lies within the joint's limits. A plain number above 2 pi on a
 /// rotational joint was most likely meant in degrees, and the message says how to write that.
 pub(crate) fn check_initial_limits(model: &Model, initial: &BTreeMap<String, Quantity>, r: &Reader) -> Result<()> {

@@ -24,7 +24,7 @@ use crate::path::Path;
 
 mod build;
 pub mod builder;
-mod checks;
+pub mod checks;
 mod grasp;
 mod paths;
 mod payload;

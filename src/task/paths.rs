@@ -6,7 +6,8 @@ use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
 use super::samples::{place, read_table};
 use crate::error::Result;
-use crate::path::{Path, Spline};
+use crate::model::suggest;
+use crate::path::{Path, Spline, SplineEnd};
 use crate::spatial::rpy_matrix;
 use crate::units::Quantity;
 
@@ -23,12 +24,15 @@ pub(crate) fn build_path(p: &PathFile, start: &Start, r: &Reader) -> Result<Path
     let allowed: &[&str] = match p.kind.as_str() {
         "circle" => &["radius", "period", "plane", "direction"],
         "line" => &["to", "by", "orientation", "rotate", "period"],
-        "waypoints" => &["points"],
-        "samples" => &["file"],
+        "waypoints" => &["points", "end"],
+        "samples" => &["file", "end"],
         other => {
             return Err(r.bad(
                 "kind",
-                format!("unknown path kind '{other}' (use circle, line, waypoints or samples)"),
+                format!(
+                    "unknown path kind '{other}'{} (use circle, line, waypoints or samples)",
+                    suggest(other, &["circle", "line", "waypoints", "samples"])
+                ),
             ))
         }
     };
@@ -41,10 +45,10 @@ pub(crate) fn build_path(p: &PathFile, start: &Start, r: &Reader) -> Result<Path
         "circle" => circle(p, start, r),
         "line" => line(p, start, r),
         "waypoints" => match &p.points {
-            Some(points) => waypoints(points, start, r),
+            Some(points) => waypoints(points, spline_end(p, r)?, start, r),
             None => Err(r.bad_in_path("kind", "a waypoints path needs 'points'")),
         },
-        _ => samples(p.file.as_deref(), start, r),
+        _ => samples(p.file.as_deref(), spline_end(p, r)?, start, r),
     }
 }
 
@@ -75,7 +79,15 @@ fn circle(p: &PathFile, start: &Start, r: &Reader) -> Result<Path> {
     let sign = match p.direction.as_deref().unwrap_or("ccw") {
         "ccw" => 1.0,
         "cw" => -1.0,
-        other => return Err(r.bad_in_path("direction", format!("unknown direction '{other}' (use ccw or cw)"))),
+        other => {
+            return Err(r.bad_in_path(
+                "direction",
+                format!(
+                    "unknown direction '{other}'{} (use ccw or cw)",
+                    suggest(other, &["ccw", "cw"])
+                ),
+            ))
+        }
     };
     Ok(Path::Circle {
         start: start.pos,
@@ -109,8 +121,24 @@ fn line(p: &PathFile, start: &Start, r: &Reader) -> Result<Path> {
     })
 }
 
-/// `waypoints`: a clamped spline through the initial pose and the points.
-fn waypoints(points: &[WaypointFile], start: &Start, r: &Reader) -> Result<Path> {
+/// `end`: `rest` (the minimum-jerk spline, the default) or `clamped-cubic`.
+fn spline_end(p: &PathFile, r: &Reader) -> Result<SplineEnd> {
+    const NAMES: [&str; 2] = ["rest", "clamped-cubic"];
+    match p.end.as_deref() {
+        None | Some("rest") => Ok(SplineEnd::Rest),
+        Some("clamped-cubic") => Ok(SplineEnd::ClampedCubic),
+        Some(other) => Err(r.bad_in_path(
+            "end",
+            format!(
+                "unknown end '{other}'{} (use rest or clamped-cubic)",
+                suggest(other, &NAMES)
+            ),
+        )),
+    }
+}
+
+/// `waypoints`: the spline through the initial pose and the points.
+fn waypoints(points: &[WaypointFile], end: SplineEnd, start: &Start, r: &Reader) -> Result<Path> {
     let mut times = vec![0.0];
     let mut pts = vec![start.pos];
     let mut turns = vec![Vector3::zeros()];
@@ -154,9 +182,9 @@ fn waypoints(points: &[WaypointFile], start: &Start, r: &Reader) -> Result<Path>
     if times.len() < 2 {
         return Err(r.bad_in_path("points", "waypoints need at least one point after time 0"));
     }
-    let turn = oriented.then(|| Spline::new(times.clone(), turns));
+    let turn = oriented.then(|| Spline::with_end(times.clone(), turns, end));
     Ok(Path::Spline {
-        pos: Spline::new(times, pts),
+        pos: Spline::with_end(times, pts, end),
         turn,
     })
 }
@@ -185,16 +213,16 @@ fn waypoint_turn(
 
 /// `samples`: the splines through every row of a CSV file, taken from the reader's files
 /// already read when it holds this one (a sweep reads each once), else read now.
-fn samples(file: Option<&str>, start: &Start, r: &Reader) -> Result<Path> {
+fn samples(file: Option<&str>, end: SplineEnd, start: &Start, r: &Reader) -> Result<Path> {
     let name = file.ok_or_else(|| r.bad_in_path("kind", "a samples path needs 'file'"))?;
     let csv = r.dir.join(name);
     let (times, pts, turns) = match r.samples.and_then(|s| s.get(&csv)) {
         Some(table) => place(table, start.pos, &start.rot)?,
         None => place(&read_table(&csv)?, start.pos, &start.rot)?,
     };
-    let turn = turns.map(|t| Spline::new(times.clone(), t));
+    let turn = turns.map(|t| Spline::with_end(times.clone(), t, end));
     Ok(Path::Spline {
-        pos: Spline::new(times, pts),
+        pos: Spline::with_end(times, pts, end),
         turn,
     })
 }

@@ -83,11 +83,13 @@ pub(crate) struct PathFile {
     pub rotate: Option<[Quantity; 3]>,
     pub points: Option<Vec<WaypointFile>>,
     pub file: Option<String>,
+    /// How a `waypoints` or `samples` spline ends: `rest` (the default) or `clamped-cubic`.
+    pub end: Option<String>,
 }
 
 impl PathFile {
     /// The keys given, by name.
-    pub fn given(&self) -> [(&'static str, bool); 10] {
+    pub fn given(&self) -> [(&'static str, bool); 11] {
         [
             ("radius", self.radius.is_some()),
             ("period", self.period.is_some()),
@@ -99,6 +101,7 @@ impl PathFile {
             ("rotate", self.rotate.is_some()),
             ("points", self.points.is_some()),
             ("file", self.file.is_some()),
+            ("end", self.end.is_some()),
         ]
     }
 }

@@ -130,7 +130,33 @@ pub(crate) fn line_of(text: &str, key: &str, from: usize) -> Option<usize> {
 
 /// Reads the task file's mappings from YAML text; a parse error names the line and column.
 pub(crate) fn parse_raw(text: &str, file: &str) -> Result<TaskFile> {
+    if text.trim_start().starts_with('<') {
+        return Err(Error::input(
+            file,
+            "line 1",
+            "this file looks like a URDF or other XML (it starts with '<'), not a task: solve, verify and sweep take a \
+             task YAML file (robot: ROBOT.urdf, end_effector: LINK, duration: 20, rate: 100, path: {...}, task_space: [...]); \
+             name the URDF in the task's `robot:` key, or give it to inspect, pose, reach, bench or dynamics",
+        ));
+    }
     serde_yaml::from_str(text).map_err(|e| yaml_error(&e, Some(text), file))
+}
+
+/// The line of the second `key:` entry in `text` (a key given twice), for serde_yaml's
+/// "duplicate entry" message, which has no place of its own.
+fn duplicate_line(text: &str, key: &str) -> Option<usize> {
+    let mut seen = std::collections::HashMap::new();
+    for (i, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start().trim_start_matches("- ");
+        let indent = line.len() - trimmed.len();
+        let Some(k) = trimmed.split_once(':').map(|(k, _)| k.trim().trim_matches(['"', '\''])) else {
+            continue;
+        };
+        if k == key && seen.insert(indent, i + 1).is_some() {
+            return Some(i + 1);
+        }
+    }
+    None
 }
 
 /// Reads the task file's mappings from a YAML document already parsed. The document goes
@@ -161,6 +187,21 @@ fn yaml_error(e: &serde_yaml::Error, text: Option<&str>, file: &str) -> Error {
     let msg = e.to_string();
     // serde_yaml appends " at line N column M": the place already says it.
     let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
+    let duplicate = msg
+        .split_once("duplicate entry with key \"")
+        .and_then(|(_, rest)| rest.split_once('"'))
+        .or_else(|| {
+            msg.split_once("duplicate field `")
+                .and_then(|(_, rest)| rest.split_once('`'))
+        })
+        .and_then(|(key, _)| Some((key.to_string(), duplicate_line(text?, key)?)));
+    if let Some((key, line)) = duplicate {
+        return Error::input(
+            file,
+            format!("line {line}"),
+            format!("'{key}' is given twice (a key may appear once in a mapping)"),
+        );
+    }
     let msg = match msg.split_once(": ") {
         Some((path, rest)) if rest.contains("unknown unit") || rest.contains("is not a number (") => {
             format!("{path}: {}", hint_for_key(path, rest))

@@ -155,8 +155,9 @@ fn oriented_header(header: &[String], file: &str) -> Result<bool> {
             file,
             "line 1",
             format!(
-                "header is '{}', expected time,x,y,z or time,x,y,z,roll,pitch,yaw",
-                header.join(",")
+                "header is '{}', expected time,x,y,z or time,x,y,z,roll,pitch,yaw{}",
+                header.join(","),
+                crate::error::separator_hint(&header.join(","))
             ),
         )),
     }
@@ -169,7 +170,12 @@ fn row(text: &str, line: usize, header: &[String], file: &str) -> Result<[f64; 7
         return Err(Error::input(
             file,
             format!("line {line}"),
-            format!("{} cells, expected {}", cells.len(), header.len()),
+            format!(
+                "{} cells, expected {}{}",
+                cells.len(),
+                header.len(),
+                crate::error::separator_hint(text)
+            ),
         ));
     }
     let mut v = [0.0; 7];
@@ -178,7 +184,7 @@ fn row(text: &str, line: usize, header: &[String], file: &str) -> Result<[f64; 7
             Error::input(
                 file,
                 format!("line {line}, column '{}'", header[k]),
-                format!("'{c}' is not a finite number"),
+                format!("'{c}' is not a finite number{}", crate::error::separator_hint(c)),
             )
         })?;
     }

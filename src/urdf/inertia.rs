@@ -148,6 +148,13 @@ pub fn smallest_gyration(m: f64) -> f64 {
 /// and at most [`LARGEST_GYRATION`]. Links of [`LIGHTEST_JUDGED`] or less and a tensor of
 /// zeros (a point mass, given so on purpose) are not judged.
 pub fn check_gyration(m: f64, t: &Matrix3<f64>) -> std::result::Result<(), String> {
+    if m == 0.0 && *t != Matrix3::zeros() {
+        return Err(format!(
+            "zero <mass> with a non-zero <inertia> (largest moment {} kg m^2): no body has inertia without mass; \
+             was <mass> left at 0 by mistake? (evasolve keeps the inertia, as Pinocchio does)",
+            num(t.abs().max())
+        ));
+    }
     if m <= LIGHTEST_JUDGED || *t == Matrix3::zeros() {
         return Ok(());
     }

@@ -80,9 +80,56 @@ fn parse_xml(text: &str) -> std::result::Result<Document<'_>, roxmltree::Error> 
 /// Parses the XML, with a one-line error naming the line (and the element left open).
 fn document<'t>(text: &'t str, file: &str) -> Result<Document<'t>> {
     parse_xml(text).map_err(|e| {
+        if let Some(kind) = yaml_kind(text) {
+            return Error::input(
+                file,
+                "line 1",
+                format!(
+                    "this file looks like {kind} (YAML with `key: value` lines), not a URDF (XML starting with <robot>): \
+                     inspect, pose, reach, bench and dynamics take a URDF; run `evasolve solve {file}` for a task, \
+                     or `evasolve model {file} -o ROBOT.urdf` for a body file"
+                ),
+            );
+        }
         let (place, why) = xml_error(&e, text);
         Error::input(file, place, why)
     })
+}
+
+/// What a file that does not start with `<` but has YAML `key:` lines at its top level looks
+/// like: a task (it has `duration:` or `end_effector:`), a body file, or YAML.
+fn yaml_kind(text: &str) -> Option<&'static str> {
+    let body = text
+        .lines()
+        .map(str::trim_start)
+        .find(|l| !l.is_empty() && !l.starts_with('#'))?;
+    if body.starts_with('<') {
+        return None;
+    }
+    let keys: Vec<&str> = text
+        .lines()
+        .filter(|l| !l.starts_with([' ', '#', '-']))
+        .filter_map(|l| l.split_once(':').map(|(k, _)| k.trim()))
+        .filter(|k| !k.is_empty() && k.chars().all(|c| c.is_alphanumeric() || c == '_'))
+        .collect();
+    if keys.is_empty() {
+        return None;
+    }
+    Some(
+        if keys
+            .iter()
+            .any(|k| ["duration", "end_effector", "end_effectors", "path"].contains(k))
+        {
+            "a task file"
+        } else if keys
+            .iter()
+            .any(|k| ["anthropometry", "segments", "layout", "sex", "stature"].contains(k))
+        {
+            "a body file"
+        } else {
+            "a YAML file"
+        },
+    )
 }
 
 /// The text with every namespace prefix it uses without declaring (`<xacro:property>` in a

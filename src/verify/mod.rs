@@ -16,6 +16,7 @@ pub mod dormand_prince;
 pub mod dynamic;
 pub mod growth;
 pub mod interpolation;
+pub mod jumps;
 pub mod kinematic;
 mod report;
 pub mod torques;
@@ -328,6 +329,18 @@ fn replay_hint(task: &Task, sol: &Solution, window: &Window) -> String {
             window.seconds,
             task.file,
             automatic
+        )
+    } else if let Some(j) = jumps::largest_step(sol) {
+        format!(
+            "qdd jumps at t = {:.3} s by {:.3e} {} ({}, to the sample at {:.3} s), so the solved torques step there; the open-loop growth ({:.3} /s) explains at most e^{:.1} over a window of {:.4} s, and the error a step makes grows with the window linearly, not exponentially: give the path a continuous acceleration (waypoints and samples end at rest with zero acceleration unless `end: clamped-cubic`) rather than shortening replay_window",
+            j.from,
+            j.size,
+            if task.model.dofs[j.dof].kind == crate::model::JointKind::Prismatic { "m/s^2" } else { "rad/s^2" },
+            task.model.dofs[j.dof].name,
+            j.to,
+            window.growth,
+            window.growth * window.seconds,
+            window.seconds,
         )
     } else {
         format!(
