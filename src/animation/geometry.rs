@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
 use super::data::{BoxData, PoseData, ViewData};
-use crate::kinematics::{self, Data};
+use crate::algorithm::kinematics::{self, Data};
 use crate::spatial::Pose;
 use crate::task::Task;
 
@@ -42,7 +42,7 @@ pub struct PayloadBox {
 }
 
 /// The boxes of the links whose name contains `payload` ([`PayloadBox`]), and of the task's
-/// payloads ([`task_box`]), which take the place of the robot file's box of the same link.
+/// payloads (`task_box`), which take the place of the robot file's box of the same link.
 pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
     let mut boxes = file_boxes(task);
     boxes.retain(|b| !task.model.payloads.iter().any(|p| p.frame == b.frame));
@@ -52,7 +52,7 @@ pub fn payload_box_poses(task: &Task) -> Vec<PayloadBox> {
 
 /// A task payload's box (source `task`): the box it gives, else the uniform box of its mass
 /// and inertia.
-fn task_box(p: &crate::payload::AppliedPayload) -> Option<PayloadBox> {
+fn task_box(p: &crate::multibody::payload::AppliedPayload) -> Option<PayloadBox> {
     let (size, local) = match p.size {
         Some(size) => (size, p.box_frame),
         None => {

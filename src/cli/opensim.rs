@@ -27,10 +27,10 @@ use std::path::Path;
 
 use super::dynamics::{format_number, Motion};
 use crate::error::{Error, Result};
-use crate::model::Model;
-use crate::output::AtomicFile;
+use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::Task;
+use crate::util::io::AtomicFile;
 
 /// The text of a Storage file: `name`, the header, the labels (time first) and the rows, each
 /// row `time` then `width` values taken from `values`.
@@ -98,8 +98,8 @@ pub fn torques_sto(task: &Task, sol: &Solution) -> String {
 /// Both files of a solve, under temporary names in `dir`, to be committed with the run's others.
 pub fn prepare(dir: &Path, task: &Task, sol: &Solution) -> Result<Vec<AtomicFile>> {
     Ok(vec![
-        crate::output::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
-        crate::output::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
+        crate::util::io::prepare(&dir.join("motion.mot"), motion_mot(task, sol).as_bytes())?,
+        crate::util::io::prepare(&dir.join("torques.sto"), torques_sto(task, sol).as_bytes())?,
     ])
 }
 
@@ -319,14 +319,16 @@ fn column_names(model: &Model, labels: &[&str], line: u64, file: &str) -> Result
         }
         if model.dof(label).is_none() {
             let what = match model.joints.iter().find(|j| j.name == label).map(|j| &j.role) {
-                Some(crate::model::JointRole::Fixed) => format!("'{label}' is a fixed joint, not a degree of freedom"),
-                Some(crate::model::JointRole::Mimic { joint, .. }) => {
+                Some(crate::multibody::model::JointRole::Fixed) => {
+                    format!("'{label}' is a fixed joint, not a degree of freedom")
+                }
+                Some(crate::multibody::model::JointRole::Mimic { joint, .. }) => {
                     format!("'{label}' is a mimic joint that follows '{joint}', not a degree of freedom")
                 }
                 _ => format!(
                     "'{label}' is no joint of robot '{}'{}",
                     model.name,
-                    crate::model::did_you_mean(model.closest_dof(label))
+                    crate::util::suggest::did_you_mean(model.closest_dof(label))
                 ),
             };
             return Err(Error::input(
@@ -363,7 +365,7 @@ mod tests {
 
     fn model() -> Model {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/astronaut_emu.urdf");
-        crate::urdf::load(&path).unwrap()
+        crate::parsers::urdf::load(&path).unwrap()
     }
 
     const HEADER: &str = "time\tankle\tknee\thip\tshoulder\telbow\twrist\n";

@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::output;
 use crate::report::{self, JointSummary};
 use crate::solve::{self, Solution};
 use crate::task::{self, Acceleration, Task};
+use crate::util::io as output;
 use crate::verify::{self, Replay};
 
 /// What a run produced.
@@ -18,7 +18,7 @@ pub struct Outcome {
     pub joints: Vec<JointSummary>,
     pub replay: Option<Replay>,
     /// The feasibility verdict: efforts against capacities, angles, rates, the base reaction.
-    pub assessment: crate::feasibility::Assessment,
+    pub assessment: crate::assess::feasibility::Assessment,
     pub dir: PathBuf,
     /// The text to print.
     pub text: String,
@@ -105,10 +105,10 @@ fn limits_hint(task: &Task, sol: &Solution) -> Option<String> {
     }
     let (past, d, t) = worst?;
     let dof = &task.model.dofs[d];
-    let by = if dof.kind == crate::model::JointKind::Prismatic {
-        format!("{} m", crate::output::significant(past))
+    let by = if dof.kind == crate::multibody::model::JointKind::Prismatic {
+        format!("{} m", crate::util::fmt::significant(past))
     } else {
-        format!("{} deg", crate::output::significant(past.to_degrees()))
+        format!("{} deg", crate::util::fmt::significant(past.to_degrees()))
     };
     Some(format!(
         "hint: joint '{}' goes {by} past its limits (furthest at t = {t:.2} s) under limits: report; \
@@ -140,7 +140,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
                 "--acceleration",
                 format!(
                     "unknown acceleration '{other}'{} (use consistent or paper)",
-                    crate::model::suggest(other, &["consistent", "paper"])
+                    crate::util::suggest::suggest(other, &["consistent", "paper"])
                 ),
             ))
         }
@@ -166,7 +166,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let assessment = crate::feasibility::assess_task(&task, &solution, Some(base));
+    let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
     let joints = report::summarise_with(&task, &solution, &assessment.effort);
     let verdict = &assessment.verdict;
     let summary = serde_json::to_string_pretty(&report::summary_json_with(&task, &solution, &joints, verdict))
@@ -174,7 +174,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     let mut files = output::Batch::default();
     files.push(trajectory);
     files.push(output::prepare(&dir.join("summary.json"), summary.as_bytes())?);
-    files.extend(crate::cli::plot::solve_plots(&dir.join("plots"), &task, &solution)?);
+    files.extend(crate::plot::solve::solve_plots(&dir.join("plots"), &task, &solution)?);
     let mut text = report::table_with(&task, &solution, &joints, verdict);
     if joints.iter().any(|j| !j.violations.is_empty()) {
         text.push_str(&velocity_share_line(&task, &solution));
@@ -184,8 +184,7 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     }
     // The feasibility plots draw on a thread of their own while the other files are prepared.
     let (plots, others) = std::thread::scope(|scope| {
-        let plots =
-            scope.spawn(|| crate::cli::plot_feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+        let plots = scope.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
         let others = other_files(&dir, &task, &solution, replay.as_ref(), &assessment, options, &mut text);
         (plots.join().expect("plotting does not panic"), others)
     });
@@ -211,7 +210,7 @@ fn other_files(
     task: &Task,
     solution: &Solution,
     replay: Option<&Replay>,
-    assessment: &crate::feasibility::Assessment,
+    assessment: &crate::assess::feasibility::Assessment,
     options: &RunOptions,
     text: &mut String,
 ) -> Result<Vec<output::AtomicFile>> {
@@ -222,7 +221,7 @@ fn other_files(
         let csv = verify::replay_csv(task, solution, r);
         files.push(output::prepare(&dir.join("replay.csv"), csv.as_bytes())?);
         if r.dynamic_ran {
-            files.extend(crate::cli::plot::verify_plots(&dir.join("plots"), task, solution, r)?);
+            files.extend(crate::plot::solve::verify_plots(&dir.join("plots"), task, solution, r)?);
         }
         text.push('\n');
         text.push_str(&verify::text(task, solution, r));

@@ -8,6 +8,7 @@ use serde_json::json;
 
 use super::study::{Row, Study};
 use super::Key;
+use crate::assess::feasibility::Status;
 use crate::error::{Error, Result};
 use crate::units::{parse_quantity, Dim};
 
@@ -58,13 +59,16 @@ pub fn parse_tolerance(text: Option<&str>, a: f64, b: f64) -> Result<f64> {
 pub fn verdict_text(row: &Row) -> String {
     match &row.outcome {
         Err(e) => format!("the solve failed: {e}"),
+        Ok(m) if m.status == Status::Undetermined => {
+            format!("UNDETERMINED (not judged: {})", m.unjudged.join(", "))
+        }
         Ok(m) if m.feasible => {
             let margin = m
                 .min_margin_pct
                 .map(|p| {
                     format!(
                         " (smallest margin {} %{})",
-                        crate::output::significant(p),
+                        crate::util::fmt::significant(p),
                         m.tightest.as_ref().map(|t| format!(", {t}")).unwrap_or_default()
                     )
                 })
@@ -75,7 +79,7 @@ pub fn verdict_text(row: &Row) -> String {
             "NOT FEASIBLE ({}{})",
             m.limiting.join(", "),
             m.min_margin_pct
-                .map(|p| format!("; smallest margin {} %", crate::output::significant(p)))
+                .map(|p| format!("; smallest margin {} %", crate::util::fmt::significant(p)))
                 .unwrap_or_default()
         ),
     }
@@ -83,6 +87,23 @@ pub fn verdict_text(row: &Row) -> String {
 
 fn feasible(row: &Row) -> bool {
     row.outcome.as_ref().is_ok_and(|m| m.feasible)
+}
+
+/// A boundary needs a verdict at each value it tries: an undetermined one (something not
+/// judged) is refused with the joints it could not judge.
+fn refuse_undetermined(r: &Row, key: &Key) -> Result<()> {
+    match &r.outcome {
+        Ok(m) if m.status == Status::Undetermined => Err(Error::input(
+            "",
+            format!("--find {}", key.name),
+            format!(
+                "the verdict at {} is UNDETERMINED, so no boundary can be found: not judged: {} (give these joints a capacity and a range in the crew file or the robot, or waive them with `joint: none  # reason`)",
+                crate::util::fmt::significant(r.values[0]),
+                m.unjudged.join(", ")
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Bisects `key` between `a` and `b` to `tolerance`; refused when both ends have the same
@@ -96,6 +117,9 @@ pub fn find(study: &Study, key: &Key, a: f64, b: f64, tolerance: f64, dim: Dim) 
         study.evaluate(&mut scratch, keys, 0, &[v])
     };
     let (ra, rb) = (eval(a), eval(b));
+    for r in [&ra, &rb] {
+        refuse_undetermined(r, key)?;
+    }
     if feasible(&ra) == feasible(&rb) {
         return Err(Error::input(
             "",
@@ -116,6 +140,7 @@ pub fn find(study: &Study, key: &Key, a: f64, b: f64, tolerance: f64, dim: Dim) 
             break;
         }
         let r = eval(mid);
+        refuse_undetermined(&r, key)?;
         if feasible(&r) {
             good = r;
         } else {
@@ -139,6 +164,7 @@ impl Boundary {
             Ok(m) => json!({
                 "value": r.values[0],
                 "feasible": m.feasible,
+                "verdict": m.status.key(),
                 "min_margin_pct": m.min_margin_pct,
                 "tightest": m.tightest,
                 "limiting": m.limiting,
@@ -168,7 +194,7 @@ impl Boundary {
     /// What the command prints.
     pub fn text(&self) -> String {
         let (scale, unit) = display_unit(self.dim);
-        let show = |v: f64| format!("{}{unit}", crate::output::significant(v * scale));
+        let show = |v: f64| format!("{}{unit}", crate::util::fmt::significant(v * scale));
         format!(
             "boundary of {} between {} and {} (tolerance {}, {} solves)\n  feasible at {}: {}\n  not feasible at {}: {}\n",
             self.key,

@@ -9,8 +9,8 @@ use super::raw::{PathFile, TaskFile};
 use super::reader::Reader;
 use super::ROW_NAMES;
 use crate::error::Result;
-use crate::model::{JointKind, Model};
-use crate::path::Path;
+use crate::ik::path::Path;
+use crate::multibody::model::{JointKind, Model};
 use crate::units::{Dim, Quantity};
 
 /// Refuses a unit of the wrong kind: a length written in degrees, a time in millimetres, a gain
@@ -167,7 +167,7 @@ pub(crate) fn check_rows_fit_chain(model: &Model, frame: usize, rows: &[usize], 
 /// followed, so it is named when the solve fails rather than refused when the task is read.
 pub fn unmoved_row(model: &Model, frame: usize, rows: &[usize], q0: &[f64]) -> Option<String> {
     let n = model.nv();
-    let mut data = crate::kinematics::Data::new(model);
+    let mut data = crate::multibody::data::Data::new(model);
     let mut jac = nalgebra::Matrix6xX::zeros(n);
     let mut moved = [false; 6];
     for probe in 0..4 {
@@ -181,8 +181,8 @@ pub fn unmoved_row(model: &Model, frame: usize, rows: &[usize], q0: &[f64]) -> O
                     }
             })
             .collect();
-        crate::kinematics::positions(model, &mut data, &q);
-        crate::kinematics::frame_jacobian(model, &data, frame, &mut jac);
+        crate::algorithm::kinematics::positions(model, &mut data, &q);
+        crate::algorithm::kinematics::frame_jacobian(model, &data, frame, &mut jac);
         for (k, m) in moved.iter_mut().enumerate() {
             *m |= jac.row(k).amax() > 1e-12;
         }

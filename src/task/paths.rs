@@ -6,10 +6,10 @@ use super::raw::{PathFile, WaypointFile};
 use super::reader::Reader;
 use super::samples::{place, read_table};
 use crate::error::Result;
-use crate::model::suggest;
-use crate::path::{Path, Spline, SplineEnd};
+use crate::ik::path::{Path, Spline, SplineEnd};
 use crate::spatial::rpy_matrix;
 use crate::units::Quantity;
+use crate::util::suggest::suggest;
 
 /// The initial pose of the end-effector, which a path's relative parts start from.
 #[derive(Debug, Clone, Copy)]

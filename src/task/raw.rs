@@ -47,6 +47,8 @@ pub(crate) struct TaskFile {
     pub capacity: Option<serde_yaml::Value>,
     /// Suit resistance: a mapping, or a suit file's path (relative to the task).
     pub suit: Option<serde_yaml::Value>,
+    /// Joints explicitly not judged in this task: `{joint: reason}` or a list of joints.
+    pub waive: Option<serde_yaml::Value>,
     /// Joints whose interface wrench goes in the trajectory (`load.<joint>.*`).
     #[serde(default)]
     pub interface_loads: Vec<String>,
@@ -162,7 +164,7 @@ pub(crate) struct GraspPayloadFile {
     pub mass: Option<Quantity>,
     #[serde(rename = "box")]
     pub sides: Option<[Quantity; 3]>,
-    pub inertia: Option<crate::body::spec::InertiaFile>,
+    pub inertia: Option<crate::human::spec::InertiaFile>,
     /// The centre of mass from the midpoint of the hands at the start (world axes).
     pub offset: Option<[Quantity; 3]>,
     /// The payload's axes at the start (roll, pitch, yaw from the world's).

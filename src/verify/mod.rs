@@ -27,8 +27,8 @@ pub use growth::{Window, WindowSource};
 pub use kinematic::KinematicReplay;
 pub use report::{json, replay_csv, text};
 
+use crate::algorithm::kinematics::{self, Data};
 use crate::error::Result;
-use crate::kinematics::{self, Data};
 use crate::solve::Solution;
 use crate::task::Task;
 
@@ -335,7 +335,7 @@ fn replay_hint(task: &Task, sol: &Solution, window: &Window) -> String {
             "qdd jumps at t = {:.3} s by {:.3e} {} ({}, to the sample at {:.3} s), so the solved torques step there; the open-loop growth ({:.3} /s) explains at most e^{:.1} over a window of {:.4} s, and the error a step makes grows with the window linearly, not exponentially: give the path a continuous acceleration (waypoints and samples end at rest with zero acceleration unless `end: clamped-cubic`) rather than shortening replay_window",
             j.from,
             j.size,
-            if task.model.dofs[j.dof].kind == crate::model::JointKind::Prismatic { "m/s^2" } else { "rad/s^2" },
+            if task.model.dofs[j.dof].kind == crate::multibody::model::JointKind::Prismatic { "m/s^2" } else { "rad/s^2" },
             task.model.dofs[j.dof].name,
             j.to,
             window.growth,

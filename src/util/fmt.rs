@@ -1,0 +1,44 @@
+//! Numbers as text: the shortest round-trip form for the CSV files, and a form with at least
+//! three significant digits for people.
+
+/// Appends `v` to a CSV line in the shortest text that reads back to the same number (Schubfach,
+/// the `zmij` crate). Non-finite values are refused before anything is written, so they never
+/// reach this point; they would print as `NaN`/`inf`.
+#[inline]
+pub fn push_number(line: &mut String, buf: &mut zmij::Buffer, v: f64) {
+    line.push_str(buf.format(v));
+}
+
+/// `v` with at least three significant digits (and two decimals), scientific when tiny.
+pub fn significant(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a < 1e-3 {
+        return format!("{v:.2e}");
+    }
+    let decimals = if a == 0.0 {
+        2
+    } else {
+        (2 - a.log10().floor() as i32).clamp(2, 6) as usize
+    };
+    format!("{v:.decimals$}")
+}
+
+/// `a` and `b` with `min` decimals, or as many more (up to 9) as it takes for the two texts to
+/// differ when the numbers do: a failing effort must not read as equal to its capacity
+/// (`13.1005` against `13.1000`, not `13.1` against `13.1`).
+pub fn apart(a: f64, b: f64, min: usize) -> (String, String) {
+    let mut d = min;
+    loop {
+        let (x, y) = (format!("{a:.d$}"), format!("{b:.d$}"));
+        if x != y || a == b || d >= 9 {
+            return (x, y);
+        }
+        d += 1;
+    }
+}
+
+/// A share in % of a limit, with the decimals it takes to show which side of 100 it is on
+/// (`100.04`, not `100`), at least `min`.
+pub fn share_pct(share: f64, min: usize) -> String {
+    apart(share, 100.0, min).0
+}

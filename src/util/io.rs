@@ -1,0 +1,283 @@
+//! Writing result files atomically: each file goes to a temporary name in the same folder and
+//! is renamed when the whole run has succeeded ([`Batch::commit`]), so a failed run never leaves a
+//! half-written file and the previous results stay intact. An interrupted run (Ctrl-C, SIGTERM)
+//! removes its temporary files too, once [`remove_temporaries_on_interrupt`] is installed. And
+//! reading a file with a one-line error naming it ([`read_text`]).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use crate::error::{Error, Result};
+
+/// Temporary files not yet committed or removed, with the folders their creation made: what an
+/// interrupt handler must take away.
+static PENDING: Mutex<Vec<(PathBuf, Vec<PathBuf>)>> = Mutex::new(Vec::new());
+
+fn pending() -> std::sync::MutexGuard<'static, Vec<(PathBuf, Vec<PathBuf>)>> {
+    PENDING.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Removes `tmp`, then the `dirs` (innermost first) as long as they are empty.
+fn remove_with_dirs(tmp: &Path, dirs: &[PathBuf]) {
+    let _ = std::fs::remove_file(tmp);
+    for dir in dirs {
+        if std::fs::remove_dir(dir).is_err() {
+            break;
+        }
+    }
+}
+
+/// Installs a handler for Ctrl-C and SIGTERM that removes every temporary result file of this
+/// process (and the folders creating them made) and exits with code 130. For the command line;
+/// a library user with a handler of its own can ignore it.
+pub fn remove_temporaries_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        for (tmp, dirs) in pending().drain(..) {
+            remove_with_dirs(&tmp, &dirs);
+        }
+        eprintln!("error: interrupted; no result written");
+        std::process::exit(130);
+    });
+}
+
+/// A file being written under a temporary name beside its final one. [`AtomicFile::commit`]
+/// renames it into place; dropped uncommitted (an error, a failed solve) it is removed, and so are
+/// the folders that creating it created, as long as they are empty.
+#[derive(Debug)]
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: PathBuf,
+    file: Option<std::fs::File>,
+    committed: bool,
+    /// The folders creating this file created, innermost first.
+    created_dirs: Vec<PathBuf>,
+}
+
+/// Creates the folder `dir` and whichever of its ancestors are missing, one at a time, and
+/// returns those this call created, innermost first. Going component by component (rather than
+/// judging from the path's text) keeps `a/../b` from being mistaken for a folder we made.
+fn create_dirs(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut created = Vec::new();
+    let mut at = PathBuf::new();
+    for part in dir.components() {
+        at.push(part);
+        match std::fs::create_dir(&at) {
+            Ok(()) => created.push(at.clone()),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            // Roots, prefixes and `..` of an existing path cannot be created and need not be.
+            Err(_) if at.is_dir() => {}
+            Err(e) => {
+                created.reverse();
+                remove_with_dirs(Path::new(""), &created);
+                return Err(e);
+            }
+        }
+    }
+    if !dir.is_dir() {
+        created.reverse();
+        remove_with_dirs(Path::new(""), &created);
+        return Err(std::io::Error::other("something that is not a folder is in the way"));
+    }
+    created.reverse();
+    Ok(created)
+}
+
+impl AtomicFile {
+    /// Creates the temporary file for `path` (and its folder if missing).
+    pub fn create(path: &Path) -> Result<AtomicFile> {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let created_dirs = create_dirs(&dir)
+            .map_err(|e| Error::input(dir.display().to_string(), "", format!("cannot create the folder ({e})")))?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+        let mut out = AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            file: None,
+            committed: false,
+            created_dirs,
+        };
+        pending().push((out.tmp.clone(), out.created_dirs.clone()));
+        out.file = Some(std::fs::File::create(&out.tmp).map_err(|e| out.error(e))?);
+        Ok(out)
+    }
+
+    /// Appends `bytes`.
+    pub fn write(&mut self, bytes: &[u8]) -> Result<()> {
+        let file = self.file.as_mut().expect("written before commit");
+        // No fsync: the rename already keeps readers from ever seeing a partial file, and a
+        // result file is cheap to recompute after a power cut; fsync would triple the wall time.
+        file.write_all(bytes).map_err(|e| {
+            let file = self.path.display().to_string();
+            Error::input(file, "", format!("cannot write the file ({e})"))
+        })
+    }
+
+    /// Renames the complete file into place.
+    pub fn commit(mut self) -> Result<()> {
+        drop(self.file.take());
+        // An earlier file is first moved aside and removed after the new one is in place, rather
+        // than renamed over: ext4 writes a file renamed over another back to disk there and then
+        // (its `auto_da_alloc` safeguard), about 5 ms for an 11 MB trajectory, more than the
+        // rest of the commit. Readers still never see a partial file; for the instant between the
+        // two renames they see none.
+        let name = self
+            .tmp
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let aside = self.tmp.with_file_name(name.replacen(".tmp", ".old", 1));
+        let moved_aside = std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.is_file())
+            && std::fs::rename(&self.path, &aside).is_ok();
+        if let Err(e) = std::fs::rename(&self.tmp, &self.path) {
+            if moved_aside {
+                let _ = std::fs::rename(&aside, &self.path);
+            }
+            return Err(self.error(e));
+        }
+        if moved_aside {
+            let _ = std::fs::remove_file(&aside);
+        }
+        self.committed = true;
+        Ok(())
+    }
+
+    fn error(&self, e: std::io::Error) -> Error {
+        Error::input(
+            self.path.display().to_string(),
+            "",
+            format!("cannot write the file ({e})"),
+        )
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        drop(self.file.take());
+        if !self.committed {
+            remove_with_dirs(&self.tmp, &self.created_dirs);
+        }
+        pending().retain(|(tmp, _)| *tmp != self.tmp);
+    }
+}
+
+/// Writes `contents` under a temporary name for `path`, to be committed later with the others
+/// of the run ([`Batch`]).
+pub fn prepare(path: &Path, contents: &[u8]) -> Result<AtomicFile> {
+    let mut f = AtomicFile::create(path)?;
+    f.write(contents)?;
+    Ok(f)
+}
+
+/// The files of one run, prepared under temporary names and put in place together by
+/// [`Batch::commit`]. Dropped uncommitted, or when a rename fails, the files not yet in place
+/// are removed, and then the folders made for them (a folder made for several, the plots, is
+/// empty only once all of them are gone).
+#[derive(Debug, Default)]
+pub struct Batch(Vec<AtomicFile>);
+
+impl Batch {
+    /// Adds a prepared file.
+    pub fn push(&mut self, file: AtomicFile) {
+        self.0.push(file);
+    }
+
+    /// Adds prepared files.
+    pub fn extend(&mut self, files: impl IntoIterator<Item = AtomicFile>) {
+        self.0.extend(files);
+    }
+
+    /// Renames every file into place, in the order they were added.
+    pub fn commit(mut self) -> Result<()> {
+        let files = std::mem::take(&mut self.0);
+        let mut files = files.into_iter();
+        while let Some(f) = files.next() {
+            if let Err(e) = f.commit() {
+                self.0 = files.collect();
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Batch {
+    fn drop(&mut self) {
+        // Every temporary file first, then the folders they made (several files may share one).
+        let mut dirs: Vec<PathBuf> = self
+            .0
+            .iter_mut()
+            .flat_map(|f| std::mem::take(&mut f.created_dirs))
+            .collect();
+        self.0.clear();
+        // Deepest first, so a folder is empty when its turn comes.
+        dirs.sort_by_key(|d| std::cmp::Reverse(d.components().count()));
+        dirs.dedup();
+        for d in dirs {
+            let _ = std::fs::remove_dir(d);
+        }
+    }
+}
+
+/// Writes `contents` to `path` through a temporary file in the same folder, then renames it.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    prepare(path, contents)?.commit()
+}
+
+/// The file at `path` as text, with its name as given for messages; a missing or unreadable file
+/// is one line naming it.
+pub fn read_text(path: &Path) -> Result<(String, String)> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            _ => format!("cannot read the file ({e})"),
+        };
+        Error::input(&file, "", why)
+    })?;
+    Ok((file, text))
+}
+
+/// `v` to `digits` significant digits, for rates and counts a person reads (`163`, `12.3`,
+/// `0.812`), never in exponent form for ordinary magnitudes.
+pub fn rounded(v: f64, digits: i32) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return if v.is_finite() { "0".into() } else { "-".into() };
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let scale = 10f64.powi(v.abs().log10().floor() as i32 + 1 - digits);
+    let r = if decimals == 0 { (v / scale).round() * scale } else { v };
+    format!("{r:.decimals$}")
+}
+
+#[cfg(test)]
+mod boundary_tests {
+    use super::*;
+
+    #[test]
+    fn failing_values_read_apart_from_their_limit() {
+        assert_eq!(apart(13.1004, 13.1, 1), ("13.1004".into(), "13.1000".into()));
+        assert_eq!(apart(12.0, 13.1, 1), ("12.0".into(), "13.1".into()));
+        assert_eq!(apart(13.1, 13.1, 1), ("13.1".into(), "13.1".into()));
+        assert_eq!(share_pct(100.04, 0), "100.04");
+        assert_eq!(share_pct(99.96, 0), "99.96");
+        assert_eq!(share_pct(87.3, 0), "87");
+        assert_eq!(share_pct(100.0, 0), "100");
+    }
+
+    #[test]
+    fn rates_keep_three_digits() {
+        assert_eq!(rounded(162.9568, 3), "163");
+        assert_eq!(rounded(12.345, 3), "12.3");
+        assert_eq!(rounded(0.81234, 3), "0.812");
+        assert_eq!(rounded(15678.0, 3), "15700");
+        assert_eq!(rounded(0.0, 3), "0");
+    }
+}
