@@ -52,7 +52,10 @@ pub fn parse_rows(s: &str) -> Result<Vec<usize>> {
                 return Err(Error::input(
                     "",
                     "--rows",
-                    format!("unknown row '{other}' (use vx,vy,vz,wx,wy,wz)"),
+                    format!(
+                        "unknown row '{other}'{} (use vx,vy,vz,wx,wy,wz)",
+                        crate::util::suggest::suggest(other, &["vx", "vy", "vz", "wx", "wy", "wz"])
+                    ),
                 ))
             }
         };

@@ -85,7 +85,10 @@ impl Layout {
                     return Err(Error::input(
                         file,
                         place,
-                        format!("unknown column: expected time, q.<joint>, qd.<joint> or qdd.<joint>{hint}"),
+                        format!(
+                            "unknown column: expected time, q.<joint>, qd.<joint> or qdd.<joint>{hint}{}",
+                            crate::error::separator_hint(name)
+                        ),
                     ));
                 }
             }

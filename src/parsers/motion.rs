@@ -87,9 +87,10 @@ impl Motion {
                     file,
                     format!("line {line}, column {col}"),
                     format!(
-                        "{what}: expected {} values (one per header column), found {}",
+                        "{what}: expected {} values (one per header column), found {}{}",
                         columns.len(),
-                        record.len()
+                        record.len(),
+                        crate::error::separator_hint(record.get(0).unwrap_or_default())
                     ),
                 ));
             }
@@ -100,7 +101,7 @@ impl Motion {
                     let what = if cell.is_empty() {
                         "empty cell".to_string()
                     } else {
-                        format!("'{cell}' is not a number")
+                        format!("'{cell}' is not a number{}", crate::error::separator_hint(cell))
                     };
                     Error::input(file, place(), what)
                 })?;

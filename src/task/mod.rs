@@ -25,7 +25,7 @@ pub(crate) use crate::util::io::read_text;
 
 mod build;
 pub mod builder;
-mod checks;
+pub mod checks;
 mod grasp;
 mod paths;
 mod payload;
