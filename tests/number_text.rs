@@ -95,8 +95,8 @@ fn the_numbers_a_result_file_holds_read_as_the_standard_library_writes_them() {
 fn exact_ties_are_broken_upwards_as_the_standard_library_breaks_them() {
     let (mut buf, mut out) = (zmij::Buffer::new(), String::new());
     for x in [
-        72273832993.078125,
-        1658206780088562.25,
+        f64::from_bits(0x4230_d3db_2c21_1400), // 72273832993.078125, a tie at the 16th digit
+        f64::from_bits(0x4317_9085_685d_83c9), // a tie at the 17th digit
         0.5,
         0.125,
         2.5,

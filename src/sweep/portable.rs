@@ -139,6 +139,8 @@ impl<'a> Reader<'a> {
     }
 
     /// A count (of bytes, numbers or texts), refused when larger than the bytes left could hold.
+    // Counting reads the file, so an `is_empty` would cost as much: only `len` is offered.
+    #[allow(clippy::len_without_is_empty)]
     pub fn len(&mut self) -> Result<usize> {
         let v = self.u64()?;
         if v > (self.bytes.len() - self.at) as u64 {
