@@ -69,6 +69,16 @@ impl Window {
         }
     }
 
+    /// The same window restarted every `samples` samples instead (after a diverged replay).
+    pub fn with_samples(&self, samples: usize, rate: f64) -> Window {
+        Window {
+            samples,
+            seconds: samples as f64 / rate,
+            single: false,
+            ..*self
+        }
+    }
+
     /// The window the growth rate alone would choose (s), for hints.
     pub fn automatic(&self, duration: f64) -> f64 {
         automatic_seconds(self.growth, duration)

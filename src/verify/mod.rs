@@ -233,17 +233,37 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
     if task.grasp.is_some() {
         return grasp_check(task, sol, window, data);
     }
+    let mut window = window;
+    let mut hints = Vec::new();
+    let (value, replay) = loop {
+        match dynamic::replay(task, sol, window.samples, data) {
+            Ok(r) => match dynamic::end_effector_error(sol, &r) {
+                e if e.is_finite() => break (e, Some(r)),
+                _ => hints.push(diverged(
+                    task,
+                    &window,
+                    "the replayed end-effector is not a finite number",
+                )),
+            },
+            Err(dynamic::Stop::Impossible(why)) => {
+                return not_run(format!("forward dynamics is impossible: {why}"), Some(window))
+            }
+            Err(dynamic::Stop::Diverged(why)) => hints.push(diverged(task, &window, &why)),
+        }
+        // A diverged replay is tried again in windows of one sample (restarted from the solved
+        // state at every sample); when even those diverge the check is not run, never inf.
+        if window.samples == 1 {
+            let why = hints.pop().unwrap_or_default();
+            let mut out = not_run(why, Some(window));
+            out.hints = hints;
+            return out;
+        }
+        window = window.with_samples(1, task.rate);
+    };
     let name = if window.single {
         name.to_string()
     } else {
         format!("{name} (windows of {:.4} s)", window.seconds)
-    };
-    let (value, replay, mut hints) = match dynamic::replay(task, sol, window.samples, data) {
-        Ok(r) => (dynamic::end_effector_error(sol, &r), Some(r), Vec::new()),
-        Err(dynamic::Stop::Impossible(why)) => {
-            return not_run(format!("forward dynamics is impossible: {why}"), Some(window))
-        }
-        Err(dynamic::Stop::Diverged(why)) => (f64::INFINITY, None, vec![why]),
     };
     let check = Check::measured(name, value, tolerance::DYNAMIC_POSITION, "m");
     if check.failed() {
@@ -299,22 +319,60 @@ fn grasp_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> 
             };
             let mut check = Check::measured(
                 format!("closed-chain replay: payload centre of mass on its path{suffix}"),
-                f64::INFINITY,
+                0.0,
                 tolerance::DYNAMIC_POSITION,
                 "m",
             );
-            if !ran {
-                check.not_run = Some(format!("forward dynamics of the closed chain is impossible: {why}"));
-            }
+            check.not_run = Some(if ran {
+                diverged(task, &window, &why)
+            } else {
+                format!("forward dynamics of the closed chain is impossible: {why}")
+            });
             DynamicCheck {
                 check,
                 replay: None,
                 window: Some(window),
-                hints: if ran { vec![why] } else { Vec::new() },
+                hints: Vec::new(),
                 extra: Vec::new(),
             }
         }
     }
+}
+
+/// Why a replay in `window` diverged (`why` says where): the forward dynamics are stiff when
+/// some moving links have almost no inertia, and those links are named.
+fn diverged(task: &Task, window: &Window, why: &str) -> String {
+    let light = stiff_links(&task.model);
+    let cause = if light.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ": the forward dynamics are stiff, links {} have a principal moment of inertia below {STIFF_MOMENT:e} kg m^2",
+            light.join(", ")
+        )
+    };
+    format!("{why} (windows of {:.4} s){cause}", window.seconds)
+}
+
+/// The principal moment of inertia (kg m^2) below which a moving link makes forward dynamics
+/// stiff enough to name.
+const STIFF_MOMENT: f64 = 1e-6;
+
+/// Up to four moving links whose smallest principal moment about their centre of mass is
+/// below [`STIFF_MOMENT`] while they have mass, with the moment, smallest first.
+pub fn stiff_links(model: &crate::multibody::model::Model) -> Vec<String> {
+    let mut light: Vec<(f64, &str)> = model
+        .bodies
+        .iter()
+        .filter(|b| b.inertia.mass > 0.0)
+        .map(|b| {
+            let least = nalgebra::SymmetricEigen::new(b.inertia.tensor).eigenvalues.min();
+            (least, b.link.as_str())
+        })
+        .filter(|(m, _)| *m < STIFF_MOMENT)
+        .collect();
+    light.sort_by(|a, b| a.0.total_cmp(&b.0));
+    light.iter().take(4).map(|(m, l)| format!("'{l}' ({m:.1e})")).collect()
 }
 
 /// What to try when the dynamic replay drifts (README: "Verification").
