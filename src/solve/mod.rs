@@ -242,7 +242,7 @@ pub fn start_warning(task: &Task) -> Option<String> {
     let mut data = Data::new(model);
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
-    let mut resolver = Resolver::new(task);
+    let mut resolver = task.resolver();
     let mut qd = vec![0.0; model.nv()];
     let target = task.path.at(0.0, &rot0);
     let sigma = match resolver.velocity(model, &mut data, &task.q0, &target, Evaluation::Sample, &mut qd) {
@@ -489,11 +489,11 @@ pub fn solve_observed(
     kinematics::positions(model, &mut data, &task.q0);
     let rot0 = kinematics::frame_pose(model, &data, task.frame).rot;
     if task.effectors.len() > 1 {
-        let mut many = Many(MultiResolver::new(task));
+        let mut many = Many(task.multi_resolver());
         return run(task, &mut many, &mut data, &rot0, observe);
     }
     let mut one = One {
-        resolver: Resolver::new(task),
+        resolver: task.resolver(),
         target: task.path.at(0.0, &rot0),
         rot0,
     };
@@ -797,6 +797,36 @@ pub fn sample(
     resolver.acceleration(model, data, q, qd, target, task.acceleration, qdd);
     kane::inverse_dynamics_at_poses(model, data, qd, qdd, &task.loads, tau);
     Ok(info)
+}
+
+/// Recomputes the torques (and, with a grasp, the hands' wrenches) of `sol` for `task`, whose
+/// motion must be `sol`'s: a task that differs from the solved one only in what changes the
+/// torques (gravity, loads, payload inertia). The same calls as [`sample`] in the same order,
+/// so the numbers are those `task`'s own solve gives, to the last bit.
+pub fn retorque(task: &Task, sol: &mut Solution) {
+    let model = &task.model;
+    let nv = sol.nv;
+    let mut data = Data::new(model);
+    let hands = if sol.is_empty() { 0 } else { sol.grip.len() / sol.len() };
+    let mut grip = vec![nalgebra::Vector6::zeros(); hands];
+    for k in 0..sol.len() {
+        let rows = k * nv..(k + 1) * nv;
+        kinematics::positions(model, &mut data, &sol.q[rows.clone()]);
+        let tau = &mut sol.tau[rows.clone()];
+        kane::inverse_dynamics_at_poses(
+            model,
+            &mut data,
+            &sol.qd[rows.clone()],
+            &sol.qdd[rows],
+            &task.loads,
+            tau,
+        );
+        if let Some(g) = &task.grasp {
+            g.grip(sol.time[k], &task.loads.gravity, &mut grip);
+            g.add_torques(model, &data, &grip, tau);
+            sol.grip[k * hands..(k + 1) * hands].copy_from_slice(&grip);
+        }
+    }
 }
 
 /// The joint velocities and their consistent acceleration at an integration stage between
