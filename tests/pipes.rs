@@ -49,7 +49,14 @@ fn short_task(dir: &Path) -> PathBuf {
         .replace("rate: 100", "rate: 10")
         .replace("time: 5,", "time: 1.5,")
         .replace("time: 10,", "time: 3,")
-        .replace("elbow: 130 deg, wrist: -28 deg", "elbow: 120 deg, wrist: -20 deg");
+        .replace("elbow: 130 deg, wrist: -28 deg", "elbow: 120 deg, wrist: -20 deg")
+        .replace(
+            "end_effector:",
+            &format!(
+                "capacity: {}/robots/astronaut_emu.crew.yaml\nend_effector:",
+                root().display()
+            ),
+        );
     let path = dir.join("short.yaml");
     std::fs::write(&path, text).unwrap();
     path
