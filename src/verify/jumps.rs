@@ -27,7 +27,7 @@ pub struct Jump {
 }
 
 /// The largest step in `qdd`, if any change between neighbouring samples is more than
-/// [`STEP_FACTOR`] times every change within [`NEIGHBOURS`] samples of it and more than 1e-9
+/// `STEP_FACTOR` times every change within `NEIGHBOURS` samples of it and more than 1e-9
 /// of the largest `|qdd|`.
 pub fn largest_step(sol: &Solution) -> Option<Jump> {
     let (n, len) = (sol.nv, sol.len());

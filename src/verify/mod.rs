@@ -359,7 +359,7 @@ fn diverged(task: &Task, window: &Window, why: &str) -> String {
 const STIFF_MOMENT: f64 = 1e-6;
 
 /// Up to four moving links whose smallest principal moment about their centre of mass is
-/// below [`STIFF_MOMENT`] while they have mass, with the moment, smallest first.
+/// below `STIFF_MOMENT` while they have mass, with the moment, smallest first.
 pub fn stiff_links(model: &crate::multibody::model::Model) -> Vec<String> {
     let mut light: Vec<(f64, &str)> = model
         .bodies
