@@ -167,7 +167,7 @@ fn crew_text(
     out: &Path,
     model: &crate::multibody::model::Model,
 ) -> Result<Option<(std::path::PathBuf, String)>> {
-    let (file, text) = crate::task::read_text(body)?;
+    let (file, text) = crate::util::io::read_text(body)?;
     let raw: BodyFile = serde_yaml::from_str(&text).map_err(|e| Error::input(&file, "", e.to_string()))?;
     let ctx = Ctx {
         file: &file,

@@ -214,7 +214,7 @@ pub fn line_of_path(text: &str, path: &str) -> Option<usize> {
     let mut line = None;
     for part in path.split('.') {
         let part = part.split('[').next().unwrap_or(part);
-        let l = crate::task::line_of(text, part, from)?;
+        let l = crate::util::yaml::line_of(text, part, from)?;
         line = Some(l);
         from = l;
     }

@@ -39,7 +39,6 @@ pub use build::{DEFAULT_STEP, DEFAULT_STEP_TOLERANCE};
 pub use builder::TaskBuilder;
 pub use samples::SampleFiles;
 
-pub(crate) use reader::line_of;
 use reader::Reader;
 
 pub use crate::ik::effector::Effector;

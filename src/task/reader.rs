@@ -7,6 +7,7 @@ use super::raw::TaskFile;
 use super::samples::SampleFiles;
 use crate::error::{Error, Result};
 use crate::units::hint_for_key;
+pub(crate) use crate::util::yaml::line_of;
 
 /// The source of a task being read.
 #[derive(Debug, Clone)]
@@ -108,24 +109,6 @@ impl<'a> Reader<'a> {
     pub fn warn_in_path(&self, key: &str, msg: impl Into<String>) -> String {
         self.bad_in_path(key, msg).to_string()
     }
-}
-
-/// The line of the first `key:` at or after line `from` (1-based), for messages about keys whose
-/// value parsed but is wrong.
-pub(crate) fn line_of(text: &str, key: &str, from: usize) -> Option<usize> {
-    let is_name = |c: char| c.is_alphanumeric() || c == '_' || c == '-' || c == '.';
-    text.lines()
-        .enumerate()
-        .skip(from.saturating_sub(1))
-        .find_map(|(i, line)| {
-            let code = line.split('#').next().unwrap_or("");
-            code.match_indices(key).find_map(|(at, _)| {
-                let before = code[..at].chars().next_back();
-                let after = code[at + key.len()..].trim_start();
-                let starts = before.is_none_or(|c| !is_name(c) && c != '\'' && c != '"');
-                (starts && after.starts_with(':')).then_some(i + 1)
-            })
-        })
 }
 
 /// Reads the task file's mappings from YAML text; a parse error names the line and column.
