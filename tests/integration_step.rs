@@ -196,6 +196,8 @@ fn a_kink_in_the_path_refines_its_own_interval_only() {
     let robots = root().join("robots").display().to_string();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("waypoints.yaml");
+    // The old clamped cubic keeps the kink (the default spline comes to rest with no step).
+    let text = text.replace("kind: waypoints", "kind: waypoints\n  end: clamped-cubic");
     std::fs::write(&path, text.replace("robots/", &format!("{robots}/"))).unwrap();
     let t = task::load(&path).unwrap();
     let sol = solve(&t).unwrap();

@@ -8,7 +8,7 @@ use super::inertia::link_inertia;
 use super::mimic;
 use super::Reader;
 use crate::error::Result;
-use crate::multibody::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning};
+use crate::multibody::model::{Body, Dof, Frame, Inertia, JointInfo, JointKind, JointRole, ModelWarning, WarningKind};
 use crate::spatial::Pose;
 
 /// What the lumping builds.
@@ -40,7 +40,12 @@ pub(super) fn lump(
     warnings: &mut Vec<ModelWarning>,
 ) -> Result<Lumped> {
     let n = r.robot.links.len();
-    let base_inertia = link_inertia(&r.robot.links[root], r.src, r.file, warnings)?;
+    let mut root_warnings = Vec::new();
+    let base_inertia = link_inertia(&r.robot.links[root], r.src, r.file, &mut root_warnings)?;
+    // The root is welded to the world, so its inertia never enters the dynamics: a massless
+    // root with a placeholder tensor (iiwa's `lbr_iiwa_link_0`) is no mistake worth a warning.
+    let placeholder = |w: &ModelWarning| base_inertia.mass == 0.0 && w.kind == WarningKind::ImplausibleInertia;
+    warnings.extend(root_warnings.into_iter().filter(|w| !placeholder(w)));
     let mut walk = Walk {
         link_body: vec![None; n],
         link_offset: vec![Pose::IDENTITY; n],
