@@ -115,7 +115,7 @@ fn progress_bar(count: usize) -> indicatif::ProgressBar {
             s.with_key(
                 "rate",
                 |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                    let _ = write!(w, "{}/s", crate::util::io::rounded(state.per_sec(), 3));
+                    let _ = write!(w, "{}/s", crate::util::fmt::rounded(state.per_sec(), 3));
                 },
             )
         })

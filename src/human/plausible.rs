@@ -16,16 +16,6 @@ pub const BMI: (f64, f64) = (15.0, 45.0);
 
 const SURVEY: &str = "ANSUR II, US Army 2012";
 
-/// `v` to three significant digits (`113`, `11.1`), for the hints.
-fn three(v: f64) -> String {
-    let decimals = (2 - v.abs().max(1e-9).log10().floor() as i32).max(0) as usize;
-    if decimals == 0 {
-        let scale = 10f64.powi(v.abs().log10().floor() as i32 - 2);
-        return format!("{:.0}", (v / scale).round() * scale);
-    }
-    format!("{v:.decimals$}")
-}
-
 /// A height (m) inside [`HEIGHT`], else why not, with the unit it was likely meant in.
 pub fn height(h: f64) -> Result<(), String> {
     if (HEIGHT.0..=HEIGHT.1).contains(&h) {
@@ -54,7 +44,10 @@ pub fn mass(m: f64) -> Result<(), String> {
     let hint = if (MASS.0..=MASS.1).contains(&(m / 1000.0)) {
         format!(": did you mean {shown} g?")
     } else if (MASS.0..=MASS.1).contains(&(m * 0.453_592_37)) {
-        format!(": in pounds that is {} kg", three(m * 0.453_592_37))
+        format!(
+            ": in pounds that is {} kg",
+            crate::util::fmt::rounded(m * 0.453_592_37, 3)
+        )
     } else {
         " is not a human body mass".into()
     };
@@ -74,7 +67,7 @@ pub fn bmi(h: f64, m: f64) -> Result<(), String> {
         "mass {} kg at height {} m is a body mass index of {}, not a human one ({}-{} kg/m^2, {SURVEY})",
         super::urdf_out::num(m),
         super::urdf_out::num(h),
-        three(b),
+        crate::util::fmt::rounded(b, 3),
         BMI.0,
         BMI.1
     ))

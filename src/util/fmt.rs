@@ -49,3 +49,40 @@ pub fn share_pct(share: f64, min: usize) -> String {
 pub fn format_number(s: &mut String, x: f64) {
     crate::util::io::push_shortest(s, &mut zmij::Buffer::new(), x);
 }
+
+/// `v` to `digits` significant digits, for rates and counts a person reads (`163`, `12.3`,
+/// `0.812`), never in exponent form for ordinary magnitudes.
+pub fn rounded(v: f64, digits: i32) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return if v.is_finite() { "0".into() } else { "-".into() };
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let scale = 10f64.powi(v.abs().log10().floor() as i32 + 1 - digits);
+    let r = if decimals == 0 { (v / scale).round() * scale } else { v };
+    format!("{r:.decimals$}")
+}
+
+#[cfg(test)]
+mod boundary_tests {
+    use super::*;
+
+    #[test]
+    fn failing_values_read_apart_from_their_limit() {
+        assert_eq!(apart(13.1004, 13.1, 1), ("13.1004".into(), "13.1000".into()));
+        assert_eq!(apart(12.0, 13.1, 1), ("12.0".into(), "13.1".into()));
+        assert_eq!(apart(13.1, 13.1, 1), ("13.1".into(), "13.1".into()));
+        assert_eq!(share_pct(100.04, 0), "100.04");
+        assert_eq!(share_pct(99.96, 0), "99.96");
+        assert_eq!(share_pct(87.3, 0), "87");
+        assert_eq!(share_pct(100.0, 0), "100");
+    }
+
+    #[test]
+    fn rates_keep_three_digits() {
+        assert_eq!(rounded(162.9568, 3), "163");
+        assert_eq!(rounded(12.345, 3), "12.3");
+        assert_eq!(rounded(0.81234, 3), "0.812");
+        assert_eq!(rounded(15678.0, 3), "15700");
+        assert_eq!(rounded(0.0, 3), "0");
+    }
+}

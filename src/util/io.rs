@@ -245,18 +245,6 @@ pub fn read_text(path: &Path) -> Result<(String, String)> {
     Ok((file, text))
 }
 
-/// `v` to `digits` significant digits, for rates and counts a person reads (`163`, `12.3`,
-/// `0.812`), never in exponent form for ordinary magnitudes.
-pub fn rounded(v: f64, digits: i32) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return if v.is_finite() { "0".into() } else { "-".into() };
-    }
-    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
-    let scale = 10f64.powi(v.abs().log10().floor() as i32 + 1 - digits);
-    let r = if decimals == 0 { (v / scale).round() * scale } else { v };
-    format!("{r:.decimals$}")
-}
-
 /// Appends `x` exactly as `format!("{x}")` would for magnitudes in [1e-4, 1e15) and zero, and as
 /// `format!("{x:e}")` otherwise (`1.5e-7`), so that no number spells out hundreds of zeros: the
 /// shortest digits that read back to the same `f64`, found by `zmij` (Schubfach) instead of the
@@ -430,30 +418,4 @@ fn short_decimal(m: u64, k: i32) -> bool {
         .checked_pow(j)
         .and_then(|p| p.checked_mul(u128::from(m)))
         .is_some_and(|v| v < 1_000_000_000_000_000_000)
-}
-
-#[cfg(test)]
-mod boundary_tests {
-    use super::*;
-    use crate::util::fmt::{apart, share_pct};
-
-    #[test]
-    fn failing_values_read_apart_from_their_limit() {
-        assert_eq!(apart(13.1004, 13.1, 1), ("13.1004".into(), "13.1000".into()));
-        assert_eq!(apart(12.0, 13.1, 1), ("12.0".into(), "13.1".into()));
-        assert_eq!(apart(13.1, 13.1, 1), ("13.1".into(), "13.1".into()));
-        assert_eq!(share_pct(100.04, 0), "100.04");
-        assert_eq!(share_pct(99.96, 0), "99.96");
-        assert_eq!(share_pct(87.3, 0), "87");
-        assert_eq!(share_pct(100.0, 0), "100");
-    }
-
-    #[test]
-    fn rates_keep_three_digits() {
-        assert_eq!(rounded(162.9568, 3), "163");
-        assert_eq!(rounded(12.345, 3), "12.3");
-        assert_eq!(rounded(0.81234, 3), "0.812");
-        assert_eq!(rounded(15678.0, 3), "15700");
-        assert_eq!(rounded(0.0, 3), "0");
-    }
 }
