@@ -1,7 +1,7 @@
 # The suited (EMU) astronaut of "Modeling and Verification of an Astronaut Handling Large-mass
 # Payload": seven segments, six revolute joints in the sagittal plane, feet restrained, holding
 # the Spartan payload. `evasolve model astronaut_emu.body.yaml -o astronaut_emu.urdf` writes the
-# URDF beside it (tests/body_model.rs checks that the two agree).
+# URDF beside it (tests/it/body_model.rs checks that the two agree).
 #
 # Sources, tagged in each `source`:
 #   [T1] the paper's Table 1 (segment length, mass, Iz about the segment's centre of mass);

@@ -57,7 +57,7 @@
 // slices; argument lists follow the algorithms' inputs.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
-// The layers, bottom up (docs/src/dev/architecture.md; tests/architecture.rs enforces them).
+// The layers, bottom up (docs/src/dev/architecture.md; tests/it/architecture.rs enforces them).
 pub mod error;
 pub mod linalg;
 pub mod spatial;

@@ -1,4 +1,4 @@
-//! The checks behind evasolve's fuzz targets. `tests/fuzz_regressions.rs` includes this file as
+//! The checks behind evasolve's fuzz targets. `tests/it/fuzz_regressions.rs` includes this file as
 //! a module, so every saved input is replayed by exactly the code that fuzzed it.
 //!
 //! Each check takes raw bytes, runs public entry points of evasolve on them and panics only when

@@ -520,7 +520,7 @@ pub const DEFAULT_STEP: f64 = 0.01;
 /// which exceeds the fourth-order step's own error by a factor of about one over the step
 /// length times the motion's frequency. At this value the paper's task (`tasks/spartan_circle.yaml`) takes one
 /// 10 ms step per sample and keeps every joint within about 3e-12 rad of a run at 16 times
-/// finer steps, and no bundled task is more than 1e-10 rad off (`tests/integration_step.rs`).
+/// finer steps, and no bundled task is more than 1e-10 rad off (`tests/it/integration_step.rs`).
 pub const DEFAULT_STEP_TOLERANCE: f64 = 1e-9;
 
 /// `step_tolerance`: the given value (positive, and only without `substeps`, which fixes the

@@ -249,7 +249,7 @@ pub fn read_text(path: &Path) -> Result<(String, String)> {
 /// `format!("{x:e}")` otherwise (`1.5e-7`), so that no number spells out hundreds of zeros: the
 /// shortest digits that read back to the same `f64`, found by `zmij` (Schubfach) instead of the
 /// standard library's Grisu, about five times faster, and laid out the standard library's way so
-/// the files keep their bytes. `tests/number_text.rs` compares the two on millions of values.
+/// the files keep their bytes. `tests/it/number_text.rs` compares the two on millions of values.
 pub fn push_shortest(out: &mut String, buf: &mut zmij::Buffer, x: f64) {
     if x == 0.0 {
         out.push_str(if x.is_sign_negative() { "-0" } else { "0" });

@@ -2,7 +2,7 @@
 //! the same payload written into the URDF gives; the box inertia against summed point masses;
 //! the mass-only form, lists and `set_key`; the summary, table and drawn box; bad input.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

@@ -3,7 +3,7 @@
 //! of the velocities, the stacked resolver on one end-effector agrees with the one-end-effector
 //! resolver, `limits: report` is unchanged, and a reach the limits forbid stops naming the joint.
 
-mod common;
+use crate::common;
 
 use evasolve::error::Error;
 use evasolve::joint_limits::{LimitMode, Zone, TOLERANCE};

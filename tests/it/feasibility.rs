@@ -2,7 +2,7 @@
 //! margins recomputed here from the solved torques, and the joints the min-norm motion takes
 //! outside the suit's range reported with their crossings.
 
-mod common;
+use crate::common;
 
 use evasolve::capacity::Capacity;
 use evasolve::feasibility::{assess, efforts};

@@ -5,7 +5,7 @@
 //! resolver against the one-end-effector resolver on one end-effector, the single form's
 //! results unchanged, bad input refused with its place, and Talos's two arms.
 
-mod common;
+use crate::common;
 
 use evasolve::kinematics::{self, Data};
 use evasolve::priority::MultiResolver;

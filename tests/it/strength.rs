@@ -3,7 +3,7 @@
 //! height; and the verdict's effort margins recomputed from `trajectory.csv`'s effort, angle and
 //! rate columns with an independent evaluation of the torque-angle-velocity curve.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

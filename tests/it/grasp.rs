@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 
 use evasolve::grasp::{split, torques, Payload};
 use evasolve::kane::{inverse_dynamics, Loads};
@@ -16,9 +16,6 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3, Vector6};
 
 use common::alloc::allocations;
 use common::Rng;
-
-#[global_allocator]
-static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 fn rvec(r: &mut Rng, lo: f64, hi: f64) -> Vector3<f64> {
     Vector3::new(r.uniform(lo, hi), r.uniform(lo, hi), r.uniform(lo, hi))

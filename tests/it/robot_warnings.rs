@@ -1,7 +1,7 @@
 //! A robot file with warnings (here non-physical inertias) loads and computes; every command
 //! prints the warnings on stderr and lists them in its JSON, and `--strict` refuses the file.
 
-mod common;
+use crate::common;
 
 use common::{evasolve, root};
 

@@ -1,7 +1,7 @@
 //! `evasolve solve` on task files with one mistake each (tests/bad_inputs/task_*.yaml): exit code
 //! 2, one stderr line `error: FILE: PLACE: what is wrong`, no panic, and nothing written.
 
-mod common;
+use crate::common;
 
 use common::{evasolve, files_under, root};
 
@@ -373,7 +373,7 @@ fn tab_in_the_indentation() {
 #[test]
 fn every_bad_task_file_is_exercised() {
     // A new file in tests/bad_inputs/ needs a test here.
-    let src = std::fs::read_to_string(root().join("tests/bad_task.rs")).unwrap();
+    let src = std::fs::read_to_string(root().join("tests/it/bad_task.rs")).unwrap();
     let mut names: Vec<String> = std::fs::read_dir(root().join("tests/bad_inputs"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

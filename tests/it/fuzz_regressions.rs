@@ -4,11 +4,11 @@
 //! infinity in an accepted model, task, solution or torque table, fails the test with the file's
 //! name. The repository's robots and the bad inputs of `tests/bad_inputs/` are replayed too.
 
-#[path = "../fuzz/src/lib.rs"]
+#[path = "../../fuzz/src/lib.rs"]
 #[allow(dead_code)]
 mod checks;
 
-mod common;
+use crate::common;
 
 use common::root;
 

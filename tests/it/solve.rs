@@ -3,7 +3,7 @@
 //! shipped task, torques against independent inverse dynamics and M qdd + h, units,
 //! determinism, closed-loop feedback, and the files `evasolve solve` writes.
 
-mod common;
+use crate::common;
 
 use common::root;
 

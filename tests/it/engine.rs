@@ -2,7 +2,7 @@
 //! kinematics, J-dot qd against differences of J qd, Kane against M qdd + h, power balance,
 //! forward dynamics against inverse dynamics, and a closed-form two-link arm.
 
-mod common;
+use crate::common;
 
 use common::{random_model, random_q, repo_robots, shared_robots, Rng, Shape};
 use evasolve::forward_dynamics::forward_dynamics;

@@ -5,7 +5,7 @@
 //! forward dynamics against inverse dynamics, min-norm velocities against an SVD pseudo-inverse,
 //! and a solve repeated bit for bit.
 
-mod common;
+use crate::common;
 
 use common::{random_q, random_urdf, Rng, Shape};
 use evasolve::forward_dynamics::forward_dynamics;

@@ -2,7 +2,7 @@
 //! followed, the accelerations are the derivative of the velocities, the replay agrees, and a
 //! task that cannot be done within the limits stops naming the joint and the time.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -365,7 +365,7 @@ fn report_is_the_default_and_other_values_are_refused() {
     assert_eq!(err.exit_code(), 2);
 
     // Several end-effectors under `tasks: ordered`: refused by name rather than ignored
-    // (`stacked` keeps the limits, tests/limits_keep_multi.rs).
+    // (`stacked` keeps the limits, tests/it/limits_keep_multi.rs).
     let two = std::fs::read_to_string(dir.join("two_arm_ordered.yaml")).unwrap();
     let two = two.replace("tasks: ordered }", "tasks: ordered, limits: keep }");
     let err = task::parse(&two, "two.yaml", &dir, "two").unwrap_err().to_string();

@@ -2,7 +2,7 @@
 //! velocities, accelerations, frame_jacobian, frame_jacobian_dot, inverse_dynamics, mass_matrix
 //! and forward_dynamics is counted by a global allocator that wraps the system one.
 
-mod common;
+use crate::common;
 
 use evasolve::forward_dynamics::forward_dynamics;
 use evasolve::kane::{inverse_dynamics, Loads, Wrench};
@@ -13,9 +13,6 @@ use nalgebra::{Matrix6xX, Vector3};
 use std::path::PathBuf;
 
 use common::alloc::allocations_in as allocations;
-
-#[global_allocator]
-static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 fn robot(file: &str) -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots").join(file);

@@ -3,7 +3,7 @@
 //! joint is the same balance over the links and bodies on its child side; across a moving joint
 //! its projection on the axis is the joint's torque.
 
-mod common;
+use crate::common;
 
 use common::{random_model, random_q, repo_robots, shared_robots, Rng, Shape};
 use evasolve::interface_loads::{Interfaces, Wrench};

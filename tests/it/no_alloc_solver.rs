@@ -2,16 +2,13 @@
 //! and consistent or paper acceleration, and Kane's torques, counted by a global allocator that
 //! tallies allocations made on this test's thread.
 
-mod common;
+use crate::common;
 
 use evasolve::kinematics::{self, Data};
 use evasolve::task::Acceleration;
 use std::path::PathBuf;
 
 use common::alloc::allocations;
-
-#[global_allocator]
-static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn the_counter_sees_allocations() {

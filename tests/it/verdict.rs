@@ -4,7 +4,7 @@
 //! their crossings, `--strict`, the suit and the URDF's `<dynamics>` in `suit.*`, and the
 //! feasibility plots holding the numbers their bands stand for.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;

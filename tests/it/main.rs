@@ -1,0 +1,55 @@
+//! Every integration test in one binary: one compile and one link instead of one per file, which
+//! is most of the test build's time. Run one file's tests with `cargo test --release --test it
+//! <file>::` (for example `--test it verify::`).
+//!
+//! The counting allocator (tests/common/alloc.rs) counts per thread, so installing it for the
+//! whole binary is what the allocation-free tests need and costs the others nothing measurable.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+#[global_allocator]
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
+
+mod animation;
+mod architecture;
+mod bad_task;
+mod bad_urdf;
+mod body_model;
+mod dynamics_cli;
+mod dynamics_of_solve;
+mod engine;
+mod feasibility;
+mod fuzz_regressions;
+mod grasp;
+mod inspect_cli;
+mod integration_step;
+mod interface_loads;
+mod limits_keep;
+mod limits_keep_multi;
+mod multi_effector;
+mod new_user_messages;
+mod no_alloc;
+mod no_alloc_solver;
+mod number_text;
+mod opensim;
+mod outputs;
+mod paper_table;
+mod pipes;
+mod plots;
+mod pose_reach;
+mod properties;
+mod robot_warnings;
+mod rotation_rows;
+mod solve;
+mod strength;
+mod sweep;
+mod sweep_portable;
+mod sweep_reuse;
+mod task_api;
+mod task_payload;
+mod urdf_quirks;
+mod verdict;
+mod verify;
+mod verify_stiff;
+mod waypoint_hold;
