@@ -1156,8 +1156,8 @@ fn ranges_table(task: &Task, joints: &[JointSummary], width: usize, s: &mut Stri
 fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
     let _ = writeln!(
         s,
-        "\nmargins at the worst instant (negative: beyond; effort in % of the capacity on the side used)\n{:<width$} {:>10} {:>10} {:>11} {:>8}  {:>12} {:>8}  {:>14}",
-        "joint", "effort", "effort", "capacity", "at t (s)", "angle", "at t (s)", "velocity"
+        "\nmargins at the worst instant (negative: beyond; margin = 100 % less the effort's share of the capacity on the side used)\n{:<width$} {:>10} {:>10} {:>11} {:>8}  {:>12} {:>8}  {:>14}",
+        "joint", "margin", "effort", "capacity", "at t (s)", "angle margin", "at t (s)", "speed margin"
     );
     for (m, d) in verdict.joints.iter().zip(&task.model.dofs) {
         let torque = if d.kind.is_rotational() { "N m" } else { "N" };
