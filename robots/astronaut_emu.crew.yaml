@@ -23,6 +23,10 @@
 # These two are unsuited strengths: the suit lowers them (the paper's suited knee, 65.1 N m,
 # is about a third of Anderson's unsuited knee extension), so treat the hip and ankle margins
 # as optimistic until suited measurements replace them.
+# The body these numbers belong to: the hip and ankle are evaluated for de Leva's reference male,
+# and the paper's Table 3 subject is taken as him. A model generated for another body (its URDF
+# records its height and mass) is warned about when it uses this file; --strict refuses it.
+body: { sex: male, age: 18-25, height: 1.741, mass: 73 }
 wrist: [-17.2, 13.1]
 elbow: [-48.1, 45.6]
 shoulder: [-66.4, 71.2]

@@ -127,6 +127,9 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         &task.robot_file.display().to_string(),
         options.strict_robot,
     )?;
+    if let Some(mismatch) = task.capacity.mismatch.as_ref().filter(|_| options.strict_robot) {
+        return Err(Error::input("", "--strict", format!("refused: {mismatch}")));
+    }
     for w in &task.warnings {
         eprintln!("warning: {w}");
     }

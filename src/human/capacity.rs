@@ -132,6 +132,11 @@ pub struct Capacity {
     pub base_force: Option<f64>,
     /// Largest moment magnitude the base takes (N m), about the root link's origin.
     pub base_moment: Option<f64>,
+    /// The body the crew file was made for (its `body:` record's height and mass), if it says.
+    pub made_for: Option<crate::multibody::body_record::BodyRecord>,
+    /// Why the crew file does not belong to the model's body (see
+    /// [`crate::multibody::body_record::BodyRecord::mismatch`]): a warning, refused by `--strict`.
+    pub mismatch: Option<String>,
 }
 
 impl Capacity {
@@ -152,6 +157,8 @@ impl Capacity {
             waived: vec![None; model.dofs.len()],
             base_force: None,
             base_moment: None,
+            made_for: None,
+            mismatch: None,
         }
     }
 
@@ -182,7 +189,12 @@ impl Capacity {
                 continue;
             }
             if name == "body" {
-                // The body the file was made for (sex, age, height, mass): a record.
+                // The body the file was made for (sex, age, height, mass): compared with the
+                // model's body.
+                capacity.made_for = body_record(entry).map_err(bad)?;
+                if let (Some(crew), Some(body)) = (capacity.made_for, model.body) {
+                    capacity.mismatch = body.mismatch(&crew).map(|m| format!("{file}: {m}"));
+                }
                 continue;
             }
             let Some(d) = model.dof(name) else {
@@ -225,6 +237,29 @@ impl Capacity {
             .as_ref()
             .map(|c| (c.lower.at_rate(q, qd), c.upper.at_rate(q, qd)))
     }
+}
+
+/// A crew file's `body:` record: its height (m) and mass (kg) when it gives both (sex and age
+/// are for the reader).
+fn body_record(entry: &Value) -> std::result::Result<Option<crate::multibody::body_record::BodyRecord>, String> {
+    let Value::Mapping(m) = entry else {
+        return Err("body: expected {sex, age, height, mass}".into());
+    };
+    let number = |key: &str| -> std::result::Result<Option<f64>, String> {
+        match m.get(key) {
+            None => Ok(None),
+            Some(v) => match v.as_f64() {
+                Some(x) if x > 0.0 && x.is_finite() => Ok(Some(x)),
+                _ => Err(format!(
+                    "body: {key} must be a positive number (height in m, mass in kg)"
+                )),
+            },
+        }
+    };
+    Ok(match (number("height")?, number("mass")?) {
+        (Some(height), Some(mass)) => Some(crate::multibody::body_record::BodyRecord { height, mass }),
+        _ => None,
+    })
 }
 
 /// A YAML file's name, text and value (`what` names the kind of file in messages).

@@ -125,12 +125,8 @@ pub fn parse(text: &str, file: &str, file_name: &str) -> Result<Robot> {
         String::new(),
     ];
     if let Some((t, h, m)) = ctx.table {
-        header.push(format!(
-            "Anthropometry: {}; height {} m, body mass {} kg.",
-            t.citation(),
-            num(h),
-            num(m)
-        ));
+        let body = crate::multibody::body_record::BodyRecord { height: h, mass: m };
+        header.push(body.header_line(t.citation(), num));
     }
     header.extend(raw.notes.iter().cloned());
     header.push(String::new());

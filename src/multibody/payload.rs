@@ -337,6 +337,8 @@ pub fn relumped(model: &Model, frames: Vec<Frame>, joints: Vec<JointInfo>) -> Mo
     );
     out.warnings = model.warnings.clone();
     out.payloads = model.payloads.clone();
+    // A payload changes what the model carries, not the body it was made for.
+    out.body = model.body;
     out
 }
 

@@ -66,6 +66,7 @@ pub(crate) fn build(
         ));
     }
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
+    warnings.extend(capacity.mismatch.clone());
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),

@@ -70,6 +70,8 @@ fn crew() -> Vec<(String, f64, f64)> {
     let text = std::fs::read_to_string(root().join("robots/astronaut_emu.crew.yaml")).unwrap();
     let map: serde_yaml::Mapping = serde_yaml::from_str(&text).unwrap();
     map.iter()
+        // `body:` records the body the file was made for, not a joint.
+        .filter(|(k, _)| k.as_str() != Some("body"))
         .map(|(k, v)| {
             let b: Vec<f64> = serde_yaml::from_value(v.clone()).unwrap();
             (k.as_str().unwrap().to_string(), b[0], b[1])

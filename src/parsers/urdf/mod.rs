@@ -61,7 +61,9 @@ pub fn load(path: &Path) -> Result<Model> {
 /// Parses URDF text; `file` names it in error messages.
 pub fn parse(text: &str, file: &str) -> Result<Model> {
     let source = Source::scan(text, file)?;
-    build(&source, file)
+    let mut model = build(&source, file)?;
+    model.body = crate::multibody::body_record::BodyRecord::find(text);
+    Ok(model)
 }
 
 /// The first warning of `model` as the error `--strict` makes of it (exit 2, naming the file,
