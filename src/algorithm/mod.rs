@@ -7,3 +7,4 @@ pub mod interface_loads;
 pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;
+pub mod momentum;

@@ -562,7 +562,7 @@ pub fn parse_gravity(text: &str) -> Result<Vector3<f64>> {
 /// Columns of evasolve's own `trajectory.csv` that the `dynamics` command does not use (the
 /// end-effector trace, path errors, and the loads and efforts a solve adds): ignored, with a note.
 fn is_solve_output(name: &str) -> bool {
-    ["ee.", "suit.", "effort.", "base.", "load.", "grip."]
+    ["ee.", "suit.", "effort.", "base.", "load.", "grip.", "root."]
         .iter()
         .any(|p| name.starts_with(p))
         || name == "path_error"

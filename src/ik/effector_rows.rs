@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
 use crate::algorithm::kinematics::{self, Data};
 use crate::ik::effector::Effector;
+use crate::ik::free_base::{self, FreeBase};
 use crate::ik::path::Target;
 use crate::multibody::model::Model;
 use crate::spatial::{inv_left_jacobian, rotation_log};
@@ -55,11 +56,12 @@ impl EffectorRows {
         }
     }
 
-    /// The rows, velocity and error at time `t` on the poses in `data`.
-    pub fn evaluate(&mut self, model: &Model, data: &Data, t: f64) {
+    /// The rows, velocity and error at time `t` on the poses in `data` (with a free base, on
+    /// the generalised Jacobian of `free`).
+    pub fn evaluate(&mut self, model: &Model, data: &Data, t: f64, free: Option<&FreeBase>) {
         self.target = self.effector.target(t);
         let frame = self.effector.frame;
-        kinematics::frame_jacobian(model, data, frame, &mut self.jac);
+        free_base::jacobian(free, model, data, frame, &mut self.jac);
         let target = &self.target;
         let (e_pos, xi_rot) = if self.rotation_rows {
             let pose = kinematics::frame_pose(model, data, frame);
@@ -104,8 +106,8 @@ impl EffectorRows {
     /// `qd`, on the velocities in `data` (of the frame's chain at least). For the rotational
     /// rows `M J_w` with `M = J_l^-1(e) E`: `M' J_w + M J_w'`, where
     /// `M' = D(e)[e'] E + J_l^-1(e) [w_d - E w]x E` (`redundancy::RowRates`).
-    pub fn rate(&mut self, model: &Model, data: &Data, qd: &[f64]) {
-        kinematics::frame_jacobian_dot(model, data, self.effector.frame, &mut self.jdot);
+    pub fn rate(&mut self, model: &Model, data: &Data, qd: &[f64], free: Option<&mut FreeBase>) {
+        free_base::jacobian_dot(free, model, data, self.effector.frame, &mut self.jdot);
         let (xi_dot, e_dot) = crate::ik::redundancy::RowRates {
             jac: &self.jac,
             jw: &self.jw,

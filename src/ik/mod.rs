@@ -4,6 +4,7 @@
 
 pub mod effector;
 pub mod effector_rows;
+pub mod free_base;
 pub mod joint_limits;
 pub mod path;
 pub mod pose;

@@ -49,6 +49,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::algorithm::kinematics::{self, Data};
 use crate::ik::effector::Effector;
 use crate::ik::effector_rows::EffectorRows;
+use crate::ik::free_base::FreeBase;
 use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::ik::redundancy::{Evaluation, Failure, StepInfo};
 use crate::ik::settings::{Acceleration, Method, RedundancySettings, Tasks};
@@ -194,6 +195,8 @@ pub struct MultiResolver {
     iter: DVector<f64>,
     sigma_min: f64,
     ready: bool,
+    /// With a free base, the generalised Jacobian's map ([`crate::ik::free_base`]).
+    free: Option<FreeBase>,
 }
 
 impl MultiResolver {
@@ -257,6 +260,7 @@ impl MultiResolver {
             iter: DVector::zeros(m0),
             sigma_min: f64::NAN,
             ready: false,
+            free: FreeBase::new(model),
         }
     }
 
@@ -281,8 +285,11 @@ impl MultiResolver {
             kinematics::positions_of_chain(model, data, q, &self.chain);
         }
         self.ready = false;
+        if let Some(fb) = &mut self.free {
+            fb.place(model, data, q);
+        }
         for r in &mut self.rows {
-            r.evaluate(model, data, t);
+            r.evaluate(model, data, t, self.free.as_ref());
         }
         self.null_space_goal(q);
         self.x.copy_from(&self.z);
@@ -329,6 +336,9 @@ impl MultiResolver {
         }
         for k in 0..n {
             qd[k] = self.d[k] * self.x[k];
+        }
+        if let Some(fb) = &self.free {
+            fb.base_rates(qd);
         }
         self.ready = true;
         Ok(self.info())
@@ -541,8 +551,11 @@ impl MultiResolver {
         assert!(self.ready, "acceleration() follows a successful velocity()");
         let n = model.nv();
         kinematics::velocities_of_chain(model, data, qd, &self.chain);
+        if let Some(fb) = &mut self.free {
+            fb.rate(model, data, qd);
+        }
         for r in &mut self.rows {
-            r.rate(model, data, qd);
+            r.rate(model, data, qd, self.free.as_mut());
         }
         for k in 0..n {
             let mut zd = -self.posture_gain * qd[k];
@@ -556,8 +569,17 @@ impl MultiResolver {
         }
         if mode == Acceleration::Paper && self.levels.len() == 1 {
             self.paper(qd, qdd);
-            return;
+        } else {
+            self.exact(qdd);
         }
+        if let Some(fb) = &self.free {
+            fb.base_accelerations(qd, qdd);
+        }
+    }
+
+    /// The exact time derivative of the joint velocities (after the rows' rates).
+    fn exact(&mut self, qdd: &mut [f64]) {
+        let n = qdd.len();
         self.x.copy_from(&self.z);
         self.xd.copy_from(&self.zd);
         let last = self.levels.len() - 1;

@@ -34,6 +34,7 @@ use crate::linalg::task_cholesky::Factor;
 
 use crate::algorithm::kinematics::{self, Data};
 use crate::ik::effector::Effector;
+use crate::ik::free_base::{self, FreeBase};
 use crate::ik::joint_limits::{LimitMode, Shaper};
 use crate::ik::path::Target;
 use crate::ik::settings::{Acceleration, Method, RedundancySettings};
@@ -125,6 +126,8 @@ pub struct Resolver {
     lambda2: f64,
     eig_min_vec: Vector6<f64>,
     sigma_min: f64,
+    /// With a free base, the generalised Jacobian's map ([`crate::ik::free_base`]).
+    free: Option<FreeBase>,
 }
 
 impl Resolver {
@@ -165,6 +168,7 @@ impl Resolver {
             lambda2: 0.0,
             eig_min_vec: Vector6::zeros(),
             sigma_min: f64::NAN,
+            free: FreeBase::new(model),
         }
     }
 
@@ -192,7 +196,10 @@ impl Resolver {
             kinematics::positions_of_chain(model, data, q, &self.chain);
         }
         self.ready = false;
-        kinematics::frame_jacobian(model, data, self.frame, &mut self.jac);
+        if let Some(fb) = &mut self.free {
+            fb.place(model, data, q);
+        }
+        free_base::jacobian(self.free.as_ref(), model, data, self.frame, &mut self.jac);
         let (xi, e) = self.task_error(model, data, target);
         if self.keep {
             self.limits.shape(q, &mut self.winv);
@@ -221,6 +228,9 @@ impl Resolver {
         self.ready = true;
         for k in 0..n {
             qd[k] = self.z[k] + self.winv[k] * self.sel[k].dot(&y);
+        }
+        if let Some(fb) = &self.free {
+            fb.base_rates(qd);
         }
         let (mut pe, mut oe) = (0.0, 0.0);
         for &r in &self.rows {
@@ -389,7 +399,10 @@ impl Resolver {
         assert!(self.ready, "acceleration() follows a successful velocity()");
         debug_assert_eq!(q.len(), n);
         kinematics::velocities_of_chain(model, data, qd, &self.chain);
-        kinematics::frame_jacobian_dot(model, data, self.frame, &mut self.jdot);
+        if let Some(fb) = &mut self.free {
+            fb.rate(model, data, qd);
+        }
+        free_base::jacobian_dot(self.free.as_mut(), model, data, self.frame, &mut self.jdot);
         let (xi_dot, e_dot) = self.task_error_rate(qd, target);
         // z' along the motion, and J z'.
         let mut jzd = Vector6::zeros();
@@ -420,6 +433,9 @@ impl Resolver {
                     qdd[k] = self.zd[k] + self.winv[k] * self.sel[k].dot(&w);
                 }
             }
+        }
+        if let Some(fb) = &self.free {
+            fb.base_accelerations(qd, qdd);
         }
     }
 

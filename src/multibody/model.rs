@@ -235,6 +235,13 @@ pub struct Model {
     /// The payloads set on top of the robot file (a task's `payload`), in the order applied;
     /// empty for a model as the file gives it. See [`crate::multibody::payload`].
     pub payloads: Vec<AppliedPayload>,
+    /// Virtual base coordinates ahead of the joints: 0 for a root welded to the world, 6 for a
+    /// free-floating base ([`crate::multibody::base`]). Degrees of freedom `0..base_dofs` are
+    /// the base's, never joints.
+    pub base_dofs: usize,
+    /// The robot file joins its root link to the world with a `floating` joint: a task's base
+    /// is free unless it says otherwise.
+    pub floating_root: bool,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -336,12 +343,24 @@ impl Model {
             structure,
             warnings: Vec::new(),
             payloads: Vec::new(),
+            base_dofs: 0,
+            floating_root: false,
         }
     }
 
     /// Number of degrees of freedom.
     pub fn nv(&self) -> usize {
         self.dofs.len()
+    }
+
+    /// True when the root link floats free ([`Model::base_dofs`] virtual coordinates).
+    pub fn is_free(&self) -> bool {
+        self.base_dofs > 0
+    }
+
+    /// The degrees of freedom that are joints (the base's virtual coordinates left out).
+    pub fn joint_dofs(&self) -> std::ops::Range<usize> {
+        self.base_dofs..self.dofs.len()
     }
 
     /// Total mass of the robot, base included.

@@ -9,6 +9,8 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+mod root;
+
 use crate::assess::feasibility::{Judged, Verdict};
 use crate::multibody::model::{Dof, JointKind};
 use crate::solve::Solution;
@@ -311,8 +313,9 @@ pub fn trajectory_csv(task: &Task, sol: &Solution) -> String {
 /// The header line of the trajectory CSV.
 pub fn csv_header(task: &Task) -> String {
     let mut s = String::from("time");
+    let joints = &task.model.dofs[task.model.joint_dofs()];
     for prefix in ["q", "qd", "qdd", "tau"] {
-        for d in &task.model.dofs {
+        for d in joints {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
@@ -325,7 +328,7 @@ pub fn csv_header(task: &Task) -> String {
         s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
     }
     for prefix in ["suit", "effort"] {
-        for d in &task.model.dofs {
+        for d in joints {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
@@ -342,6 +345,11 @@ pub fn csv_header(task: &Task) -> String {
         let name = &task.model.frames[h.frame].name;
         for c in wrench {
             let _ = write!(s, ",grip.{name}.{c}");
+        }
+    }
+    if task.model.is_free() {
+        for c in root::COLUMNS {
+            let _ = write!(s, ",{c}");
         }
     }
     s.push('\n');
@@ -392,15 +400,18 @@ impl RowMaker {
 
     /// Numbers in one row.
     pub fn width(&self) -> usize {
-        6 * self.model.nv() + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands()
+        let joints = self.model.joint_dofs().len();
+        let root = if self.model.is_free() { root::COLUMNS.len() } else { 0 };
+        6 * joints + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands() + root
     }
 
     /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
     pub fn push(&mut self, sol: &Solution, k: usize, out: &mut Vec<f64>) {
         let n = sol.nv;
+        let nb = self.model.base_dofs;
         out.push(sol.time[k]);
         for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
-            out.extend_from_slice(&arr[k * n..(k + 1) * n]);
+            out.extend_from_slice(&arr[k * n + nb..(k + 1) * n]);
         }
         if sol.effectors.is_empty() {
             let e = sol.ee[k];
@@ -416,9 +427,9 @@ impl RowMaker {
             &sol.qdd[k * n..(k + 1) * n],
         );
         let start = out.len();
-        out.extend((0..n).map(|d| self.suit.torque(d, q[d], qd[d])));
-        for d in 0..n {
-            out.push(sol.tau[k * n + d] + out[start + d]);
+        out.extend((nb..n).map(|d| self.suit.torque(d, q[d], qd[d])));
+        for d in nb..n {
+            out.push(sol.tau[k * n + d] + out[start + d - nb]);
         }
         let grip = self.loads.grip_of(sol, k);
         let loads = self.loads.set(grip);
@@ -432,6 +443,9 @@ impl RowMaker {
         self.base.push(base);
         for w in grip {
             out.extend_from_slice(w.as_slice());
+        }
+        if self.model.is_free() {
+            root::push(&self.model, &mut self.data, q, qd, qdd, out);
         }
     }
 }

@@ -28,6 +28,8 @@ pub(crate) fn build(
     let (robot_file, model) = robot(&raw, r, model)?;
     let mut payload_warnings = Vec::new();
     let model = super::payload::apply(raw.payload.as_ref(), model, r, &mut payload_warnings)?;
+    let base = super::base::read(&raw, &model, r)?;
+    let model = super::base::apply(&base, &raw, model, r)?;
     let specs = effector_specs(&raw, r)?;
     checks::check_units(&raw, &model, r)?;
     let (duration, rate) = timing(&raw, overrides, r)?;

@@ -23,6 +23,7 @@ use crate::ik::path::Path;
 use crate::multibody::model::Model;
 pub(crate) use crate::util::io::read_text;
 
+mod base;
 mod build;
 pub mod builder;
 pub mod checks;

@@ -14,6 +14,16 @@ pub(super) fn joint_kinds(r: &Reader, warnings: &mut Vec<ModelWarning>) -> Resul
     r.robot.joints.iter().map(|j| joint_kind(r, j, warnings)).collect()
 }
 
+/// True when a joint from the root link is `floating`: the robot file's way of saying the
+/// body floats free (a task's `base` defaults to `free` then). That joint's origin is kept as
+/// the fixed offset of its child from the root link, which then floats with it.
+pub(super) fn floating_root(r: &Reader) -> bool {
+    r.robot
+        .joints
+        .iter()
+        .any(|j| j.joint_type == urdf_rs::JointType::Floating && is_root_link(r, &j.parent.link))
+}
+
 fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) -> Result<Option<JointKind>> {
     let place = r.src.joint_place(&j.name);
     if let Some(why) = origin_problem("<origin>", &j.origin) {
@@ -37,6 +47,10 @@ fn joint_kind(r: &Reader, j: &urdf_rs::Joint, warnings: &mut Vec<ModelWarning>) 
         urdf_rs::JointType::Revolute => JointKind::Revolute,
         urdf_rs::JointType::Continuous => JointKind::Continuous,
         urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        urdf_rs::JointType::Floating if is_root_link(r, &j.parent.link) => {
+            // The root's floating joint: the model floats free ([`floating_root`]).
+            return Ok(None);
+        }
         urdf_rs::JointType::Floating | urdf_rs::JointType::Planar => {
             let ty = if j.joint_type == urdf_rs::JointType::Floating {
                 "floating"

@@ -121,5 +121,6 @@ fn build(src: &Source, file: &str) -> Result<Model> {
         lumped.base_inertia,
     );
     model.warnings = warnings;
+    model.floating_root = joints::floating_root(&r);
     Ok(model)
 }
