@@ -242,7 +242,8 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
     let mut joints = Vec::with_capacity(n);
     let mut limiting = Vec::new();
     let column = |v: &[f64], d: usize| -> Vec<f64> { (0..sol.len()).map(|k| v[k * n + d]).collect() };
-    for (d, dof) in model.dofs.iter().enumerate() {
+    // The base's virtual coordinates are the base, not joints: never judged.
+    for (d, dof) in model.dofs.iter().enumerate().skip(model.base_dofs) {
         let q = column(&sol.q, d);
         let mut m = JointMargins {
             name: dof.name.clone(),
@@ -305,7 +306,7 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
 /// range; a waived joint's missing items are waived instead.
 pub fn coverage(model: &Model, capacity: &Capacity) -> (Vec<Unjudged>, Vec<Waived>) {
     let (mut unjudged, mut waived) = (Vec::new(), Vec::new());
-    for (d, dof) in model.dofs.iter().enumerate() {
+    for (d, dof) in model.dofs.iter().enumerate().skip(model.base_dofs) {
         let mut missing = Vec::new();
         if capacity.joints[d].is_none() {
             missing.push((

@@ -177,6 +177,20 @@ pub fn gimbal_margin(q: &[f64]) -> f64 {
     (q[4].rem_euclid(std::f64::consts::PI) - std::f64::consts::FRAC_PI_2).abs()
 }
 
+/// Refuses a base attitude within [`GIMBAL_MARGIN`] of the rotation chart's singularity, with
+/// what to do.
+pub fn check_chart(q: &[f64]) -> Result<(), String> {
+    let margin = gimbal_margin(q);
+    if margin >= GIMBAL_MARGIN {
+        return Ok(());
+    }
+    Err(format!(
+        "the free base has turned to root.ry = {:.1} deg, within {:.0} deg of the base rotation chart's singularity at +-90 deg (gimbal lock of Rz Ry Rx), where evasolve stops rather than lose the base's attitude; start the robot turned so that its largest counter-rotation is about the world z axis, or shorten the motion",
+        q[4].to_degrees(),
+        GIMBAL_MARGIN.to_degrees()
+    ))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

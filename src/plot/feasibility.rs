@@ -53,20 +53,22 @@ const RIGID: RGBColor = RGBColor(120, 120, 120);
 /// Draws `efforts.svg`, `angle_limits.svg` and `base_reaction.svg` into `dir`, each under a
 /// temporary name, to be committed with the run's other files.
 pub fn plots(dir: &Path, task: &Task, sol: &Solution, assessment: &Assessment) -> Result<Vec<AtomicFile>> {
-    let nv = task.model.nv();
+    // One panel per joint; the free base's virtual coordinates are not joints.
+    let nb = task.model.base_dofs;
+    let nv = task.model.nv() - nb;
     let (cols, rows) = grid(nv);
     let joints_size = (WIDTH, ROW_HEIGHT * rows as u32 + 50);
     let mut files = Vec::with_capacity(3);
     files.push(render(&dir.join("efforts.svg"), joints_size, |root| {
         let title = format!("Joint efforts against capacity — {}", task.name);
         panels(root, &title, nv, cols, |area, d| {
-            effort_panel(area, task, sol, assessment, d)
+            effort_panel(area, task, sol, assessment, d + nb)
         })
     })?);
     files.push(render(&dir.join("angle_limits.svg"), joints_size, |root| {
         let title = format!("Joint angles against their limits — {}", task.name);
         panels(root, &title, nv, cols, |area, d| {
-            angle_panel(area, task, sol, assessment, d)
+            angle_panel(area, task, sol, assessment, d + nb)
         })
     })?);
     files.push(render(&dir.join("base_reaction.svg"), (WIDTH, BASE_HEIGHT), |root| {
@@ -190,7 +192,7 @@ fn effort_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d:
             .map(|(&v, &w)| task.capacity.at_rate(d, v, w).expect("a capacity"))
             .unzip()
     });
-    let margin = &a.verdict.joints[d];
+    let margin = &a.verdict.joints[d - task.model.base_dofs];
     let caption = match (&bounds, margin.effort_pct) {
         (Some((lo, hi)), Some(p)) => format!(
             "{}: capacity {} {unit}, margin {} %",
@@ -236,7 +238,7 @@ fn angle_panel(area: &Area<'_>, task: &Task, sol: &Solution, a: &Assessment, d: 
     };
     let q: Vec<f64> = column(&sol.q, sol.nv, d).iter().map(|v| v * scale).collect();
     let (lo, hi) = span(&[&q]);
-    let margin = &a.verdict.joints[d];
+    let margin = &a.verdict.joints[d - task.model.base_dofs];
     let (caption, range) = match margin.angle.filter(|_| dof.has_position_limits()) {
         Some(m) => {
             let (lower, upper) = (dof.lower * scale, dof.upper * scale);

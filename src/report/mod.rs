@@ -9,7 +9,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
-mod root;
+pub mod root;
 
 use crate::assess::feasibility::{Judged, Verdict};
 use crate::multibody::model::{Dof, JointKind};
@@ -139,6 +139,7 @@ pub fn summarise_with(task: &Task, sol: &Solution, effort: &[f64]) -> Vec<JointS
         .dofs
         .iter()
         .enumerate()
+        .skip(task.model.base_dofs)
         .map(|(j, d)| {
             let column = |values: &[f64]| -> Vec<f64> { (0..sol.len()).map(|k| values[k * sol.nv + j]).collect() };
             let q = Extremes::of(&sol.q, sol.nv, j, &sol.time);
@@ -690,9 +691,10 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     let rows: Vec<&str> = task.rows.iter().map(|&r| crate::task::ROW_NAMES[r]).collect();
     let list: Vec<Value> = joints
         .iter()
-        .zip(&task.model.dofs)
+        .zip(&task.model.dofs[task.model.joint_dofs()])
         .enumerate()
         .map(|(i, (j, d))| {
+            let i = i + task.model.base_dofs;
             let lim = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
             let violations: Vec<Value> = j
                 .violations
@@ -775,6 +777,7 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     // Beyond the macro's recursion limit in place: the map keeps its keys sorted anyway.
     summary["integration"] = integration_json(task, sol);
     summary["grip"] = grip_json(task, sol);
+    summary["free_base"] = root::drift_json(&task.model, sol);
     summary["headline"] = json!(verdict.headline());
     summary["unjudged"] = unjudged_json(verdict);
     summary["waived"] = waived_json(verdict);
@@ -1069,6 +1072,7 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     limit_notes(joints, &mut s);
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
+    s.push_str(&root::drift_lines(&task.model, sol));
     grip_lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
@@ -1135,7 +1139,8 @@ fn ranges_table(task: &Task, joints: &[JointSummary], width: usize, s: &mut Stri
         "\n{:<width$} {:>10} {:>10} {:>10} {:>10}  {:>11} {:>11}{efforts}  capacity",
         "joint", "min", "max", "lower", "upper", "torque min", "torque max"
     );
-    for (i, (j, d)) in joints.iter().zip(&task.model.dofs).enumerate() {
+    for (i, (j, d)) in joints.iter().zip(&task.model.dofs[task.model.joint_dofs()]).enumerate() {
+        let i = i + task.model.base_dofs;
         let (conv, unit) = angle_scale(d);
         let lim = |x: f64| {
             if x.is_finite() {
@@ -1173,7 +1178,7 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
         "\nmargins at the worst instant (negative: beyond; effort in % of the capacity on the side used)\n{:<width$} {:>10} {:>10} {:>11} {:>8}  {:>12} {:>8}  {:>14}",
         "joint", "effort", "effort", "capacity", "at t (s)", "angle", "at t (s)", "velocity"
     );
-    for (m, d) in verdict.joints.iter().zip(&task.model.dofs) {
+    for (m, d) in verdict.joints.iter().zip(&task.model.dofs[task.model.joint_dofs()]) {
         let torque = if d.kind.is_rotational() { "N m" } else { "N" };
         let (conv, unit) = angle_scale(d);
         let effort = match m.effort_pct {

@@ -445,6 +445,13 @@ fn check_sample(task: &Task, t: f64, st: &State, info: &StepInfo) -> Result<()> 
             ),
         });
     }
+    if task.model.is_free() {
+        crate::multibody::base::check_chart(&st.q).map_err(|msg| Error::Diverged {
+            file: task.file.clone(),
+            time: t,
+            msg,
+        })?;
+    }
     if info.rotation_angle > MAX_ROTATION_ANGLE {
         return Err(Error::PathDeparture {
             file: task.file.clone(),

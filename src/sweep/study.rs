@@ -299,7 +299,7 @@ impl Study {
 /// moment `100 (1 - |f| / F)`. Each is negative exactly when the verdict fails the item.
 pub fn margin_pct(task: &Task, verdict: &Verdict, base: Option<&[Wrench]>) -> Vec<(String, f64)> {
     let mut out = Vec::new();
-    for (j, dof) in verdict.joints.iter().zip(&task.model.dofs) {
+    for (j, dof) in verdict.joints.iter().zip(&task.model.dofs[task.model.joint_dofs()]) {
         if let Some(p) = j.effort_pct {
             out.push((format!("{} effort", j.name), p));
         }
