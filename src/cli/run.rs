@@ -76,8 +76,9 @@ pub struct RunOptions {
 /// The joints the task moved most, for a run that broke a limit: why those joints went far.
 fn velocity_share_line(task: &Task, sol: &Solution) -> String {
     let top: Vec<String> = sol
-        .velocity_share()
+        .velocity_share(task.model.base_dofs)
         .iter()
+        .filter(|&&(j, _)| j >= task.model.base_dofs)
         .take(3)
         .map(|&(j, share)| format!("{} {:.0} %", task.model.dofs[j].name, 100.0 * share))
         .collect();

@@ -402,12 +402,13 @@ impl Solution {
     }
 
     /// Each joint's share of the integral of qd^2 over the run (what min-norm minimises), the
-    /// largest first: which joints the task used most.
-    pub fn velocity_share(&self) -> Vec<(usize, f64)> {
+    /// largest first: which joints the task used most. The first `skip` degrees of freedom (a
+    /// free base's coordinates, [`crate::multibody::model::Model::base_dofs`]) are left out.
+    pub fn velocity_share(&self, skip: usize) -> Vec<(usize, f64)> {
         let n = self.nv;
         let mut sum = vec![0.0; n];
         for k in 0..self.len() {
-            for (j, s) in sum.iter_mut().enumerate() {
+            for (j, s) in sum.iter_mut().enumerate().skip(skip) {
                 *s += self.qd[k * n + j] * self.qd[k * n + j];
             }
         }
