@@ -20,6 +20,7 @@ mod dynamics_cli;
 mod dynamics_of_solve;
 mod engine;
 mod feasibility;
+mod free_base;
 mod fuzz_regressions;
 mod grasp;
 mod inspect_cli;
