@@ -339,6 +339,7 @@ pub fn relumped(model: &Model, frames: Vec<Frame>, joints: Vec<JointInfo>) -> Mo
     out.payloads = model.payloads.clone();
     // A payload changes what the model carries, not the body it was made for.
     out.body = model.body;
+    out.floating_root = model.floating_root;
     out
 }
 

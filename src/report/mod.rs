@@ -9,6 +9,8 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+pub mod root;
+
 use crate::assess::feasibility::{Judged, Verdict};
 use crate::multibody::model::{Dof, JointKind};
 use crate::solve::Solution;
@@ -137,6 +139,7 @@ pub fn summarise_with(task: &Task, sol: &Solution, effort: &[f64]) -> Vec<JointS
         .dofs
         .iter()
         .enumerate()
+        .skip(task.model.base_dofs)
         .map(|(j, d)| {
             let column = |values: &[f64]| -> Vec<f64> { (0..sol.len()).map(|k| values[k * sol.nv + j]).collect() };
             let q = Extremes::of(&sol.q, sol.nv, j, &sol.time);
@@ -311,8 +314,9 @@ pub fn trajectory_csv(task: &Task, sol: &Solution) -> String {
 /// The header line of the trajectory CSV.
 pub fn csv_header(task: &Task) -> String {
     let mut s = String::from("time");
+    let joints = &task.model.dofs[task.model.joint_dofs()];
     for prefix in ["q", "qd", "qdd", "tau"] {
-        for d in &task.model.dofs {
+        for d in joints {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
@@ -325,7 +329,7 @@ pub fn csv_header(task: &Task) -> String {
         s.push_str(",ee.x,ee.y,ee.z,path_error,orientation_error");
     }
     for prefix in ["suit", "effort"] {
-        for d in &task.model.dofs {
+        for d in joints {
             let _ = write!(s, ",{prefix}.{}", d.name);
         }
     }
@@ -342,6 +346,11 @@ pub fn csv_header(task: &Task) -> String {
         let name = &task.model.frames[h.frame].name;
         for c in wrench {
             let _ = write!(s, ",grip.{name}.{c}");
+        }
+    }
+    if task.model.is_free() {
+        for c in root::COLUMNS {
+            let _ = write!(s, ",{c}");
         }
     }
     s.push('\n');
@@ -392,15 +401,18 @@ impl RowMaker {
 
     /// Numbers in one row.
     pub fn width(&self) -> usize {
-        6 * self.model.nv() + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands()
+        let joints = self.model.joint_dofs().len();
+        let root = if self.model.is_free() { root::COLUMNS.len() } else { 0 };
+        6 * joints + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands() + root
     }
 
     /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
     pub fn push(&mut self, sol: &Solution, k: usize, out: &mut Vec<f64>) {
         let n = sol.nv;
+        let nb = self.model.base_dofs;
         out.push(sol.time[k]);
         for arr in [&sol.q, &sol.qd, &sol.qdd, &sol.tau] {
-            out.extend_from_slice(&arr[k * n..(k + 1) * n]);
+            out.extend_from_slice(&arr[k * n + nb..(k + 1) * n]);
         }
         if sol.effectors.is_empty() {
             let e = sol.ee[k];
@@ -416,9 +428,9 @@ impl RowMaker {
             &sol.qdd[k * n..(k + 1) * n],
         );
         let start = out.len();
-        out.extend((0..n).map(|d| self.suit.torque(d, q[d], qd[d])));
-        for d in 0..n {
-            out.push(sol.tau[k * n + d] + out[start + d]);
+        out.extend((nb..n).map(|d| self.suit.torque(d, q[d], qd[d])));
+        for d in nb..n {
+            out.push(sol.tau[k * n + d] + out[start + d - nb]);
         }
         let grip = self.loads.grip_of(sol, k);
         let loads = self.loads.set(grip);
@@ -432,6 +444,9 @@ impl RowMaker {
         self.base.push(base);
         for w in grip {
             out.extend_from_slice(w.as_slice());
+        }
+        if self.model.is_free() {
+            root::push(&self.model, &mut self.data, q, qd, qdd, out);
         }
     }
 }
@@ -676,9 +691,10 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     let rows: Vec<&str> = task.rows.iter().map(|&r| crate::task::ROW_NAMES[r]).collect();
     let list: Vec<Value> = joints
         .iter()
-        .zip(&task.model.dofs)
+        .zip(&task.model.dofs[task.model.joint_dofs()])
         .enumerate()
         .map(|(i, (j, d))| {
+            let i = i + task.model.base_dofs;
             let lim = |x: f64| if x.is_finite() { json!(x) } else { Value::Null };
             let violations: Vec<Value> = j
                 .violations
@@ -761,6 +777,7 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     // Beyond the macro's recursion limit in place: the map keeps its keys sorted anyway.
     summary["integration"] = integration_json(task, sol);
     summary["grip"] = grip_json(task, sol);
+    summary["free_base"] = root::drift_json(&task.model, sol);
     summary["headline"] = json!(verdict.headline());
     summary["unjudged"] = unjudged_json(verdict);
     summary["waived"] = waived_json(verdict);
@@ -1055,6 +1072,7 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     limit_notes(joints, &mut s);
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
+    s.push_str(&root::drift_lines(&task.model, sol));
     grip_lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
@@ -1121,7 +1139,8 @@ fn ranges_table(task: &Task, joints: &[JointSummary], width: usize, s: &mut Stri
         "\n{:<width$} {:>10} {:>10} {:>10} {:>10}  {:>11} {:>11}{efforts}  capacity",
         "joint", "min", "max", "lower", "upper", "torque min", "torque max"
     );
-    for (i, (j, d)) in joints.iter().zip(&task.model.dofs).enumerate() {
+    for (i, (j, d)) in joints.iter().zip(&task.model.dofs[task.model.joint_dofs()]).enumerate() {
+        let i = i + task.model.base_dofs;
         let (conv, unit) = angle_scale(d);
         let lim = |x: f64| {
             if x.is_finite() {
@@ -1159,7 +1178,7 @@ fn margins_block(task: &Task, verdict: &Verdict, width: usize, s: &mut String) {
         "\nmargins at the worst instant (negative: beyond; margin = 100 % less the effort's share of the capacity on the side used)\n{:<width$} {:>10} {:>10} {:>11} {:>8}  {:>12} {:>8}  {:>14}",
         "joint", "margin", "effort", "capacity", "at t (s)", "angle margin", "at t (s)", "speed margin"
     );
-    for (m, d) in verdict.joints.iter().zip(&task.model.dofs) {
+    for (m, d) in verdict.joints.iter().zip(&task.model.dofs[task.model.joint_dofs()]) {
         let torque = if d.kind.is_rotational() { "N m" } else { "N" };
         let (conv, unit) = angle_scale(d);
         let effort = match m.effort_pct {
