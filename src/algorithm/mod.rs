@@ -2,6 +2,7 @@
 //! kinematics and Jacobians, Kane's inverse dynamics, the mass matrix, forward dynamics, and the
 //! loads at interfaces.
 
+pub mod contact_split;
 pub mod forward_dynamics;
 pub mod interface_loads;
 pub mod kane;
