@@ -14,6 +14,7 @@ static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 mod animation;
 mod architecture;
 mod bad_task;
+mod contact_split;
 mod bad_urdf;
 mod body_model;
 mod dynamics_cli;

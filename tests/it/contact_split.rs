@@ -7,7 +7,7 @@
 //! prismatic and three revolute massless virtual joints from the URDF root to the pelvis,
 //! mechanically a free base.
 
-mod common;
+use crate::common;
 
 use common::Rng;
 use evasolve::algorithm::contact_split::{
