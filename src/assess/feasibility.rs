@@ -583,14 +583,13 @@ pub fn base_reactions(task: &Task, sol: &Solution) -> Vec<Wrench> {
     let model = &task.model;
     let interfaces = crate::algorithm::interface_loads::Interfaces::new(model, &[]).expect("no joints named");
     let mut data = crate::multibody::data::Data::new(model);
-    let mut loads = crate::assess::grip_loads::GripLoads::new(&task.loads, task.grasp.as_ref());
+    let mut loads = crate::assess::grip_loads::GripLoads::of_task(task);
     let mut tau = vec![0.0; sol.nv];
     let nv = sol.nv;
     (0..sol.len())
         .map(|k| {
             let rows = k * nv..(k + 1) * nv;
-            let grip = loads.grip_of(sol, k);
-            let loads = loads.set(grip);
+            let loads = loads.set_sample(sol, k);
             crate::algorithm::kane::inverse_dynamics(
                 model,
                 &mut data,

@@ -200,6 +200,13 @@ pub struct MultiResolver {
 }
 
 impl MultiResolver {
+    /// The resolver with a free base's coordinates as ordinary unknowns, without the momentum
+    /// map ([`crate::ik::free_base`]): contacts hold the body, and momentum is not conserved.
+    pub fn without_momentum_map(mut self) -> MultiResolver {
+        self.free = None;
+        self
+    }
+
     /// Scratch for any number of end-effectors on `model`, resolved by `settings`, with `q0`
     /// the posture the null-space goal pulls towards.
     pub fn new(model: &Model, effectors: &[Effector], settings: &RedundancySettings, q0: &[f64]) -> MultiResolver {

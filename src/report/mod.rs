@@ -347,6 +347,11 @@ pub fn csv_header(task: &Task) -> String {
             let _ = write!(s, ",grip.{name}.{c}");
         }
     }
+    for c in &task.contacts {
+        for w in &wrench[..c.kind.rows()] {
+            let _ = write!(s, ",contact.{}.{w}", c.link);
+        }
+    }
     if task.model.is_free() {
         for c in root::COLUMNS {
             let _ = write!(s, ",{c}");
@@ -375,6 +380,8 @@ pub struct RowMaker {
     base: Vec<crate::algorithm::interface_loads::Wrench>,
     /// Number of end-effectors (five columns each).
     effectors: usize,
+    /// Contact rows (`contact.<link>.*` columns).
+    contact_rows: usize,
 }
 
 impl RowMaker {
@@ -382,7 +389,7 @@ impl RowMaker {
     pub fn new(task: &Task) -> RowMaker {
         RowMaker {
             model: task.model.clone(),
-            loads: crate::assess::grip_loads::GripLoads::new(&task.loads, task.grasp.as_ref()),
+            loads: crate::assess::grip_loads::GripLoads::of_task(task),
             suit: task.suit.clone(),
             interfaces: task.interfaces.clone(),
             data: crate::multibody::data::Data::new(&task.model),
@@ -390,6 +397,7 @@ impl RowMaker {
             wrenches: vec![crate::algorithm::interface_loads::Wrench::default(); task.interfaces.len()],
             base: Vec::with_capacity(crate::solve::sample_count(task).min(1 << 22)),
             effectors: task.effectors.len(),
+            contact_rows: task.contacts.iter().map(|c| c.kind.rows()).sum(),
         }
     }
 
@@ -402,7 +410,14 @@ impl RowMaker {
     pub fn width(&self) -> usize {
         let joints = self.model.joint_dofs().len();
         let root = if self.model.is_free() { root::COLUMNS.len() } else { 0 };
-        6 * joints + 1 + 5 * self.effectors + 6 + 6 * self.interfaces.len() + 6 * self.loads.hands() + root
+        6 * joints
+            + 1
+            + 5 * self.effectors
+            + 6
+            + 6 * self.interfaces.len()
+            + 6 * self.loads.hands()
+            + self.contact_rows
+            + root
     }
 
     /// Appends the numbers of sample `k` of `sol` to `out` in the CSV's column order.
@@ -432,7 +447,7 @@ impl RowMaker {
             out.push(sol.tau[k * n + d] + out[start + d - nb]);
         }
         let grip = self.loads.grip_of(sol, k);
-        let loads = self.loads.set(grip);
+        let loads = self.loads.set_sample(sol, k);
         crate::algorithm::kane::inverse_dynamics(&self.model, &mut self.data, q, qd, qdd, loads, &mut self.tau);
         let base = self
             .interfaces
@@ -444,6 +459,7 @@ impl RowMaker {
         for w in grip {
             out.extend_from_slice(w.as_slice());
         }
+        out.extend_from_slice(&sol.contact[k * self.contact_rows..(k + 1) * self.contact_rows]);
         if self.model.is_free() {
             root::push(&self.model, &mut self.data, q, qd, qdd, out);
         }

@@ -15,6 +15,8 @@ use crate::ik::priority::MultiResolver;
 use crate::ik::redundancy::{Evaluation, Failure, Resolver, StepInfo};
 use crate::task::{Acceleration, Method, Task};
 
+pub mod contacts;
+
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
 #[derive(Debug, Clone)]
 pub struct Solution {
@@ -45,6 +47,9 @@ pub struct Solution {
     /// With a grasp, each hand's wrench on the payload (force, moment about the hand frame's
     /// origin, world axes), samples x hands; empty without.
     pub grip: Vec<nalgebra::Vector6<f64>>,
+    /// With contacts, each contact's wrench from the world on its link (force, then for a weld
+    /// the moment about the link origin, world axes), samples x contact rows; empty without.
+    pub contact: Vec<f64>,
     /// Integration steps taken between the samples (rejected ones not counted), and the most
     /// taken between two samples.
     pub steps: usize,
@@ -333,11 +338,17 @@ struct State {
     start_sigma: f64,
     /// With a grasp, the hands' wrenches on the payload at the sample.
     grip: Vec<nalgebra::Vector6<f64>>,
+    /// With contacts, the split's workspace, the contacts' wrenches at the sample and what
+    /// they could not hold (relative).
+    work: Option<contacts::ContactWork>,
+    contact: Vec<f64>,
+    unbalanced: f64,
 }
 
 impl State {
     fn new(task: &Task) -> State {
         let n = task.model.nv();
+        let work = contacts::ContactWork::new(task);
         let z = || vec![0.0; n];
         State {
             q: task.q0.clone(),
@@ -356,6 +367,9 @@ impl State {
             steps: 0,
             start_sigma: f64::NAN,
             grip: vec![nalgebra::Vector6::zeros(); task.grasp.as_ref().map_or(0, |g| g.hands.len())],
+            contact: vec![0.0; work.as_ref().map_or(0, |w| w.rows())],
+            work,
+            unbalanced: 0.0,
         }
     }
 }
@@ -378,6 +392,7 @@ impl Solution {
             max_damping: 0.0,
             effectors: Vec::new(),
             grip: Vec::new(),
+            contact: Vec::new(),
             steps: 0,
             most_substeps: 0,
         }
@@ -399,6 +414,7 @@ impl Solution {
         self.position_error.push(info.position_error);
         self.orientation_error.push(info.orientation_error);
         self.grip.extend_from_slice(&st.grip);
+        self.contact.extend_from_slice(&st.contact);
     }
 
     /// Each joint's share of the integral of qd^2 over the run (what min-norm minimises), the
@@ -599,6 +615,10 @@ impl Stepper for Many {
         self.0.acceleration(model, data, &st.qd, task.acceleration, &mut st.qdd);
         kane::inverse_dynamics_at_poses(model, data, &st.qd, &st.qdd, &task.loads, &mut st.tau);
         grasp_torques(task, data, t, st);
+        if let Some(w) = &mut st.work {
+            st.unbalanced = w.apply(task, data, &st.q, &st.qd, &mut st.tau);
+            st.contact.copy_from_slice(&w.split.lambda);
+        }
         Ok(info)
     }
 
@@ -625,7 +645,8 @@ impl Stepper for Many {
     fn record(&self, task: &Task, data: &Data, t: f64, st: &State, info: &StepInfo, sol: &mut Solution) {
         let rows = &self.0.rows;
         let ee = kinematics::frame_position(&task.model, data, task.frame);
-        sol.push(t, st, ee, &rows[0].target, info);
+        // The contacts' held rows come first; the task's own first end-effector follows them.
+        sol.push(t, st, ee, &rows[task.contacts.len()].target, info);
         if sol.effectors.is_empty() {
             sol.effectors = rows
                 .iter()
@@ -668,6 +689,7 @@ fn run(
     let mut sol = Solution::with_capacity(model.nv(), samples);
     let mut st = State::new(task);
     sol.grip.reserve_exact(samples * st.grip.len());
+    sol.contact.reserve_exact(samples * st.contact.len());
     for k in 0..samples {
         let t = k as f64 * dt;
         let info = stepper
@@ -677,6 +699,9 @@ fn run(
             st.start_sigma = info.sigma_min;
         }
         check_limits(task, stepper.most_held(), t, &st.q, check_sample(task, t, &st, &info))?;
+        if st.unbalanced > UNBALANCED {
+            return Err(unbalanced_error(task, t, st.unbalanced));
+        }
         stepper.record(task, data, t, &st, &info, &mut sol);
         if ((k + 1) % OBSERVED_BLOCK == 0 || k + 1 == samples)
             && observe(&sol, (k + 1 - (k % OBSERVED_BLOCK + 1))..k + 1).is_break()
@@ -695,6 +720,24 @@ fn run(
     }
     sol.steps = st.steps;
     Ok(sol)
+}
+
+/// The largest part of the torques (relative) that the contacts may leave unheld on a free
+/// base before the solve stops: the motion then needs a wrench no contact gives.
+pub const UNBALANCED: f64 = 1e-6;
+
+/// The solve stops: the contacts cannot hold the motion.
+fn unbalanced_error(task: &Task, t: f64, share: f64) -> Error {
+    let links: Vec<&str> = task.contacts.iter().map(|c| c.link.as_str()).collect();
+    Error::input(
+        &task.file,
+        format!("t = {t:.4} s, key 'contacts'"),
+        format!(
+            "the contacts [{}] cannot hold this motion on the free base ({share:.2e} of the torques left unheld): \
+             a point contact holds no moment; weld a contact, or add one",
+            links.join(", ")
+        ),
+    )
 }
 
 /// The most sub-steps between two samples that the step control takes.
@@ -809,6 +852,7 @@ pub fn retorque(task: &Task, sol: &mut Solution) {
     let mut data = Data::new(model);
     let hands = if sol.is_empty() { 0 } else { sol.grip.len() / sol.len() };
     let mut grip = vec![nalgebra::Vector6::zeros(); hands];
+    let mut work = contacts::ContactWork::new(task);
     for k in 0..sol.len() {
         let rows = k * nv..(k + 1) * nv;
         kinematics::positions(model, &mut data, &sol.q[rows.clone()]);
@@ -825,6 +869,13 @@ pub fn retorque(task: &Task, sol: &mut Solution) {
             g.grip(sol.time[k], &task.loads.gravity, &mut grip);
             g.add_torques(model, &data, &grip, tau);
             sol.grip[k * hands..(k + 1) * hands].copy_from_slice(&grip);
+        }
+        if let Some(w) = &mut work {
+            let rows = k * nv..(k + 1) * nv;
+            let (q, qd) = (&sol.q[rows.clone()], &sol.qd[rows.clone()]);
+            w.apply(task, &data, q, qd, &mut sol.tau[rows]);
+            let m = w.rows();
+            sol.contact[k * m..(k + 1) * m].copy_from_slice(&w.split.lambda);
         }
     }
 }

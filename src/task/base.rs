@@ -63,7 +63,10 @@ pub(crate) fn apply(base: &Base, raw: &TaskFile, model: Model, r: &Reader) -> Re
     match base {
         Base::Fixed => Ok(model),
         Base::Free => {
-            refuse_fixed_only(raw, r)?;
+            // Contacts hold the body: gravity and loads are theirs to carry.
+            if raw.contacts.is_empty() {
+                refuse_fixed_only(raw, r)?;
+            }
             Ok(base::free_floating(&model))
         }
     }

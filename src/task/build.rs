@@ -50,6 +50,15 @@ pub(crate) fn build(
     let loads = loads(&raw, &model, r)?;
     let first = &effectors[0];
     let (frame, path, rows) = (first.frame, first.path.clone(), first.rows.clone());
+    let contacts = super::contacts::read(&raw.contacts, &model, r)?;
+    let contact_split = super::contacts::criterion(raw.contact_split.as_deref(), r)?;
+    if !contacts.is_empty() && grasp.is_some() {
+        return Err(r.bad(
+            "contacts",
+            "contacts with a grasp are not supported yet; hold the payload with payload: instead",
+        ));
+    }
+    super::contacts::hold(&contacts, &model, &q0, duration, &mut effectors, r)?;
 
     let (method, weights) = redundancy(&raw.redundancy, &model, r)?;
     let (posture_gain, limit_gain) = null_space_gains(&raw.redundancy, r)?;
@@ -97,6 +106,8 @@ pub(crate) fn build(
         suit,
         interfaces,
         grasp,
+        contacts,
+        contact_split,
         warnings,
     })
 }

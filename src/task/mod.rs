@@ -27,6 +27,7 @@ mod base;
 mod build;
 pub mod builder;
 pub mod checks;
+pub mod contacts;
 mod grasp;
 mod paths;
 mod payload;
@@ -99,6 +100,9 @@ pub struct Task {
     pub interfaces: crate::algorithm::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
     pub grasp: Option<crate::grasp::Grasp>,
+    /// Links held in the world that take load (`contacts`), and how they share it.
+    pub contacts: Vec<contacts::Contact>,
+    pub contact_split: crate::algorithm::contact_split::Criterion,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,
@@ -130,7 +134,13 @@ impl Task {
 
     /// The resolver of all the end-effectors together, as `redundancy.tasks` says.
     pub fn multi_resolver(&self) -> crate::ik::priority::MultiResolver {
-        crate::ik::priority::MultiResolver::new(&self.model, &self.effectors, &self.redundancy(), &self.q0)
+        let resolver =
+            crate::ik::priority::MultiResolver::new(&self.model, &self.effectors, &self.redundancy(), &self.q0);
+        if self.contacts.is_empty() {
+            resolver
+        } else {
+            resolver.without_momentum_map()
+        }
     }
 }
 

@@ -56,6 +56,11 @@ pub(crate) struct TaskFile {
     pub grasp: Option<GraspFile>,
     /// Payloads set on top of the robot file: one mapping or a list of them.
     pub payload: Option<Payloads>,
+    /// Links held in the world that take load ([`super::contacts`]).
+    #[serde(default)]
+    pub contacts: Vec<super::contacts::ContactFile>,
+    /// How the contacts share the load: `effort-shares` or `least-norm`.
+    pub contact_split: Option<String>,
     /// How the root link is held: `fixed`, `free` or `{attached: <link>}` ([`super::base`]).
     pub base: Option<serde_yaml::Value>,
 }
