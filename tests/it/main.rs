@@ -6,16 +6,13 @@
 //! whole binary is what the allocation-free tests need and costs the others nothing measurable.
 
 #[path = "../common/mod.rs"]
-mod common;
-
-#[global_allocator]
-static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 mod animation;
 mod architecture;
 mod bad_task;
 mod bad_urdf;
 mod body_model;
+mod contact_split;
 mod crew_body;
 mod dynamics_cli;
 mod dynamics_of_solve;
