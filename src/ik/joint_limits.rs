@@ -186,6 +186,12 @@ impl Shaper {
         s.factor * z0d + (s.factor_dq * self.z0[k] + s.push_dq) * qd
     }
 
+    /// Joint `k`'s limit factor `f(q)` at the last evaluation: how much of its goal the shaped
+    /// goal keeps (1 clear of the zones, 0 on a limit).
+    pub fn factor(&self, k: usize) -> f64 {
+        self.shaping[k].factor
+    }
+
     /// Among the joints for which `moves` holds (those that move the task), the one whose
     /// factor was the smallest below 1 at the last evaluation, with that factor (0 on the
     /// limit); `None` when they were all clear of their zones.

@@ -5,6 +5,7 @@
 pub mod effector;
 pub mod effector_rows;
 pub mod joint_limits;
+pub mod least_effort;
 pub mod path;
 pub mod pose;
 pub mod priority;

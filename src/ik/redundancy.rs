@@ -113,6 +113,11 @@ pub struct Resolver {
     sel_dot: Vec<Vector6<f64>>,
     z: Vec<f64>,
     zd: Vec<f64>,
+    /// A null-space goal added to the posture and limit pulls before the limit shaping, and
+    /// its rate: the state that `least-effort` integrates ([`crate::ik::least_effort`]); zero
+    /// otherwise.
+    extra: Vec<f64>,
+    extra_rate: Vec<f64>,
     // From the last velocity evaluation:
     a: Matrix6<f64>,
     /// Cholesky factor of `a` (damping included), for the acceleration to reuse.
@@ -156,6 +161,8 @@ impl Resolver {
             sel_dot: vec![Vector6::zeros(); n],
             z: vec![0.0; n],
             zd: vec![0.0; n],
+            extra: vec![0.0; n],
+            extra_rate: vec![0.0; n],
             a: Matrix6::zeros(),
             factor: Factor::identity(effector.rows.len()),
             y: Vector6::zeros(),
@@ -281,6 +288,7 @@ impl Resolver {
             if self.mid[k].is_finite() {
                 v -= self.limit_gain * (q[k] - self.mid[k]);
             }
+            v += self.extra[k];
             if self.keep {
                 v = self.limits.goal(k, v);
             }
@@ -398,6 +406,7 @@ impl Resolver {
             if self.mid[k].is_finite() {
                 zd -= self.limit_gain * qd[k];
             }
+            zd += self.extra_rate[k];
             if self.keep {
                 zd = self.limits.goal_rate(k, zd, qd[k]);
             }
@@ -496,6 +505,54 @@ impl Resolver {
             qdd[k] = self.zd[k] + self.winv[k] * s;
             if self.keep {
                 qdd[k] += self.limits.winv_dot[k] * self.sel[k].dot(&self.y);
+            }
+        }
+    }
+}
+
+impl Resolver {
+    /// Sets the extra null-space goal `w` (rad/s or m/s per joint) that the next
+    /// [`Resolver::velocity`] adds to the posture and limit pulls.
+    pub fn set_extra_goal(&mut self, w: &[f64]) {
+        self.extra.copy_from_slice(w);
+    }
+
+    /// Joint `k`'s `limits: keep` factor at the last velocity evaluation (1 without it).
+    pub fn limit_factor(&self, k: usize) -> f64 {
+        if self.keep {
+            self.limits.factor(k)
+        } else {
+            1.0
+        }
+    }
+
+    /// The extra null-space goal `w` in use.
+    pub fn extra_goal(&self) -> &[f64] {
+        &self.extra
+    }
+
+    /// Sets the rate `w'` of the extra goal that the next [`Resolver::acceleration`] uses.
+    pub fn set_extra_rate(&mut self, wd: &[f64]) {
+        self.extra_rate.copy_from_slice(wd);
+    }
+
+    /// The map `P = dqdd/dw'` of the consistent acceleration at the last evaluation: qdd is
+    /// affine in the extra goal's rate, `qdd = qdd(0) + P w'`, with
+    /// `P = (I - W^-1 J^T A^-1 J) F`, the null-space projector (W metric) times the limit
+    /// factors F (1 without `limits: keep`); N alone when `shaped` is false. Into `out`
+    /// (n x n), allocation-free.
+    pub fn extra_rate_map(&self, out: &mut nalgebra::DMatrix<f64>, shaped: bool) {
+        let n = self.sel.len();
+        for j in 0..n {
+            let f = if self.keep && shaped {
+                self.limits.factor(j)
+            } else {
+                1.0
+            };
+            let x = self.factor.solve(&self.sel[j]);
+            for i in 0..n {
+                let delta = if i == j { 1.0 } else { 0.0 };
+                out[(i, j)] = f * (delta - self.winv[i] * self.sel[i].dot(&x));
             }
         }
     }

@@ -15,6 +15,12 @@ pub enum Method {
     Damped { max: f64, threshold: f64 },
     /// Least `qd^T W qd` for a positive diagonal W (a large weight makes a joint move less).
     Weighted,
+    /// Min-norm velocities plus a null-space velocity chosen through its acceleration: at every
+    /// evaluation the null-space acceleration that minimises the sum of squared effort shares
+    /// `sum ((tau_i + suit_i) / capacity_i)^2` ([`crate::ik::least_effort`]), with a damping
+    /// of the null-space velocity at `null_damping` (1/s) against Hollerbach and Suh's (1987)
+    /// whiplash; 0 turns it off.
+    LeastEffort { null_damping: f64 },
 }
 
 /// Which joint accelerations go to the torques.

@@ -659,6 +659,7 @@ fn method_name(m: &Method) -> &'static str {
         Method::MinNorm => "min-norm",
         Method::Damped { .. } => "damped",
         Method::Weighted => "weighted",
+        Method::LeastEffort { .. } => "least-effort",
     }
 }
 

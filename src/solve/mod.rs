@@ -15,6 +15,8 @@ use crate::ik::priority::MultiResolver;
 use crate::ik::redundancy::{Evaluation, Failure, Resolver, StepInfo};
 use crate::task::{Acceleration, Method, Task};
 
+mod least_effort;
+
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
 #[derive(Debug, Clone)]
 pub struct Solution {
@@ -492,6 +494,10 @@ pub fn solve_observed(
         let mut many = Many(task.multi_resolver());
         return run(task, &mut many, &mut data, &rot0, observe);
     }
+    if let Method::LeastEffort { null_damping } = task.method {
+        let mut effortful = least_effort::Effortful::new(task, rot0, null_damping);
+        return run(task, &mut effortful, &mut data, &rot0, observe);
+    }
     let mut one = One {
         resolver: task.resolver(),
         target: task.path.at(0.0, &rot0),
@@ -531,6 +537,12 @@ trait Stepper {
     fn most_held(&self) -> Option<(usize, f64)> {
         None
     }
+    /// A state integrated next to the joint values (least-effort's extra goal): an interval
+    /// between samples begins (keep where it may restart), is taken again after a rejected
+    /// step control, and a sub-step of length `h` is taken. No state by default.
+    fn interval_begin(&mut self) {}
+    fn interval_restart(&mut self) {}
+    fn step_taken(&mut self, _h: f64) {}
 }
 
 /// One end-effector: the resolver and the target of the last sample.
@@ -713,6 +725,7 @@ fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut Sta
         st.g_sample.copy_from_slice(&st.g0);
     }
     st.q_start.copy_from_slice(&st.q);
+    stepper.interval_begin();
     loop {
         let estimate = substeps(task, stepper, data, st, t)?;
         let Some(tolerance) = task.step_tolerance else {
@@ -735,6 +748,7 @@ fn advance(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut Sta
             return Ok(());
         }
         st.q.copy_from_slice(&st.q_start);
+        stepper.interval_restart();
         st.substeps *= 2;
     }
 }
@@ -775,6 +789,7 @@ fn substeps(task: &Task, stepper: &mut dyn Stepper, data: &mut Data, st: &mut St
             let e = h * (st.f0[j] - st.fy[j]) + 0.25 * h * h * (st.g0[j] + st.gy[j]);
             estimate = estimate.max(e.abs());
         }
+        stepper.step_taken(h);
     }
     Ok(estimate)
 }

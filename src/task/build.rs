@@ -66,6 +66,8 @@ pub(crate) fn build(
         ));
     }
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
+    let acc = options.acceleration;
+    super::effort_checks::check(&method, &model, &capacity, effectors.len(), acc, r)?;
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),
@@ -403,16 +405,37 @@ fn redundancy(red: &RedundancyFile, model: &Model, r: &Reader) -> Result<(Method
             Method::Damped { max, threshold }
         }
         "weighted" => Method::Weighted,
+        "least-effort" => {
+            if red.damping.is_some() || red.threshold.is_some() {
+                return Err(r.bad(
+                    "damping",
+                    "'damping' and 'threshold' need method: damped (least-effort's own damping is 'null_damping', 1/s)",
+                ));
+            }
+            let k = red
+                .null_damping
+                .map_or(crate::ik::least_effort::DEFAULT_NULL_DAMPING, |q| q.0);
+            if !(k >= 0.0 && k.is_finite()) {
+                return Err(r.bad(
+                    "null_damping",
+                    format!("null_damping must be a rate >= 0 (1/s), not {k}"),
+                ));
+            }
+            Method::LeastEffort { null_damping: k }
+        }
         other => {
             return Err(r.bad(
                 "method",
                 format!(
-                    "unknown redundancy method '{other}'{} (use min-norm, damped or weighted)",
-                    crate::util::suggest::suggest(other, &["min-norm", "damped", "weighted"])
+                    "unknown redundancy method '{other}'{} (use min-norm, damped, weighted or least-effort)",
+                    crate::util::suggest::suggest(other, &["min-norm", "damped", "weighted", "least-effort"])
                 ),
             ))
         }
     };
+    if red.null_damping.is_some() && !matches!(method, Method::LeastEffort { .. }) {
+        return Err(r.bad("null_damping", "'null_damping' needs method: least-effort"));
+    }
     let mut weights = vec![1.0; model.nv()];
     if !red.weights.is_empty() && method != Method::Weighted {
         return Err(r.bad("weights", "'weights' needs method: weighted"));

@@ -202,6 +202,7 @@ impl TaskBuilder {
         if let Some(red) = red {
             red.remove("damping");
             red.remove("threshold");
+            red.remove("null_damping");
         }
         match method {
             Method::MinNorm => self.put(&["redundancy", "method"], "min-norm".into()),
@@ -210,6 +211,9 @@ impl TaskBuilder {
                 .put(&["redundancy", "method"], "damped".into())
                 .put(&["redundancy", "damping"], (*max).into())
                 .put(&["redundancy", "threshold"], (*threshold).into()),
+            Method::LeastEffort { null_damping } => self
+                .put(&["redundancy", "method"], "least-effort".into())
+                .put(&["redundancy", "null_damping"], (*null_damping).into()),
         }
     }
 

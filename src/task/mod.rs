@@ -26,6 +26,7 @@ pub(crate) use crate::util::io::read_text;
 mod build;
 pub mod builder;
 pub mod checks;
+mod effort_checks;
 mod grasp;
 mod paths;
 mod payload;

@@ -124,6 +124,8 @@ pub(crate) struct RedundancyFile {
     pub method: Option<String>,
     pub damping: Option<Quantity>,
     pub threshold: Option<Quantity>,
+    /// `least-effort`: the null-space velocity damping rate (1/s).
+    pub null_damping: Option<Quantity>,
     #[serde(default)]
     pub weights: BTreeMap<String, Quantity>,
     pub posture: Option<Quantity>,
