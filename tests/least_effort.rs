@@ -121,3 +121,191 @@ fn the_chosen_acceleration_minimises_the_objective() {
         }
     }
 }
+
+/// The largest joint speed (rad/s) in each 20 s period of a solution.
+fn peak_speed_per_period(sol: &evasolve::solve::Solution) -> Vec<f64> {
+    let n = sol.nv;
+    let mut peaks = vec![0.0f64; (sol.time.last().unwrap() / 20.0).ceil() as usize];
+    for k in 0..sol.len() {
+        let p = ((sol.time[k] / 20.0) as usize).min(peaks.len() - 1);
+        for j in 0..n {
+            peaks[p] = peaks[p].max(sol.qd[k * n + j].abs());
+        }
+    }
+    peaks
+}
+
+/// Hollerbach and Suh's whiplash: on five periods of the paper's circle the undamped local
+/// least effort builds up null-space velocity until the solve leaves the path or stops (min-norm's
+/// joint speeds stay below 0.05 rad/s here); with the default damping it stays bounded, the
+/// same in the last period as in the first, the hand on its path and qdd the derivative of qd.
+#[test]
+fn the_null_space_damping_keeps_a_long_run_bounded_where_the_undamped_one_diverges() {
+    let undamped = evasolve::solve::solve(&circle("{ method: least-effort, null_damping: 0 }", 100.0));
+    match &undamped {
+        Err(e) => {
+            let t = match e {
+                evasolve::error::Error::Singular { time, .. }
+                | evasolve::error::Error::Diverged { time, .. }
+                | evasolve::error::Error::PathDeparture { time, .. } => *time,
+                other => panic!("unexpected failure: {other}"),
+            };
+            assert!(t < 100.0, "{e}");
+        }
+        Ok(sol) => {
+            let peaks = peak_speed_per_period(sol);
+            assert!(
+                peaks.iter().cloned().fold(0.0, f64::max) > 1.0,
+                "the undamped run stayed bounded: {peaks:?}"
+            );
+        }
+    }
+    let task = circle("{ method: least-effort }", 100.0);
+    let sol = evasolve::solve::solve(&task).expect("the damped run completes");
+    let peaks = peak_speed_per_period(&sol);
+    assert_eq!(peaks.len(), 5);
+    assert!(peaks.iter().all(|&p| p < 0.1), "{peaks:?}");
+    assert!(peaks[4] < 1.3 * peaks[0], "speed builds up: {peaks:?}");
+    let path = sol.position_error.iter().cloned().fold(0.0, f64::max);
+    assert!(path < 1e-9, "path error {path:e}");
+    // qdd against the central difference of qd: close everywhere, closer still but at the few
+    // samples where an effort changes side (the objective's curvature jumps there, so the jerk
+    // does).
+    let (gap, size) = common::derivative_gap(&sol, task.rate);
+    assert!(
+        gap < 0.15 * size,
+        "qdd is not the derivative of qd: {gap:e} of {size:e}"
+    );
+    let (n, h) = (sol.nv, 1.0 / task.rate);
+    let loose = (1..sol.len() - 1)
+        .filter(|&k| {
+            (0..n).any(|j| {
+                let fd = (sol.qd[(k + 1) * n + j] - sol.qd[(k - 1) * n + j]) / (2.0 * h);
+                (fd - sol.qdd[k * n + j]).abs() > 1e-2 * size
+            })
+        })
+        .count();
+    assert!(
+        loose * 100 < sol.len(),
+        "{loose} of {} samples off the derivative",
+        sol.len()
+    );
+}
+
+/// The least-effort motion is verified like any other: the kinematic and dynamic replays of
+/// `evasolve verify` pass.
+#[test]
+fn a_least_effort_motion_passes_the_replays() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(common::root().join("tasks/spartan_circle.yaml"))
+        .unwrap()
+        .replace("../robots", &common::root().join("robots").display().to_string())
+        .replace(
+            "redundancy: { method: min-norm }",
+            "redundancy: { method: least-effort }",
+        );
+    let file = dir.path().join("le.yaml");
+    std::fs::write(&file, text).unwrap();
+    let out = common::evasolve()
+        .arg("verify")
+        .arg(&file)
+        .arg("--output")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("least-effort"), "{stdout}");
+    assert!(
+        stdout.contains("all checks passed"),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A planar arm with continuous joints (no effort limit, so no capacity) for the refusals.
+const BARE_ARM: &str = r#"<robot name="bare">
+  <link name="base"/>
+  <link name="l1"><inertial><mass value="1"/><origin xyz="0.15 0 0"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><origin xyz="0.15 0 0"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l3"><inertial><mass value="1"/><origin xyz="0.15 0 0"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint>
+  <joint name="j2" type="continuous"><parent link="l1"/><child link="l2"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/></joint>
+  <joint name="j3" type="continuous"><parent link="l2"/><child link="l3"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/></joint>
+</robot>
+"#;
+
+/// Runs `evasolve solve` on `task` next to the bare arm; returns the exit code and stderr.
+fn solve_text(task: &str) -> (i32, String) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bare.urdf"), BARE_ARM).unwrap();
+    let file = dir.path().join("t.yaml");
+    std::fs::write(&file, task).unwrap();
+    let out = common::evasolve()
+        .arg("solve")
+        .arg(&file)
+        .arg("--output")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const BARE_TASK: &str = "robot: bare.urdf
+end_effector: l3
+duration: 2
+rate: 50
+initial: { j1: 20 deg, j2: 40 deg, j3: 30 deg }
+path: { kind: line, to: [0.05, 0, 0] }
+task_space: [x, y]
+";
+
+#[test]
+fn least_effort_without_a_capacity_is_refused_naming_the_joints() {
+    let (code, err) = solve_text(&format!("{BARE_TASK}redundancy: {{ method: least-effort }}\n"));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("t.yaml") && err.contains("line 8"), "{err}");
+    assert!(err.contains("'j1', 'j2', 'j3'") && err.contains("no capacity"), "{err}");
+    // Two with a capacity, one waived: accepted.
+    let ok = format!(
+        "{BARE_TASK}capacity: {{ j1: [-20, 20], j2: [-10, 12], j3: none }}\nredundancy: {{ method: least-effort }}\n"
+    );
+    let (code, err) = solve_text(&ok);
+    assert_eq!(code, 0, "{err}");
+    // One missing: named alone.
+    let one =
+        format!("{BARE_TASK}capacity: {{ j1: [-20, 20], j3: [-5, 5] }}\nredundancy: {{ method: least-effort }}\n");
+    let (code, err) = solve_text(&one);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("joint(s) 'j2' have"), "{err}");
+}
+
+#[test]
+fn bad_null_damping_is_refused_with_its_key() {
+    let cap = "capacity: { j1: [-20, 20], j2: [-10, 12], j3: [-5, 5] }\n";
+    for (red, what) in [
+        (
+            "{ method: least-effort, null_damping: -1 }",
+            "null_damping must be a rate >= 0",
+        ),
+        (
+            "{ method: min-norm, null_damping: 1 }",
+            "'null_damping' needs method: least-effort",
+        ),
+        (
+            "{ method: least-effort, damping: 0.1 }",
+            "least-effort's own damping is 'null_damping'",
+        ),
+    ] {
+        let (code, err) = solve_text(&format!("{BARE_TASK}{cap}redundancy: {red}\n"));
+        assert_eq!(code, 2, "{red}: {err}");
+        assert!(err.contains("t.yaml") && err.contains(what), "{red}: {err}");
+    }
+    let (code, err) = solve_text(&format!(
+        "{BARE_TASK}{cap}acceleration: paper\nredundancy: {{ method: least-effort }}\n"
+    ));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("use acceleration: consistent"), "{err}");
+}

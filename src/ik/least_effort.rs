@@ -29,11 +29,11 @@
 //! the other whatever the units: a null-space velocity then decays at about `k/2`. `k = 0`
 //! leaves the shares alone (`beta = 0`).
 //!
-//! Under `limits: keep` a joint in its limit zone (factor `f < 1`) moves by `f w` only, so the
-//! share term alone would let its `w` grow as `1/f` and brake it hard at the limit. A third
-//! term holds it: `beta0 sum_k (1 - f_k)/f_k (w'_k + k_h w_k)^2`, with `beta0` the share term's
-//! mean curvature and `k_h = max(k, 1/s)`, so that in the zone `w` decays instead and the
-//! joint is held as it is under min-norm.
+//! Under `limits: keep` the extra goal is shaped like any null-space goal (`P = N F`), so a
+//! joint in its limit zone is carried less and less by `w'`, and the resolver's push holds it
+//! off its limit. A local method does not see a limit coming: where the least effort leads a
+//! joint into its zone at speed, the shaping brakes it within the zone and the braking shows in
+//! the torques (the verdict judges them like any others).
 //!
 //! Waived joints (`joint: none`) have no share; every other degree of freedom needs a capacity
 //! (the task front end refuses least-effort otherwise). A side whose capacity is zero (a curve
@@ -95,11 +95,8 @@ pub struct LeastEffort {
     r: Vec<f64>,
     /// The chosen rate of the extra goal.
     pub rate: Vec<f64>,
-    /// `beta` of the last evaluation, and `beta0 (1 - f_k)/f_k` per joint with the target
-    /// `-k_h w_k` of the held-joint term.
+    /// `beta` of the last evaluation.
     pub beta: f64,
-    held: Vec<f64>,
-    held_target: Vec<f64>,
     /// Newton steps of the last evaluation.
     pub newton_steps: usize,
 }
@@ -128,8 +125,6 @@ impl LeastEffort {
             r: z(),
             rate: z(),
             beta: 0.0,
-            held: z(),
-            held_target: z(),
             newton_steps: 0,
         }
     }
@@ -176,14 +171,11 @@ impl LeastEffort {
         }
         self.effort.copy_from_slice(&self.e0);
         self.sides();
-        let beta0 = self.mean_curvature();
-        self.beta = if self.null_damping == 0.0 { 0.0 } else { beta0 };
-        let held_rate = self.null_damping.max(1.0);
-        for k in 0..n {
-            let f = resolver.limit_factor(k).max(1e-12);
-            self.held[k] = beta0 * (1.0 - f) / f;
-            self.held_target[k] = -held_rate * resolver.extra_goal()[k];
-        }
+        self.beta = if self.null_damping == 0.0 {
+            0.0
+        } else {
+            self.mean_curvature()
+        };
         self.newton_steps = 0;
         while self.newton_steps < MAX_NEWTON {
             self.newton_steps += 1;
@@ -254,8 +246,8 @@ impl LeastEffort {
         // The task directions (outside P's range) have no curvature: a tiny ridge holds them at 0.
         let ridge = 1e-12 * trace / n as f64 + 1e-300;
         for a in 0..n {
-            self.hess[(a, a)] += ridge + self.held[a];
-            let mut g = -self.held[a] * self.held_target[a];
+            self.hess[(a, a)] += ridge;
+            let mut g = 0.0;
             for i in 0..n {
                 g += self.r[i] * self.r[i] * self.mp[(i, a)] * self.e0[i] + self.beta * self.p[(i, a)] * self.d[i];
             }
@@ -277,8 +269,8 @@ impl LeastEffort {
     }
 
     /// The objective at extra rate `wd` on the last evaluation's matrices, the sides taken from
-    /// the efforts at `wd`, for checks: the share term `sum (e_i / c_i)^2` and the damping and
-    /// held-joint terms.
+    /// the efforts at `wd`, for checks: the share term `sum (e_i / c_i)^2` and the damping
+    /// term.
     pub fn objective(&self, wd: &[f64]) -> (f64, f64) {
         let n = self.r.len();
         let (mut shares, mut rest) = (0.0, 0.0);
@@ -292,7 +284,7 @@ impl LeastEffort {
                 let c = if e >= 0.0 { self.upper[i] } else { self.lower[i] };
                 shares += (e / c).powi(2);
             }
-            rest += self.beta * a * a + self.held[i] * (wd[i] - self.held_target[i]).powi(2);
+            rest += self.beta * a * a;
         }
         (shares, rest)
     }

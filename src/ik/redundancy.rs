@@ -517,20 +517,6 @@ impl Resolver {
         self.extra.copy_from_slice(w);
     }
 
-    /// Joint `k`'s `limits: keep` factor at the last velocity evaluation (1 without it).
-    pub fn limit_factor(&self, k: usize) -> f64 {
-        if self.keep {
-            self.limits.factor(k)
-        } else {
-            1.0
-        }
-    }
-
-    /// The extra null-space goal `w` in use.
-    pub fn extra_goal(&self) -> &[f64] {
-        &self.extra
-    }
-
     /// Sets the rate `w'` of the extra goal that the next [`Resolver::acceleration`] uses.
     pub fn set_extra_rate(&mut self, wd: &[f64]) {
         self.extra_rate.copy_from_slice(wd);
