@@ -28,6 +28,7 @@ mod build;
 pub mod builder;
 pub mod checks;
 pub mod contacts;
+mod effort_checks;
 mod grasp;
 mod paths;
 mod payload;

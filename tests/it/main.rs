@@ -6,6 +6,10 @@
 //! whole binary is what the allocation-free tests need and costs the others nothing measurable.
 
 #[path = "../common/mod.rs"]
+mod common;
+
+#[global_allocator]
+static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 mod animation;
 mod architecture;
