@@ -1,7 +1,7 @@
 //! What the animation draws besides the stick figure: the payload's box and the view (the plane of
 //! a planar robot, the world's up for an orbit view).
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::data::{BoxData, PoseData, ViewData};
 use crate::algorithm::kinematics::{self, Data};
@@ -139,26 +139,7 @@ fn box_size(g: &urdf_rs::Geometry) -> Option<[f64; 3]> {
     }
 }
 
-/// The uniform box with mass `mass` and inertia tensor `tensor` (about its centre): edges
-/// `a_i = sqrt(6 (I_j + I_k - I_i) / m)` along the principal axes (the columns of the returned
-/// rotation). `None` for a massless link or a tensor of no volume.
-pub fn inertia_box(mass: f64, tensor: &Matrix3<f64>) -> Option<([f64; 3], Matrix3<f64>)> {
-    if mass.is_nan() || mass <= 0.0 || !tensor.iter().all(|v| v.is_finite()) {
-        return None;
-    }
-    let eig = SymmetricEigen::new(*tensor);
-    let i = eig.eigenvalues;
-    let sum = i.sum();
-    let size: [f64; 3] = std::array::from_fn(|k| (6.0 * (sum - 2.0 * i[k]) / mass).max(0.0).sqrt());
-    if size.iter().all(|&s| s <= 0.0) {
-        return None;
-    }
-    let mut axes = eig.eigenvectors;
-    if axes.determinant() < 0.0 {
-        axes.column_mut(2).neg_mut();
-    }
-    Some((size, axes))
-}
+pub use crate::multibody::collision::inertia_box;
 
 /// The view of `task`: planar when every joint axis is parallel at the initial posture (they
 /// stay parallel: each rotation is about that same direction), with the plane's up against

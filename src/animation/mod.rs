@@ -89,7 +89,8 @@ pub fn data_with_base(
 fn verdict_data(task: &Task, sol: &Solution, effort: &[f64]) -> data::VerdictData {
     let has_base = task.capacity.base_force.is_some() || task.capacity.base_moment.is_some();
     let base = has_base.then(|| crate::assess::feasibility::base_reactions(task, sol));
-    let v = crate::assess::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
+    let mut v = crate::assess::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
+    crate::assess::clearance::apply(task, sol, &mut v);
     data::VerdictData {
         status: v.status.key().into(),
         headline: v.headline(),

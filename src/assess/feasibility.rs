@@ -200,6 +200,9 @@ pub struct Verdict {
     pub min_effort_margin_pct: Option<f64>,
     /// The base reaction's peaks and margins, when it was computed.
     pub base: Option<BaseMargins>,
+    /// The payload's clearance from the body ([`crate::assess::clearance`]); `None` when not
+    /// assessed (no payload, or a verdict from [`assess`] alone).
+    pub clearance: Option<crate::assess::clearance::Clearance>,
 }
 
 /// The base reaction's largest force and moment magnitudes over the run, when they occur, and
@@ -297,6 +300,7 @@ pub fn assess(model: &Model, sol: &Solution, effort: &[f64], capacity: &Capacity
         limiting,
         min_effort_margin_pct,
         base: base.map(|b| BaseMargins::of(sol, b, capacity)),
+        clearance: None,
     }
 }
 
@@ -566,7 +570,8 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
         _ => base_reactions(task, sol),
     };
     let (suit, effort) = efforts(sol, &task.suit);
-    let verdict = assess(&task.model, sol, &effort, &task.capacity, Some(&base));
+    let mut verdict = assess(&task.model, sol, &effort, &task.capacity, Some(&base));
+    crate::assess::clearance::apply(task, sol, &mut verdict);
     Assessment {
         suit,
         effort,
@@ -610,29 +615,43 @@ impl Verdict {
     /// and the limiting items (and what was not judged), or `UNDETERMINED:` and what was not
     /// judged.
     pub fn headline(&self) -> String {
+        let unjudged = self.unjudged_all();
         match self.status {
-            Status::Feasible if self.waived.is_empty() => "FEASIBLE".into(),
+            Status::Feasible if self.waived_words().is_empty() => "FEASIBLE".into(),
             Status::Feasible => format!("FEASIBLE (waived: {})", self.waived_words()),
-            Status::Undetermined => format!("UNDETERMINED: {}", unjudged_words(&self.unjudged)),
+            Status::Undetermined => format!("UNDETERMINED: {unjudged}"),
             Status::NotFeasible => {
                 let items: Vec<&str> = self.limiting.iter().map(|l| l.message.as_str()).collect();
-                let also = if self.unjudged.is_empty() {
+                let also = if unjudged.is_empty() {
                     String::new()
                 } else {
-                    format!(" (not judged: {})", unjudged_words(&self.unjudged))
+                    format!(" (not judged: {unjudged})")
                 };
                 format!("NOT FEASIBLE: {}{also}", items.join("; "))
             }
         }
     }
 
+    /// What was not judged: the joints ([`unjudged_words`]), then clearance when it could not be.
+    fn unjudged_all(&self) -> String {
+        let mut parts = vec![unjudged_words(&self.unjudged)];
+        if let Some(why) = self.clearance.as_ref().and_then(|c| c.not_judged.as_ref()) {
+            parts.push(format!("clearance not judged ({why})"));
+        }
+        parts.retain(|p| !p.is_empty());
+        parts.join("; ")
+    }
+
     /// `hip_rotation effort (not loaded in this task), ...`.
     pub fn waived_words(&self) -> String {
-        let items: Vec<String> = self
+        let mut items: Vec<String> = self
             .waived
             .iter()
             .map(|w| format!("{} {} ({})", w.joint, w.what.name(), w.reason))
             .collect();
+        if self.clearance.as_ref().is_some_and(|c| c.waived) {
+            items.push("clearance (clearance: off in the task)".into());
+        }
         items.join(", ")
     }
 }

@@ -2,6 +2,7 @@
 //! limits), [`data::Data`] (the workspace one computation writes into, Pinocchio's split), and
 //! the edits applied to a model (payloads on links, removed joints).
 
+pub mod collision;
 pub mod data;
 pub mod model;
 pub mod payload;

@@ -235,6 +235,9 @@ pub struct Model {
     /// The payloads set on top of the robot file (a task's `payload`), in the order applied;
     /// empty for a model as the file gives it. See [`crate::multibody::payload`].
     pub payloads: Vec<AppliedPayload>,
+    /// The links' shapes from the robot file's `<collision>` (else `<visual>`) primitives, for
+    /// clearance ([`crate::multibody::collision`]).
+    pub shapes: crate::multibody::collision::Shapes,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -336,6 +339,7 @@ impl Model {
             structure,
             warnings: Vec::new(),
             payloads: Vec::new(),
+            shapes: Default::default(),
         }
     }
 

@@ -337,6 +337,7 @@ pub fn relumped(model: &Model, frames: Vec<Frame>, joints: Vec<JointInfo>) -> Mo
     );
     out.warnings = model.warnings.clone();
     out.payloads = model.payloads.clone();
+    out.shapes = model.shapes.clone();
     out
 }
 

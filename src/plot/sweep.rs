@@ -442,6 +442,7 @@ mod tests {
             peak_capacity: Vec::new(),
             effort_margin_pct: Vec::new(),
             max_path_error: 0.0,
+            clearance: None,
         };
         Row {
             variant,

@@ -764,7 +764,9 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     summary["headline"] = json!(verdict.headline());
     summary["unjudged"] = unjudged_json(verdict);
     summary["waived"] = waived_json(verdict);
+    summary["clearance"] = crate::report::clearance_json(verdict);
     summary["units"]["grip"] = json!("in grip.units");
+    summary["units"]["clearance"] = json!("m");
     summary
 }
 
@@ -897,6 +899,28 @@ fn effort_distance(task: &Task, sol: &Solution, d: usize) -> Value {
             })
             .fold(f64::INFINITY, f64::min);
         json!(m)
+    })
+}
+
+/// The payload's clearance from the body: whether it was judged (and why not), the smallest
+/// signed distance (m, negative: penetration) with its segment, payload and time, the links left
+/// out and those whose shape is the box of their inertia; `null` without a payload.
+pub fn clearance_json(verdict: &Verdict) -> Value {
+    let Some(c) = &verdict.clearance else {
+        return Value::Null;
+    };
+    let closest = c.closest.as_ref();
+    json!({
+        "judged": c.not_judged.is_none() && !c.waived,
+        "waived": c.waived,
+        "reason": c.not_judged,
+        "min_m": closest.map(|x| x.distance),
+        "segment": closest.map(|x| x.segment.clone()),
+        "payload": closest.map(|x| x.payload.clone()),
+        "time": closest.map(|x| x.time),
+        "excluded": c.excluded,
+        "estimated": c.estimated,
+        "skipped": c.skipped,
     })
 }
 
@@ -1055,6 +1079,9 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     limit_notes(joints, &mut s);
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
+    if let Some(c) = &verdict.clearance {
+        let _ = writeln!(s, "{}", c.line());
+    }
     grip_lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(

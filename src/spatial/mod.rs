@@ -2,6 +2,8 @@
 //! axis, the rotation logarithm used for orientation errors, and symmetric 3 x 3 matrices for
 //! rotational inertias.
 
+pub mod shapes;
+
 use nalgebra::{Matrix3, Vector3};
 
 /// A rigid transform: `p_world = rot * p_local + pos`.

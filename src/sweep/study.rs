@@ -71,6 +71,9 @@ pub struct Metrics {
     pub effort_margin_pct: Vec<Option<f64>>,
     /// The largest position error over the run (m).
     pub max_path_error: f64,
+    /// The smallest clearance between the payload and the body (m, negative: penetration)
+    /// and the segment, when judged ([`crate::assess::clearance`]).
+    pub clearance: Option<(f64, String)>,
 }
 
 /// One row of a sweep.
@@ -249,7 +252,8 @@ impl Study {
     fn metrics(&self, task: &Task, sol: &Solution) -> Metrics {
         let (_, effort) = feasibility::efforts(sol, &task.suit);
         let base = self.base_reaction(task, sol);
-        let verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
+        let mut verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
+        crate::assess::clearance::apply(task, sol, &mut verdict);
         let n = sol.nv;
         let peak = |v: &[f64], d: usize| (0..sol.len()).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
         let mut peak_capacity = Vec::with_capacity(n);
@@ -289,6 +293,11 @@ impl Study {
             peak_capacity,
             effort_margin_pct: verdict.joints.iter().map(|j| j.effort_pct).collect(),
             max_path_error: sol.position_error.iter().copied().fold(0.0, f64::max),
+            clearance: verdict
+                .clearance
+                .as_ref()
+                .and_then(|c| c.closest.as_ref())
+                .map(|c| (c.distance, c.segment.clone())),
         }
     }
 }

@@ -50,7 +50,7 @@ pub fn header(keys: &[String], joints: &[String]) -> String {
             let _ = write!(s, ",{group}.{}", field(j));
         }
     }
-    s.push_str(",max_path_error\n");
+    s.push_str(",max_path_error,clearance_m,clearance_segment\n");
     s
 }
 
@@ -80,7 +80,7 @@ pub fn line(row: &Row, joints: usize, buf: &mut zmij::Buffer) -> String {
     match &row.outcome {
         Err(message) => {
             let _ = write!(s, ",error,{},,,,,", field(message));
-            s.push_str(&",".repeat(1 + JOINT_COLUMNS.len() * joints + 1));
+            s.push_str(&",".repeat(1 + JOINT_COLUMNS.len() * joints + 1 + 2));
         }
         Ok(m) => {
             let _ = write!(
@@ -100,6 +100,9 @@ pub fn line(row: &Row, joints: usize, buf: &mut zmij::Buffer) -> String {
                 number(&mut s, buf, v);
             }
             number(&mut s, buf, Some(m.max_path_error));
+            number(&mut s, buf, m.clearance.as_ref().map(|c| c.0));
+            s.push(',');
+            s.push_str(&field(m.clearance.as_ref().map_or("", |c| c.1.as_str())));
         }
     }
     s.push('\n');
@@ -141,7 +144,7 @@ pub fn read_csv(text: &str, file: &str, meta: &Meta) -> Result<Vec<Row>> {
 /// One record of `sweep.csv` back into its row.
 fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, String> {
     let (nk, nj) = (meta.keys.len(), meta.joints.len());
-    let width = 1 + nk + 8 + JOINT_COLUMNS.len() * nj + 1;
+    let width = 1 + nk + 8 + JOINT_COLUMNS.len() * nj + 3;
     if r.len() != width {
         return Err(format!("{} fields, not {width}", r.len()));
     }
@@ -188,7 +191,8 @@ fn parse_record(r: &csv::StringRecord, meta: &Meta) -> std::result::Result<Row, 
                 peak_effort: required(group(1)?)?,
                 peak_capacity: group(2)?,
                 effort_margin_pct: group(3)?,
-                max_path_error: need(width - 1)?,
+                max_path_error: need(width - 3)?,
+                clearance: num(width - 2)?.map(|d| (d, r[width - 1].to_string())),
             })
         }
         other => return Err(format!("status '{other}' is neither ok nor error")),

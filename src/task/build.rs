@@ -66,6 +66,7 @@ pub(crate) fn build(
         ));
     }
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
+    let clearance = super::clearance::read(raw.clearance.as_ref(), &model, r)?;
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),
@@ -95,6 +96,7 @@ pub(crate) fn build(
         suit,
         interfaces,
         grasp,
+        clearance,
         warnings,
     })
 }

@@ -26,6 +26,7 @@ pub(crate) use crate::util::io::read_text;
 mod build;
 pub mod builder;
 pub mod checks;
+mod clearance;
 mod grasp;
 mod paths;
 mod payload;
@@ -98,6 +99,8 @@ pub struct Task {
     pub interfaces: crate::algorithm::interface_loads::Interfaces,
     /// A payload held by several hands (`grasp`), whose hands are also end-effectors.
     pub grasp: Option<crate::grasp::Grasp>,
+    /// The `clearance:` settings: judged unless off, links excluded by name.
+    pub clearance: crate::multibody::collision::ClearanceSettings,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,

@@ -56,6 +56,8 @@ pub(crate) struct TaskFile {
     pub grasp: Option<GraspFile>,
     /// Payloads set on top of the robot file: one mapping or a list of them.
     pub payload: Option<Payloads>,
+    /// Clearance between the payload and the body: `off`, or `{exclude: [link, ...]}`.
+    pub clearance: Option<serde_yaml::Value>,
 }
 
 /// One entry of `end_effectors`: a link with its own path (relative to that link's initial

@@ -120,6 +120,7 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         suit: evasolve::suit::Suit::none(model),
         interfaces: evasolve::interface_loads::Interfaces::new(model, &[]).unwrap(),
         grasp: None,
+        clearance: Default::default(),
         warnings: Vec::new(),
     }
 }

@@ -16,6 +16,7 @@
 //! that does not exist or is fixed (ignored). They are
 //! [`Model::warnings`]; [`refuse_warnings`] turns them into the error `--strict` gives.
 
+mod geometry;
 mod inertia;
 mod joints;
 mod lump;
@@ -121,5 +122,6 @@ fn build(src: &Source, file: &str) -> Result<Model> {
         lumped.base_inertia,
     );
     model.warnings = warnings;
+    model.shapes = src.shapes.clone();
     Ok(model)
 }

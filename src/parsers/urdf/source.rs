@@ -20,6 +20,8 @@ pub(super) struct Source {
     pub(super) links: HashMap<String, ElementInfo>,
     pub(super) joints: HashMap<String, ElementInfo>,
     pub(super) robot: urdf_rs::Robot,
+    /// The links' collision (else visual) primitives.
+    pub(super) shapes: crate::multibody::collision::Shapes,
 }
 
 #[derive(Default)]
@@ -403,6 +405,7 @@ impl Source {
                 joints: Vec::new(),
                 materials: Vec::new(),
             },
+            shapes: Default::default(),
         };
         let wrapper = robot_tag(root);
         let v1_2 = version_at_least_1_2(root);
@@ -428,6 +431,9 @@ impl Source {
             ));
         };
         let place = format!("{tag} '{name}' (line {line})");
+        if tag == "link" {
+            super::geometry::read(node, name, &mut self.shapes);
+        }
         let mut used = used_children(node);
         let dynamics_problem = dynamics_problem(doc, &used);
         if dynamics_problem.is_some() {
