@@ -952,10 +952,16 @@ fn limiting_json(task: &Task, verdict: &Verdict) -> Value {
             let unit = match (l.quantity, dof) {
                 ("angle", Some(d)) => units_of(task, d).0,
                 ("velocity", Some(d)) => units_of(task, d).1,
+                ("clearance", _) => "m",
                 _ => "%",
             };
+            let kind = match (l.quantity, dof) {
+                ("clearance", _) => "segment",
+                (_, Some(_)) => "joint",
+                _ => "interface",
+            };
             json!({
-                "item": l.item, "kind": if dof.is_some() { "joint" } else { "interface" },
+                "item": l.item, "kind": kind,
                 "quantity": l.quantity, "margin": l.margin, "unit": unit,
                 "first_time": l.first_time, "duration": l.duration, "time_unit": "s", "message": l.message,
             })

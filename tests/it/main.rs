@@ -16,6 +16,7 @@ mod architecture;
 mod bad_task;
 mod bad_urdf;
 mod body_model;
+mod clearance;
 mod dynamics_cli;
 mod dynamics_of_solve;
 mod engine;
