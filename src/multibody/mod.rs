@@ -4,6 +4,7 @@
 
 pub mod body_record;
 pub mod base;
+pub mod collision;
 pub mod data;
 pub mod model;
 pub mod payload;

@@ -245,6 +245,9 @@ pub struct Model {
     /// The robot file joins its root link to the world with a `floating` joint: a task's base
     /// is free unless it says otherwise.
     pub floating_root: bool,
+    /// The links' shapes from the robot file's `<collision>` (else `<visual>`) primitives, for
+    /// clearance ([`crate::multibody::collision`]).
+    pub shapes: crate::multibody::collision::Shapes,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -349,6 +352,7 @@ impl Model {
             body: None,
             base_dofs: 0,
             floating_root: false,
+            shapes: Default::default(),
         }
     }
 

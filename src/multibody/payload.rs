@@ -340,6 +340,7 @@ pub fn relumped(model: &Model, frames: Vec<Frame>, joints: Vec<JointInfo>) -> Mo
     // A payload changes what the model carries, not the body it was made for.
     out.body = model.body;
     out.floating_root = model.floating_root;
+    out.shapes = model.shapes.clone();
     out
 }
 

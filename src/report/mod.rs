@@ -798,7 +798,9 @@ pub fn summary_json_with(task: &Task, sol: &Solution, joints: &[JointSummary], v
     summary["headline"] = json!(verdict.headline());
     summary["unjudged"] = unjudged_json(verdict);
     summary["waived"] = waived_json(verdict);
+    summary["clearance"] = crate::report::clearance_json(verdict);
     summary["units"]["grip"] = json!("in grip.units");
+    summary["units"]["clearance"] = json!("m");
     summary
 }
 
@@ -934,6 +936,28 @@ fn effort_distance(task: &Task, sol: &Solution, d: usize) -> Value {
     })
 }
 
+/// The payload's clearance from the body: whether it was judged (and why not), the smallest
+/// signed distance (m, negative: penetration) with its segment, payload and time, the links left
+/// out and those whose shape is the box of their inertia; `null` without a payload.
+pub fn clearance_json(verdict: &Verdict) -> Value {
+    let Some(c) = &verdict.clearance else {
+        return Value::Null;
+    };
+    let closest = c.closest.as_ref();
+    json!({
+        "judged": c.not_judged.is_none() && !c.waived,
+        "waived": c.waived,
+        "reason": c.not_judged,
+        "min_m": closest.map(|x| x.distance),
+        "segment": closest.map(|x| x.segment.clone()),
+        "payload": closest.map(|x| x.payload.clone()),
+        "time": closest.map(|x| x.time),
+        "excluded": c.excluded,
+        "estimated": c.estimated,
+        "skipped": c.skipped,
+    })
+}
+
 /// What the verdict could not judge: per joint and item (`effort`, `angle`), the reason.
 fn unjudged_json(verdict: &Verdict) -> Value {
     verdict
@@ -962,10 +986,16 @@ fn limiting_json(task: &Task, verdict: &Verdict) -> Value {
             let unit = match (l.quantity, dof) {
                 ("angle", Some(d)) => units_of(task, d).0,
                 ("velocity", Some(d)) => units_of(task, d).1,
+                ("clearance", _) => "m",
                 _ => "%",
             };
+            let kind = match (l.quantity, dof) {
+                ("clearance", _) => "segment",
+                (_, Some(_)) => "joint",
+                _ => "interface",
+            };
             json!({
-                "item": l.item, "kind": if dof.is_some() { "joint" } else { "interface" },
+                "item": l.item, "kind": kind,
                 "quantity": l.quantity, "margin": l.margin, "unit": unit,
                 "first_time": l.first_time, "duration": l.duration, "time_unit": "s", "message": l.message,
             })
@@ -1090,6 +1120,9 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
     s.push_str(&root::drift_lines(&task.model, sol));
+    if let Some(c) = &verdict.clearance {
+        let _ = writeln!(s, "{}", c.line());
+    }
     grip_lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(

@@ -80,6 +80,7 @@ pub(crate) fn build(
     warnings.extend(capacity.mismatch.clone());
     let acc = options.acceleration;
     super::effort_checks::check(&method, &model, &capacity, effectors.len(), acc, r)?;
+    let clearance = super::clearance::read(raw.clearance.as_ref(), &model, r)?;
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),
@@ -111,6 +112,7 @@ pub(crate) fn build(
         grasp,
         contacts,
         contact_split,
+        clearance,
         warnings,
     })
 }

@@ -29,6 +29,7 @@ pub mod builder;
 pub mod checks;
 pub mod contacts;
 mod effort_checks;
+mod clearance;
 mod grasp;
 mod paths;
 mod payload;
@@ -104,6 +105,8 @@ pub struct Task {
     /// Links held in the world that take load (`contacts`), and how they share it.
     pub contacts: Vec<contacts::Contact>,
     pub contact_split: crate::algorithm::contact_split::Criterion,
+    /// The `clearance:` settings: judged unless off, links excluded by name.
+    pub clearance: crate::multibody::collision::ClearanceSettings,
     /// Likely slips that did not stop the task (a period longer than the run...), one line
     /// each, `FILE: PLACE: what`, for the command line to print on stderr.
     pub warnings: Vec<String>,

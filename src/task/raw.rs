@@ -63,6 +63,8 @@ pub(crate) struct TaskFile {
     pub contact_split: Option<String>,
     /// How the root link is held: `fixed`, `free` or `{attached: <link>}` ([`super::base`]).
     pub base: Option<serde_yaml::Value>,
+    /// Clearance between the payload and the body: `off`, or `{exclude: [link, ...]}`.
+    pub clearance: Option<serde_yaml::Value>,
 }
 
 /// One entry of `end_effectors`: a link with its own path (relative to that link's initial

@@ -16,6 +16,7 @@ mod architecture;
 mod bad_task;
 mod bad_urdf;
 mod body_model;
+mod clearance;
 mod contact_split;
 mod crew_body;
 mod dynamics_cli;

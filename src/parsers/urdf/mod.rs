@@ -16,6 +16,7 @@
 //! that does not exist or is fixed (ignored). They are
 //! [`Model::warnings`]; [`refuse_warnings`] turns them into the error `--strict` gives.
 
+mod geometry;
 mod inertia;
 mod joints;
 mod lump;
@@ -124,5 +125,6 @@ fn build(src: &Source, file: &str) -> Result<Model> {
     );
     model.warnings = warnings;
     model.floating_root = joints::floating_root(&r);
+    model.shapes = src.shapes.clone();
     Ok(model)
 }
