@@ -14,6 +14,7 @@
 pub mod closed_chain;
 pub mod dormand_prince;
 pub mod dynamic;
+pub mod free_base;
 pub mod growth;
 pub mod interpolation;
 pub mod jumps;
@@ -156,6 +157,9 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     ));
     let dynamic_ran = dynamic.replay.is_some();
     let replay = dynamic.replay.unwrap_or_default();
+    if model.is_free() {
+        checks.push(free_base::momentum_check(task, &replay.q, &replay.qd, &mut data));
+    }
     Ok(Replay {
         kinematic,
         dynamic_ran,
