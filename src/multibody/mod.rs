@@ -3,6 +3,7 @@
 //! the edits applied to a model (payloads on links, removed joints).
 
 pub mod base;
+pub mod body_record;
 pub mod data;
 pub mod model;
 pub mod payload;

@@ -242,6 +242,9 @@ pub struct Model {
     /// The robot file joins its root link to the world with a `floating` joint: a task's base
     /// is free unless it says otherwise.
     pub floating_root: bool,
+    /// The body a generated model was made for (height and mass without suit or payload), as
+    /// its URDF header records it; `None` for a URDF that does not say.
+    pub body: Option<crate::multibody::body_record::BodyRecord>,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -345,6 +348,7 @@ impl Model {
             payloads: Vec::new(),
             base_dofs: 0,
             floating_root: false,
+            body: None,
         }
     }
 
