@@ -146,31 +146,22 @@ fn broken_geometry_is_ignored() {
 }
 
 #[test]
-fn floating_root_joint_is_held_fixed_with_a_warning() {
+fn floating_root_joint_marks_the_model_free_without_a_warning() {
+    // A floating joint from the root link is the file's way of saying the body floats free: the
+    // model is read as the file's tree (the joint's origin kept as a fixed offset) and marked
+    // `floating_root`, so that a task's base defaults to `free` (tests/it/free_base.rs).
     let model = load("floating_root_on_arm.urdf");
     assert_eq!(model.root, "world");
     assert_same_model(&model, &load("clean_arm.urdf"), "floating root");
-    let w = only_warning(&model, "floating_root_on_arm.urdf");
-    assert_eq!(
-        (w.kind, w.element, w.name.as_str(), w.line),
-        (WarningKind::JointHeldFixed, "joint", "root_joint", 6)
-    );
-    assert!(
-        w.message.contains("floating joint held fixed") && w.message.contains("'world' is the root link"),
-        "{}",
-        w.message
-    );
+    assert!(model.floating_root);
+    assert!(model.warnings.is_empty(), "{:?}", model.warnings);
+    assert!(!load("clean_arm.urdf").floating_root);
     let info = model
         .joints
         .iter()
         .find(|j| j.name == "root_joint")
         .expect("joint listed");
     assert_eq!((info.urdf_type, &info.role), ("fixed", &JointRole::Fixed));
-    assert_strict_refuses(
-        &model,
-        "f.urdf",
-        &["joint 'root_joint' (line 6)", "floating joint held fixed"],
-    );
 }
 
 #[test]
