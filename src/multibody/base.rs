@@ -122,6 +122,7 @@ pub fn free_floating(model: &Model) -> Model {
     out.payloads = model.payloads.clone();
     out.base_dofs = n;
     out.floating_root = model.floating_root;
+    out.body = model.body;
     out
 }
 
