@@ -17,6 +17,7 @@ mod bad_task;
 mod bad_urdf;
 mod body_model;
 mod contact_split;
+mod contacts_task;
 mod dynamics_cli;
 mod dynamics_of_solve;
 mod engine;

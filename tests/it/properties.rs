@@ -120,6 +120,8 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         suit: evasolve::suit::Suit::none(model),
         interfaces: evasolve::interface_loads::Interfaces::new(model, &[]).unwrap(),
         grasp: None,
+        contacts: Vec::new(),
+        contact_split: Default::default(),
         warnings: Vec::new(),
     }
 }

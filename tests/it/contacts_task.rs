@@ -1,0 +1,173 @@
+//! Contact tasks through the front end (`contacts:`, `contact_split:`): the bundled two-foot
+//! stance on a free base against m g / 2 per foot and its mirror symmetry, the equations of
+//! motion `M qdd + h = Sᵀ τ + Jᵀ λ` recomputed from the solution's columns alone, a second foot
+//! on a fixed base taking load, and bad contact keys refused with file, line and key.
+
+use crate::common;
+
+use evasolve::algorithm::contact_split::contact_jacobian;
+use evasolve::kinematics::{self, Data};
+use evasolve::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::task::Task;
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+/// `|M qdd + h − Sᵀ τ − Jᵀ λ|∞ / |M qdd + h|∞` at sample `k`, from `sol`'s q, qd, qdd, tau and
+/// contact columns, with M by composite rigid bodies.
+fn residual(task: &Task, sol: &evasolve::Solution, k: usize) -> f64 {
+    let m = &task.model;
+    let n = m.nv();
+    let rows = k * n..(k + 1) * n;
+    let (q, qd, qdd) = (&sol.q[rows.clone()], &sol.qd[rows.clone()], &sol.qdd[rows.clone()]);
+    let mut data = Data::new(m);
+    mass_matrix(m, &mut data, q);
+    let mass = DMatrix::from_column_slice(n, n, data.mass.as_slice());
+    let mut h = vec![0.0; n];
+    bias_forces(m, &mut data, q, qd, &task.loads, &mut h);
+    kinematics::positions(m, &mut data, q);
+    let pairs: Vec<_> = task.contacts.iter().map(|c| (c.frame, c.kind)).collect();
+    let rows_c: usize = pairs.iter().map(|p| p.1.rows()).sum();
+    let mut jac = DMatrix::zeros(rows_c, n);
+    contact_jacobian(m, &data, &pairs, &mut Matrix6xX::zeros(n), &mut jac);
+    let lambda = DVector::from_column_slice(&sol.contact[k * rows_c..(k + 1) * rows_c]);
+    let lhs = mass * DVector::from_column_slice(qdd) + DVector::from_column_slice(&h);
+    let rhs = DVector::from_column_slice(&sol.tau[rows]) + jac.transpose() * lambda;
+    (&lhs - rhs).amax() / lhs.amax()
+}
+
+#[test]
+fn two_feet_share_the_weight_of_a_symmetric_stance() {
+    let task = common::bundled("two_feet_stance", |s| s);
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let weight = task.model.total_mass() * 9.81;
+    assert_eq!(sol.contact.len(), 12 * sol.len());
+    // At rest (t = 0, a minimum-jerk line starts with zero acceleration) each foot carries
+    // half the weight, with no fore-aft force and no squeeze. The least effort shares do lean
+    // on the ankles' pitch moment (the same on both feet), which spares the knees.
+    let l0 = &sol.contact[0..12];
+    for f in [&l0[0..6], &l0[6..12]] {
+        assert!(
+            (f[2] - weight / 2.0).abs() <= 1e-9 * weight,
+            "fz {} against {}",
+            f[2],
+            weight / 2.0
+        );
+        for k in [0, 1, 3, 5] {
+            assert!(f[k].abs() <= 1e-9 * weight, "component {k}: {}", f[k]);
+        }
+    }
+    assert!(
+        l0[4] < -1.0 && (l0[4] - l0[10]).abs() <= 1e-9 * weight,
+        "ankle moments {} {}",
+        l0[4],
+        l0[10]
+    );
+    for k in 0..sol.len() {
+        let c = &sol.contact[12 * k..12 * (k + 1)];
+        // The mirror image y -> -y: fx, fz, my equal; fy, mx, mz opposite.
+        for (a, sign) in [(0, 1.0), (1, -1.0), (2, 1.0), (3, -1.0), (4, 1.0), (5, -1.0)] {
+            assert!(
+                (c[a] - sign * c[6 + a]).abs() <= 1e-8 * weight,
+                "sample {k}, component {a}"
+            );
+        }
+        let r = residual(&task, &sol, k);
+        assert!(r <= 1e-9, "sample {k}: equations of motion off by {r:e}");
+        assert!(sol.tau[k * task.model.nv()..][..6].iter().all(|t| *t == 0.0));
+    }
+}
+
+#[test]
+fn least_norm_gives_the_same_half_weight_at_rest() {
+    let task = common::bundled("two_feet_stance", |s| {
+        s.replace("contact_split: effort-shares", "contact_split: least-norm")
+    });
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let weight = task.model.total_mass() * 9.81;
+    assert!((sol.contact[2] - weight / 2.0).abs() <= 1e-9 * weight);
+    assert!((sol.contact[8] - weight / 2.0).abs() <= 1e-9 * weight);
+    assert!(sol.contact[1].abs() <= 1e-9 * weight && sol.contact[7].abs() <= 1e-9 * weight);
+    for k in (0..sol.len()).step_by(17) {
+        assert!(residual(&task, &sol, k) <= 1e-9);
+    }
+}
+
+#[test]
+fn a_second_foot_on_a_fixed_base_takes_load() {
+    // The pelvis is welded (the robot's root), both feet are contacts too: a redundant split in
+    // which neither the root weld nor one foot carries everything.
+    let task = common::bundled("two_feet_stance", |s| {
+        s.replace("base: free", "base: fixed")
+            .replace("kind: weld}", "kind: point}")
+            .replace("end_effector: pelvis", "end_effector: left_shank")
+            .replace("by: [0, 0, -0.05]", "by: [0, 0, 0]")
+            .replace("task_space: [x, y, z]", "task_space: [y]")
+    });
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let weight = task.model.total_mass() * 9.81;
+    for k in [0, sol.len() / 2, sol.len() - 1] {
+        let c = &sol.contact[6 * k..6 * (k + 1)];
+        assert!(
+            c[2] > 0.05 * weight && c[5] > 0.05 * weight,
+            "sample {k}: {} and {}",
+            c[2],
+            c[5]
+        );
+        assert!((c[2] - c[5]).abs() <= 1e-8 * weight, "the stance is symmetric");
+        assert!(residual(&task, &sol, k) <= 1e-9);
+    }
+}
+
+fn refused(edit: impl Fn(String) -> String) -> String {
+    let dir = common::root().join("tasks");
+    let text = edit(std::fs::read_to_string(dir.join("two_feet_stance.yaml")).unwrap());
+    match evasolve::task::parse(&text, "two_feet_stance.yaml", &dir, "t") {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => {
+            assert_eq!(e.exit_code(), 2, "{e}");
+            e.to_string()
+        }
+    }
+}
+
+#[test]
+fn bad_contacts_are_refused_with_file_line_and_key() {
+    let e = refused(|s| s.replace("{link: right_foot, kind: weld}", "{link: right_fot, kind: weld}"));
+    assert!(
+        e.contains("two_feet_stance.yaml") && e.contains("line 7, key 'contacts'"),
+        "{e}"
+    );
+    assert!(e.contains("right_fot") && e.contains("right_foot"), "{e}");
+    let e = refused(|s| s.replace("{link: right_foot, kind: weld}", "{link: right_foot, kind: glue}"));
+    assert!(e.contains("key 'kind'") && e.contains("weld or point"), "{e}");
+    let e = refused(|s| s.replace("{link: right_foot, kind: weld}", "{link: left_foot, kind: point}"));
+    assert!(e.contains("contradictory") && e.contains("left_foot"), "{e}");
+    let e = refused(|s| s.replace("{link: right_foot, kind: weld}", "{link: left_ankle_link, kind: weld}"));
+    assert!(
+        e.contains("contradictory") && e.contains("one rigid body") || e.contains("rows"),
+        "{e}"
+    );
+    let e = refused(|s| s.replace("contact_split: effort-shares", "contact_split: least-effort"));
+    assert!(e.contains("key 'contact_split'") && e.contains("effort-shares"), "{e}");
+    // A contact on the moving end-effector contradicts its path.
+    let e = refused(|s| s.replace("{link: right_foot, kind: weld}", "{link: pelvis, kind: point}"));
+    assert!(e.contains("contradictory") && e.contains("pelvis"), "{e}");
+    // More rows than the chain has degrees of freedom: three welds and the pelvis rows on 18.
+    let e = refused(|s| {
+        s.replace("task_space: [x, y, z]", "task_space: [x, y, z, rx, ry, rz]")
+            .replace(
+                "  - {link: right_foot, kind: weld}",
+                "  - {link: right_foot, kind: weld}\n  - {link: right_thigh, kind: weld}",
+            )
+    });
+    assert!(e.contains("key 'contacts'") && e.contains("degrees of freedom"), "{e}");
+}
+
+#[test]
+fn a_contact_on_the_welded_root_is_refused() {
+    let e = refused(|s| {
+        s.replace("base: free", "base: fixed")
+            .replace("end_effector: pelvis", "end_effector: left_thigh")
+            .replace("{link: right_foot, kind: weld}", "{link: pelvis, kind: weld}")
+    });
+    assert!(e.contains("welded to the world") && e.contains("pelvis"), "{e}");
+}
