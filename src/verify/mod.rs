@@ -139,6 +139,10 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
         closed_chain::add_grip_torques(task, sol, &mut data, &mut tau_mass_matrix);
         tau_diff = torques::relative_difference(&sol.tau, &tau_mass_matrix);
     }
+    if !task.contacts.is_empty() {
+        torques::remove_contact_torques(task, sol, &mut data, &mut tau_mass_matrix);
+        tau_diff = torques::relative_difference(&sol.tau, &tau_mass_matrix);
+    }
     let dynamic = dynamic_check(task, sol, &mut data);
     let mut checks = kinematic_checks(task, &kinematic);
     checks.extend(kinematic::effector_checks(task, sol, &kinematic));
@@ -147,6 +151,8 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     checks.push(Check::measured(
         if task.grasp.is_some() {
             "torques: Kane + sum J_i^T w_i against M(q) qdd + h(q, qd) + sum J_i^T w_i, relative"
+        } else if !task.contacts.is_empty() {
+            "torques: the contact split against M(q) qdd + h(q, qd) - sum J_c^T lambda_c, relative"
         } else {
             "torques: Kane against M(q) qdd + h(q, qd), relative"
         },
@@ -224,6 +230,12 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
     };
     if sol.len() < 2 {
         return not_run("it needs at least two samples (duration x rate >= 1)".into(), None);
+    }
+    if !task.contacts.is_empty() {
+        return not_run(
+            "the replay with contacts as constraints is not built yet (the torques are checked against M qdd + h - J_c^T lambda)".into(),
+            None,
+        );
     }
     let (growth, when) = match growth::open_loop_growth(task, sol, data) {
         Ok(g) => g,

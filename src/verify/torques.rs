@@ -38,3 +38,25 @@ pub fn relative_difference(tau: &[f64], other: &[f64]) -> f64 {
     let diff = tau.iter().zip(other).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
     diff / scale
 }
+
+/// Subtracts the contacts' share `Σ J_cᵀ λ_c` (the solution's `contact` columns) from the
+/// mass-matrix torques `tau_mm` (flat, samples x nv), and zeroes the base rows of a free base
+/// when the contacts balance them (they are unactuated, so the split's torques are zero there).
+pub fn remove_contact_torques(task: &Task, sol: &Solution, data: &mut Data, tau_mm: &mut [f64]) {
+    use crate::algorithm::contact_split::contact_jacobian;
+    let model = &task.model;
+    let n = model.nv();
+    let pairs: Vec<_> = task.contacts.iter().map(|c| (c.frame, c.kind)).collect();
+    let m: usize = pairs.iter().map(|p| p.1.rows()).sum();
+    let mut jac = nalgebra::DMatrix::zeros(m, n);
+    let mut scratch = nalgebra::Matrix6xX::zeros(n);
+    for k in 0..sol.len() {
+        crate::algorithm::kinematics::positions(model, data, sol.q_at(k));
+        contact_jacobian(model, data, &pairs, &mut scratch, &mut jac);
+        let lambda = &sol.contact[k * m..(k + 1) * m];
+        for i in 0..n {
+            let jl: f64 = (0..m).map(|r| jac[(r, i)] * lambda[r]).sum();
+            tau_mm[k * n + i] -= jl;
+        }
+    }
+}
