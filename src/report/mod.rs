@@ -9,6 +9,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+mod contacts;
 mod root;
 
 use crate::assess::feasibility::{Judged, Verdict};
@@ -1086,6 +1087,7 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
     margins_block(task, verdict, width, &mut s);
     base_line(task, verdict, &mut s);
     grip_lines(task, sol, &mut s);
+    contacts::lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
         s,

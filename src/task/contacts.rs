@@ -14,7 +14,6 @@
 //! [`crate::algorithm::contact_split`] finds.
 
 use nalgebra::Vector3;
-use serde::Deserialize;
 
 use crate::algorithm::contact_split::{ContactKind, Criterion};
 use crate::algorithm::kinematics::{self, Data};
@@ -24,15 +23,8 @@ use crate::ik::path::Path;
 use crate::multibody::model::Model;
 use crate::util::suggest::{closest, did_you_mean};
 
+use super::raw::ContactFile;
 use super::reader::Reader;
-
-/// One entry of `contacts` as written.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct ContactFile {
-    pub link: String,
-    pub kind: String,
-}
 
 /// One contact of a task.
 #[derive(Debug, Clone, PartialEq)]

@@ -56,13 +56,21 @@ pub(crate) struct TaskFile {
     pub grasp: Option<GraspFile>,
     /// Payloads set on top of the robot file: one mapping or a list of them.
     pub payload: Option<Payloads>,
-    /// Links held in the world that take load ([`super::contacts`]).
+    /// Links held in the world that take load (`task::contacts`).
     #[serde(default)]
-    pub contacts: Vec<super::contacts::ContactFile>,
+    pub contacts: Vec<ContactFile>,
     /// How the contacts share the load: `effort-shares` or `least-norm`.
     pub contact_split: Option<String>,
     /// How the root link is held: `fixed`, `free` or `{attached: <link>}` ([`super::base`]).
     pub base: Option<serde_yaml::Value>,
+}
+
+/// One entry of `contacts` as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ContactFile {
+    pub link: String,
+    pub kind: String,
 }
 
 /// One entry of `end_effectors`: a link with its own path (relative to that link's initial

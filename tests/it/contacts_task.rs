@@ -171,3 +171,39 @@ fn a_contact_on_the_welded_root_is_refused() {
     });
     assert!(e.contains("welded to the world") && e.contains("pelvis"), "{e}");
 }
+
+#[test]
+fn the_split_at_a_sample_allocates_nothing() {
+    use common::alloc::allocations;
+    for split in ["effort-shares", "least-norm"] {
+        for base in ["free", "fixed"] {
+            let task = common::bundled("two_feet_stance", |s| {
+                let s = s.replace("contact_split: effort-shares", &format!("contact_split: {split}"));
+                if base == "fixed" {
+                    s.replace("base: free", "base: fixed")
+                        .replace("kind: weld}", "kind: point}")
+                        .replace("end_effector: pelvis", "end_effector: left_shank")
+                        .replace("by: [0, 0, -0.05]", "by: [0, 0, 0]")
+                        .replace("task_space: [x, y, z]", "task_space: [y]")
+                } else {
+                    s
+                }
+            });
+            let model = &task.model;
+            let n = model.nv();
+            let mut work = evasolve::solve::contacts::ContactWork::new(&task).unwrap();
+            let mut data = Data::new(model);
+            let (qd, qdd) = (vec![0.1; n], vec![0.2; n]);
+            let mut tau = vec![0.0; n];
+            evasolve::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+            work.apply(&task, &data, &task.q0, &qd, &mut tau);
+            let before = allocations();
+            for _ in 0..20 {
+                evasolve::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+                work.apply(&task, &data, &task.q0, &qd, &mut tau);
+            }
+            assert_eq!(allocations() - before, 0, "{split}, {base} base: the split allocated");
+            assert!(tau.iter().chain(&work.split.lambda).all(|x| x.is_finite()));
+        }
+    }
+}
