@@ -9,6 +9,7 @@ use std::fmt::Write;
 
 use serde_json::{json, Value};
 
+mod contacts;
 pub mod root;
 
 use crate::assess::feasibility::{Judged, Verdict};
@@ -1124,6 +1125,7 @@ pub fn table_with(task: &Task, sol: &Solution, joints: &[JointSummary], verdict:
         let _ = writeln!(s, "{}", c.line());
     }
     grip_lines(task, sol, &mut s);
+    contacts::lines(task, sol, &mut s);
     let max = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
     let _ = writeln!(
         s,

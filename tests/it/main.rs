@@ -18,6 +18,7 @@ mod bad_urdf;
 mod body_model;
 mod clearance;
 mod contact_split;
+mod contacts_task;
 mod crew_body;
 mod dynamics_cli;
 mod dynamics_of_solve;
