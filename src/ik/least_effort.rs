@@ -154,7 +154,16 @@ impl LeastEffort {
         resolver.extra_rate_map(&mut self.null, false);
         kane::inverse_dynamics_at_poses(model, data, qd, &self.qdd0, strength.loads, &mut self.tau);
         mass_matrix(model, data, q);
-        self.mp.gemm(1.0, &data.mass, &self.p, 0.0);
+        // By hand: nalgebra's dynamic gemm packs its operands in heap buffers.
+        for i in 0..n {
+            for j in 0..n {
+                let mut s = 0.0;
+                for k in 0..n {
+                    s += data.mass[(i, k)] * self.p[(k, j)];
+                }
+                self.mp[(i, j)] = s;
+            }
+        }
         for i in 0..n {
             self.e0[i] = self.tau[i] + strength.suit.torque(i, q[i], qd[i]);
             let (lo, hi) = strength.capacity.at_rate(i, q[i], qd[i]).unwrap_or((0.0, 0.0));

@@ -4,7 +4,7 @@
 //! suit and the capacity) by central differences; the anti-whiplash damping keeps a long run
 //! bounded where the undamped one diverges; bad input is refused.
 
-mod common;
+use crate::common;
 
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;

@@ -2,16 +2,13 @@
 //! resolver's velocity with the extra goal, the least-effort acceleration (mass matrix,
 //! torques, Newton steps on the effort sides), counted by the counting allocator.
 
-mod common;
+use crate::common;
 
 use common::alloc::allocations;
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;
 use evasolve::kinematics::{self, Data};
 use evasolve::task::Method;
-
-#[global_allocator]
-static GLOBAL: common::alloc::Counting = common::alloc::Counting;
 
 #[test]
 fn a_least_effort_sample_allocates_nothing() {
