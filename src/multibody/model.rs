@@ -238,6 +238,9 @@ pub struct Model {
     /// The links' shapes from the robot file's `<collision>` (else `<visual>`) primitives, for
     /// clearance ([`crate::multibody::collision`]).
     pub shapes: crate::multibody::collision::Shapes,
+    /// The body a generated model was made for (height and mass without suit or payload), as
+    /// its URDF header records it; `None` for a URDF that does not say.
+    pub body: Option<crate::multibody::body_record::BodyRecord>,
 }
 
 /// A problem in the robot file that does not stop the model, with the element and line it is on.
@@ -340,6 +343,7 @@ impl Model {
             warnings: Vec::new(),
             payloads: Vec::new(),
             shapes: Default::default(),
+            body: None,
         }
     }
 

@@ -67,6 +67,7 @@ pub(crate) fn build(
     }
     let (capacity, suit, interfaces) = super::strength::read(&raw, &model, r)?;
     let clearance = super::clearance::read(raw.clearance.as_ref(), &model, r)?;
+    warnings.extend(capacity.mismatch.clone());
     Ok(Task {
         name: raw.name.unwrap_or_else(|| stem.to_string()),
         file: r.file.to_string(),

@@ -17,6 +17,7 @@ mod bad_task;
 mod bad_urdf;
 mod body_model;
 mod clearance;
+mod crew_body;
 mod dynamics_cli;
 mod dynamics_of_solve;
 mod engine;
