@@ -25,7 +25,7 @@ use crate::spatial::shapes::{signed_distance, Convex};
 use crate::spatial::Pose;
 use crate::task::Task;
 
-use super::feasibility::{excursion, Limiting, Status, Verdict};
+use super::excursion::excursion;
 
 /// Penetrations shallower than this (m) are contact, not penetration.
 pub const SLACK: f64 = 1e-6;
@@ -45,6 +45,17 @@ pub struct Clearance {
     pub estimated: Vec<String>,
     /// Geometry of the robot file that could not be used (meshes).
     pub skipped: Vec<String>,
+}
+
+/// A segment the payload enters: how deep at worst (m, positive), the first crossing and the
+/// time inside (s), and the sentence for people.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Penetration {
+    pub segment: String,
+    pub depth: f64,
+    pub first_time: f64,
+    pub duration: f64,
+    pub message: String,
 }
 
 /// The smallest clearance of a run.
@@ -230,9 +241,9 @@ fn frame_pieces(model: &Model, f: usize) -> (Vec<Piece>, bool) {
     (guess.into_iter().collect(), true)
 }
 
-/// The clearance of `sol`, with its penetrations as limiting items; `None` when the task has
-/// no payload.
-pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Limiting>)> {
+/// The clearance of `sol`, with its penetrations (the verdict's limiting items,
+/// [`crate::assess::feasibility::add_clearance`]); `None` when the task has no payload.
+pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>)> {
     let check = Check::new(task);
     let has_payload = !task.model.payloads.is_empty()
         || task.grasp.is_some()
@@ -281,7 +292,7 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Limiting>)> 
             }
         }
     }
-    let mut limiting: Vec<Limiting> = Vec::new();
+    let mut limiting: Vec<Penetration> = Vec::new();
     for j in 0..ns {
         let series = &seg[j * n..(j + 1) * n];
         let name = &check.segments[j].name;
@@ -301,7 +312,7 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Limiting>)> 
             }
         }
         // A segment with several shapes gives one item.
-        if limiting.iter().any(|l| &l.item == name) {
+        if limiting.iter().any(|l| &l.segment == name) {
             continue;
         }
         let beyond: Vec<f64> = (0..n)
@@ -319,10 +330,9 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Limiting>)> 
             } else {
                 format!("payload '{payload}'")
             };
-            limiting.push(Limiting {
-                item: name.clone(),
-                quantity: "clearance",
-                margin: -beyond[x.worst],
+            limiting.push(Penetration {
+                segment: name.clone(),
+                depth: beyond[x.worst],
                 first_time: x.first_time,
                 duration: x.time_outside,
                 message: format!(
@@ -335,22 +345,6 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Limiting>)> 
         }
     }
     Some((c, limiting))
-}
-
-/// Adds the clearance of `sol` to `verdict`: its penetrations as limiting items (NOT
-/// FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance could not be judged.
-pub fn apply(task: &Task, sol: &Solution, verdict: &mut Verdict) {
-    let Some((c, limiting)) = judge(task, sol) else {
-        return;
-    };
-    verdict.limiting.extend(limiting);
-    if !verdict.limiting.is_empty() {
-        verdict.status = Status::NotFeasible;
-    } else if c.not_judged.is_some() && verdict.status == Status::Feasible {
-        verdict.status = Status::Undetermined;
-    }
-    verdict.feasible = verdict.status == Status::Feasible;
-    verdict.clearance = Some(c);
 }
 
 impl Clearance {

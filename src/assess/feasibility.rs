@@ -28,46 +28,7 @@ use crate::multibody::model::Model;
 use crate::solve::Solution;
 use crate::task::Task;
 
-/// Where a series `beyond[k]` (positive: outside) is outside: the first crossing time, the
-/// total time outside and the worst sample, with the series linear between samples. `None`
-/// when it never goes above `slack`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Excursion {
-    pub first_time: f64,
-    pub time_outside: f64,
-    pub worst: usize,
-}
-
-/// The [`Excursion`] of `beyond` over `time`.
-pub fn excursion(beyond: &[f64], time: &[f64], slack: f64) -> Option<Excursion> {
-    let worst = (0..beyond.len()).max_by(|&a, &b| beyond[a].total_cmp(&beyond[b]))?;
-    if beyond[worst] <= slack {
-        return None;
-    }
-    let (mut first, mut outside) = (None, 0.0);
-    if beyond[0] > 0.0 {
-        first = Some(time[0]);
-    }
-    for k in 1..beyond.len() {
-        let (b0, b1, t0, t1) = (beyond[k - 1], beyond[k], time[k - 1], time[k]);
-        let (enter, share) = match (b0 > 0.0, b1 > 0.0) {
-            (true, true) => (t0, t1 - t0),
-            (false, true) => {
-                let at = t0 + (t1 - t0) * (-b0) / (b1 - b0);
-                (at, t1 - at)
-            }
-            (true, false) => (t0, (t1 - t0) * b0 / (b0 - b1)),
-            (false, false) => continue,
-        };
-        first.get_or_insert(enter);
-        outside += share;
-    }
-    Some(Excursion {
-        first_time: first.unwrap_or(time[worst]),
-        time_outside: outside,
-        worst,
-    })
-}
+pub use super::excursion::{excursion, Excursion};
 
 /// The suit's torques and the efforts `tau + suit` of every sample (flat, samples x nv).
 pub fn efforts(sol: &Solution, suit: &Suit) -> (Vec<f64>, Vec<f64>) {
@@ -571,13 +532,37 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
     };
     let (suit, effort) = efforts(sol, &task.suit);
     let mut verdict = assess(&task.model, sol, &effort, &task.capacity, Some(&base));
-    crate::assess::clearance::apply(task, sol, &mut verdict);
+    add_clearance(task, sol, &mut verdict);
     Assessment {
         suit,
         effort,
         base,
         verdict,
     }
+}
+
+/// Adds the clearance of `sol` ([`crate::assess::clearance`]) to `verdict`: its penetrations
+/// as limiting items (NOT FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance
+/// could not be judged.
+pub fn add_clearance(task: &Task, sol: &Solution, verdict: &mut Verdict) {
+    let Some((c, penetrations)) = crate::assess::clearance::judge(task, sol) else {
+        return;
+    };
+    verdict.limiting.extend(penetrations.into_iter().map(|p| Limiting {
+        item: p.segment,
+        quantity: "clearance",
+        margin: -p.depth,
+        first_time: p.first_time,
+        duration: p.duration,
+        message: p.message,
+    }));
+    if !verdict.limiting.is_empty() {
+        verdict.status = Status::NotFeasible;
+    } else if c.not_judged.is_some() && verdict.status == Status::Feasible {
+        verdict.status = Status::Undetermined;
+    }
+    verdict.feasible = verdict.status == Status::Feasible;
+    verdict.clearance = Some(c);
 }
 
 /// The wrench the world exerts on the root link at every sample of `sol`: Kane's pass at the

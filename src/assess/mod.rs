@@ -2,5 +2,6 @@
 //! loads on the hands of a grasp ([`grip_loads`]).
 
 pub mod clearance;
+pub mod excursion;
 pub mod feasibility;
 pub mod grip_loads;

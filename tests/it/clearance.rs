@@ -533,3 +533,23 @@ fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_b
         }
     }
 }
+
+#[test]
+fn the_per_sample_clearance_check_allocates_nothing() {
+    let dir = std::env::temp_dir();
+    let task = evasolve::task::parse(&into_the_trunk(), "through.yaml", &dir, "through").unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let check = evasolve::assess::clearance::Check::new(&task);
+    assert!(check.pairs() >= 6, "{} pairs", check.pairs());
+    let mut data = evasolve::kinematics::Data::new(&task.model);
+    let mut out = vec![0.0; check.pairs()];
+    let mut smallest = f64::INFINITY;
+    let n = common::alloc::allocations_in(|| {
+        for k in 0..sol.len() {
+            check.at(&task.model, &mut data, sol.q_at(k), sol.time[k], &mut out);
+            smallest = out.iter().fold(smallest, |a, &b| a.min(b));
+        }
+    });
+    assert_eq!(n, 0, "allocations over {} samples", sol.len());
+    assert!(smallest < -0.01, "{smallest}");
+}

@@ -58,7 +58,9 @@ fn short_task(dir: &Path) -> PathBuf {
             ),
         );
     let path = dir.join("short.yaml");
-    std::fs::write(&path, text).unwrap();
+    // The 1 m box centred on the hand passes through the body (tests/it/clearance.rs): off, so
+    // that `--find` on the mass has a boundary to find.
+    std::fs::write(&path, format!("{text}clearance: off\n")).unwrap();
     path
 }
 

@@ -1186,9 +1186,16 @@ fn cli_writes_the_trajectory_and_the_summary() {
 #[test]
 fn cli_strict_passes_a_task_within_its_limits() {
     let dir = tempfile::tempdir().unwrap();
+    // The Spartan box centred on the hand passes through the body (tests/it/clearance.rs):
+    // this test is about the limits, so clearance is off in a copy of the task.
+    let text = std::fs::read_to_string(root().join("tasks/payload_transfer.yaml"))
+        .unwrap()
+        .replace("../robots", &root().join("robots").display().to_string());
+    let task = dir.path().join("transfer.yaml");
+    std::fs::write(&task, format!("{text}clearance: off\n")).unwrap();
     let o = run(&[
         "solve",
-        "tasks/payload_transfer.yaml",
+        task.to_str().unwrap(),
         "-o",
         dir.path().to_str().unwrap(),
         "--strict",

@@ -18,6 +18,9 @@ fn at_20_hz(dir: &Path, name: &str, file: &str, expect: &str) -> (PathBuf, Strin
     let text = std::fs::read_to_string(root().join("tasks").join(name)).unwrap();
     let robots = root().join("robots").display().to_string();
     let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
+    // These sweeps study strength: the Spartan box centred on the hand passes through the body
+    // (tests/it/clearance.rs), so clearance is off.
+    let text = format!("{text}clearance: off\n");
     assert!(text.contains("rate: 20") && text.contains(expect), "{name}");
     let path = dir.join(file);
     std::fs::write(&path, &text).unwrap();

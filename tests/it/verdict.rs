@@ -51,9 +51,19 @@ impl Csv {
 }
 
 fn solve(task: &Path, out: &Path, extra: &[&str]) -> Output {
+    // A bundled task is copied beside `out` with clearance off ([`UNCLEAR`]).
+    let text = std::fs::read_to_string(task).unwrap();
+    let task = if text.contains("clearance:") || !text.contains("../robots") {
+        task.to_path_buf()
+    } else {
+        let copy = out.with_extension("yaml");
+        let text = text.replace("../robots", &root().join("robots").display().to_string());
+        std::fs::write(&copy, format!("{text}{UNCLEAR}")).unwrap();
+        copy
+    };
     evasolve()
         .arg("solve")
-        .arg(task)
+        .arg(&task)
         .arg("-o")
         .arg(out)
         .args(extra)
@@ -570,9 +580,13 @@ fn kept_circle(dir: &Path, name: &str, capacity: &str) -> std::path::PathBuf {
         .map(|l| format!("{l}\n"))
         .collect();
     let path = dir.join(format!("{name}.yaml"));
-    std::fs::write(&path, format!("{text}{capacity}")).unwrap();
+    std::fs::write(&path, format!("{text}{capacity}{UNCLEAR}")).unwrap();
     path
 }
+
+/// The Spartan box is centred on the hand, so it passes through the body
+/// (tests/it/clearance.rs); the tests here judge strength and ranges, with clearance off.
+const UNCLEAR: &str = "# these tests judge strength and ranges: the Spartan box centred on the hand passes through the body (tests/it/clearance.rs)\nclearance: off\n";
 
 /// The crew file's strengths but the hip's, whose URDF effort is 0: no strength data there.
 const NO_HIP: &str = "capacity:\n  wrist: [-17.2, 13.1]\n  elbow: [-48.1, 45.6]\n  shoulder: [-66.4, 71.2]\n  knee: [-41.5, 65.1]\n  ankle: [-118.4, 41.1]\n";
@@ -587,7 +601,10 @@ fn a_joint_without_strength_data_is_undetermined_never_feasible() {
         &whole,
         &["--no-animation"],
     );
-    assert_eq!(String::from_utf8_lossy(&o.stdout).lines().next(), Some("FEASIBLE"));
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).lines().next(),
+        Some("FEASIBLE (waived: clearance (clearance: off in the task))")
+    );
     assert_eq!(json(&whole.join("summary.json"))["verdict"], "feasible");
     // Without the hip's strength the same motion is undetermined: on the first line, in the
     // summary with the joint and the reason, on the animation page; --strict exits 1.
@@ -635,7 +652,7 @@ fn a_waived_joint_is_listed_and_lets_the_verdict_be_feasible() {
     assert_eq!(o.status.code(), Some(0), "{stdout}");
     assert_eq!(
         stdout.lines().next(),
-        Some("FEASIBLE (waived: hip effort (not loaded in this test))")
+        Some("FEASIBLE (waived: hip effort (not loaded in this test), clearance (clearance: off in the task))")
     );
     let summary = json(&out.join("summary.json"));
     assert_eq!(summary["verdict"], "feasible");
@@ -652,7 +669,7 @@ fn a_waived_joint_is_listed_and_lets_the_verdict_be_feasible() {
     let o = solve(&task, &tmp.path().join("task_waive"), &["--no-animation"]);
     assert_eq!(
         String::from_utf8_lossy(&o.stdout).lines().next(),
-        Some("FEASIBLE (waived: hip effort (the hip is braced))")
+        Some("FEASIBLE (waived: hip effort (the hip is braced), clearance (clearance: off in the task))")
     );
     // A waiver of a joint the robot does not have: exit 2 naming the file, line and key.
     let task = kept_circle(tmp.path(), "bad_waive", &format!("{NO_HIP}waive:\n  hipp: braced\n"));
