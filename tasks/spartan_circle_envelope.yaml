@@ -11,3 +11,7 @@ path: { kind: circle, radius: 0.075, period: 20, plane: xy, direction: ccw }
 task_space: [x, y]
 redundancy: { method: min-norm }
 capacity: ../robots/astronaut_emu.crew.yaml
+# The paper's idealisation puts the payload's centre of mass at the hand's, so its box overlaps
+# the body by construction (tasks/spartan_circle.yaml reports the penetrations). This task is
+# the strength and range envelope, so the clearance check is waived, and its verdict says so.
+clearance: off

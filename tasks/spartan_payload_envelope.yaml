@@ -13,3 +13,7 @@ task_space: [x, y]
 redundancy: { method: min-norm }
 capacity: ../robots/astronaut_emu.crew.yaml
 payload: { link: payload, mass: 1201.4, box: [1.0 m, 0.8 m, 0.9 m] }
+# The paper's idealisation puts the payload's centre of mass at the hand's, so its box overlaps
+# the body by construction (tasks/spartan_circle.yaml reports the penetrations). This task is
+# the strength and range envelope, so the clearance check is waived, and its verdict says so.
+clearance: off

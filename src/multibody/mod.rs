@@ -2,8 +2,8 @@
 //! limits), [`data::Data`] (the workspace one computation writes into, Pinocchio's split), and
 //! the edits applied to a model (payloads on links, removed joints).
 
-pub mod body_record;
 pub mod base;
+pub mod body_record;
 pub mod collision;
 pub mod data;
 pub mod model;

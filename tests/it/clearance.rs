@@ -423,7 +423,7 @@ fn excluding_the_trunk_or_switching_clearance_off_is_honoured() {
     assert!(!v.limiting.iter().any(|l| l.item == "trunk"), "{}", v.headline());
     let c = v.clearance.as_ref().unwrap();
     assert!(c.excluded.contains(&"trunk".to_string()) && c.excluded.contains(&"hand".to_string()));
-    let v = solve(&format!("{text}clearance: off\n"));
+    let v = solve(&format!("{}clearance: off\n", text.replace("\nclearance: off", "\n#")));
     assert!(!v.limiting.iter().any(|l| l.quantity == "clearance"));
     assert!(v.clearance.as_ref().unwrap().waived);
 }
@@ -497,7 +497,8 @@ fn an_unknown_excluded_link_is_refused_with_its_line() {
 /// The verdict of each bundled task: those without a payload, or whose payload stays clear of
 /// the body, keep the verdict they had; the astronaut tasks hold the Spartan box (1 to 1.3 m a
 /// side) centred on the hand, so it passes through the trunk and arms at every instant and
-/// they are NOT FEASIBLE with the trunk among the penetrated segments.
+/// they are NOT FEASIBLE with the trunk among the penetrated segments. The two envelope tasks
+/// (strength and ranges) waive clearance in the file and say so in their headline.
 #[test]
 fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_body() {
     use evasolve::feasibility::Status::*;
@@ -509,8 +510,9 @@ fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_b
         ("two_arm_ordered", Feasible, false),
         ("twin_arm_reach", Feasible, false),
         ("two_hand_box", Feasible, false),
-        ("spartan_circle_envelope", NotFeasible, true),
-        ("spartan_payload_envelope", NotFeasible, true),
+        ("spartan_circle_envelope", Feasible, false),
+        ("spartan_payload_envelope", Feasible, false),
+        ("spartan_circle", NotFeasible, true),
         ("paper_push_keep", NotFeasible, true),
         ("two_hand_spartan", NotFeasible, true),
     ];
@@ -519,6 +521,9 @@ fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_b
         let sol = evasolve::solve::solve(&task).unwrap();
         let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
         assert_eq!(v.status, status, "{name}: {}", v.headline());
+        if name.ends_with("_envelope") {
+            assert!(v.headline().contains("waived: clearance"), "{name}: {}", v.headline());
+        }
         let trunk = v
             .limiting
             .iter()

@@ -60,7 +60,11 @@ fn short_task(dir: &Path) -> PathBuf {
     let path = dir.join("short.yaml");
     // The 1 m box centred on the hand passes through the body (tests/it/clearance.rs): off, so
     // that `--find` on the mass has a boundary to find.
-    std::fs::write(&path, format!("{text}clearance: off\n")).unwrap();
+    std::fs::write(
+        &path,
+        format!("{}clearance: off\n", text.replace("\nclearance: off", "\n#")),
+    )
+    .unwrap();
     path
 }
 

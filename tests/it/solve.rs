@@ -1192,7 +1192,11 @@ fn cli_strict_passes_a_task_within_its_limits() {
         .unwrap()
         .replace("../robots", &root().join("robots").display().to_string());
     let task = dir.path().join("transfer.yaml");
-    std::fs::write(&task, format!("{text}clearance: off\n")).unwrap();
+    std::fs::write(
+        &task,
+        format!("{}clearance: off\n", text.replace("\nclearance: off", "\n#")),
+    )
+    .unwrap();
     let o = run(&[
         "solve",
         task.to_str().unwrap(),

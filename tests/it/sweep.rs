@@ -20,7 +20,7 @@ fn at_20_hz(dir: &Path, name: &str, file: &str, expect: &str) -> (PathBuf, Strin
     let text = text.replace("rate: 100", "rate: 20").replace("../robots", &robots);
     // These sweeps study strength: the Spartan box centred on the hand passes through the body
     // (tests/it/clearance.rs), so clearance is off.
-    let text = format!("{text}clearance: off\n");
+    let text = format!("{}clearance: off\n", text.replace("\nclearance: off", "\n#"));
     assert!(text.contains("rate: 20") && text.contains(expect), "{name}");
     let path = dir.join(file);
     std::fs::write(&path, &text).unwrap();

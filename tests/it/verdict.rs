@@ -58,7 +58,7 @@ fn solve(task: &Path, out: &Path, extra: &[&str]) -> Output {
     } else {
         let copy = out.with_extension("yaml");
         let text = text.replace("../robots", &root().join("robots").display().to_string());
-        std::fs::write(&copy, format!("{text}{UNCLEAR}")).unwrap();
+        std::fs::write(&copy, format!("{}{UNCLEAR}", text.replace("\nclearance: off", "\n#"))).unwrap();
         copy
     };
     evasolve()
@@ -580,7 +580,11 @@ fn kept_circle(dir: &Path, name: &str, capacity: &str) -> std::path::PathBuf {
         .map(|l| format!("{l}\n"))
         .collect();
     let path = dir.join(format!("{name}.yaml"));
-    std::fs::write(&path, format!("{text}{capacity}{UNCLEAR}")).unwrap();
+    std::fs::write(
+        &path,
+        format!("{}{capacity}{UNCLEAR}", text.replace("\nclearance: off", "\n#")),
+    )
+    .unwrap();
     path
 }
 
