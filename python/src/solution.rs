@@ -108,6 +108,7 @@ fn write_solution(w: &mut Writer, s: &Solution) {
         w.f64s(&t.position_error).f64s(&t.orientation_error);
     }
     write_points(w, &s.grip);
+    w.f64s(&s.contact);
     w.u64(s.steps as u64).u64(s.most_substeps as u64);
 }
 
@@ -133,6 +134,7 @@ fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
         });
     }
     let grip = read_points(r)?;
+    let contact = r.f64s()?;
     let (steps, most_substeps) = (r.u64()? as usize, r.u64()? as usize);
     if [&q, &qd, &qdd, &tau].iter().any(|v| v.len() != time.len() * nv) {
         return Err(r.bad("the joint series do not have samples x dof numbers"));
@@ -153,6 +155,7 @@ fn read_solution(r: &mut Reader<'_>) -> evasolve::Result<Solution> {
         max_damping,
         effectors,
         grip,
+        contact,
         steps,
         most_substeps,
     })
