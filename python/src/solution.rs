@@ -58,8 +58,16 @@ impl PySolution {
             .get_or_init(|| evasolve::feasibility::assess_task(&self.task, &self.sol, None).verdict)
     }
 
+    /// A samples x joints array of a flat samples x nv series. A free base's six coordinates
+    /// (ahead of the joints) are left out, as in trajectory.csv, whose `root.*` columns give
+    /// the base's pose and twist (`solution["root.x"]`, ...).
     fn joints<'py>(&self, py: Python<'py>, flat: &[f64]) -> Bound<'py, PyArrayDyn<f64>> {
-        output(py, flat.to_vec(), &[self.sol.len(), self.sol.nv])
+        let (nv, nb) = (self.sol.nv, self.task.model.base_dofs);
+        let values: Vec<f64> = flat
+            .chunks(nv.max(1))
+            .flat_map(|row| row[nb.min(row.len())..].iter().copied())
+            .collect();
+        output(py, values, &[self.sol.len(), nv - nb.min(nv)])
     }
 
     fn column_at<'py>(&self, py: Python<'py>, c: usize) -> Bound<'py, PyArray1<f64>> {

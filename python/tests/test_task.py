@@ -38,7 +38,10 @@ def test_solution_equals_the_trajectory_csv_bit_for_bit(solved, task):
     header, values = read_csv(d / "trajectory.csv")
     assert s.columns == header
     assert len(s) == values.shape[0]
-    n = s.task.model.dof
+    # The joints (a free base's six coordinates are the root.* columns, not joints).
+    n = s.q.shape[1]
+    assert header[1 : 1 + n] == ["q." + j for j in s.task.model.joint_names[-n:]]
+    assert n == s.task.model.dof or any(c.startswith("root.") for c in header)
     assert s.q.shape == (len(s), n) and s.tau.shape == (len(s), n)
     np.testing.assert_array_equal(s.time, values[:, 0])
     np.testing.assert_array_equal(s.q, values[:, 1 : 1 + n])
