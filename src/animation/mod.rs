@@ -90,7 +90,7 @@ fn verdict_data(task: &Task, sol: &Solution, effort: &[f64]) -> data::VerdictDat
     let has_base = task.capacity.base_force.is_some() || task.capacity.base_moment.is_some();
     let base = has_base.then(|| crate::assess::feasibility::base_reactions(task, sol));
     let mut v = crate::assess::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
-    crate::assess::feasibility::add_clearance(task, sol, &mut v);
+    crate::assess::feasibility::add_task_judgements(task, sol, &mut v);
     data::VerdictData {
         status: v.status.key().into(),
         headline: v.headline(),

@@ -242,7 +242,7 @@ fn frame_pieces(model: &Model, f: usize) -> (Vec<Piece>, bool) {
 }
 
 /// The clearance of `sol`, with its penetrations (the verdict's limiting items,
-/// [`crate::assess::feasibility::add_clearance`]); `None` when the task has no payload.
+/// [`crate::assess::feasibility::add_task_judgements`]); `None` when the task has no payload.
 pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>)> {
     let check = Check::new(task);
     let has_payload = !task.model.payloads.is_empty()

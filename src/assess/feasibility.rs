@@ -116,6 +116,8 @@ pub enum Judged {
     Effort,
     /// Its angle: no finite range (no measured range).
     Angle,
+    /// A contact's load (`joint` names the contact's link): no load limit to judge it against.
+    Contact,
 }
 
 impl Judged {
@@ -124,6 +126,7 @@ impl Judged {
         match self {
             Judged::Effort => "effort",
             Judged::Angle => "angle",
+            Judged::Contact => "contact load",
         }
     }
 }
@@ -313,6 +316,7 @@ pub fn unjudged_words(unjudged: &[Unjudged]) -> String {
     for (what, noun) in [
         (Judged::Effort, "no strength data"),
         (Judged::Angle, "no measured range"),
+        (Judged::Contact, "no load limit"),
     ] {
         let names: Vec<&str> = unjudged
             .iter()
@@ -320,10 +324,11 @@ pub fn unjudged_words(unjudged: &[Unjudged]) -> String {
             .map(|u| u.joint.as_str())
             .collect();
         if !names.is_empty() {
+            let thing = if what == Judged::Contact { "contact" } else { "joint" };
             let (n, verb) = if names.len() == 1 {
-                ("1 joint".to_string(), "has")
+                (format!("1 {thing}"), "has")
             } else {
-                (format!("{} joints", names.len()), "have")
+                (format!("{} {thing}s", names.len()), "have")
             };
             parts.push(format!("{n} {verb} {noun} ({})", names.join(", ")));
         }
@@ -533,7 +538,7 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
     };
     let (suit, effort) = efforts(sol, &task.suit);
     let mut verdict = assess(&task.model, sol, &effort, &task.capacity, Some(&base));
-    add_clearance(task, sol, &mut verdict);
+    add_task_judgements(task, sol, &mut verdict);
     Assessment {
         suit,
         effort,
@@ -542,10 +547,34 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
     }
 }
 
-/// Adds the clearance of `sol` ([`crate::assess::clearance`]) to `verdict`: its penetrations
-/// as limiting items (NOT FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance
-/// could not be judged.
-pub fn add_clearance(task: &Task, sol: &Solution, verdict: &mut Verdict) {
+/// Adds to `verdict` what the task judges beyond the joints, for every caller (the run, sweeps,
+/// the animation page): the clearance of `sol` and the task's contacts.
+pub fn add_task_judgements(task: &Task, sol: &Solution, verdict: &mut Verdict) {
+    add_clearance(task, sol, verdict);
+    add_contacts(task, verdict);
+}
+
+/// The task's contacts: their loads have no limit to be judged against (crew-file contact
+/// limits are not read yet), so each is listed as unjudged and a verdict that would be
+/// FEASIBLE is UNDETERMINED.
+fn add_contacts(task: &Task, verdict: &mut Verdict) {
+    for c in &task.contacts {
+        verdict.unjudged.push(Unjudged {
+            joint: c.link.clone(),
+            what: Judged::Contact,
+            reason: "no load limit: contact limits are not read from the crew file yet".into(),
+        });
+    }
+    if !task.contacts.is_empty() && verdict.status == Status::Feasible {
+        verdict.status = Status::Undetermined;
+    }
+    verdict.feasible = verdict.status == Status::Feasible;
+}
+
+/// The clearance of `sol` ([`crate::assess::clearance`]): its penetrations as limiting items
+/// (NOT FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance could not be
+/// judged.
+fn add_clearance(task: &Task, sol: &Solution, verdict: &mut Verdict) {
     let Some((c, penetrations)) = crate::assess::clearance::judge(task, sol) else {
         return;
     };

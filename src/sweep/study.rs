@@ -253,7 +253,7 @@ impl Study {
         let (_, effort) = feasibility::efforts(sol, &task.suit);
         let base = self.base_reaction(task, sol);
         let mut verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
-        crate::assess::feasibility::add_clearance(task, sol, &mut verdict);
+        crate::assess::feasibility::add_task_judgements(task, sol, &mut verdict);
         let n = sol.nv;
         let peak = |v: &[f64], d: usize| (0..sol.len()).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
         let mut peak_capacity = Vec::with_capacity(n);

@@ -207,3 +207,24 @@ fn the_split_at_a_sample_allocates_nothing() {
         }
     }
 }
+
+/// Contact loads have no limits to be judged against yet: the stance is UNDETERMINED, naming
+/// both feet, never FEASIBLE.
+#[test]
+fn unjudged_contact_loads_make_the_stance_undetermined() {
+    let task = common::bundled("two_feet_stance", |s| s);
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
+    assert_eq!(
+        v.status,
+        evasolve::feasibility::Status::Undetermined,
+        "{}",
+        v.headline()
+    );
+    assert!(
+        v.headline()
+            .contains("2 contacts have no load limit (left_foot, right_foot)"),
+        "{}",
+        v.headline()
+    );
+}
