@@ -13,6 +13,7 @@ pub mod geometry;
 
 use std::path::Path;
 
+use crate::assess::feasibility::Verdict;
 use crate::error::Result;
 use crate::solve::Solution;
 use crate::task::Task;
@@ -32,19 +33,21 @@ pub const DATA_ID: &str = "evasolve-data";
 /// The data block of a solved task (and of its verification, when there is one), with the
 /// efforts of the task's suit ([`crate::assess::feasibility::efforts`]).
 pub fn data(task: &Task, sol: &Solution, replay: Option<&Replay>) -> AnimationData {
-    let (_, effort) = crate::assess::feasibility::efforts(sol, &task.suit);
-    data_with_base(task, sol, replay, &base_forces(task, sol), &effort)
+    let assessment = crate::assess::feasibility::assess_task(task, sol, None);
+    let forces: Vec<nalgebra::Vector3<f64>> = assessment.base.iter().map(|w| w.force).collect();
+    data_with_base(task, sol, replay, &forces, &assessment.effort, &assessment.verdict)
 }
 
-/// [`data`](fn@data) with the base force of every sample given (world axes, N) and the muscles' efforts
-/// `tau + suit` (samples x nv), as the run already has them from the trajectory's rows and the
-/// verdict.
+/// [`data`](fn@data) with the base force of every sample given (world axes, N), the muscles' efforts
+/// `tau + suit` (samples x nv) and the verdict, as the run already has them from the trajectory's
+/// rows and the verdict (judging again would cost as much as the run's own verdict).
 pub fn data_with_base(
     task: &Task,
     sol: &Solution,
     replay: Option<&Replay>,
     base_force: &[nalgebra::Vector3<f64>],
     effort: &[f64],
+    verdict: &Verdict,
 ) -> AnimationData {
     let model = &task.model;
     let n = sol.len();
@@ -80,21 +83,11 @@ pub fn data_with_base(
             capacity: Some(capacity_series(&task.capacity, sol)),
             share: Some(share_series(&task.capacity, sol, effort)),
             grasp_payload: task.grasp.as_ref().and_then(|g| grasp_payload(g, sol)),
-            verdict: Some(verdict_data(task, sol, effort)),
+            verdict: Some(data::VerdictData {
+                status: verdict.status.key().into(),
+                headline: verdict.headline(),
+            }),
         },
-    }
-}
-
-/// The verdict of `sol` with `effort`, as the table's first line gives it (the base reaction
-/// is recomputed only when the task limits it).
-fn verdict_data(task: &Task, sol: &Solution, effort: &[f64]) -> data::VerdictData {
-    let has_base = task.capacity.base_force.is_some() || task.capacity.base_moment.is_some();
-    let base = has_base.then(|| crate::assess::feasibility::base_reactions(task, sol));
-    let mut v = crate::assess::feasibility::assess(&task.model, sol, effort, &task.capacity, base.as_deref());
-    crate::assess::feasibility::add_task_judgements(task, sol, &mut v);
-    data::VerdictData {
-        status: v.status.key().into(),
-        headline: v.headline(),
     }
 }
 
@@ -293,7 +286,8 @@ pub fn prepare(path: &Path, task: &Task, sol: &Solution, replay: Option<&Replay>
     crate::util::io::prepare(path, page(&data(task, sol, replay)).as_bytes())
 }
 
-/// [`prepare`] with the base force and the efforts of every sample given ([`data_with_base`]).
+/// [`prepare`] with the base force, the efforts of every sample and the verdict given
+/// ([`data_with_base`]).
 pub fn prepare_with_base(
     path: &Path,
     task: &Task,
@@ -301,9 +295,10 @@ pub fn prepare_with_base(
     replay: Option<&Replay>,
     base_force: &[nalgebra::Vector3<f64>],
     effort: &[f64],
+    verdict: &Verdict,
 ) -> Result<AtomicFile> {
     crate::util::io::prepare(
         path,
-        page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
+        page(&data_with_base(task, sol, replay, base_force, effort, verdict)).as_bytes(),
     )
 }

@@ -147,6 +147,7 @@ fn outputs(
             None,
             &forces,
             &assessment.effort,
+            &assessment.verdict,
         )
     })?;
     Ok(())

@@ -293,6 +293,7 @@ fn animation_page(
         replay,
         &forces,
         &assessment.effort,
+        &assessment.verdict,
     )
     .map(Some)
 }

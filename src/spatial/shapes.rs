@@ -97,8 +97,20 @@ impl Convex {
 
 /// The signed distance between `a` at `pa` and `b` at `pb` (m): the gap between them when they
 /// are apart, minus the depth to which they overlap otherwise.
+///
+/// When a box is one of the two, the separating axes are the facet normals of the cores'
+/// Minkowski difference, and it is tried first: when every axis overlaps, the cores overlap and
+/// the smallest overlap is the depth, with no GJK; otherwise GJK gives the gap. (Two segments'
+/// or points' difference is flat, and its in-plane facets are not among the axes: there GJK
+/// decides.)
 pub fn signed_distance(a: &Convex, pa: &Pose, b: &Convex, pb: &Pose) -> f64 {
     let radii = a.radius() + b.radius();
+    if matches!(a, Convex::Box { .. }) || matches!(b, Convex::Box { .. }) {
+        let depth = core_depth(a, pa, b, pb);
+        if depth > 0.0 {
+            return -(radii + depth);
+        }
+    }
     match core_distance(a, pa, b, pb) {
         Some(d) => d - radii,
         None => -(radii + core_depth(a, pa, b, pb)),
@@ -274,15 +286,24 @@ fn closest_on_tetrahedron(s: &mut [Vector3<f64>; 4]) -> (Vector3<f64>, usize) {
 
 /// The penetration depth of the overlapping cores: the smallest `h_A(n) + h_B(-n)` over the
 /// cross products `n` of their generators (0 when they span no plane: a point or parallel
-/// segments, which a move across their line separates).
+/// segments, which a move across their line separates; and 0 as soon as one axis separates
+/// them).
+///
+/// A core is its centre `c` plus `Σ t_k g_k` with `|t_k| ≤ h_k`, so `h(n) = c·n + Σ h_k |g_k·n|`,
+/// even in `n` apart from `c·n`: the smaller of the overlaps along `n` and `-n` is
+/// `r_A(n) + r_B(n) - |(c_A - c_B)·n|`, both signs at once.
 fn core_depth(a: &Convex, pa: &Pose, b: &Convex, pb: &Pose) -> f64 {
     let mut gens = [Vector3::zeros(); 6];
+    let mut half = [0.0; 6];
     let (mut ga, mut gb) = ([Vector3::zeros(); 3], [Vector3::zeros(); 3]);
     let na = a.generators(pa, &mut ga);
     let nb = b.generators(pb, &mut gb);
     gens[..na].copy_from_slice(&ga[..na]);
     gens[na..na + nb].copy_from_slice(&gb[..nb]);
+    half[..na].copy_from_slice(&a.half_extents()[..na]);
+    half[na..na + nb].copy_from_slice(&b.half_extents()[..nb]);
     let m = na + nb;
+    let centres = pa.pos - pb.pos;
     let mut depth = f64::INFINITY;
     for i in 0..m {
         for j in i + 1..m {
@@ -291,11 +312,12 @@ fn core_depth(a: &Convex, pa: &Pose, b: &Convex, pb: &Pose) -> f64 {
             if len < 1e-9 {
                 continue;
             }
-            let n = n / len;
-            for n in [n, -n] {
-                let overlap = a.core_support_value(pa, &n) + b.core_support_value(pb, &-n);
-                depth = depth.min(overlap.max(0.0));
+            let reach: f64 = (0..m).map(|k| half[k] * gens[k].dot(&n).abs()).sum();
+            let overlap = (reach - centres.dot(&n).abs()) / len;
+            if overlap <= 0.0 {
+                return 0.0;
             }
+            depth = depth.min(overlap);
         }
     }
     if depth.is_finite() {
@@ -306,9 +328,12 @@ fn core_depth(a: &Convex, pa: &Pose, b: &Convex, pb: &Pose) -> f64 {
 }
 
 impl Convex {
-    /// `max over core points x of n . x`.
-    fn core_support_value(&self, pose: &Pose, n: &Vector3<f64>) -> f64 {
-        n.dot(&self.core_support(pose, n))
+    /// The half lengths of the core along its [`Convex::generators`], in their order.
+    fn half_extents(&self) -> [f64; 3] {
+        match *self {
+            Convex::Box { half } => half,
+            Convex::Capsule { half_length, .. } => [half_length, 0.0, 0.0],
+        }
     }
 }
 
