@@ -296,12 +296,7 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
     for j in 0..ns {
         let series = &seg[j * n..(j + 1) * n];
         let name = &check.segments[j].name;
-        if let Some((d, k)) = series
-            .iter()
-            .enumerate()
-            .map(|(k, d)| (*d, k))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-        {
+        if let Some((d, k)) = closest_sample(series) {
             if c.closest.as_ref().is_none_or(|x| d < x.distance) {
                 c.closest = Some(Closest {
                     distance: d,
@@ -345,6 +340,17 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
         }
     }
     Some((c, limiting))
+}
+
+/// Distances this close (m) are one: in a hold, the distance repeats to rounding.
+const SAME: f64 = 1e-12;
+
+/// The smallest value of `series` and the first sample within [`SAME`] of it, so that rounding
+/// noise along a hold does not choose the time.
+fn closest_sample(series: &[f64]) -> Option<(f64, usize)> {
+    let min = series.iter().copied().min_by(f64::total_cmp)?;
+    let k = series.iter().position(|&d| d <= min + SAME)?;
+    Some((min, k))
 }
 
 impl Clearance {

@@ -10,6 +10,9 @@ use crate::task::{self, Acceleration, Task};
 use crate::util::io as output;
 use crate::verify::{self, Replay};
 
+/// A prepared file's thread ended: preparing a file does not panic.
+const JOINED: &str = "preparing a file does not panic";
+
 /// What a run produced.
 #[derive(Debug)]
 pub struct Outcome {
@@ -192,49 +195,36 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     } else {
         None
     };
-    let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
-    let joints = report::summarise_with(&task, &solution, &assessment.effort);
-    let verdict = &assessment.verdict;
-    let mut summary = report::summary_json_with(&task, &solution, &joints, verdict);
-    if let (Some((_, json)), Some(map)) = (&optimized, summary.as_object_mut()) {
-        map.insert("optimize".into(), json.clone());
-    }
-    let summary = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
-    let summary = output::prepare(&dir.join("summary.json"), summary.as_bytes())?;
-    let mut text = report::table_with(&task, &solution, &joints, verdict);
-    if let Some((line, _)) = &optimized {
-        text.push_str(line);
-    }
-    if joints.iter().any(|j| !j.violations.is_empty()) {
-        text.push_str(&velocity_share_line(&task, &solution));
-    }
-    if let Some(hint) = limits_hint(&task, &solution) {
-        text.push_str(&hint);
-    }
-    // The plots, the feasibility plots and the animation page are prepared on threads of their
-    // own while this one formats the OpenSim and verification files.
-    let (plots, feasibility, page, others) = std::thread::scope(|scope| {
+    // What does not depend on the verdict (the solve's plots, the OpenSim and verification
+    // files) is prepared on threads of its own while this one judges; the feasibility plots and
+    // the page, which show the verdict, follow it, on two threads.
+    let (assessment, joints, text, summary, plots, feasibility, page, others) = std::thread::scope(|scope| {
         let plots = scope.spawn(|| crate::plot::solve::solve_plots(&dir.join("plots"), &task, &solution));
-        let feasibility =
-            scope.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
-        let page = scope.spawn(|| animation_page(&dir, &task, &solution, replay.as_ref(), &assessment, options));
-        let others = other_files(&dir, &task, &solution, replay.as_ref(), &mut text);
-        let joined = "preparing a file does not panic";
-        (
-            plots.join().expect(joined),
-            feasibility.join().expect(joined),
-            page.join().expect(joined),
-            others,
-        )
+        let others = scope.spawn(|| other_files(&dir, &task, &solution, replay.as_ref()));
+        let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
+        let (feasibility, page) = std::thread::scope(|inner| {
+            let feasibility =
+                inner.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+            let page = animation_page(&dir, &task, &solution, replay.as_ref(), &assessment, options);
+            (feasibility.join().expect(JOINED), page)
+        });
+        let joints = report::summarise_with(&task, &solution, &assessment.effort);
+        let (summary, text) = summary_and_table(&dir, &task, &solution, &joints, &assessment, optimized.as_ref());
+        let plots = plots.join().expect(JOINED);
+        let others = others.join().expect(JOINED);
+        (assessment, joints, text, summary, plots, feasibility, page, others)
     });
+    let (others, verify_text) = others?;
+    let mut text = text;
+    text.push_str(&verify_text);
     // The trajectory's rows are still being formatted on the writer's thread while the other
     // files are prepared: it is waited for only now.
     let mut files = output::Batch::default();
     files.push(writer.finish()?);
-    files.push(summary);
+    files.push(summary?);
     files.extend(plots?);
     files.extend(feasibility?);
-    files.extend(others?);
+    files.extend(others);
     files.extend(page?);
     files.commit()?;
     text.push_str(&format!("wrote {}\n", dir.display()));
@@ -249,16 +239,46 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
     })
 }
 
-/// The OpenSim files and the verification's files and plots (their text appended to `text`),
-/// each under a temporary name.
+/// `summary.json` under a temporary name, and the table a person reads (with what the
+/// optimisation bought, and hints when a limit broke).
+fn summary_and_table(
+    dir: &Path,
+    task: &Task,
+    solution: &Solution,
+    joints: &[JointSummary],
+    assessment: &crate::assess::feasibility::Assessment,
+    optimized: Option<&(String, serde_json::Value)>,
+) -> (Result<output::AtomicFile>, String) {
+    let verdict = &assessment.verdict;
+    let mut summary = report::summary_json_with(task, solution, joints, verdict);
+    if let (Some((_, json)), Some(map)) = (optimized, summary.as_object_mut()) {
+        map.insert("optimize".into(), json.clone());
+    }
+    let summary = serde_json::to_string_pretty(&summary).expect("JSON of plain values");
+    let summary = output::prepare(&dir.join("summary.json"), summary.as_bytes());
+    let mut text = report::table_with(task, solution, joints, verdict);
+    if let Some((line, _)) = optimized {
+        text.push_str(line);
+    }
+    if joints.iter().any(|j| !j.violations.is_empty()) {
+        text.push_str(&velocity_share_line(task, solution));
+    }
+    if let Some(hint) = limits_hint(task, solution) {
+        text.push_str(&hint);
+    }
+    (summary, text)
+}
+
+/// The OpenSim files and the verification's files and plots, each under a temporary name, with
+/// the verification's text for the report.
 fn other_files(
     dir: &Path,
     task: &Task,
     solution: &Solution,
     replay: Option<&Replay>,
-    text: &mut String,
-) -> Result<Vec<output::AtomicFile>> {
+) -> Result<(Vec<output::AtomicFile>, String)> {
     let mut files = crate::cli::opensim::prepare(dir, task, solution)?;
+    let mut text = String::new();
     if let Some(r) = replay {
         let json = serde_json::to_string_pretty(&verify::json(r)).expect("JSON of plain values");
         files.push(output::prepare(&dir.join("verify.json"), json.as_bytes())?);
@@ -270,7 +290,7 @@ fn other_files(
         text.push('\n');
         text.push_str(&verify::text(task, solution, r));
     }
-    Ok(files)
+    Ok((files, text))
 }
 
 /// The animation page under a temporary name, unless `--no-animation`.
