@@ -275,23 +275,7 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
         return Some((c, Vec::new()));
     }
     let (np, ns, n) = (check.payloads.len(), check.segments.len(), sol.len());
-    let mut data = Data::new(&task.model);
-    let mut out = vec![0.0; np * ns];
-    // Per segment and sample: the smallest distance over the payloads, and which payload.
-    let mut seg = vec![f64::INFINITY; ns * n];
-    let mut who = vec![0usize; ns * n];
-    for k in 0..n {
-        check.at(&task.model, &mut data, sol.q_at(k), sol.time[k], &mut out);
-        for i in 0..np {
-            for j in 0..ns {
-                let d = out[i * ns + j];
-                if d < seg[j * n + k] {
-                    seg[j * n + k] = d;
-                    who[j * n + k] = i;
-                }
-            }
-        }
-    }
+    let (seg, who) = closest_over_payloads(&check, task, sol);
     let mut limiting: Vec<Penetration> = Vec::new();
     for j in 0..ns {
         let series = &seg[j * n..(j + 1) * n];
@@ -340,6 +324,51 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
         }
     }
     Some((c, limiting))
+}
+
+/// Per segment and sample (`[segment * samples + sample]`): the smallest distance over the
+/// payloads, and which payload. The samples are shared out in blocks over the thread pool; each
+/// block has its own kinematics workspace, and the per-sample loop allocates nothing.
+fn closest_over_payloads(check: &Check, task: &Task, sol: &Solution) -> (Vec<f64>, Vec<usize>) {
+    use rayon::prelude::*;
+    const BLOCK: usize = 512;
+    let (np, ns, n) = (check.payloads.len(), check.segments.len(), sol.len());
+    // Sample-major within each block: `[sample * ns + segment]`.
+    let blocks: Vec<(Vec<f64>, Vec<usize>)> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+            let mut data = Data::new(&task.model);
+            let mut out = vec![0.0; np * ns];
+            let mut seg = vec![f64::INFINITY; ns * range.len()];
+            let mut who = vec![0usize; ns * range.len()];
+            for (r, k) in range.enumerate() {
+                check.at(&task.model, &mut data, sol.q_at(k), sol.time[k], &mut out);
+                for i in 0..np {
+                    for j in 0..ns {
+                        let d = out[i * ns + j];
+                        if d < seg[r * ns + j] {
+                            seg[r * ns + j] = d;
+                            who[r * ns + j] = i;
+                        }
+                    }
+                }
+            }
+            (seg, who)
+        })
+        .collect();
+    let mut seg = vec![f64::INFINITY; ns * n];
+    let mut who = vec![0usize; ns * n];
+    for (b, (bs, bw)) in blocks.iter().enumerate() {
+        for r in 0..bs.len() / ns.max(1) {
+            let k = b * BLOCK + r;
+            for j in 0..ns {
+                seg[j * n + k] = bs[r * ns + j];
+                who[j * n + k] = bw[r * ns + j];
+            }
+        }
+    }
+    (seg, who)
 }
 
 /// Distances this close (m) are one: in a hold, the distance repeats to rounding.

@@ -270,7 +270,14 @@ pub fn push_shortest(out: &mut String, buf: &mut zmij::Buffer, x: f64) {
         }
         return;
     }
-    let (digits, point) = decimal_digits(buf.format_finite(x));
+    let text = buf.format_finite(x);
+    // Plain digits with a fraction are laid out as the standard library lays them out for the
+    // magnitudes it writes plainly: taken as they are.
+    if (1e-4..1e15).contains(&x.abs()) && !text.contains(['e', 'E']) && !text.ends_with(".0") && text.contains('.') {
+        out.push_str(text);
+        return;
+    }
+    let (digits, point) = decimal_digits(text);
     let mut line = [0u8; 48];
     let mut n = 0;
     let mut put = |bytes: &[u8]| {
@@ -415,6 +422,10 @@ fn short_decimal(m: u64, k: i32) -> bool {
     }
     // m odd: m · 2^k = m · 5^j / 10^j, whose digits are those of m · 5^j (no trailing zero).
     let j = k.unsigned_abs();
+    // 5^26 alone has 19 digits.
+    if j >= 26 {
+        return false;
+    }
     5u128
         .checked_pow(j)
         .and_then(|p| p.checked_mul(u128::from(m)))
