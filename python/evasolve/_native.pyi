@@ -166,6 +166,18 @@ class Solution:
     @property
     def summary(self) -> dict[str, Any]:
         """The content of summary.json."""
+    @property
+    def verdict(self) -> str:
+        """`feasible`, `not_feasible` or `undetermined`."""
+    @property
+    def feasible(self) -> bool:
+        """True only for the `feasible` verdict."""
+    @property
+    def optimization(self) -> dict[str, Any] | None:
+        """With `optimize:`, what the optimisation bought (summary.json's `optimize`); else None."""
+    @property
+    def clearance(self) -> dict[str, Any] | None:
+        """summary.json's `clearance` (smallest payload-body distance, m); None with no payload."""
     def verify(self) -> dict[str, Any]:
         """The checks of `evasolve verify`, as verify.json holds them: `passed`, and `checks`
         with `name`, `value`, `tolerance`, `unit`, `passed` each."""

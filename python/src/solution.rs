@@ -26,6 +26,8 @@ pub struct PySolution {
     /// The CSV's column names and its numbers, row-major (filled on first use).
     table: OnceLock<(Vec<String>, Vec<f64>)>,
     verdict: OnceLock<evasolve::feasibility::Verdict>,
+    /// With `optimize:`, what the optimisation bought (summary.json's `optimize`).
+    optimization: Option<serde_json::Value>,
 }
 
 impl PySolution {
@@ -36,7 +38,14 @@ impl PySolution {
             sol,
             table: OnceLock::new(),
             verdict: OnceLock::new(),
+            optimization: None,
         }
+    }
+
+    /// The solution of an optimised task, with the optimiser's report.
+    pub(crate) fn with_optimization(mut self, json: serde_json::Value) -> PySolution {
+        self.optimization = Some(json);
+        self
     }
 
     fn table(&self) -> &(Vec<String>, Vec<f64>) {
@@ -248,9 +257,34 @@ impl PySolution {
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let json = py.detach(|| {
             let joints = evasolve::report::summarise(&self.task, &self.sol);
-            evasolve::report::summary_json(&self.task, &self.sol, &joints)
+            let mut json = evasolve::report::summary_json(&self.task, &self.sol, &joints);
+            if let (Some(o), Some(map)) = (&self.optimization, json.as_object_mut()) {
+                map.insert("optimize".into(), o.clone());
+            }
+            json
         });
         to_python(py, &json)
+    }
+
+    /// For a task with `optimize:`, what the optimisation bought, as summary.json's
+    /// `optimize` gives it: the objective, the warm start's and the optimum's largest share
+    /// (with the joint and time), iterations, solves, the KKT residual, whether it converged,
+    /// and the time; `None` for a task without it.
+    #[getter]
+    fn optimization<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.optimization.as_ref().map(|o| to_python(py, o)).transpose()
+    }
+
+    /// The payload's clearance from the body, as summary.json's `clearance` gives it: the
+    /// smallest distance (m, negative: a penetration), the segment, the payload and the time,
+    /// the links left out and why, and whether it was judged; `None` for a task with no payload.
+    #[getter]
+    fn clearance<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let json = py.detach(|| {
+            let joints = evasolve::report::summarise(&self.task, &self.sol);
+            evasolve::report::summary_json(&self.task, &self.sol, &joints)
+        });
+        json.get("clearance").map(|c| to_python(py, c)).transpose()
     }
 
     /// The verdict: `feasible` (every joint judged or waived, nothing fails), `not_feasible`
@@ -303,6 +337,8 @@ impl PySolution {
                 let mut w = Writer::new("solution");
                 w.bytes(&self.owner.state()?);
                 write_solution(&mut w, &self.sol);
+                let optimization = self.optimization.as_ref().map(|o| o.to_string()).unwrap_or_default();
+                w.str(&optimization);
                 Ok::<_, evasolve::Error>(w.finish())
             })
             .map_err(|e| to_py(e, Stage::Read))?;
@@ -316,8 +352,19 @@ impl PySolution {
             let mut r = Reader::new(state, "solution")?;
             let task = PyTask::from_state(r.bytes()?)?;
             let sol = read_solution(&mut r)?;
+            let optimization = r.str()?;
             r.end()?;
-            Ok(PySolution::new(task, sol))
+            let solution = PySolution::new(task, sol);
+            Ok(match optimization.as_str() {
+                "" => solution,
+                text => solution.with_optimization(serde_json::from_str(text).map_err(|e| {
+                    evasolve::Error::input(
+                        "<pickle>",
+                        "solution",
+                        format!("the optimisation's report is not JSON ({e})"),
+                    )
+                })?),
+            })
         })
         .map_err(|e| to_py(e, Stage::Read))
     }

@@ -263,21 +263,23 @@ impl PyTask {
         })
     }
 
-    /// Solves the task over its whole duration (without the GIL). Raises SolveError at a
-    /// singular posture, a target out of reach or a path error beyond `max_path_error`.
+    /// Solves the task over its whole duration (without the GIL), with the task's `optimize:`
+    /// when it has one (the solution's `optimization` then holds what it bought). Raises
+    /// SolveError at a singular posture, a target out of reach or a path error beyond
+    /// `max_path_error`.
     fn solve(&self, py: Python<'_>) -> PyResult<PySolution> {
-        if self.task.optimize.is_some() {
-            // The whole-motion optimisation runs from the command line only (issue: sweeps,
-            // `--find` and Python do not take it yet); solving without it would silently give
-            // another motion than `evasolve solve` does.
-            let e = evasolve::Error::input(
-                &self.task.file,
-                "key 'optimize'",
-                "the whole-motion optimisation is not available from Python yet: run `evasolve solve` on this task, or remove `optimize`",
-            );
-            return Err(to_py(e, Stage::Compute));
-        }
         let task = Arc::clone(&self.task);
+        if task.optimize.is_some() {
+            // `optimize:` as `evasolve solve` runs it: the optimiser's solves, then the best
+            // motion solved with the task's own settings; its diagnostics go with the solution.
+            let (sol, json) = py
+                .detach(|| {
+                    evasolve::optimize::solve_optimized(&task, &mut |_, _| std::ops::ControlFlow::Continue(()))
+                        .map(|(sol, outcome, best)| (sol, outcome.json(&task, &best)))
+                })
+                .map_err(|e| to_py(e, Stage::Compute))?;
+            return Ok(PySolution::new(self.share(), sol).with_optimization(json));
+        }
         let sol = py
             .detach(|| evasolve::solve::solve(&task))
             .map_err(|e| to_py(e, Stage::Compute))?;

@@ -32,16 +32,68 @@ def solved(tmp_path_factory, cli):
     return out
 
 
-# Tasks with `optimize:` are solved by the command line only (the package refuses them, below).
+# Tasks with `optimize:` take seconds per solve: they are checked on a small arm below.
 OPTIMIZED = [t for t in TASKS if "\noptimize:" in t.read_text()]
 SOLVABLE = [t for t in TASKS if t not in OPTIMIZED]
 
 
-def test_an_optimized_task_is_refused_rather_than_solved_without_its_optimisation():
+def arm3(tmp_path):
+    """A planar 3-link arm (0.4 m, 1 kg links, effort limits 6/4/2 N m) moving its hand by
+    (-0.2, 0.1) m in 1 s under gravity, with the whole-motion optimisation of its one redundant
+    direction."""
+    parts = ['<?xml version="1.0"?>\n<robot name="arm3">\n  <link name="base"/>\n']
+    inertial = (
+        '<inertial><origin xyz="0.2 0 0"/><mass value="1"/>'
+        '<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>'
+    )
+    parent = "base"
+    for i, effort in enumerate([6, 4, 2]):
+        link, x = f"l{i + 1}", 0.0 if i == 0 else 0.4
+        parts.append(
+            f'  <link name="{link}">{inertial}</link>\n  <joint name="j{i + 1}" type="revolute">'
+            f'<parent link="{parent}"/><child link="{link}"/><origin xyz="{x} 0 0"/><axis xyz="0 0 1"/>'
+            f'<limit lower="-3" upper="3" effort="{effort}" velocity="0"/></joint>\n'
+        )
+        parent = link
+    parts.append(
+        f'  <link name="hand"/>\n  <joint name="tip" type="fixed"><parent link="{parent}"/>'
+        '<child link="hand"/><origin xyz="0.4 0 0"/></joint>\n</robot>\n'
+    )
+    (tmp_path / "arm3.urdf").write_text("".join(parts))
+    task = tmp_path / "arm3.yaml"
+    task.write_text(
+        "robot: arm3.urdf\nend_effector: hand\ngravity: [0, -9.81, 0]\nduration: 1\nrate: 50\nsubsteps: 4\n"
+        "initial: { j1: 20 deg, j2: 40 deg, j3: 30 deg }\npath: { kind: line, by: [-0.2, 0.1, 0] }\n"
+        "task_space: [x, y]\nredundancy: { method: min-norm }\n"
+        "optimize: { objective: peak-share, knots: 4 }\n"
+    )
+    return task
+
+
+def test_an_optimized_task_solves_as_the_command_line_solves_it(tmp_path, cli):
     assert OPTIMIZED, "no bundled task with optimize"
-    for t in OPTIMIZED:
-        with pytest.raises(evasolve.SolveError, match="optimize.*not available from Python"):
-            evasolve.Task(t).solve()
+    task = arm3(tmp_path)
+    run = cli("solve", task, "-o", tmp_path / "out", "--no-animation")
+    assert run.returncode in (0, 1), run.stderr
+    s = evasolve.Task(task).solve()
+    header, values = read_csv(tmp_path / "out" / "trajectory.csv")
+    assert s.columns == header
+    np.testing.assert_array_equal(s.q, values[:, 1:4])
+    np.testing.assert_array_equal(s.tau, values[:, [header.index(f"tau.j{i}") for i in (1, 2, 3)]])
+    want = json.loads((tmp_path / "out" / "summary.json").read_text())["optimize"]
+    got = s.optimization
+    assert got is not None and s.summary["optimize"].keys() == want.keys()
+    for k in want.keys() - {"seconds"}:
+        assert got[k] == want[k], k
+    # It bought something: the optimum's largest share is below the warm start's.
+    assert got["optimised"]["largest_share"] < got["warm_start"]["largest_share"]
+    # The diagnostics survive pickling, as the motion does.
+    import pickle
+
+    back = pickle.loads(pickle.dumps(s))
+    assert back.optimization == got
+    np.testing.assert_array_equal(back.q, s.q)
+    assert evasolve.Task(SOLVABLE[0]).solve().optimization is None
 
 
 @pytest.mark.parametrize("task", [t.stem for t in SOLVABLE])
@@ -70,6 +122,19 @@ def test_summary_and_verification_equal_the_json_files(solved, task):
     summary = json.loads((d / "summary.json").read_text())
     assert s.summary == summary
     assert s.verify() == json.loads((d / "verify.json").read_text())
+    assert s.clearance == summary.get("clearance")
+    assert s.optimization is None
+
+
+def test_clearance_names_the_penetration_the_verdict_gives(solved):
+    d, s = solved["spartan_circle"]
+    c = s.clearance
+    # The paper's payload overlaps the body: the smallest clearance is a penetration, and the
+    # verdict's limiting item for that segment has the same depth.
+    assert c["min_m"] < 0
+    items = [i for i in s.summary["limiting"] if i["quantity"] == "clearance" and i["item"] == c["segment"]]
+    assert items and items[0]["margin"] == pytest.approx(c["min_m"], rel=1e-12)
+    assert s.verdict == "not_feasible" and not s.feasible
 
 
 def test_verify_reports_every_check_with_its_value_and_verdict(solved):

@@ -21,7 +21,7 @@ use crate::task::{self, SampleFiles};
 use crate::units::Dim;
 
 /// The version of the byte forms written here.
-pub const VERSION: u64 = 2;
+pub const VERSION: u64 = 3;
 
 /// The first field of every byte form.
 const MAGIC: &str = "evasolve";
