@@ -30,6 +30,11 @@ pub enum Base {
     Fixed,
     /// Free-floating: six unactuated virtual coordinates ahead of the joints.
     Free,
+    /// Held at one link (a hand on a handrail, no foot restraint): a free base with that link
+    /// welded to the world where it is at t = 0. This is the tree re-rooted at the link, by
+    /// another route: the held link cannot move, the rest moves about it, and the weld's six
+    /// rows make the split of the six unactuated base equations unique (`task::base`).
+    Attached(String),
 }
 
 /// Number of virtual base coordinates of a free base.

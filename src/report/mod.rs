@@ -1282,6 +1282,10 @@ fn unjudged_cell(verdict: &Verdict, joint: &str, what: Judged) -> &'static str {
 
 /// The base reaction's peaks (and margins against the foot restraint's limits, when given).
 fn base_line(task: &Task, verdict: &Verdict, s: &mut String) {
+    // A free base has no weld to the world: its contacts' lines give the loads instead.
+    if task.model.is_free() {
+        return;
+    }
     let Some(b) = &verdict.base else { return };
     let margin = |pct: Option<f64>, limit: Option<f64>, unit: &str| match (pct, limit) {
         (Some(p), Some(l)) => format!(" (limit {l} {unit}, margin {p:.1} %)"),

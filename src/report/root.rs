@@ -127,6 +127,13 @@ pub fn drift_json(model: &Model, sol: &crate::solve::Solution) -> serde_json::Va
 pub fn drift_lines(model: &Model, sol: &crate::solve::Solution) -> String {
     match drift(model, sol) {
         None => String::new(),
+        // Contacts push on the body: its momentum is not conserved, so its drift means nothing.
+        Some(d) if !sol.contact.is_empty() => format!(
+            "free base: attitude drift {:.2} deg at t = {:.2} s; centre of mass drift {:.3e} m; momentum not conserved (the contacts hold the body)\n",
+            d.attitude.0.to_degrees(),
+            d.attitude.1,
+            d.com.0,
+        ),
         Some(d) => format!(
             "free base: attitude drift {:.2} deg at t = {:.2} s; centre of mass drift {:.3e} m; momentum drift {:.1e} (relative)\n",
             d.attitude.0.to_degrees(),

@@ -50,7 +50,8 @@ pub(crate) fn build(
     let loads = loads(&raw, &model, r)?;
     let first = &effectors[0];
     let (frame, path, rows) = (first.frame, first.path.clone(), first.rows.clone());
-    let contacts = super::contacts::read(&raw.contacts, &model, r)?;
+    let mut contacts = super::contacts::read(&raw.contacts, &model, r)?;
+    super::base::attach(&base, &raw, &model, &mut contacts, r)?;
     let contact_split = super::contacts::criterion(raw.contact_split.as_deref(), r)?;
     if !contacts.is_empty() && grasp.is_some() {
         return Err(r.bad(

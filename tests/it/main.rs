@@ -30,6 +30,7 @@ mod feasibility;
 mod free_base;
 mod fuzz_regressions;
 mod grasp;
+mod handrail;
 mod inspect_cli;
 mod integration_step;
 mod interface_loads;
