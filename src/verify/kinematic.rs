@@ -114,7 +114,12 @@ pub fn replay(task: &Task, sol: &Solution, data: &mut Data, rot0: &Matrix3<f64>)
             .effectors
             .iter()
             .enumerate()
-            .map(|(i, e)| replay_effector(task, e, sol, data, if i == 0 { rot0 } else { &e.rot0 }))
+            // The task's frame is its own first end-effector's, which held contacts come ahead
+            // of: each other one is judged from its own start attitude.
+            .map(|(i, e)| {
+                let own = if i == 0 && e.frame == task.frame { rot0 } else { &e.rot0 };
+                replay_effector(task, e, sol, data, own)
+            })
             .collect();
     }
     out
