@@ -8,10 +8,14 @@
 //!    open-loop [`growth`] rate chooses (or `replay_window`).
 //! 3. Cross-algorithm [`torques`]: Kane's torques against M(q) qdd + h(q, qd) at every sample.
 //!
+//! A grasp task's dynamic replay is the closed chain's ([`closed_chain`]), a contact task's the
+//! forward dynamics with its contacts as constraints ([`contact_replay`]).
+//!
 //! Every check that can run runs: when forward dynamics is impossible (a moving body with no
 //! mass, a singular mass matrix) the dynamic replay is reported as not run, with the reason.
 
 pub mod closed_chain;
+pub mod contact_replay;
 pub mod damping;
 pub mod dormand_prince;
 pub mod dynamic;
@@ -174,7 +178,8 @@ pub fn verify(task: &Task, sol: &Solution) -> Result<Replay> {
     ));
     let dynamic_ran = dynamic.replay.is_some();
     let replay = dynamic.replay.unwrap_or_default();
-    if model.is_free() {
+    // Contacts push on the body: its momentum is conserved only without them.
+    if model.is_free() && task.contacts.is_empty() {
         checks.push(free_base::momentum_check(task, &replay.q, &replay.qd, &mut data));
     }
     Ok(Replay {
@@ -246,19 +251,21 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
     if sol.len() < 2 {
         return not_run("it needs at least two samples (duration x rate >= 1)".into(), None);
     }
-    if !task.contacts.is_empty() {
-        return not_run(
-            "the replay with contacts as constraints is not built yet (the torques are checked against M qdd + h - J_c^T lambda)".into(),
-            None,
-        );
-    }
-    let (growth, when) = match growth::open_loop_growth(task, sol, data) {
+    let growth = if task.contacts.is_empty() {
+        growth::open_loop_growth(task, sol, data)
+    } else {
+        contact_replay::growth(task, sol, data)
+    };
+    let (growth, when) = match growth {
         Ok(g) => g,
         Err(e) => return not_run(format!("forward dynamics is impossible: {e}"), None),
     };
     let window = Window::choose(task, sol.len(), growth, when);
     if task.grasp.is_some() {
         return grasp_check(task, sol, window, data);
+    }
+    if !task.contacts.is_empty() {
+        return contact_check(task, sol, window, data);
     }
     let mut window = window;
     let mut hints = Vec::new();
@@ -308,13 +315,59 @@ fn dynamic_check(task: &Task, sol: &Solution, data: &mut Data) -> DynamicCheck {
 /// A grasp task's dynamic checks: the closed chain replayed ([`closed_chain`]) in the windows
 /// the robot's own open-loop growth chooses (or `replay_window`).
 fn grasp_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> DynamicCheck {
+    constrained_check(
+        task,
+        sol,
+        window,
+        "closed-chain replay: payload centre of mass on its path",
+        "forward dynamics of the closed chain is impossible",
+        || {
+            closed_chain::checks(task, sol, window.samples, data).map(|(checks, r)| {
+                let replay = dynamic::DynamicReplay {
+                    q: r.q,
+                    qd: r.qd,
+                    qdd: r.qdd,
+                    ee: r.ee,
+                    steps: r.steps,
+                    rejected: r.rejected,
+                };
+                (checks, replay)
+            })
+        },
+    )
+}
+
+/// A contact task's dynamic checks: forward dynamics with the contacts as constraints
+/// ([`contact_replay`]) in the windows the robot's open-loop growth chooses (or `replay_window`).
+fn contact_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> DynamicCheck {
+    constrained_check(
+        task,
+        sol,
+        window,
+        "constrained replay (contacts as constraints): end-effector position",
+        "forward dynamics with the contacts as constraints is impossible",
+        || contact_replay::checks(task, sol, window.samples, data).map(|(checks, r)| (checks, r.replay)),
+    )
+}
+
+/// The checks of a constrained replay `run` (the first is the dynamic check, the others extra),
+/// named with the window; `first` names the check reported when the replay stops, `impossible`
+/// says why it could not run.
+fn constrained_check(
+    task: &Task,
+    sol: &Solution,
+    window: Window,
+    first: &str,
+    impossible: &str,
+    run: impl FnOnce() -> std::result::Result<(Vec<Check>, dynamic::DynamicReplay), dynamic::Stop>,
+) -> DynamicCheck {
     let suffix = if window.single {
         String::new()
     } else {
         format!(" (windows of {:.4} s)", window.seconds)
     };
-    match closed_chain::checks(task, sol, window.samples, data) {
-        Ok((mut checks, r)) => {
+    match run() {
+        Ok((mut checks, replay)) => {
             for c in &mut checks {
                 c.name.push_str(&suffix);
             }
@@ -326,14 +379,7 @@ fn grasp_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> 
             };
             DynamicCheck {
                 check,
-                replay: Some(dynamic::DynamicReplay {
-                    q: r.q,
-                    qd: r.qd,
-                    qdd: r.qdd,
-                    ee: r.ee,
-                    steps: r.steps,
-                    rejected: r.rejected,
-                }),
+                replay: Some(replay),
                 window: Some(window),
                 hints,
                 extra: checks,
@@ -344,16 +390,11 @@ fn grasp_check(task: &Task, sol: &Solution, window: Window, data: &mut Data) -> 
                 dynamic::Stop::Impossible(why) => (why, false),
                 dynamic::Stop::Diverged(why) => (why, true),
             };
-            let mut check = Check::measured(
-                format!("closed-chain replay: payload centre of mass on its path{suffix}"),
-                0.0,
-                tolerance::DYNAMIC_POSITION,
-                "m",
-            );
+            let mut check = Check::measured(format!("{first}{suffix}"), 0.0, tolerance::DYNAMIC_POSITION, "m");
             check.not_run = Some(if ran {
                 diverged(task, &window, &why)
             } else {
-                format!("forward dynamics of the closed chain is impossible: {why}")
+                format!("{impossible}: {why}")
             });
             DynamicCheck {
                 check,

@@ -256,3 +256,57 @@ fn bad_attached_bases_are_refused_with_file_line_and_key() {
     let e = refused(|s| s.replace("end_effector: l0", "end_effector: l3"));
     assert!(e.contains("contradictory") && e.contains("l3"), "{e}");
 }
+
+/// The constrained replay of A (forward dynamics with the held link as six constraint rows,
+/// [`evasolve::verify::contact_replay`]) against B's tree forward dynamics: at every replayed
+/// sample, B's accelerations at the mapped state under the mapped torques are A's, sign turned.
+#[test]
+fn the_constrained_replay_of_a_held_chain_moves_as_the_chain_rooted_there() {
+    let dir = scratch();
+    let task = evasolve::task::parse(&task_a(|s| s), "held.yaml", &dir, "held").unwrap();
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let a = &task.model;
+    let b: Model = evasolve::urdf::parse(&urdf_b(), "chain_b.urdf").unwrap();
+    let mut da = Data::new(a);
+    let r = evasolve::verify::contact_replay::replay(&task, &sol, 10, &mut da).unwrap();
+    let (na, nb) = (a.nv(), b.nv());
+    let dof_a = |name: &str| a.dofs.iter().position(|d| d.name == name).unwrap();
+    let dof_b = |name: &str| b.dofs.iter().position(|d| d.name == name).unwrap();
+    let (l3, tip) = (a.frame("l3").unwrap(), b.frame("l0tip").unwrap());
+    let mut db = Data::new(&b);
+    let (mut qb, mut qdb, mut taub, mut qddb) = (vec![0.0; nb], vec![0.0; nb], vec![0.0; nb], vec![0.0; nb]);
+    let (mut worst, mut peak) = (0.0f64, 0.0f64);
+    for k in 0..sol.len() {
+        let rows = k * na..(k + 1) * na;
+        kinematics::positions(a, &mut da, &r.replay.q[rows.clone()]);
+        let rot = kinematics::frame_pose(a, &da, l3).rot;
+        for name in ["j1", "j2", "j3"] {
+            let (i, j) = (dof_a(name), dof_b(name));
+            qb[j] = -r.replay.q[k * na + i];
+            qdb[j] = -r.replay.qd[k * na + i];
+            taub[j] = -sol.tau[k * na + i];
+        }
+        let loads = Loads {
+            gravity: rot.transpose() * task.loads.gravity,
+            external: vec![Wrench {
+                frame: tip,
+                force: rot.transpose() * vec3(FORCE),
+                moment: rot.transpose() * vec3(MOMENT),
+            }],
+        };
+        evasolve::forward_dynamics::forward_dynamics(&b, &mut db, &qb, &qdb, &taub, &loads, &mut qddb).unwrap();
+        for name in ["j1", "j2", "j3"] {
+            let qdd_a = r.replay.qdd[k * na + dof_a(name)];
+            worst = worst.max((qdd_a + qddb[dof_b(name)]).abs());
+            peak = peak.max(qdd_a.abs());
+        }
+    }
+    eprintln!(
+        "figures: replayed accelerations {:.2e} of their peak {peak:.3} rad/s^2 from the re-rooted chain's; held link within {:.1e} m",
+        worst / peak,
+        r.loop_position_error
+    );
+    assert!(peak > 0.1, "a motion worth comparing: {peak}");
+    assert!(worst <= 1e-7 * peak, "accelerations differ by {worst:e} (peak {peak})");
+    assert!(r.loop_position_error < 1e-9 && r.lambda_error < 1e-6, "{r:?}");
+}
