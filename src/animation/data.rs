@@ -22,7 +22,9 @@
 //!   its capacity on the side used, `100 - margin` of the verdict, NaN without a capacity),
 //!   which the page colours and tabulates by when present; and `grasp_payload` (a `grasp`'s
 //!   payload: `size`, `axes` in the payload's axes, `source`, and its pose at every sample,
-//!   `pos` `[n, 3]` and `rot` `[n, 9]`, f64).
+//!   `pos` `[n, 3]` and `rot` `[n, 9]`, f64); `contacts` (a task's contacts: `link`, its `frame`
+//!   index in `model.frames`, and `force` `[n, 3]`, N, world axes: the world's force on the held
+//!   link, an arrow at the link, all contacts on one scale).
 
 use base64::Engine as _;
 use serde::{Deserialize, Serialize};
@@ -293,6 +295,20 @@ pub struct OptionalData {
     /// The verdict, as the table's first line and summary.json give it.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub verdict: Option<VerdictData>,
+    /// The contacts' forces, one entry per contact (none without contacts).
+    #[serde(skip_serializing_if = "Vec::is_empty", default)]
+    pub contacts: Vec<ContactForce>,
+}
+
+/// A contact's force at every sample: the world's force on the held link (N, world axes, the
+/// `contact.<link>.fx fy fz` columns), drawn as an arrow at the link's frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContactForce {
+    pub link: String,
+    /// The link's index in `model.frames`.
+    pub frame: usize,
+    /// `[n, 3]`.
+    pub force: Series,
 }
 
 /// The verdict on the page: `feasible`, `not_feasible` or `undetermined`, and the headline.
@@ -348,6 +364,7 @@ impl AnimationData {
             .chain(capacity)
             .chain(o.share.iter())
             .chain(grasp)
+            .chain(o.contacts.iter().map(|c| &c.force))
             .map(|series| series.data.len())
             .sum()
     }

@@ -81,6 +81,7 @@ pub fn data_with_base(
             share: Some(share_series(&task.capacity, sol, effort)),
             grasp_payload: task.grasp.as_ref().and_then(|g| grasp_payload(g, sol)),
             verdict: Some(verdict_data(task, sol, effort)),
+            contacts: contact_forces(task, sol),
         },
     }
 }
@@ -306,4 +307,25 @@ pub fn prepare_with_base(
         path,
         page(&data_with_base(task, sol, replay, base_force, effort)).as_bytes(),
     )
+}
+
+/// Each contact's force at every sample (`optional.contacts`), from the solution's contact
+/// columns: the first three rows of each contact's wrench.
+fn contact_forces(task: &Task, sol: &Solution) -> Vec<data::ContactForce> {
+    let m: usize = task.contacts.iter().map(|c| c.kind.rows()).sum();
+    let mut row = 0;
+    task.contacts
+        .iter()
+        .map(|c| {
+            let force: Vec<nalgebra::Vector3<f64>> = (0..sol.len())
+                .map(|k| nalgebra::Vector3::from_column_slice(&sol.contact[k * m + row..k * m + row + 3]))
+                .collect();
+            row += c.kind.rows();
+            data::ContactForce {
+                link: c.link.clone(),
+                frame: c.frame,
+                force: Series::points(&force),
+            }
+        })
+        .collect()
 }

@@ -41,6 +41,11 @@
   var opt = D.optional || {};
   var REPLAYED = opt.replayed_ee ? decode(opt.replayed_ee) : null;
   var BASE_FORCE = opt.base_force ? decode(opt.base_force) : null;
+  // The contacts' forces (the world's on each held link), all on one scale.
+  var CONTACTS = (opt.contacts || []).map(function (c) { return { link: c.link, frame: c.frame, force: decode(c.force) }; });
+  var contactMax = 0;
+  CONTACTS.forEach(function (c) { for (var k = 0; k < c.force.length / 3; k++) contactMax = Math.max(contactMax, norm(point(c.force, k))); });
+  var contactsDrawn = 0; // contact arrows drawn by the last frame
   var CAP = null;
   if (opt.capacity) {
     CAP = {
@@ -344,6 +349,7 @@
     drawBoxes(g, P);
     drawFigure(g, P);
     drawBaseForce(g);
+    drawContactForces(g, P);
     drawJoints(g, P);
   }
 
@@ -502,6 +508,23 @@
         ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1] - 9);
       }
     }
+  }
+
+  /** Each contact's force as an arrow at its link (the world's force on it), when the data has contacts. */
+  function drawContactForces(g, P) {
+    var ctx = g.ctx, px = g.px;
+    contactsDrawn = 0;
+    if (!(contactMax > 0)) return;
+    CONTACTS.forEach(function (c) {
+      var F = point(c.force, Math.min(current, c.force.length / 3 - 1));
+      var at = P.frames[c.frame].pos;
+      var tip = add(at, scale(F, 0.6 * radius / contactMax));
+      arrow(ctx, px(at), px(tip), '#c05a00');
+      var tp = px(tip);
+      ctx.fillStyle = '#c05a00'; ctx.font = '12px sans-serif';
+      ctx.fillText(c.link + ' ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1] + 14);
+      contactsDrawn++;
+    });
   }
 
   /** Joints coloured by effort share, centres of mass, the end-effector. */
@@ -752,6 +775,8 @@
         SHAPES.length + ', ' + sources.join(', ') + ')</div>');
     }
     if (BASE_FORCE) rows.push('<div class="row"><span class="swatch" style="border-color:#0a7f6f"></span>base reaction force</div>');
+    if (CONTACTS.length) rows.push('<div class="row"><span class="swatch" style="border-color:#c05a00"></span>contact force (world on ' +
+      CONTACTS.map(function (c) { return c.link; }).join(', ') + ')</div>');
     rows.push('<div class="row"><span class="dot" style="background:#fff;background:conic-gradient(#111 0 25%,#fff 0 50%,#111 0 75%,#fff 0)"></span>centre of mass</div>');
     rows.push('<div style="margin-top:4px">joint effort / ' + (CAP ? 'capacity' : 'effort limit') + '</div><div class="gradient"></div>' +
       '<div class="ticks"><span>0</span><span>50%</span><span>100%</span></div>' +
@@ -884,7 +909,7 @@
   function status() {
     document.getElementById('evasolve-status').textContent = JSON.stringify({
       ready: true, samples: N, sample: current, time: time[current], planar: planar,
-      up: U, up_source: V.up_source || null, shapes: shapesDrawn,
+      up: U, up_source: V.up_source || null, shapes: shapesDrawn, contacts: contactsDrawn,
       fk_max_error: fkError, grasp_payload: grasped, first_draw_ms: firstDrawMs, render_ms: renderMs, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
     });
   }

@@ -10,7 +10,8 @@
 # default tasks cover a y-up model (the generated astronauts in microgravity: up from the robot
 # file's hint) and z-up ones (the torsos under gravity; the free satellite without gravity, up
 # from its shape): tasks/spartan_circle.yaml=y, tasks/twin_arm_reach.yaml=z,
-# tasks/two_hand_box.yaml=z, tasks/two_hand_spartan.yaml=y, tasks/satellite_arm7_free.yaml=z.
+# tasks/two_hand_box.yaml=z, tasks/two_hand_spartan.yaml=y, tasks/handrail_tool_move.yaml=y (its
+# contact arrow drawn), tasks/satellite_arm7_free.yaml=z.
 #
 # Screenshots go to $EVASOLVE_SCREENSHOTS (default target/browser-check/). Chromium is Debian's
 # `chromium` package; when it is missing the script installs it with apt-get if it can, and
@@ -87,6 +88,9 @@ else:
             want_shapes = len(data.get('shapes', []))
             if s.get('shapes') != want_shapes:
                 bad.append('the page drew %s of its %d link shapes' % (s.get('shapes'), want_shapes))
+            want_contacts = len(data.get('optional', {}).get('contacts', []))
+            if want_contacts and s.get('contacts') != want_contacts:
+                bad.append('the page drew %s of its %d contact arrows' % (s.get('contacts'), want_contacts))
         if sys.argv[3]:
             axes = {'x': [1, 0, 0], 'y': [0, 1, 0], 'z': [0, 0, 1]}
             w = sys.argv[3]
@@ -128,6 +132,7 @@ report() {
 
 if [ $# -eq 0 ]; then
   set -- tasks/spartan_circle.yaml=y tasks/twin_arm_reach.yaml=z tasks/two_hand_box.yaml=z tasks/two_hand_spartan.yaml=y \
+    tasks/handrail_tool_move.yaml=y \
     tasks/satellite_arm7_free.yaml=z
 fi
 failed=0

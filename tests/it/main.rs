@@ -18,6 +18,7 @@ mod bad_task;
 mod bad_urdf;
 mod body_model;
 mod clearance;
+mod contact_arrows;
 mod contact_replay;
 mod contact_split;
 mod contacts_task;
