@@ -90,12 +90,13 @@ pub(crate) fn apply(base: &Base, raw: &TaskFile, model: Model, r: &Reader) -> Re
 
 /// For `{attached: <link>}`, the weld that holds the link where it is at t = 0, put first among
 /// the `contacts` of the (free) `model`. The link may not also be an explicit contact (nor share
-/// a rigid body with one), and the task may not grasp a payload (contacts with a grasp are not
-/// supported).
+/// a rigid body with one) nor one of the `effectors`, and the task may not grasp a payload
+/// (contacts with a grasp are not supported).
 pub(crate) fn attach(
     base: &Base,
     raw: &TaskFile,
     model: &Model,
+    effectors: &[crate::ik::effector::Effector],
     contacts: &mut Vec<Contact>,
     r: &Reader,
 ) -> Result<()> {
@@ -116,6 +117,15 @@ pub(crate) fn attach(
         return Err(r.bad(
             "attached",
             format!("contradictory contacts: {why}; base: {{attached: {link}}} already welds it to the world, so leave it out of contacts"),
+        ));
+    }
+    if let Some(e) = effectors.iter().find(|e| e.frame == frame) {
+        return Err(r.bad(
+            "attached",
+            format!(
+                "contradictory base: the attached link '{}' is an end-effector (its path moves it) and held still by base: {{attached: {link}}}",
+                e.link
+            ),
         ));
     }
     if raw.grasp.is_some() {

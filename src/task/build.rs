@@ -51,7 +51,7 @@ pub(crate) fn build(
     let first = &effectors[0];
     let (frame, path, rows) = (first.frame, first.path.clone(), first.rows.clone());
     let mut contacts = super::contacts::read(&raw.contacts, &model, r)?;
-    super::base::attach(&base, &raw, &model, &mut contacts, r)?;
+    super::base::attach(&base, &raw, &model, &effectors, &mut contacts, r)?;
     let contact_split = super::contacts::criterion(raw.contact_split.as_deref(), r)?;
     if !contacts.is_empty() && grasp.is_some() {
         return Err(r.bad(

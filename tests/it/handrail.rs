@@ -2,8 +2,9 @@
 //! route: the same serial chain written twice, rooted at one end (A) and at the other (B). With
 //! A attached at its tip, its joint torques must be B's fixed-base inverse dynamics (Kane's
 //! method on B, at A's solved motion with each joint's sign turned round) and the weld's wrench
-//! B's root reaction (the interface pass on B), both to 1e-9 relative; and bad input is refused
-//! with the file, line and key.
+//! B's root reaction (the interface pass on B), both to 1e-9 relative; A's constrained replay
+//! moves as B's tree forward dynamics says; attached at A's own root it is `base: fixed`; and
+//! bad input is refused with the file, line and key.
 
 use std::path::PathBuf;
 
@@ -62,7 +63,7 @@ fn neg(p: [f64; 3]) -> [f64; 3] {
     [-p[0], -p[1], -p[2]]
 }
 
-/// A: l0 (root) -j1- l1 -j2- l2 -j3- l3 (the tip).
+/// A: l0 (root) -j1- l1 -j2- l2 -j3- l3 (the tip), and `l3tip` fixed to l3.
 fn urdf_a() -> String {
     let mut s = String::from("<robot name=\"chain_a\">\n");
     for k in 0..4 {
@@ -77,6 +78,8 @@ fn urdf_a() -> String {
             AXIS[k],
         );
     }
+    // A point off j3's axis, for a fixed-base task whose hand is l3.
+    s += "  <link name=\"l3tip\"/>\n  <joint name=\"l3tip\" type=\"fixed\"><parent link=\"l3\"/><child link=\"l3tip\"/><origin xyz=\"0.1 0.05 0.02\"/></joint>\n";
     s + "</robot>\n"
 }
 
@@ -254,7 +257,10 @@ fn bad_attached_bases_are_refused_with_file_line_and_key() {
     assert!(e.contains("key 'attached'") && e.contains("name of a link"), "{e}");
     // The held link cannot also follow a path.
     let e = refused(|s| s.replace("end_effector: l0", "end_effector: l3"));
-    assert!(e.contains("contradictory") && e.contains("l3"), "{e}");
+    assert!(
+        e.contains("line 2, key 'attached'") && e.contains("contradictory") && e.contains("end-effector"),
+        "{e}"
+    );
 }
 
 /// The constrained replay of A (forward dynamics with the held link as six constraint rows,
@@ -309,4 +315,55 @@ fn the_constrained_replay_of_a_held_chain_moves_as_the_chain_rooted_there() {
     assert!(peak > 0.1, "a motion worth comparing: {peak}");
     assert!(worst <= 1e-7 * peak, "accelerations differ by {worst:e} (peak {peak})");
     assert!(r.loop_position_error < 1e-9 && r.lambda_error < 1e-6, "{r:?}");
+}
+
+/// Attached at the robot file's own root, the body is held as `base: fixed` holds it: the same
+/// motion, the same joint torques, and the weld's wrench the fixed base's reaction (moment about
+/// the root origin, which sits at the world origin at t = 0).
+#[test]
+fn attached_at_the_root_is_the_fixed_base() {
+    let dir = scratch();
+    let text = |base: &str| {
+        task_a(|s| {
+            s.replace("base: {attached: l3}", base)
+                .replace("end_effector: l0", "end_effector: l3tip")
+                .replace("by: [0.05, -0.03, 0.04]", "by: [0.03, 0.01, -0.02]")
+                .replace("j3: 0.5}", "j3: -1.2}")
+                .replace("j1: 0.3, j2: -0.7", "j1: -0.5, j2: 1.0")
+        })
+    };
+    let held = evasolve::task::parse(&text("base: {attached: l0}"), "held.yaml", &dir, "held").unwrap();
+    let fixed = evasolve::task::parse(&text("base: fixed"), "fixed.yaml", &dir, "fixed").unwrap();
+    let (sh, sf) = (
+        evasolve::solve::solve(&held).unwrap(),
+        evasolve::solve::solve(&fixed).unwrap(),
+    );
+    let reactions = evasolve::feasibility::base_reactions(&fixed, &sf);
+    let (nh, nf) = (held.model.nv(), fixed.model.nv());
+    assert_eq!(nh, nf + 6);
+    let (mut dq, mut dtau, mut dw, mut peak_tau, mut peak_w) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for k in 0..sf.len() {
+        for j in 0..nf {
+            dq = dq.max((sh.q[k * nh + 6 + j] - sf.q[k * nf + j]).abs());
+            dtau = dtau.max((sh.tau[k * nh + 6 + j] - sf.tau[k * nf + j]).abs());
+            peak_tau = peak_tau.max(sf.tau[k * nf + j].abs());
+        }
+        let c = &sh.contact[6 * k..6 * (k + 1)];
+        let w = &reactions[k];
+        dw = dw
+            .max((vec3([c[0], c[1], c[2]]) - w.force).norm())
+            .max((vec3([c[3], c[4], c[5]]) - w.moment).norm());
+        peak_w = peak_w.max(w.force.norm()).max(w.moment.norm());
+    }
+    eprintln!(
+        "figures: attached at the root against base: fixed: joints {dq:.1e} rad, torques {:.1e}, wrench {:.1e} (relative)",
+        dtau / peak_tau,
+        dw / peak_w
+    );
+    assert!(dq < 1e-9, "joints differ by {dq:e}");
+    assert!(dtau <= 1e-8 * peak_tau, "torques differ by {dtau:e} of {peak_tau}");
+    assert!(
+        dw <= 1e-8 * peak_w,
+        "the weld's wrench differs from the base reaction by {dw:e} of {peak_w}"
+    );
 }
