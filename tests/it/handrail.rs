@@ -342,14 +342,13 @@ fn attached_at_the_root_is_the_fixed_base() {
     let (nh, nf) = (held.model.nv(), fixed.model.nv());
     assert_eq!(nh, nf + 6);
     let (mut dq, mut dtau, mut dw, mut peak_tau, mut peak_w) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for k in 0..sf.len() {
+    for (k, w) in reactions.iter().enumerate() {
         for j in 0..nf {
             dq = dq.max((sh.q[k * nh + 6 + j] - sf.q[k * nf + j]).abs());
             dtau = dtau.max((sh.tau[k * nh + 6 + j] - sf.tau[k * nf + j]).abs());
             peak_tau = peak_tau.max(sf.tau[k * nf + j].abs());
         }
         let c = &sh.contact[6 * k..6 * (k + 1)];
-        let w = &reactions[k];
         dw = dw
             .max((vec3([c[0], c[1], c[2]]) - w.force).norm())
             .max((vec3([c[3], c[4], c[5]]) - w.moment).norm());
