@@ -65,3 +65,36 @@ fn torques_that_are_not_the_solves_fail_the_constrained_replay() {
     // The torque check fails too: the split no longer balances the equations of motion.
     assert!(failed.iter().any(|c| c.starts_with("torques")), "{text}");
 }
+
+/// On a fixed base the root weld is no coordinate and holds what the contacts do not: the
+/// replay's multipliers are still the solve's split (the redundant split of two point feet and
+/// the root weld), and the point contacts stay where they are held.
+#[test]
+fn point_contacts_beside_a_fixed_base_pass_the_constrained_replay() {
+    let task = common::bundled("two_feet_stance", |s| {
+        s.replace("base: free", "base: fixed")
+            .replace("kind: weld}", "kind: point}")
+            .replace("end_effector: pelvis", "end_effector: left_shank")
+            .replace("by: [0, 0, -0.05]", "by: [0, 0.02, 0]")
+            .replace("task_space: [x, y, z]", "task_space: [y]")
+    });
+    let sol = evasolve::solve::solve(&task).unwrap();
+    let replay = verify::verify(&task, &sol).unwrap();
+    let text = verify::text(&task, &sol, &replay);
+    assert!(replay.passed() && replay.dynamic_ran, "{text}");
+    let lambda = replay
+        .checks
+        .iter()
+        .find(|c| c.name.contains("multipliers"))
+        .unwrap_or_else(|| panic!("{text}"));
+    eprintln!(
+        "fixed base, point feet: multipliers {:.2e} of the solve's",
+        lambda.value
+    );
+    assert!(lambda.passed(), "{text}");
+    // Points hold no attitude: no orientation check.
+    assert!(!replay
+        .checks
+        .iter()
+        .any(|c| c.name.contains("orientation") && c.name.contains("constrained")));
+}
