@@ -275,33 +275,12 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
         return Some((c, Vec::new()));
     }
     let (np, ns, n) = (check.payloads.len(), check.segments.len(), sol.len());
-    let mut data = Data::new(&task.model);
-    let mut out = vec![0.0; np * ns];
-    // Per segment and sample: the smallest distance over the payloads, and which payload.
-    let mut seg = vec![f64::INFINITY; ns * n];
-    let mut who = vec![0usize; ns * n];
-    for k in 0..n {
-        check.at(&task.model, &mut data, sol.q_at(k), sol.time[k], &mut out);
-        for i in 0..np {
-            for j in 0..ns {
-                let d = out[i * ns + j];
-                if d < seg[j * n + k] {
-                    seg[j * n + k] = d;
-                    who[j * n + k] = i;
-                }
-            }
-        }
-    }
+    let (seg, who) = closest_over_payloads(&check, task, sol);
     let mut limiting: Vec<Penetration> = Vec::new();
     for j in 0..ns {
         let series = &seg[j * n..(j + 1) * n];
         let name = &check.segments[j].name;
-        if let Some((d, k)) = series
-            .iter()
-            .enumerate()
-            .map(|(k, d)| (*d, k))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-        {
+        if let Some((d, k)) = closest_sample(series) {
             if c.closest.as_ref().is_none_or(|x| d < x.distance) {
                 c.closest = Some(Closest {
                     distance: d,
@@ -345,6 +324,62 @@ pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>
         }
     }
     Some((c, limiting))
+}
+
+/// Per segment and sample (`[segment * samples + sample]`): the smallest distance over the
+/// payloads, and which payload. The samples are shared out in blocks over the thread pool; each
+/// block has its own kinematics workspace, and the per-sample loop allocates nothing.
+fn closest_over_payloads(check: &Check, task: &Task, sol: &Solution) -> (Vec<f64>, Vec<usize>) {
+    use rayon::prelude::*;
+    const BLOCK: usize = 512;
+    let (np, ns, n) = (check.payloads.len(), check.segments.len(), sol.len());
+    // Sample-major within each block: `[sample * ns + segment]`.
+    let blocks: Vec<(Vec<f64>, Vec<usize>)> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+            let mut data = Data::new(&task.model);
+            let mut out = vec![0.0; np * ns];
+            let mut seg = vec![f64::INFINITY; ns * range.len()];
+            let mut who = vec![0usize; ns * range.len()];
+            for (r, k) in range.enumerate() {
+                check.at(&task.model, &mut data, sol.q_at(k), sol.time[k], &mut out);
+                for i in 0..np {
+                    for j in 0..ns {
+                        let d = out[i * ns + j];
+                        if d < seg[r * ns + j] {
+                            seg[r * ns + j] = d;
+                            who[r * ns + j] = i;
+                        }
+                    }
+                }
+            }
+            (seg, who)
+        })
+        .collect();
+    let mut seg = vec![f64::INFINITY; ns * n];
+    let mut who = vec![0usize; ns * n];
+    for (b, (bs, bw)) in blocks.iter().enumerate() {
+        for r in 0..bs.len() / ns.max(1) {
+            let k = b * BLOCK + r;
+            for j in 0..ns {
+                seg[j * n + k] = bs[r * ns + j];
+                who[j * n + k] = bw[r * ns + j];
+            }
+        }
+    }
+    (seg, who)
+}
+
+/// Distances this close (m) are one: in a hold, the distance repeats to rounding.
+const SAME: f64 = 1e-12;
+
+/// The smallest value of `series` and the first sample within [`SAME`] of it, so that rounding
+/// noise along a hold does not choose the time.
+fn closest_sample(series: &[f64]) -> Option<(f64, usize)> {
+    let min = series.iter().copied().min_by(f64::total_cmp)?;
+    let k = series.iter().position(|&d| d <= min + SAME)?;
+    Some((min, k))
 }
 
 impl Clearance {
