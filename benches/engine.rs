@@ -21,12 +21,12 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{BenchmarkId, Criterion};
-use evasolve::forward_dynamics::forward_dynamics;
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::{self, Data};
-use evasolve::mass_matrix::mass_matrix;
-use evasolve::model::Model;
-use evasolve::sampling::Rng;
+use evasolve::algorithm::forward_dynamics::forward_dynamics;
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::algorithm::mass_matrix::mass_matrix;
+use evasolve::multibody::model::Model;
+use evasolve::multibody::sampling::Rng;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Number of precomputed states each benchmark cycles through.
@@ -83,7 +83,7 @@ impl Case {
     }
 
     fn load(name: &str, path: &Path, frame: &str) -> Case {
-        let model = evasolve::urdf::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let model = evasolve::parsers::urdf::load(path).unwrap_or_else(|e| panic!("{e}"));
         Case::new(name, model, frame)
     }
 }
@@ -145,7 +145,7 @@ fn cases() -> Vec<Case> {
         );
     }
     for n in CHAINS {
-        let model = evasolve::urdf::parse(&chain_urdf(n), &format!("chain{n}.urdf")).expect("generated chain parses");
+        let model = evasolve::parsers::urdf::parse(&chain_urdf(n), &format!("chain{n}.urdf")).expect("generated chain parses");
         v.push(Case::new(&format!("chain{n}"), model, &format!("l{n}")));
     }
     v

@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::Vector6;
 
-use evasolve::kinematics::Data;
-use evasolve::redundancy::Evaluation;
+use evasolve::algorithm::kinematics::Data;
+use evasolve::ik::redundancy::Evaluation;
 use evasolve::task::Acceleration;
 
 fn root() -> PathBuf {
@@ -37,7 +37,7 @@ fn grasp_sample(c: &mut Criterion) {
                     .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                     .expect("sample");
                 resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
-                evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
                 if let Some(grasp) = &task.grasp {
                     grasp.grip(t, &task.loads.gravity, &mut grip);
                     grasp.add_torques(model, &data, &grip, &mut tau);

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
-use evasolve::kinematics::{self, Data};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::solve::{sample, stage};
 
 fn root() -> PathBuf {
@@ -91,7 +91,7 @@ fn solver_step(c: &mut Criterion) {
 /// stacked and ordered, and of the same robot with its left hand alone (6 rows, the
 /// one-end-effector resolver): the ratio is the cost of the second hand.
 fn two_hand_step(c: &mut Criterion) {
-    use evasolve::redundancy::Evaluation;
+    use evasolve::ik::redundancy::Evaluation;
     use evasolve::task::Acceleration;
     let mut g = c.benchmark_group("two_hand_step");
     let file = root().join("tasks/two_arm_reach.yaml");
@@ -138,7 +138,7 @@ fn two_hand_step(c: &mut Criterion) {
                     .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                     .expect("sample");
                 resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
-                evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
                 resolver
                     .velocity(model, &mut data, q, t, Evaluation::Stage, &mut k)
                     .expect("stage");

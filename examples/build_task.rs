@@ -14,13 +14,13 @@
 
 use std::path::Path;
 
-use evasolve::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
 use evasolve::task::TaskBuilder;
 use evasolve::Data;
 use nalgebra::Vector3;
 
 fn main() -> Result<(), evasolve::Error> {
-    let model = evasolve::urdf::load(Path::new("robots/astronaut_emu.urdf"))?;
+    let model = evasolve::parsers::urdf::load(Path::new("robots/astronaut_emu.urdf"))?;
     let mut builder = TaskBuilder::new(&model, "hand_com");
     builder
         .name("circle_from_code")

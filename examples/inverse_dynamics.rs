@@ -12,20 +12,20 @@
 
 use std::path::Path;
 
-use evasolve::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
 use evasolve::{Data, Model};
 use nalgebra::{DVector, Vector3};
 
 fn main() -> Result<(), evasolve::Error> {
     let file = std::env::args().nth(1).unwrap_or_else(|| "robots/arm7.urdf".into());
     // A Model holds the robot's constants; a Data is the scratch one computation writes into.
-    let model: Model = evasolve::urdf::load(Path::new(&file))?;
+    let model: Model = evasolve::parsers::urdf::load(Path::new(&file))?;
     let mut data = Data::new(&model);
     let nv = model.nv();
     println!("{}: {} degrees of freedom, {} bodies", file, nv, model.bodies.len());
 
     // A reproducible random state: joint values within the limits, rates in [-1, 1].
-    let mut rng = evasolve::sampling::Rng::new(7);
+    let mut rng = evasolve::multibody::sampling::Rng::new(7);
     let q = rng.joint_values(&model);
     let qd = rng.vec(nv, -1.0, 1.0);
     let qdd = rng.vec(nv, -1.0, 1.0);
@@ -36,10 +36,10 @@ fn main() -> Result<(), evasolve::Error> {
     inverse_dynamics(&model, &mut data, &q, &qd, &qdd, &loads, &mut tau);
 
     // The second route: M(q) qdd + h(q, qd).
-    evasolve::mass_matrix::mass_matrix(&model, &mut data, &q);
+    evasolve::algorithm::mass_matrix::mass_matrix(&model, &mut data, &q);
     let mass = data.mass.clone();
     let mut h = vec![0.0; nv];
-    evasolve::mass_matrix::bias_forces(&model, &mut data, &q, &qd, &loads, &mut h);
+    evasolve::algorithm::mass_matrix::bias_forces(&model, &mut data, &q, &qd, &loads, &mut h);
     let other = &mass * DVector::from_column_slice(&qdd) + DVector::from_vec(h);
 
     println!("{:>16} {:>14} {:>14}", "joint", "Kane (N m, N)", "M qdd + h");
@@ -53,7 +53,7 @@ fn main() -> Result<(), evasolve::Error> {
 
     // Forward dynamics inverts it: the torques give back the accelerations.
     let mut back = vec![0.0; nv];
-    evasolve::forward_dynamics::forward_dynamics(&model, &mut data, &q, &qd, &tau, &loads, &mut back)?;
+    evasolve::algorithm::forward_dynamics::forward_dynamics(&model, &mut data, &q, &qd, &tau, &loads, &mut back)?;
     let drift = (0..nv).map(|k| (back[k] - qdd[k]).abs()).fold(0.0, f64::max);
     println!("forward dynamics gives back qdd to {drift:.3e} rad/s^2");
     assert!(drift < 1e-9, "forward dynamics of the torques: qdd off by {drift}");

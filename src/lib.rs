@@ -16,7 +16,7 @@
 //! ```
 //! use std::path::Path;
 //!
-//! let model = evasolve::urdf::load(Path::new("robots/astronaut_emu.urdf"))?;
+//! let model = evasolve::parsers::urdf::load(Path::new("robots/astronaut_emu.urdf"))?;
 //! assert_eq!(model.nv(), 6);
 //! // The paper's circle at 20 samples per second (the file gives 100).
 //! let text = std::fs::read_to_string("tasks/spartan_circle.yaml").unwrap().replace("rate: 100", "rate: 20");
@@ -34,7 +34,7 @@
 //! The engines one call at a time:
 //!
 //! ```
-//! use evasolve::kane::{inverse_dynamics, Loads};
+//! use evasolve::algorithm::kane::{inverse_dynamics, Loads};
 //! use evasolve::Data;
 //! use nalgebra::Vector3;
 //!
@@ -45,7 +45,7 @@
 //!     <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
 //!   <joint name="j" type="continuous"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/></joint>
 //! </robot>"#;
-//! let model = evasolve::urdf::parse(urdf, "arm.urdf").unwrap();
+//! let model = evasolve::parsers::urdf::parse(urdf, "arm.urdf").unwrap();
 //! let mut data = Data::new(&model);
 //! let mut tau = [0.0];
 //! // At rest, arm horizontal, accelerating at 1 rad/s^2: tau = m l^2 qdd + m g l.
@@ -90,54 +90,6 @@ pub mod sweep;
 #[doc(hidden)]
 #[cfg(feature = "cli")]
 pub mod cli;
-
-// Old paths, kept for outside code until it moves to the layered ones.
-#[doc(hidden)]
-pub use algorithm::forward_dynamics;
-#[doc(hidden)]
-pub use algorithm::interface_loads;
-#[doc(hidden)]
-pub use algorithm::kane;
-#[doc(hidden)]
-pub use algorithm::kinematics;
-#[doc(hidden)]
-pub use algorithm::mass_matrix;
-#[doc(hidden)]
-pub use assess::feasibility;
-#[doc(hidden)]
-pub use human as body;
-#[doc(hidden)]
-pub use human::capacity;
-#[doc(hidden)]
-pub use human::suit;
-#[doc(hidden)]
-pub use ik::effector_rows;
-#[doc(hidden)]
-pub use ik::joint_limits;
-#[doc(hidden)]
-pub use ik::path;
-#[doc(hidden)]
-pub use ik::pose;
-#[doc(hidden)]
-pub use ik::priority;
-#[doc(hidden)]
-pub use ik::reach;
-#[doc(hidden)]
-pub use ik::redundancy;
-#[doc(hidden)]
-pub use linalg::dense_cholesky;
-#[doc(hidden)]
-pub use multibody::data;
-#[doc(hidden)]
-pub use multibody::model;
-#[doc(hidden)]
-pub use multibody::payload;
-#[doc(hidden)]
-pub use multibody::sampling;
-#[doc(hidden)]
-pub use parsers::urdf;
-#[doc(hidden)]
-pub use util::io as output;
 
 pub use error::{Error, Result};
 pub use multibody::data::Data;

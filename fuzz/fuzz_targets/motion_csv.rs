@@ -4,14 +4,14 @@
 use std::path::Path;
 use std::sync::OnceLock;
 
-use evasolve::model::Model;
+use evasolve::multibody::model::Model;
 use libfuzzer_sys::fuzz_target;
 
 fn arm7() -> &'static Model {
     static MODEL: OnceLock<Model> = OnceLock::new();
     MODEL.get_or_init(|| {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/arm7.urdf");
-        evasolve::urdf::load(&path).expect("robots/arm7.urdf loads")
+        evasolve::parsers::urdf::load(&path).expect("robots/arm7.urdf loads")
     })
 }
 

@@ -1,4 +1,4 @@
-//! URDF text into `evasolve::urdf::parse`, then kinematics and Kane's torques of what it accepts.
+//! URDF text into `evasolve::parsers::urdf::parse`, then kinematics and Kane's torques of what it accepts.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

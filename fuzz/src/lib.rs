@@ -13,10 +13,10 @@
 
 use std::path::Path;
 
+use evasolve::algorithm::kane::{self, Loads};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::cli::dynamics::{self as motion, Motion, Trajectory};
-use evasolve::kane::{self, Loads};
-use evasolve::kinematics::{self, Data};
-use evasolve::model::Model;
+use evasolve::multibody::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
 
 /// Magnitude below which no product the engines form can overflow (products of a few such
@@ -47,7 +47,7 @@ fn v3(v: &Vector3<f64>) -> [f64; 3] {
 /// Every number a model holds, for the finiteness and magnitude checks.
 fn model_numbers(model: &Model) -> Vec<f64> {
     let mut v = Vec::new();
-    let inertia = |i: &evasolve::model::Inertia, v: &mut Vec<f64>| {
+    let inertia = |i: &evasolve::multibody::model::Inertia, v: &mut Vec<f64>| {
         v.push(i.mass);
         v.extend(v3(&i.com));
         v.extend(i.tensor.iter().copied());
@@ -144,7 +144,7 @@ pub fn urdf_parse(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(model) = evasolve::urdf::parse(text, "fuzz.urdf") else {
+    let Ok(model) = evasolve::parsers::urdf::parse(text, "fuzz.urdf") else {
         return;
     };
     check_model(&model);
@@ -162,8 +162,8 @@ pub fn urdf_parse(data: &[u8]) {
 
 /// True when the path's own numbers keep its targets clear of overflow: lengths and rates
 /// within [`SANE`], times (line durations, spline steps) at least 1 / [`SANE`].
-pub fn path_is_sane(path: &evasolve::path::Path, rot0: &nalgebra::Matrix3<f64>) -> bool {
-    use evasolve::path::Path;
+pub fn path_is_sane(path: &evasolve::ik::path::Path, rot0: &nalgebra::Matrix3<f64>) -> bool {
+    use evasolve::ik::path::Path;
     let small = |x: f64| x.abs() <= SANE;
     match path {
         Path::Circle {

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use evasolve::kane::Loads;
-use evasolve::kinematics;
+use evasolve::algorithm::kane::Loads;
+use evasolve::algorithm::kinematics;
 use evasolve::sweep::portable::{Reader, Writer};
 use evasolve::Data;
 use evasolve::Model;
@@ -95,7 +95,7 @@ impl PyModel {
                 format!(
                     "no frame '{frame}' in robot '{}'{}",
                     self.model.name,
-                    evasolve::model::did_you_mean(self.model.closest_frame(frame))
+                    evasolve::multibody::model::did_you_mean(self.model.closest_frame(frame))
                 ),
             )
         })
@@ -263,7 +263,7 @@ impl PyModel {
         let (qr, qdr, qddr) = (q.rows(), qd.rows(), qdd.rows());
         let loads = Loads::gravity(vector3(gravity, "gravity")?);
         let out = self.each(py, &q, n, |model, data, k, tau| {
-            evasolve::kane::inverse_dynamics(model, data, qr.row(k), qdr.row(k), qddr.row(k), &loads, tau);
+            evasolve::algorithm::kane::inverse_dynamics(model, data, qr.row(k), qdr.row(k), qddr.row(k), &loads, tau);
             Ok(())
         })?;
         Ok(output(py, out, &batch_shape(&q, &[n])))
@@ -275,7 +275,7 @@ impl PyModel {
         let q = states(q, "q", n)?;
         let qr = q.rows();
         let out = self.each(py, &q, n * n, |model, data, k, m| {
-            evasolve::mass_matrix::mass_matrix(model, data, qr.row(k));
+            evasolve::algorithm::mass_matrix::mass_matrix(model, data, qr.row(k));
             for r in 0..n {
                 for c in 0..n {
                     m[r * n + c] = data.mass[(r, c)];
@@ -304,7 +304,15 @@ impl PyModel {
         let (qr, qdr, taur) = (q.rows(), qd.rows(), tau.rows());
         let loads = Loads::gravity(vector3(gravity, "gravity")?);
         let out = self.each(py, &q, n, |model, data, k, qdd| {
-            evasolve::forward_dynamics::forward_dynamics(model, data, qr.row(k), qdr.row(k), taur.row(k), &loads, qdd)
+            evasolve::algorithm::forward_dynamics::forward_dynamics(
+                model,
+                data,
+                qr.row(k),
+                qdr.row(k),
+                taur.row(k),
+                &loads,
+                qdd,
+            )
         })?;
         Ok(output(py, out, &batch_shape(&q, &[n])))
     }

@@ -25,7 +25,7 @@ pub struct PySolution {
     sol: Solution,
     /// The CSV's column names and its numbers, row-major (filled on first use).
     table: OnceLock<(Vec<String>, Vec<f64>)>,
-    verdict: OnceLock<evasolve::feasibility::Verdict>,
+    verdict: OnceLock<evasolve::assess::feasibility::Verdict>,
     /// With `optimize:`, what the optimisation bought (summary.json's `optimize`).
     optimization: Option<serde_json::Value>,
 }
@@ -62,9 +62,9 @@ impl PySolution {
     }
 
     /// The feasibility verdict (computed on first use).
-    fn assessment(&self) -> &evasolve::feasibility::Verdict {
+    fn assessment(&self) -> &evasolve::assess::feasibility::Verdict {
         self.verdict
-            .get_or_init(|| evasolve::feasibility::assess_task(&self.task, &self.sol, None).verdict)
+            .get_or_init(|| evasolve::assess::feasibility::assess_task(&self.task, &self.sol, None).verdict)
     }
 
     /// A samples x joints array of a flat samples x nv series. A free base's six coordinates
@@ -231,7 +231,10 @@ impl PySolution {
             None => Err(PyKeyError::new_err(format!(
                 "no column '{name}' in the solution of {}{}",
                 self.task.name,
-                evasolve::model::did_you_mean(evasolve::model::closest(name, names.iter().map(String::as_str)))
+                evasolve::multibody::model::did_you_mean(evasolve::multibody::model::closest(
+                    name,
+                    names.iter().map(String::as_str)
+                ))
             ))),
         }
     }

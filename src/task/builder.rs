@@ -20,7 +20,7 @@
 //!     <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="100" velocity="5"/></joint>
 //!   <joint name="hand" type="fixed"><parent link="fore"/><child link="tip"/><origin xyz="0.5 0 0"/></joint>
 //! </robot>"#;
-//! let model = evasolve::urdf::parse(urdf, "two.urdf").unwrap();
+//! let model = evasolve::parsers::urdf::parse(urdf, "two.urdf").unwrap();
 //!
 //! // Elbow at 90 degrees, the tip at (0.5, 0.5); move it 0.1 m along -x in 1 s.
 //! let mut task = TaskBuilder::new(&model, "tip");

@@ -8,10 +8,10 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use evasolve::model::Model;
+use evasolve::multibody::model::Model;
 
 /// The library's seeded generator (SplitMix64).
-pub use evasolve::sampling::Rng;
+pub use evasolve::multibody::sampling::Rng;
 
 /// What a random robot may contain.
 #[derive(Clone, Copy)]
@@ -90,7 +90,7 @@ fn link(s: &mut String, r: &mut Rng, name: &str, massive: bool) {
 
 /// A parsed random robot.
 pub fn random_model(seed: u64, shape: Shape) -> Model {
-    evasolve::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf")).expect("random URDF parses")
+    evasolve::parsers::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf")).expect("random URDF parses")
 }
 
 /// The robots in the repository's `robots/` folder.

@@ -208,11 +208,11 @@ fn the_base_force_is_the_rate_of_change_of_momentum() {
         let force = data.optional.base_force.as_ref().expect("the page has the base force");
         assert_eq!(force.shape, [sol.len(), 3]);
         let force = force.values().unwrap();
-        let mut d = evasolve::data::Data::new(model);
+        let mut d = evasolve::multibody::data::Data::new(model);
         let com: Vec<nalgebra::Vector3<f64>> = (0..sol.len())
             .map(|k| {
-                evasolve::kinematics::positions(model, &mut d, sol.q_at(k));
-                evasolve::kinematics::center_of_mass(model, &d)
+                evasolve::algorithm::kinematics::positions(model, &mut d, sol.q_at(k));
+                evasolve::algorithm::kinematics::center_of_mass(model, &d)
             })
             .collect();
         let h = sol.time[1] - sol.time[0];
@@ -238,7 +238,7 @@ fn the_base_force_is_the_rate_of_change_of_momentum() {
 fn capacities_follow_the_joint_angles() {
     let (_dir, outcome) = solve("spartan_circle.yaml", false, true);
     let (model, sol) = (&outcome.task.model, &outcome.solution);
-    let capacity = evasolve::capacity::Capacity::from_efforts(model);
+    let capacity = evasolve::human::capacity::Capacity::from_efforts(model);
     // Constant bounds: one row serves every sample.
     let series = evasolve::animation::capacity_series(&capacity, sol);
     assert_eq!(series.positive.shape, [1, sol.nv]);
@@ -251,7 +251,7 @@ fn capacities_follow_the_joint_angles() {
     // An angle table: each sample's bounds at its joint angle.
     let text = "elbow: { angle: [120 deg, 135 deg], lower: [-40, -50], upper: [30, 45] }";
     let table: serde_yaml::Value = serde_yaml::from_str(text).unwrap();
-    let varying = evasolve::capacity::Capacity::parse(model, &table, "crew.yaml", text).unwrap();
+    let varying = evasolve::human::capacity::Capacity::parse(model, &table, "crew.yaml", text).unwrap();
     let by_angle = evasolve::animation::capacity_series(&varying, sol);
     assert_eq!(by_angle.positive.shape, [sol.len(), sol.nv]);
     let up = by_angle.positive.values().unwrap();
@@ -375,7 +375,7 @@ fn the_grasped_payload_is_drawn_at_its_pose_every_sample() {
     );
     let (pos, rot) = (p.pos.values_f64().unwrap(), p.rot.values_f64().unwrap());
     let model = &task.model;
-    let mut d = evasolve::data::Data::new(model);
+    let mut d = evasolve::multibody::data::Data::new(model);
     let mut moved = 0.0f64;
     for k in 0..sol.len() {
         let m = grasp.payload.path.at(sol.time[k], &grasp.payload.rot0);
@@ -386,9 +386,9 @@ fn the_grasped_payload_is_drawn_at_its_pose_every_sample() {
             }
         }
         // Independently: where the solved posture puts each hand, less its carried offset.
-        evasolve::kinematics::positions(model, &mut d, sol.q_at(k));
+        evasolve::algorithm::kinematics::positions(model, &mut d, sol.q_at(k));
         for h in &grasp.hands {
-            let hand = evasolve::kinematics::frame_position(model, &d, h.frame);
+            let hand = evasolve::algorithm::kinematics::frame_position(model, &d, h.frame);
             let centre = hand - m.rot * h.offset;
             assert!(
                 (centre - m.pos).norm() < 1e-6,

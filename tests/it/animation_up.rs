@@ -215,16 +215,16 @@ fn the_robot_files_hint_is_read_declared_or_not_and_checked() {
         )
     };
     let ns = " xmlns:evasolve=\"urn:evasolve:urdf\"";
-    let m = evasolve::urdf::parse(&body("<evasolve:view up=\"-x\"/>", ns), "r.urdf").unwrap();
+    let m = evasolve::parsers::urdf::parse(&body("<evasolve:view up=\"-x\"/>", ns), "r.urdf").unwrap();
     assert_eq!(m.up, Some(-Vector3::x()));
-    let m = evasolve::urdf::parse(&body("<evasolve:view up=\"0 0 2\"/>", ""), "r.urdf").unwrap();
+    let m = evasolve::parsers::urdf::parse(&body("<evasolve:view up=\"0 0 2\"/>", ""), "r.urdf").unwrap();
     assert_eq!(m.up, Some(Vector3::z()), "undeclared prefix");
-    let m = evasolve::urdf::parse(&body("", ""), "r.urdf").unwrap();
+    let m = evasolve::parsers::urdf::parse(&body("", ""), "r.urdf").unwrap();
     assert_eq!(m.up, None);
     // Another namespace's <view> is not evasolve's.
     let other = body("<other:view up=\"x\"/>", " xmlns:other=\"urn:other\"");
-    assert_eq!(evasolve::urdf::parse(&other, "r.urdf").unwrap().up, None);
-    let e = evasolve::urdf::parse(&body("<evasolve:view up=\"upward\"/>", ns), "r.urdf")
+    assert_eq!(evasolve::parsers::urdf::parse(&other, "r.urdf").unwrap().up, None);
+    let e = evasolve::parsers::urdf::parse(&body("<evasolve:view up=\"upward\"/>", ns), "r.urdf")
         .unwrap_err()
         .to_string();
     assert!(

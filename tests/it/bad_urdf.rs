@@ -9,7 +9,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use evasolve::model::{JointKind, JointRole, Model};
+use evasolve::multibody::model::{JointKind, JointRole, Model};
 
 fn bad_input(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -267,7 +267,7 @@ fn file_ending_inside_a_link() {
 // Legal URDF features, through the library.
 
 fn parse(text: &str, name: &str) -> Model {
-    evasolve::urdf::parse(text, name).unwrap_or_else(|e| panic!("{name} should parse: {e}"))
+    evasolve::parsers::urdf::parse(text, name).unwrap_or_else(|e| panic!("{name} should parse: {e}"))
 }
 
 const INERTIAL: &str =
@@ -285,7 +285,7 @@ fn revolute(name: &str, parent: &str, child: &str, extra: &str) -> String {
     )
 }
 
-fn body_of<'m>(model: &'m Model, joint: &str) -> &'m evasolve::model::Body {
+fn body_of<'m>(model: &'m Model, joint: &str) -> &'m evasolve::multibody::model::Body {
     model
         .bodies
         .iter()
@@ -396,10 +396,10 @@ fn continuous_joint_has_no_position_limits() {
     // point is where a rotation by 7 rad puts it.
     let q = 7.0_f64;
     assert!(d.lower <= q && q <= d.upper);
-    let mut data = evasolve::kinematics::Data::new(&model);
-    evasolve::kinematics::positions(&model, &mut data, &[q]);
+    let mut data = evasolve::algorithm::kinematics::Data::new(&model);
+    evasolve::algorithm::kinematics::positions(&model, &mut data, &[q]);
     let rim = model.frame("rim").expect("frame rim");
-    let p = evasolve::kinematics::frame_pose(&model, &data, rim).pos;
+    let p = evasolve::algorithm::kinematics::frame_pose(&model, &data, rim).pos;
     assert!(
         (p.x - q.cos()).abs() < 1e-12 && (p.y - q.sin()).abs() < 1e-12 && p.z.abs() < 1e-12,
         "{p:?}"
@@ -493,7 +493,7 @@ fn urdf_1_2_omitted_effort_and_velocity_mean_no_limit() {
 fn library_errors_are_one_line_and_name_the_file() {
     // The same checks without the binary: `parse` names the file it is given.
     let text = std::fs::read_to_string(bad_input("link_with_two_parents.urdf")).expect("read");
-    let e = evasolve::urdf::parse(&text, "given_name.urdf").expect_err("two parents");
+    let e = evasolve::parsers::urdf::parse(&text, "given_name.urdf").expect_err("two parents");
     let msg = e.to_string();
     assert_eq!(e.exit_code(), 2);
     assert!(msg.starts_with("given_name.urdf: link 'hand'"), "{msg}");

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use approx::assert_relative_eq;
-use evasolve::body::shapes::{self, Shape};
-use evasolve::kinematics::{self, Data};
+use evasolve::human::shapes::{self, Shape};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::spatial::Pose;
 use nalgebra::{Matrix3, Vector3};
 
@@ -18,8 +18,8 @@ fn root() -> PathBuf {
 }
 
 fn generate(body: &str) -> String {
-    let robot = evasolve::body::load(&root().join(body)).unwrap();
-    evasolve::body::urdf_out::write(&robot)
+    let robot = evasolve::human::load(&root().join(body)).unwrap();
+    evasolve::human::urdf_out::write(&robot)
 }
 
 fn raw(text: &str) -> urdf_rs::Robot {
@@ -104,7 +104,7 @@ fn sagittal_model_reproduces_table_1() {
             "{j}"
         );
     }
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let t1: f64 = table.iter().map(|t| t.2).sum();
     assert_relative_eq!(model.total_mass(), t1 + 2.5, epsilon = 1e-9);
 }
@@ -122,8 +122,8 @@ const DE_LEVA_FEMALE: [(&str, f64, f64); 8] = [
     ("hand", 0.0056, 78.0),
 ];
 
-fn build(text: &str) -> evasolve::Result<evasolve::body::urdf_out::Robot> {
-    evasolve::body::parse(text, "test.body.yaml", "test.body.yaml")
+fn build(text: &str) -> evasolve::Result<evasolve::human::urdf_out::Robot> {
+    evasolve::human::parse(text, "test.body.yaml", "test.body.yaml")
 }
 
 #[test]
@@ -133,7 +133,7 @@ fn de_leva_masses_and_lengths_are_the_fractions_times_mass_and_height() {
         "layout: whole-body\nanthropometry: de-leva-female\nheight: {h}\nmass: {m}\n"
     ))
     .unwrap();
-    let r = raw(&evasolve::body::urdf_out::write(&robot));
+    let r = raw(&evasolve::human::urdf_out::write(&robot));
     for (seg, frac, mm) in DE_LEVA_FEMALE {
         let name = if seg == "trunk" || seg == "head" {
             seg.to_string()
@@ -181,11 +181,11 @@ fn body_masses_take_kilograms_or_grams() {
             "layout: sagittal\nanthropometry: de-leva-male\nheight: 1.8\nmass: {body}\nsegments:\n  hand: {{ mass: {seg} }}\npayload: {{ mass: {pay}, box: [0.5, 0.5, 0.5] }}\n"
         )
     };
-    let plain = raw(&evasolve::body::urdf_out::write(
+    let plain = raw(&evasolve::human::urdf_out::write(
         &build(&text("75", "0.6", "20")).unwrap(),
     ));
     for (body, seg, pay) in [("75 kg", "600 g", "20 kg"), ("75000 g", "0.6 kg", "20000 g")] {
-        let r = raw(&evasolve::body::urdf_out::write(&build(&text(body, seg, pay)).unwrap()));
+        let r = raw(&evasolve::human::urdf_out::write(&build(&text(body, seg, pay)).unwrap()));
         assert_eq!(r.links.len(), plain.links.len());
         for (a, b) in r.links.iter().zip(&plain.links) {
             assert_eq!(a.name, b.name);
@@ -247,11 +247,11 @@ fn whole_body_is_a_mirror_image_and_its_mass_adds_up() {
         73.0 + 2.0 * (1.5 + 2.0) + 66.46 + 300.0,
         max_relative = 1e-12
     );
-    let model = evasolve::urdf::parse(&evasolve::body::urdf_out::write(&robot), "wb.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&evasolve::human::urdf_out::write(&robot), "wb.urdf").unwrap();
     assert_eq!(model.nv(), 26);
     // Same values on both sides: the arms mirror each other in the world (the trunk stays
     // upright with the legs at 0), the legs relative to the trunk.
-    let mut rng = evasolve::sampling::Rng::new(7);
+    let mut rng = evasolve::multibody::sampling::Rng::new(7);
     let mut data = Data::new(&model);
     for _ in 0..20 {
         let mut q = vec![0.0; model.nv()];
@@ -529,7 +529,7 @@ fn model_writes_a_urdf_that_reads_back() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let model = evasolve::urdf::load(Path::new(&out)).unwrap();
+    let model = evasolve::parsers::urdf::load(Path::new(&out)).unwrap();
     assert_relative_eq!(model.total_mass(), 73.0 + 66.46 + 1201.4, max_relative = 1e-9);
 }
 
@@ -544,7 +544,7 @@ fn generated_segments_carry_their_equal_volume_envelope() {
          payload: { mass: 300, box: [1.0, 0.8, 0.6] }\n",
     )
     .unwrap();
-    let r = raw(&evasolve::body::urdf_out::write(&robot));
+    let r = raw(&evasolve::human::urdf_out::write(&robot));
     let mut seen = 0;
     for l in &r.links {
         let [c] = l.collision.as_slice() else {
@@ -575,7 +575,7 @@ fn generated_segments_carry_their_equal_volume_envelope() {
     let rot = nalgebra::Rotation3::from_euler_angles(ua.origin.rpy[0], ua.origin.rpy[1], ua.origin.rpy[2]);
     assert!((rot * Vector3::z()).cross(&Vector3::y()).norm() < 1e-9);
     // And clearance reads them as the segments' shapes, no longer the boxes of their inertia.
-    let model = evasolve::urdf::parse(&evasolve::body::urdf_out::write(&robot), "wb.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&evasolve::human::urdf_out::write(&robot), "wb.urdf").unwrap();
     let trunk: Vec<_> = model.shapes.items.iter().filter(|s| s.link == "trunk").collect();
     assert_eq!(trunk.len(), 1);
     assert_eq!(trunk[0].source, "collision");

@@ -392,8 +392,8 @@ fn a_box_driven_into_the_trunk_is_not_feasible() {
         .collect();
     let model = &parsed.model;
     let q = &last[1..1 + model.nv()];
-    let mut data = evasolve::kinematics::Data::new(model);
-    evasolve::kinematics::positions(model, &mut data, q);
+    let mut data = evasolve::algorithm::kinematics::Data::new(model);
+    evasolve::algorithm::kinematics::positions(model, &mut data, q);
     let trunk = model.frame("trunk").unwrap();
     let shape = model
         .shapes
@@ -403,8 +403,8 @@ fn a_box_driven_into_the_trunk_is_not_feasible() {
         .expect("the trunk's collision shape");
     assert_eq!(shape.source, "collision");
     assert!(matches!(shape.shape, Convex::Capsule { .. }), "{:?}", shape.shape);
-    let trunk_pose = evasolve::kinematics::frame_pose(model, &data, trunk).compose(&shape.local);
-    let payload_pose = evasolve::kinematics::frame_pose(model, &data, model.frame("payload").unwrap());
+    let trunk_pose = evasolve::algorithm::kinematics::frame_pose(model, &data, trunk).compose(&shape.local);
+    let payload_pose = evasolve::algorithm::kinematics::frame_pose(model, &data, model.frame("payload").unwrap());
     let bf = brute_signed_distance(
         &shape.shape,
         &trunk_pose,
@@ -424,7 +424,7 @@ fn excluding_the_trunk_or_switching_clearance_off_is_honoured() {
     let solve = |t: &str| {
         let task = evasolve::task::parse(t, "through.yaml", &dir, "through").unwrap();
         let sol = evasolve::solve::solve(&task).unwrap();
-        evasolve::feasibility::assess_task(&task, &sol, None).verdict
+        evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict
     };
     let v = solve(&format!("{text}clearance: {{ exclude: [trunk] }}\n"));
     assert!(!v.limiting.iter().any(|l| l.item == "trunk"), "{}", v.headline());
@@ -453,10 +453,10 @@ fn a_payload_without_body_shapes_leaves_clearance_unjudged() {
         payload: { link: tip, mass: 2, box: [0.1, 0.1, 0.1] }\n";
     let task = evasolve::task::parse(text, "t.yaml", dir.path(), "t").unwrap();
     let sol = evasolve::solve::solve(&task).unwrap();
-    let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
+    let v = evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict;
     assert_eq!(
         v.status,
-        evasolve::feasibility::Status::Undetermined,
+        evasolve::assess::feasibility::Status::Undetermined,
         "{}",
         v.headline()
     );
@@ -473,8 +473,8 @@ fn a_payload_without_body_shapes_leaves_clearance_unjudged() {
     std::fs::write(dir.path().join("r.urdf"), shaped).unwrap();
     let task = evasolve::task::parse(text, "t.yaml", dir.path(), "t").unwrap();
     let sol = evasolve::solve::solve(&task).unwrap();
-    let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
-    assert_eq!(v.status, evasolve::feasibility::Status::Feasible, "{}", v.headline());
+    let v = evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict;
+    assert_eq!(v.status, evasolve::assess::feasibility::Status::Feasible, "{}", v.headline());
     let c = v.clearance.unwrap().closest.unwrap();
     assert_eq!(c.segment, "arm");
     // The payload's box stays 0.5 - 0.05 - (0.1 + 0.05) = 0.3 m from the arm's along the arm
@@ -508,7 +508,7 @@ fn an_unknown_excluded_link_is_refused_with_its_line() {
 /// (strength and ranges) waive clearance in the file and say so in their headline.
 #[test]
 fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_body() {
-    use evasolve::feasibility::Status::*;
+    use evasolve::assess::feasibility::Status::*;
     let expect = [
         ("arm7_orientation_held", Feasible, false),
         ("arm7_turn_waypoints", NotFeasible, false),
@@ -526,7 +526,7 @@ fn the_bundled_tasks_keep_their_verdicts_unless_the_payload_passes_through_the_b
     for (name, status, through_trunk) in expect {
         let task = common::bundled(name, |t| t);
         let sol = evasolve::solve::solve(&task).unwrap();
-        let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
+        let v = evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict;
         assert_eq!(v.status, status, "{name}: {}", v.headline());
         if name.ends_with("_envelope") {
             assert!(v.headline().contains("waived: clearance"), "{name}: {}", v.headline());
@@ -553,7 +553,7 @@ fn the_per_sample_clearance_check_allocates_nothing() {
     let sol = evasolve::solve::solve(&task).unwrap();
     let check = evasolve::assess::clearance::Check::new(&task);
     assert!(check.pairs() >= 6, "{} pairs", check.pairs());
-    let mut data = evasolve::kinematics::Data::new(&task.model);
+    let mut data = evasolve::algorithm::kinematics::Data::new(&task.model);
     let mut out = vec![0.0; check.pairs()];
     let mut smallest = f64::INFINITY;
     let n = common::alloc::allocations_in(|| {

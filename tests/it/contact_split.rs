@@ -13,11 +13,11 @@ use common::Rng;
 use evasolve::algorithm::contact_split::{
     contact_jacobian, root_transfer, ContactKind, ContactSplit, Criterion, Problem, Support,
 };
-use evasolve::interface_loads::Interfaces;
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::Data;
-use evasolve::mass_matrix::{bias_forces, mass_matrix};
-use evasolve::model::Model;
+use evasolve::algorithm::interface_loads::Interfaces;
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::Data;
+use evasolve::algorithm::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::multibody::model::Model;
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3, Vector6};
 
 const G: f64 = 9.81;
@@ -108,7 +108,7 @@ fn bar(a: f64, b: f64) -> String {
 }
 
 fn model(text: &str) -> Model {
-    evasolve::urdf::parse(text, "test.urdf").unwrap_or_else(|e| panic!("{e}"))
+    evasolve::parsers::urdf::parse(text, "test.urdf").unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The coordinates of joints whose names start with `v_` are unactuated.

@@ -6,8 +6,8 @@
 use crate::common;
 
 use evasolve::algorithm::contact_split::contact_jacobian;
-use evasolve::kinematics::{self, Data};
-use evasolve::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::algorithm::mass_matrix::{bias_forces, mass_matrix};
 use evasolve::task::Task;
 use nalgebra::{DMatrix, DVector, Matrix6xX};
 
@@ -195,11 +195,11 @@ fn the_split_at_a_sample_allocates_nothing() {
             let mut data = Data::new(model);
             let (qd, qdd) = (vec![0.1; n], vec![0.2; n]);
             let mut tau = vec![0.0; n];
-            evasolve::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+            evasolve::algorithm::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
             work.apply(&task, &data, &task.q0, &qd, &mut tau);
             let before = allocations();
             for _ in 0..20 {
-                evasolve::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
                 work.apply(&task, &data, &task.q0, &qd, &mut tau);
             }
             assert_eq!(allocations() - before, 0, "{split}, {base} base: the split allocated");
@@ -214,10 +214,10 @@ fn the_split_at_a_sample_allocates_nothing() {
 fn unjudged_contact_loads_make_the_stance_undetermined() {
     let task = common::bundled("two_feet_stance", |s| s);
     let sol = evasolve::solve::solve(&task).unwrap();
-    let v = evasolve::feasibility::assess_task(&task, &sol, None).verdict;
+    let v = evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict;
     assert_eq!(
         v.status,
-        evasolve::feasibility::Status::Undetermined,
+        evasolve::assess::feasibility::Status::Undetermined,
         "{}",
         v.headline()
     );
@@ -256,7 +256,7 @@ fn crew_file_contact_limits_are_judged() {
     let verdict = |caps: String| {
         let task = with(caps);
         let sol = evasolve::solve::solve(&task).unwrap();
-        evasolve::feasibility::assess_task(&task, &sol, None).verdict
+        evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict
     };
     let ok = verdict(format!(
         "{{contacts: {{left_foot: {{force: {}, moment: {}}}, right_foot: {{force: {}, moment: {}}}}}}}",
@@ -265,7 +265,7 @@ fn crew_file_contact_limits_are_judged() {
         1.1 * fr,
         1.1 * mr
     ));
-    assert_eq!(ok.status, evasolve::feasibility::Status::Feasible, "{}", ok.headline());
+    assert_eq!(ok.status, evasolve::assess::feasibility::Status::Feasible, "{}", ok.headline());
     assert!(ok.unjudged.is_empty(), "{:?}", ok.unjudged);
 
     let limit = 0.95 * fr;
@@ -277,7 +277,7 @@ fn crew_file_contact_limits_are_judged() {
     ));
     assert_eq!(
         bad.status,
-        evasolve::feasibility::Status::NotFeasible,
+        evasolve::assess::feasibility::Status::NotFeasible,
         "{}",
         bad.headline()
     );
@@ -307,7 +307,7 @@ fn crew_file_contact_limits_are_judged() {
     ));
     assert_eq!(
         half.status,
-        evasolve::feasibility::Status::Undetermined,
+        evasolve::assess::feasibility::Status::Undetermined,
         "{}",
         half.headline()
     );

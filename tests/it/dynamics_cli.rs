@@ -5,10 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::Data;
-use evasolve::mass_matrix::mass_matrix;
-use evasolve::model::Model;
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::Data;
+use evasolve::algorithm::mass_matrix::mass_matrix;
+use evasolve::multibody::model::Model;
 use nalgebra::Vector3;
 
 const ARM7: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/arm7.urdf");
@@ -30,7 +30,7 @@ fn evasolve(args: &[&str]) -> Output {
 }
 
 fn arm7() -> Model {
-    let model = evasolve::urdf::load(Path::new(ARM7)).expect("arm7 loads");
+    let model = evasolve::parsers::urdf::load(Path::new(ARM7)).expect("arm7 loads");
     let names: Vec<&str> = model.dofs.iter().map(|d| d.name.as_str()).collect();
     assert_eq!(names, JOINTS, "the degrees of freedom of arm7.urdf");
     model

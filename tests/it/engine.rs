@@ -5,11 +5,11 @@
 use crate::common;
 
 use common::{random_model, random_q, repo_robots, shared_robots, Rng, Shape};
-use evasolve::forward_dynamics::forward_dynamics;
-use evasolve::kane::{inverse_dynamics, kinetic_energy, potential_energy, Loads, Wrench};
-use evasolve::kinematics::{self, Data};
-use evasolve::mass_matrix::{bias_forces, mass_matrix};
-use evasolve::model::Model;
+use evasolve::algorithm::forward_dynamics::forward_dynamics;
+use evasolve::algorithm::kane::{inverse_dynamics, kinetic_energy, potential_energy, Loads, Wrench};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::algorithm::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::multibody::model::Model;
 use evasolve::spatial::rotation_log;
 use nalgebra::{DVector, Matrix3xX, Matrix6xX, Vector3};
 
@@ -44,7 +44,7 @@ fn models() -> Vec<(String, Model)> {
         })
         .collect();
     for p in repo_robots().into_iter().chain(shared_robots()) {
-        let m = evasolve::urdf::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        let m = evasolve::parsers::urdf::load(&p).unwrap_or_else(|e| panic!("{e}"));
         v.push((p.display().to_string(), m));
     }
     v
@@ -291,7 +291,7 @@ fn planar_two_link_arm_matches_the_textbook_torques() {
         c1 = l1 / 2.0,
         c2 = l2 / 2.0
     );
-    let model = evasolve::urdf::parse(&urdf, "two_link.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&urdf, "two_link.urdf").unwrap();
     let mut data = Data::new(&model);
     let (lc1, lc2, g) = (l1 / 2.0, l2 / 2.0, 9.81);
     let (q, qd, qdd): ([f64; 2], [f64; 2], [f64; 2]) = ([0.4, -0.9], [0.7, 1.3], [-0.5, 2.0]);
@@ -332,7 +332,7 @@ fn fixed_joint_lumping_keeps_mass_and_centre_of_mass() {
         files.push((p.display().to_string(), std::fs::read_to_string(&p).unwrap()));
     }
     for (name, text) in files {
-        let model = evasolve::urdf::parse(&text, &name).unwrap();
+        let model = evasolve::parsers::urdf::parse(&text, &name).unwrap();
         let raw = urdf_rs::read_from_string(&text).unwrap();
         let mut data = Data::new(&model);
         let mut r = Rng::new(1);
@@ -393,7 +393,7 @@ fn passes_on_shared_poses_match_the_full_passes() {
         let (mut tau, mut tau_shared) = (vec![0.0; n], vec![0.0; n]);
         inverse_dynamics(&model, &mut full, &q, &qd, &qdd, &loads, &mut tau);
         kinematics::positions(&model, &mut shared, &q);
-        evasolve::kane::inverse_dynamics_at_poses(&model, &mut shared, &qd, &qdd, &loads, &mut tau_shared);
+        evasolve::algorithm::kane::inverse_dynamics_at_poses(&model, &mut shared, &qd, &qdd, &loads, &mut tau_shared);
         let scale = 1.0 + tau.iter().map(|t| t.abs()).fold(0.0, f64::max);
         for j in 0..n {
             assert!(

@@ -4,9 +4,9 @@
 
 use crate::common;
 
-use evasolve::capacity::Capacity;
-use evasolve::feasibility::{assess, efforts};
-use evasolve::suit::Suit;
+use evasolve::human::capacity::Capacity;
+use evasolve::assess::feasibility::{assess, efforts};
+use evasolve::human::suit::Suit;
 
 #[test]
 fn the_paper_task_is_strong_enough_but_leaves_the_range() {

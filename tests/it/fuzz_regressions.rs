@@ -68,7 +68,7 @@ fn urdf_corpus_parses_or_is_refused_without_panic() {
 /// from roxmltree's reading, so both readers see the same document: the robot of roxmltree.
 #[test]
 fn a_processing_instruction_urdf_rs_misreads_no_longer_hides_the_links() {
-    let read = |text: &'static str| catch_unwind(|| evasolve::urdf::parse(text, "pi.urdf")).expect("no panic");
+    let read = |text: &'static str| catch_unwind(|| evasolve::parsers::urdf::parse(text, "pi.urdf")).expect("no panic");
     let model = read("<?x ?]><m/>?><robot name=\"r\"><link name=\"a\"/></robot>").expect("robot 'r' loads");
     assert_eq!((model.name.as_str(), model.root.as_str(), model.nv()), ("r", "a", 0));
     let e = read("<?i?/><y/>?><robot><link name=\"\"/></robot>").expect_err("no robot name");
@@ -85,7 +85,7 @@ fn task_corpus_parses_and_solves_or_is_refused_without_panic() {
 
 #[test]
 fn motion_corpus_gives_finite_torques_or_is_refused_without_panic() {
-    let model = evasolve::urdf::load(&root().join("robots/arm7.urdf")).expect("robots/arm7.urdf loads");
+    let model = evasolve::parsers::urdf::load(&root().join("robots/arm7.urdf")).expect("robots/arm7.urdf loads");
     let mut v = files(&root().join("tests/fuzz_corpus/motion_csv"), "");
     v.extend(files(&root().join("tests/bad_inputs"), ".csv"));
     replay(&v, |bytes| checks::motion_csv(bytes, &model));
@@ -134,7 +134,7 @@ fn task_seeds_parse_and_the_short_ones_solve() {
 /// turned into infinite or NaN torques.
 #[test]
 fn overflowing_motions_are_refused() {
-    let model = evasolve::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
     let dir = root().join("tests/fuzz_corpus/motion_csv");
     for (name, expect) in [
         ("crash_time_steps_too_short.csv", "line 2, column 'q.shoulder_yaw': differentiating q.shoulder_yaw over time gives a velocity that is not finite"),
@@ -142,7 +142,7 @@ fn overflowing_motions_are_refused() {
     ] {
         let text = std::fs::read_to_string(dir.join(name)).unwrap();
         let motion = evasolve::cli::dynamics::Motion::parse(&text, name).unwrap();
-        let loads = evasolve::kane::Loads::gravity(nalgebra::Vector3::new(0.0, 0.0, -9.81));
+        let loads = evasolve::algorithm::kane::Loads::gravity(nalgebra::Vector3::new(0.0, 0.0, -9.81));
         let e = evasolve::cli::dynamics::Trajectory::new(&model, &motion, name)
             .and_then(|t| evasolve::cli::dynamics::torques(&model, &motion, &t, &loads, name))
             .err()
@@ -155,7 +155,7 @@ fn overflowing_motions_are_refused() {
 /// Likewise the motion seeds: each one gets through to the torques.
 #[test]
 fn motion_seeds_reach_the_torques() {
-    let model = evasolve::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
     for f in files(&root().join("tests/fuzz_corpus/motion_csv"), ".csv") {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
         if !name.starts_with("seed_") {
@@ -176,11 +176,11 @@ fn motion_seeds_reach_the_torques() {
 fn kinematics_at_a_negative_quarter_turn_does_not_overflow() {
     let urdf = r#"<robot name="one"><link name="base"/><link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
 <joint name="j" type="continuous"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/></joint></robot>"#;
-    let model = evasolve::urdf::parse(urdf, "one.urdf").unwrap();
-    let mut data = evasolve::kinematics::Data::new(&model);
+    let model = evasolve::parsers::urdf::parse(urdf, "one.urdf").unwrap();
+    let mut data = evasolve::algorithm::kinematics::Data::new(&model);
     for q in [-2.3, -1.2, -0.8] {
         let result = catch_unwind(AssertUnwindSafe(|| {
-            evasolve::kinematics::positions(&model, &mut data, &[q])
+            evasolve::algorithm::kinematics::positions(&model, &mut data, &[q])
         }));
         assert!(result.is_ok(), "positions at q = {q} panicked");
         let rot = data.pose[0].rot;
@@ -206,7 +206,7 @@ fn plane_normals_are_finite_and_scale_free() {
             .unwrap()
             .replace("[1e200, 1e200, 1]", normal);
         match evasolve::task::parse(&text, "t.yaml", &root, "t").unwrap().path {
-            evasolve::path::Path::Circle { u, v, .. } => (u, v),
+            evasolve::ik::path::Path::Circle { u, v, .. } => (u, v),
             other => panic!("{other:?}"),
         }
     };

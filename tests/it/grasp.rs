@@ -8,9 +8,9 @@
 use crate::common;
 
 use evasolve::grasp::{split, torques, Payload};
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::{self, Data};
-use evasolve::path::{Path, Target};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::ik::path::{Path, Target};
 use evasolve::spatial::{rpy_matrix, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3, Vector6};
 
@@ -214,8 +214,8 @@ fn arm_with_payload(offset: [f64; 3], rpy: [f64; 3]) -> String {
 #[test]
 fn one_hand_torques_equal_the_payload_as_a_link() {
     let (offset, rpy) = ([0.05, -0.1, 0.2], [0.4, 0.1, -0.6]);
-    let robot = evasolve::urdf::load(&common::root().join("robots/arm7.urdf")).unwrap();
-    let with = evasolve::urdf::parse(&arm_with_payload(offset, rpy), "arm7_held.urdf").unwrap();
+    let robot = evasolve::parsers::urdf::load(&common::root().join("robots/arm7.urdf")).unwrap();
+    let with = evasolve::parsers::urdf::parse(&arm_with_payload(offset, rpy), "arm7_held.urdf").unwrap();
     let tool = robot.frame("tool").unwrap();
     let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
     let payload_inertia = Matrix3::from_diagonal(&Vector3::new(0.25, 0.16, 0.13));
@@ -464,7 +464,7 @@ fn stacked_motion(
 /// its path, the grasp stays closed, and the multipliers are the solve's hand wrenches.
 #[test]
 fn the_closed_chain_replay_reproduces_the_carry() {
-    let model = evasolve::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
     let q0 = two_arms_q0(&model);
     let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
     let (duration, rate) = (1.5, 100.0);
@@ -507,7 +507,7 @@ fn the_closed_chain_replay_reproduces_the_carry() {
 /// inverse dynamics alone) drop the payload.
 #[test]
 fn the_closed_chain_replay_sees_missing_grip_torques() {
-    let model = evasolve::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&two_arms_urdf(), "two_arms.urdf").unwrap();
     let q0 = two_arms_q0(&model);
     let loads = Loads::gravity(Vector3::new(0.0, 0.0, -9.81));
     let grasp = box_grasp(&model, &q0, 1.0);
@@ -764,7 +764,7 @@ fn the_two_hand_solve_has_the_formula_torques_and_the_least_norm_grip() {
     );
     // The verdict's base reaction (the summary, sweeps, Python) is the trajectory's, payload
     // included, at every sample.
-    let base = evasolve::feasibility::base_reactions(&task, &sol);
+    let base = evasolve::assess::feasibility::base_reactions(&task, &sol);
     let fx = header.iter().position(|c| *c == "base.fx").unwrap();
     for (line, w) in csv.lines().skip(1).zip(&base) {
         let row: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();

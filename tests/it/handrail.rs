@@ -143,7 +143,7 @@ fn a_chain_held_at_its_tip_has_the_torques_of_the_chain_rooted_there() {
     assert_eq!(task.contacts.len(), 1);
     assert_eq!(task.contacts[0].link, "l3");
     assert_eq!(sol.contact.len(), 6 * sol.len());
-    let b: Model = evasolve::urdf::parse(&urdf_b(), "chain_b.urdf").unwrap();
+    let b: Model = evasolve::parsers::urdf::parse(&urdf_b(), "chain_b.urdf").unwrap();
     assert!(!b.is_free());
     let (na, nb) = (a.nv(), b.nv());
     let dof_a = |name: &str| a.dofs.iter().position(|d| d.name == name).unwrap();
@@ -272,7 +272,7 @@ fn the_constrained_replay_of_a_held_chain_moves_as_the_chain_rooted_there() {
     let task = evasolve::task::parse(&task_a(|s| s), "held.yaml", &dir, "held").unwrap();
     let sol = evasolve::solve::solve(&task).unwrap();
     let a = &task.model;
-    let b: Model = evasolve::urdf::parse(&urdf_b(), "chain_b.urdf").unwrap();
+    let b: Model = evasolve::parsers::urdf::parse(&urdf_b(), "chain_b.urdf").unwrap();
     let mut da = Data::new(a);
     let r = evasolve::verify::contact_replay::replay(&task, &sol, 10, &mut da).unwrap();
     let (na, nb) = (a.nv(), b.nv());
@@ -300,7 +300,7 @@ fn the_constrained_replay_of_a_held_chain_moves_as_the_chain_rooted_there() {
                 moment: rot.transpose() * vec3(MOMENT),
             }],
         };
-        evasolve::forward_dynamics::forward_dynamics(&b, &mut db, &qb, &qdb, &taub, &loads, &mut qddb).unwrap();
+        evasolve::algorithm::forward_dynamics::forward_dynamics(&b, &mut db, &qb, &qdb, &taub, &loads, &mut qddb).unwrap();
         for name in ["j1", "j2", "j3"] {
             let qdd_a = r.replay.qdd[k * na + dof_a(name)];
             worst = worst.max((qdd_a + qddb[dof_b(name)]).abs());
@@ -338,7 +338,7 @@ fn attached_at_the_root_is_the_fixed_base() {
         evasolve::solve::solve(&held).unwrap(),
         evasolve::solve::solve(&fixed).unwrap(),
     );
-    let reactions = evasolve::feasibility::base_reactions(&fixed, &sf);
+    let reactions = evasolve::assess::feasibility::base_reactions(&fixed, &sf);
     let (nh, nf) = (held.model.nv(), fixed.model.nv());
     assert_eq!(nh, nf + 6);
     let (mut dq, mut dtau, mut dw, mut peak_tau, mut peak_w) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);

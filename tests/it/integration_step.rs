@@ -220,7 +220,7 @@ fn a_kink_in_the_path_refines_its_own_interval_only() {
 
 #[test]
 fn the_builder_sets_either_the_steps_or_the_tolerance() {
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let mut b = evasolve::task::TaskBuilder::new(&model, "hand_com");
     b.duration(1.0)
         .rate(50.0)

@@ -6,10 +6,10 @@
 use crate::common;
 
 use common::{random_model, random_q, repo_robots, shared_robots, Rng, Shape};
-use evasolve::interface_loads::{Interfaces, Wrench};
-use evasolve::kane::{inverse_dynamics, Loads, Wrench as Load};
-use evasolve::kinematics::{self, Data};
-use evasolve::model::{Inertia, JointRole, Model};
+use evasolve::algorithm::interface_loads::{Interfaces, Wrench};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads, Wrench as Load};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::multibody::model::{Inertia, JointRole, Model};
 use nalgebra::Vector3;
 
 /// Mass times the centre-of-mass acceleration and the rate of change of angular momentum about
@@ -84,7 +84,7 @@ fn models() -> Vec<(String, Model)> {
     let mut v: Vec<(String, Model)> = repo_robots()
         .into_iter()
         .chain(shared_robots())
-        .map(|p| (p.display().to_string(), evasolve::urdf::load(&p).unwrap()))
+        .map(|p| (p.display().to_string(), evasolve::parsers::urdf::load(&p).unwrap()))
         .collect();
     for seed in 0..8u64 {
         let shape = Shape {
@@ -168,7 +168,7 @@ fn every_interface_balances_the_momentum_of_its_child_side() {
 
 #[test]
 fn an_unknown_joint_is_named() {
-    let model = evasolve::urdf::load(&common::root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&common::root().join("robots/astronaut_emu.urdf")).unwrap();
     let e = Interfaces::new(&model, &["wirst".to_string()]).unwrap_err();
     assert!(
         e.contains("no joint 'wirst'") && e.contains("did you mean 'wrist'"),
@@ -178,7 +178,7 @@ fn an_unknown_joint_is_named() {
 
 #[test]
 fn the_astronaut_at_rest_under_gravity_is_held_by_its_weight() {
-    let model = evasolve::urdf::load(&common::root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&common::root().join("robots/astronaut_emu.urdf")).unwrap();
     let interfaces = Interfaces::new(&model, &["payload_grasp".to_string()]).unwrap_or_else(|_| {
         let fixed: Vec<String> = model
             .joints

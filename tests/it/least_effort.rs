@@ -9,7 +9,7 @@ use crate::common;
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;
 use evasolve::ik::settings::Acceleration;
-use evasolve::kinematics::{self, Data};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::task::{Method, Task};
 
 fn circle(redundancy: &str, duration: f64) -> Task {
@@ -27,14 +27,14 @@ fn shares_directly(
     data: &mut Data,
     q: &[f64],
     qd: &[f64],
-    target: &evasolve::path::Target,
+    target: &evasolve::ik::path::Target,
     wd: &[f64],
 ) -> f64 {
     let n = q.len();
     let (mut qdd, mut tau) = (vec![0.0; n], vec![0.0; n]);
     r.set_extra_rate(wd);
     r.acceleration(&task.model, data, q, qd, target, Acceleration::Consistent, &mut qdd);
-    evasolve::kane::inverse_dynamics(&task.model, data, q, qd, &qdd, &task.loads, &mut tau);
+    evasolve::algorithm::kane::inverse_dynamics(&task.model, data, q, qd, &qdd, &task.loads, &mut tau);
     (0..n)
         .map(|i| {
             let e = tau[i] + task.suit.torque(i, q[i], qd[i]);

@@ -7,7 +7,7 @@ use crate::common;
 use std::path::Path;
 
 use evasolve::error::Error;
-use evasolve::joint_limits::{LimitMode, PUSH_GAIN, REVOLUTE_ZONE};
+use evasolve::ik::joint_limits::{LimitMode, PUSH_GAIN, REVOLUTE_ZONE};
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Task};
 
@@ -381,8 +381,8 @@ fn report_is_the_default_and_other_values_are_refused() {
 /// feedback on and the damping active.
 #[test]
 fn the_acceleration_is_the_derivative_of_the_velocity_field_for_every_method() {
-    use evasolve::kinematics::{self, Data};
-    use evasolve::redundancy::Evaluation;
+    use evasolve::algorithm::kinematics::{self, Data};
+    use evasolve::ik::redundancy::Evaluation;
     use evasolve::task::Acceleration;
     for redundancy in [
         "{ method: min-norm, limits: keep, posture: 0.3, joint_limits: 0.2 }",

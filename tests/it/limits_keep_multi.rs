@@ -6,9 +6,9 @@
 use crate::common;
 
 use evasolve::error::Error;
-use evasolve::joint_limits::{LimitMode, Zone, TOLERANCE};
-use evasolve::kinematics::{self, Data};
-use evasolve::redundancy::Evaluation;
+use evasolve::ik::joint_limits::{LimitMode, Zone, TOLERANCE};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::ik::redundancy::Evaluation;
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Acceleration, Task};
 
@@ -391,7 +391,7 @@ fn keep_under_ordered_tasks_is_refused() {
 /// same arm clear of its limit solves.
 #[test]
 fn a_singular_system_from_a_held_joint_names_it_in_both_resolvers() {
-    use evasolve::redundancy::Failure;
+    use evasolve::ik::redundancy::Failure;
     let tmp = tempfile::tempdir().unwrap();
     let inertial = "<inertial><origin xyz=\"0.25 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>";
     let joint = |name: &str, parent: &str, child: &str, x: f64, hi: f64| {

@@ -7,9 +7,9 @@
 
 use crate::common;
 
-use evasolve::kinematics::{self, Data};
-use evasolve::priority::MultiResolver;
-use evasolve::redundancy::Evaluation;
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::ik::priority::MultiResolver;
+use evasolve::ik::redundancy::Evaluation;
 use evasolve::task::{Acceleration, Task};
 use nalgebra::{DMatrix, DVector};
 

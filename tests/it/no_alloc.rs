@@ -4,11 +4,11 @@
 
 use crate::common;
 
-use evasolve::forward_dynamics::forward_dynamics;
-use evasolve::kane::{inverse_dynamics, Loads, Wrench};
-use evasolve::kinematics::{self, Data};
-use evasolve::mass_matrix::mass_matrix;
-use evasolve::model::Model;
+use evasolve::algorithm::forward_dynamics::forward_dynamics;
+use evasolve::algorithm::kane::{inverse_dynamics, Loads, Wrench};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::algorithm::mass_matrix::mass_matrix;
+use evasolve::multibody::model::Model;
 use nalgebra::{Matrix6xX, Vector3};
 use std::path::PathBuf;
 
@@ -16,7 +16,7 @@ use common::alloc::allocations_in as allocations;
 
 fn robot(file: &str) -> Model {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("robots").join(file);
-    evasolve::urdf::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    evasolve::parsers::urdf::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// `n` revolute links in a chain, or with `fork`, in two branches from link `fork`.
@@ -36,7 +36,7 @@ fn generated(n: usize, fork: Option<usize>) -> Model {
         ));
     }
     s.push_str("</robot>");
-    evasolve::urdf::parse(&s, "generated.urdf").unwrap()
+    evasolve::parsers::urdf::parse(&s, "generated.urdf").unwrap()
 }
 
 /// Runs every engine on `model` at a few states, the first pass as warm-up; returns the

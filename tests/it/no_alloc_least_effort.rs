@@ -7,7 +7,7 @@ use crate::common;
 use common::alloc::allocations;
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;
-use evasolve::kinematics::{self, Data};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::task::Method;
 
 #[test]

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use evasolve::kinematics::{self, Data};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::task::Acceleration;
 use std::path::PathBuf;
 
@@ -102,7 +102,7 @@ fn a_streamed_solve_allocates_a_fixed_amount_whatever_its_length() {
 /// the limit zones.
 #[test]
 fn a_two_hand_sample_allocates_nothing() {
-    use evasolve::redundancy::Evaluation;
+    use evasolve::ik::redundancy::Evaluation;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let damped = std::fs::read_to_string(root.join("tasks/two_arm_reach.yaml"))
         .unwrap()
@@ -121,7 +121,7 @@ fn a_two_hand_sample_allocates_nothing() {
         let model = &task.model;
         let n = model.nv();
         let mut q = task.q0.clone();
-        if task.limits == evasolve::joint_limits::LimitMode::Keep {
+        if task.limits == evasolve::ik::joint_limits::LimitMode::Keep {
             // The left wrist roll and the right shoulder roll inside their zones.
             q[model.dof("left_wrist_roll").unwrap()] = 0.55;
             q[model.dof("right_shoulder_roll").unwrap()] = -0.4;
@@ -135,7 +135,7 @@ fn a_two_hand_sample_allocates_nothing() {
                 .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                 .unwrap();
             resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
-            evasolve::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+            evasolve::algorithm::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
             resolver.acceleration(model, &mut data, &qd, Acceleration::Paper, &mut qdd);
             resolver
                 .velocity(model, &mut data, q, t, Evaluation::Stage, &mut qd)

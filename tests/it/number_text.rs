@@ -2,7 +2,7 @@
 //! text `motion.mot`, `torques.sto` and `evasolve dynamics` have always had), on millions of
 //! values: random bit patterns, every decade, integers, halves and the edges of the two forms.
 
-use evasolve::output::push_shortest;
+use evasolve::util::io::push_shortest;
 
 /// The layout the files had before: plain decimals in [1e-4, 1e15) and zero, scientific otherwise.
 fn reference(x: f64) -> String {

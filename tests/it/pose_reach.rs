@@ -109,7 +109,7 @@ fn reach_json(args: &[&str]) -> (i32, Value, String) {
 
 #[test]
 fn reach_postures_are_within_limits_and_on_target() {
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let near = "ankle=21deg,knee=47deg,hip=-52deg,shoulder=44deg,elbow=130deg,wrist=-28deg";
     for target in [
         [0.60, 1.25],
@@ -164,7 +164,7 @@ fn reach_postures_are_within_limits_and_on_target() {
         }
     }
     // The 3-D whole-body model, all three rows, checked by `pose`.
-    let wb = evasolve::urdf::load(&root().join("robots/astronaut_whole_body.urdf")).unwrap();
+    let wb = evasolve::parsers::urdf::load(&root().join("robots/astronaut_whole_body.urdf")).unwrap();
     for target in [[0.5, 1.2, -0.2], [0.3, 1.5, -0.4], [0.6, 0.9, 0.1]] {
         let to = format!("{},{},{}", target[0], target[1], target[2]);
         let (code, v, err) = reach_json(&[

@@ -8,12 +8,12 @@
 use crate::common;
 
 use common::{random_q, random_urdf, Rng, Shape};
-use evasolve::forward_dynamics::forward_dynamics;
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::{self, Data};
-use evasolve::model::{JointKind, Model};
-use evasolve::path::{Path, Target};
-use evasolve::redundancy::Evaluation;
+use evasolve::algorithm::forward_dynamics::forward_dynamics;
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::multibody::model::{JointKind, Model};
+use evasolve::ik::path::{Path, Target};
+use evasolve::ik::redundancy::Evaluation;
 use evasolve::spatial::{axis_angle, rotation_log, Pose};
 use evasolve::task::{Acceleration, Method, Task};
 use nalgebra::{DMatrix, DVector, Matrix6xX, Vector3};
@@ -52,7 +52,7 @@ fn to_shape((links, tree, prismatic, fixed, mimic): Drawn) -> Shape {
 
 fn model(seed: u64, drawn: Drawn) -> Model {
     let shape = to_shape(drawn);
-    evasolve::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf"))
+    evasolve::parsers::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf"))
         .unwrap_or_else(|e| panic!("random URDF {seed} does not parse: {e}"))
 }
 
@@ -116,9 +116,9 @@ fn min_norm_task(model: &Model, frame: usize, rows: Vec<usize>, q0: Vec<f64>) ->
         step_tolerance: None,
         max_path_error: 1e-3,
         replay_window: None,
-        capacity: evasolve::capacity::Capacity::from_efforts(model),
-        suit: evasolve::suit::Suit::none(model),
-        interfaces: evasolve::interface_loads::Interfaces::new(model, &[]).unwrap(),
+        capacity: evasolve::human::capacity::Capacity::from_efforts(model),
+        suit: evasolve::human::suit::Suit::none(model),
+        interfaces: evasolve::algorithm::interface_loads::Interfaces::new(model, &[]).unwrap(),
         grasp: None,
         clearance: Default::default(),
         view_up: None,

@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use evasolve::kinematics::{self, Data};
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::spatial::rotation_log;
 use evasolve::task::{self, Task};
 

@@ -9,9 +9,9 @@ use common::root;
 
 use std::path::{Path as FsPath, PathBuf};
 
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::kinematics::{self, Data};
-use evasolve::mass_matrix::{bias_forces, mass_matrix};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::algorithm::mass_matrix::{bias_forces, mass_matrix};
 use evasolve::solve::{solve, Solution};
 use evasolve::spatial::rotation_log;
 use evasolve::task::{self, parse_quantity, Acceleration, Method, Task};

@@ -7,12 +7,12 @@
 use std::process::Command;
 
 use approx::assert_relative_eq;
-use evasolve::body::urdf_out::Robot;
+use evasolve::human::urdf_out::Robot;
 
 const BODY: &str = "layout: whole-body\nanthropometry: de-leva-male\nheight: 1.80\nmass: 80\n";
 
 fn build(text: &str) -> Robot {
-    evasolve::body::parse(text, "test.body.yaml", "test.body.yaml").unwrap()
+    evasolve::human::parse(text, "test.body.yaml", "test.body.yaml").unwrap()
 }
 
 fn mass(r: &Robot, link: &str) -> f64 {

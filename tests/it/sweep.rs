@@ -109,8 +109,8 @@ fn rows_equal_separate_solves_of_the_same_variants() {
         }
         let max_err = sol.position_error.iter().copied().fold(0.0, f64::max);
         assert_eq!(m.max_path_error, max_err);
-        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
-        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        let (_, effort) = evasolve::assess::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::assess::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
         assert_eq!(m.feasible, verdict.feasible, "variant {i}");
         let effort_pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
         assert_eq!(m.effort_margin_pct, effort_pct);
@@ -156,8 +156,8 @@ fn a_swept_strength_judges_the_same_motion_as_separate_solves() {
                 ("wrist: [-17.2, 13.1]", format!("wrist: [-17.2, {upper}]")),
             ],
         );
-        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
-        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        let (_, effort) = evasolve::assess::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::assess::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
         let m = row.outcome.as_ref().unwrap();
         assert_eq!(m.feasible, verdict.feasible, "{:?}", row.values);
         let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
@@ -277,8 +277,8 @@ fn merged_shards_equal_the_unsharded_sweep() {
 /// Whether `value` of `path.period` is feasible, solved on its own from the edited task text.
 fn period_feasible(text: &str, dir: &Path, value: f64) -> bool {
     let (task, sol) = solve_text(text, dir, &[("period: 20", format!("period: {value}"))]);
-    let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
-    evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None).feasible
+    let (_, effort) = evasolve::assess::feasibility::efforts(&sol, &task.suit);
+    evasolve::assess::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None).feasible
 }
 
 #[test]
@@ -447,8 +447,8 @@ fn a_samples_task_is_read_once_and_its_rows_equal_separate_solves() {
             assert_eq!(m.peak_tau[d], peak, "{:?} joint {d}", row.values);
         }
         assert_eq!(m.max_path_error, sol.position_error.iter().copied().fold(0.0, f64::max));
-        let (_, effort) = evasolve::feasibility::efforts(&sol, &task.suit);
-        let verdict = evasolve::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
+        let (_, effort) = evasolve::assess::feasibility::efforts(&sol, &task.suit);
+        let verdict = evasolve::assess::feasibility::assess(&task.model, &sol, &effort, &task.capacity, None);
         assert_eq!(m.feasible, verdict.feasible, "{:?}", row.values);
         let pct: Vec<Option<f64>> = verdict.joints.iter().map(|j| j.effort_pct).collect();
         assert_eq!(m.effort_margin_pct, pct, "{:?}", row.values);

@@ -110,7 +110,7 @@ fn a_period_longer_than_the_run_is_a_warning() {
 }
 
 /// The paper's task, value by value, in memory.
-fn spartan_builder(model: &evasolve::model::Model) -> TaskBuilder {
+fn spartan_builder(model: &evasolve::multibody::model::Model) -> TaskBuilder {
     let mut b = TaskBuilder::new(model, "hand_com");
     b.name("spartan_circle").duration(20.0).rate(100.0).gravity([0.0; 3]);
     for (joint, deg) in [
@@ -146,7 +146,7 @@ fn the_builder_gives_the_task_of_the_file() {
 
 #[test]
 fn the_builder_refuses_what_the_file_refuses() {
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let mut b = spartan_builder(&model);
     b.initial("knee", 47.0);
     let e = b.build().unwrap_err().to_string();
@@ -165,7 +165,7 @@ fn the_builder_refuses_what_the_file_refuses() {
     b.duration(f64::NAN);
     let e = b.build().unwrap_err().to_string();
     assert_eq!(e, "spartan_circle: duration: NaN is not a finite number");
-    let twin = evasolve::urdf::load(&root().join("robots/twin_arm_torso.urdf")).unwrap();
+    let twin = evasolve::parsers::urdf::load(&root().join("robots/twin_arm_torso.urdf")).unwrap();
     let mut b = TaskBuilder::new(&twin, "right_finger_link");
     b.duration(1.0)
         .rate(100.0)
@@ -177,7 +177,7 @@ fn the_builder_refuses_what_the_file_refuses() {
 
 #[test]
 fn vary_the_radius_and_solve_again() {
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let mut b = spartan_builder(&model);
     b.duration(4.0).rate(50.0);
     for radius in [0.02, 0.05, 0.1] {
@@ -218,7 +218,7 @@ fn dotted_keys_on_a_document() {
     set_key(&mut doc, "redundancy.posture", 0.5.into()).unwrap();
     let t = task::from_value(&doc, "sweep.yaml", &root().join("tasks"), None).unwrap();
     match t.path {
-        evasolve::path::Path::Circle { radius, .. } => assert_eq!(radius, 0.1),
+        evasolve::ik::path::Path::Circle { radius, .. } => assert_eq!(radius, 0.1),
         ref other => panic!("{other:?}"),
     }
     let knee = t.model.dof("knee").unwrap();
@@ -257,7 +257,7 @@ fn a_path_without_its_points_or_file_is_refused() {
 
 #[test]
 fn a_prismatic_initial_value_outside_its_limits() {
-    let model = evasolve::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/arm7.urdf")).unwrap();
     let mut b = TaskBuilder::new(&model, "tool");
     b.duration(1.0)
         .rate(100.0)
@@ -276,7 +276,7 @@ fn a_prismatic_initial_value_outside_its_limits() {
 
 #[test]
 fn rows_by_index_or_by_name() {
-    let model = evasolve::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
+    let model = evasolve::parsers::urdf::load(&root().join("robots/astronaut_emu.urdf")).unwrap();
     let mut b = spartan_builder(&model);
     let by_name = b.build().unwrap();
     let by_index = b.rows(&[1, 0]).build().unwrap();

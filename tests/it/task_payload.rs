@@ -6,8 +6,8 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
-use evasolve::model::Model;
-use evasolve::payload::{self, box_inertia, Mount, Payload, Shape};
+use evasolve::multibody::model::Model;
+use evasolve::multibody::payload::{self, box_inertia, Mount, Payload, Shape};
 use evasolve::spatial::Pose;
 use evasolve::task::Task;
 use nalgebra::{Matrix3, Vector3};
@@ -86,7 +86,7 @@ fn relative_torque_difference(a: &Task, b: &Task) -> f64 {
 /// Every body's lumped inertia, the base's, the frames and the derived constants agree.
 fn assert_same_model(a: &Model, b: &Model) {
     assert_eq!(a.bodies.len(), b.bodies.len());
-    let close = |x: &evasolve::model::Inertia, y: &evasolve::model::Inertia, what: &str| {
+    let close = |x: &evasolve::multibody::model::Inertia, y: &evasolve::multibody::model::Inertia, what: &str| {
         let s = 1.0 + y.mass + y.tensor.norm();
         assert!(
             (x.mass - y.mass).abs() <= 1e-12 * s,
@@ -195,7 +195,7 @@ fn applying_a_payload_equals_reading_it_from_the_urdf_on_every_robot() {
     let mut checked = 0;
     for path in robots {
         let text = std::fs::read_to_string(&path).unwrap();
-        let Ok(model) = evasolve::urdf::parse(&text, "robot.urdf") else {
+        let Ok(model) = evasolve::parsers::urdf::parse(&text, "robot.urdf") else {
             continue;
         };
         for (k, frame) in model.frames.iter().enumerate().step_by(3) {
@@ -220,7 +220,7 @@ fn applying_a_payload_equals_reading_it_from_the_urdf_on_every_robot() {
             );
             let end = text.rfind("</robot>").unwrap();
             let written = format!("{}{extra}", &text[..end]);
-            let read = evasolve::urdf::parse(&written, "robot.urdf").unwrap();
+            let read = evasolve::parsers::urdf::parse(&written, "robot.urdf").unwrap();
             assert_same_model(&applied, &read);
             // Taken off again, the model is the file's.
             assert_same_model(&payload::removed(&applied), &model);
@@ -281,7 +281,7 @@ fn the_box_inertia_is_the_sum_of_its_point_masses() {
         mass: m,
         shape: Shape::Box { size, frame },
     };
-    let got = p.inertia(&evasolve::model::Inertia::ZERO);
+    let got = p.inertia(&evasolve::multibody::model::Inertia::ZERO);
     let (com, tensor) = grid_inertia(m, size, frame.pos, frame.rot, n);
     assert!((got.com - com).norm() < 1e-12);
     assert!(
@@ -586,7 +586,7 @@ fn a_replaced_inertia_takes_the_file_warning_about_it_along() {
     // The payload link's inertia breaks the triangle inequality: a warning on the file.
     let bad = "<inertial><mass value=\"5\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"3\"/></inertial>";
     let text = with_payload_inertial(&emu_text(), bad);
-    let model = evasolve::urdf::parse(&text, "bad_payload.urdf").unwrap();
+    let model = evasolve::parsers::urdf::parse(&text, "bad_payload.urdf").unwrap();
     let about_payload = |m: &Model| m.warnings.iter().filter(|w| w.name == "payload").count();
     assert_eq!(about_payload(&model), 1, "{:?}", model.warnings);
     let p = Payload {

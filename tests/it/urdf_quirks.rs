@@ -5,13 +5,13 @@
 //! simulator and controller elements, extensions) must give the same model as
 //! `clean_arm.urdf`, number for number. Files with warnings must load, name the link or joint
 //! and its line in each warning, compute, and be refused by `--strict`
-//! ([`evasolve::urdf::refuse_warnings`]) with the error evasolve gave before warnings existed.
+//! ([`evasolve::parsers::urdf::refuse_warnings`]) with the error evasolve gave before warnings existed.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use evasolve::kane::{inverse_dynamics, Loads};
-use evasolve::model::{JointKind, JointRole, Model, ModelWarning, WarningKind};
+use evasolve::algorithm::kane::{inverse_dynamics, Loads};
+use evasolve::multibody::model::{JointKind, JointRole, Model, ModelWarning, WarningKind};
 use evasolve::Data;
 use nalgebra::Vector3;
 
@@ -22,7 +22,7 @@ fn quirk(name: &str) -> PathBuf {
 }
 
 fn load(name: &str) -> Model {
-    evasolve::urdf::load(&quirk(name)).unwrap_or_else(|e| panic!("{name} should load: {e}"))
+    evasolve::parsers::urdf::load(&quirk(name)).unwrap_or_else(|e| panic!("{name} should load: {e}"))
 }
 
 /// Asserts that two models are the same robot: bodies, inertias, joint frames, axes, limits,
@@ -45,7 +45,7 @@ fn assert_same_model(a: &Model, b: &Model, what: &str) {
     }
     assert_eq!(a.dofs.len(), b.dofs.len(), "{what}: dofs");
     for (x, y) in a.dofs.iter().zip(&b.dofs) {
-        let limits = |d: &evasolve::model::Dof| (d.name.clone(), d.lower, d.upper, d.effort, d.velocity);
+        let limits = |d: &evasolve::multibody::model::Dof| (d.name.clone(), d.lower, d.upper, d.effort, d.velocity);
         assert_eq!(limits(x), limits(y), "{what}");
     }
     let frames = |m: &Model| -> Vec<(String, Option<usize>, Vector3<f64>)> {
@@ -68,7 +68,7 @@ fn only_warning(model: &Model, name: &str) -> ModelWarning {
 
 /// `--strict` refuses the model with exit code 2 and a one-line message holding every phrase.
 fn assert_strict_refuses(model: &Model, name: &str, must: &[&str]) {
-    let e = evasolve::urdf::refuse_warnings(model, name).expect_err("strict refuses a model with warnings");
+    let e = evasolve::parsers::urdf::refuse_warnings(model, name).expect_err("strict refuses a model with warnings");
     let msg = e.to_string();
     assert_eq!(e.exit_code(), 2, "{msg}");
     assert!(msg.starts_with(&format!("{name}: ")) && !msg.contains('\n'), "{msg}");
@@ -82,7 +82,7 @@ fn clean_arm_has_no_warnings() {
     let model = load("clean_arm.urdf");
     assert!(model.warnings.is_empty(), "{:?}", model.warnings);
     assert_eq!(model.nv(), 2);
-    assert!(evasolve::urdf::refuse_warnings(&model, "clean_arm.urdf").is_ok());
+    assert!(evasolve::parsers::urdf::refuse_warnings(&model, "clean_arm.urdf").is_ok());
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn a_default_xml_namespace_on_robot_is_still_urdf() {
         "<robot name=\"arm\">",
         "<robot xmlns=\"http://www.ros.org/urdf\" name=\"arm\">",
     );
-    let model = evasolve::urdf::parse(&text, "ns.urdf").expect("loads");
+    let model = evasolve::parsers::urdf::parse(&text, "ns.urdf").expect("loads");
     assert_same_model(&model, &load("clean_arm.urdf"), "default namespace");
 }
 
@@ -128,14 +128,14 @@ fn undeclared_namespace_prefixes_are_extensions() {
         "</robot>",
         "  <joint name=\"stray\" type=\"fixed\"><parent link=\"tool\"/><child link=\"nowhere\"/></joint>\n</robot>",
     );
-    let e = evasolve::urdf::parse(&text, "p.urdf").expect_err("unknown child link");
+    let e = evasolve::parsers::urdf::parse(&text, "p.urdf").expect_err("unknown child link");
     assert!(
         e.to_string()
             .contains("joint 'stray' (line 30): child link 'nowhere' does not exist"),
         "{e}"
     );
     // The same with a byte-order mark in front (files saved by some editors).
-    let e = evasolve::urdf::parse(&format!("\u{feff}{text}"), "p.urdf").expect_err("unknown child link");
+    let e = evasolve::parsers::urdf::parse(&format!("\u{feff}{text}"), "p.urdf").expect_err("unknown child link");
     assert!(e.to_string().contains("joint 'stray' (line 30)"), "{e}");
 }
 
@@ -419,17 +419,17 @@ fn principal_moments(t: &nalgebra::Matrix3<f64>) -> [f64; 3] {
 #[test]
 fn the_least_radius_of_gyration_is_a_ball_of_the_densest_element() {
     for m in [0.01, 1.0, 1500.0] {
-        let r = (3.0 * m / (4.0 * std::f64::consts::PI * evasolve::urdf::DENSEST)).cbrt();
+        let r = (3.0 * m / (4.0 * std::f64::consts::PI * evasolve::parsers::urdf::DENSEST)).cbrt();
         let n = 20_000;
         let dr = r / n as f64;
         let moment: f64 = (0..n)
             .map(|i| {
                 let x = (i as f64 + 0.5) * dr;
-                2.0 / 3.0 * x * x * evasolve::urdf::DENSEST * 4.0 * std::f64::consts::PI * x * x * dr
+                2.0 / 3.0 * x * x * evasolve::parsers::urdf::DENSEST * 4.0 * std::f64::consts::PI * x * x * dr
             })
             .sum();
         let k = (moment / m).sqrt();
-        let least = evasolve::urdf::smallest_gyration(m);
+        let least = evasolve::parsers::urdf::smallest_gyration(m);
         assert!((k - least).abs() < 1e-7 * least, "{m} kg: {k} vs {least}");
     }
 }
@@ -464,8 +464,8 @@ fn a_mass_edited_without_its_inertia_warns() {
         (principal_moments(&t)[2] / l.inertial.mass.value).sqrt()
     };
     let (upper, tool) = (gyration("upper"), gyration("tool"));
-    assert!(upper < 0.1 * evasolve::urdf::smallest_gyration(1500.0), "{upper}");
-    assert!(tool > evasolve::urdf::LARGEST_GYRATION, "{tool}");
+    assert!(upper < 0.1 * evasolve::parsers::urdf::smallest_gyration(1500.0), "{upper}");
+    assert!(tool > evasolve::parsers::urdf::LARGEST_GYRATION, "{tool}");
     let shown = |w: &ModelWarning| -> f64 {
         let at = w.message.find("sqrt(I_max/m) = ").unwrap() + "sqrt(I_max/m) = ".len();
         w.message[at..].split(' ').next().unwrap().parse().unwrap()

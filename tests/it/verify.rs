@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use evasolve::kinematics::Data;
+use evasolve::algorithm::kinematics::Data;
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Task};
 use evasolve::verify::{self, growth, WindowSource};

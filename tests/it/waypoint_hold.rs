@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use evasolve::path::Path as TaskPath;
+use evasolve::ik::path::Path as TaskPath;
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Task};
 use evasolve::verify;
