@@ -9,13 +9,15 @@
 //!   directions, the world `up` of the orbit view and where it comes from (`up_source`);
 //! - `model`: `bodies` (parent, joint origin, axis, kind, driving degree of freedom, mimic scale and
 //!   offset, centre of mass, mass), `frames` (body and offset), `dofs` (name, kind, limits, effort
-//!   limit) and the `end_effector` frame;
+//!   limit), the `end_effector` frame and `base_dofs` (a free base's six virtual coordinates
+//!   ahead of the joints, 0 for a welded base);
 //! - `boxes`: boxes to draw (the payload), each fixed in a frame;
 //! - `shapes`: the links' shapes (`box` or `capsule`), each fixed in a frame;
 //! - `series`: `time` `[n]`, `q`, `tau` and `effort` (`tau + suit`) `[n, nv]`, `ee` and
 //!   `target` `[n, 3]`, every sample;
 //! - `optional`: series a page draws when present and ignores when absent: `base_force` `[n, 3]`
-//!   (N, world axes: the world's force on the root link, an arrow at the base), `replayed_ee`
+//!   (N, world axes: the world's force on the root link, an arrow at the base; absent for a free
+//!   base, which nothing welds to the world, so that force is zero by construction), `replayed_ee`
 //!   (`verify`), and `capacity` (`positive` and `negative`, each `[n, nv]` or `[1, nv]` for
 //!   constants, N m or N, both positive numbers), which replaces the URDF effort limit in the
 //!   effort colouring when it is given; `share` (`[n, nv]`, f64, %: each joint's effort against
@@ -219,6 +221,13 @@ pub struct ModelData {
     pub dofs: Vec<DofData>,
     /// Index into `frames` of the controlled frame.
     pub end_effector: usize,
+    /// How many of `dofs` (the first ones) are a free base's virtual coordinates (`root.x` ...
+    /// `root.rx`, [`crate::multibody::base`]), 0 for a welded base: the page poses the body
+    /// with them but lists, charts and colours only the joints after them, and draws the base
+    /// at the moving root link (the last of the first `base_dofs` bodies), not at the world
+    /// origin. Absent in an older block: 0.
+    #[serde(default)]
+    pub base_dofs: usize,
 }
 
 /// A box fixed in a frame.

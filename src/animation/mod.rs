@@ -79,7 +79,9 @@ pub fn data_with_base(
         },
         optional: OptionalData {
             replayed_ee: replay.filter(|r| r.dynamic_ran).map(|r| Series::points(&r.ee)),
-            base_force: Some(Series::points(base_force)),
+            // A free base is welded to nothing: its base force is zero by construction (contacts
+            // carry the loads, drawn as their own arrows), not a reaction worth an arrow.
+            base_force: (!model.is_free()).then(|| Series::points(base_force)),
             capacity: Some(capacity_series(&task.capacity, sol)),
             share: Some(share_series(&task.capacity, sol, effort)),
             grasp_payload: task.grasp.as_ref().and_then(|g| grasp_payload(g, sol)),
@@ -138,6 +140,7 @@ fn model_data(task: &Task) -> ModelData {
         frames,
         dofs,
         end_effector: task.frame,
+        base_dofs: model.base_dofs,
     }
 }
 

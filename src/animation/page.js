@@ -30,6 +30,13 @@
   var model = D.model;
   var nv = model.dofs.length;
   var nb = model.bodies.length;
+  // A free base: its virtual coordinates (root.x ... root.rx) come first. They pose the body
+  // but are no joints: the table, the charts and the joint markers start after them, and the
+  // base is drawn at the moving root link (body nBase - 1), not welded at the origin.
+  var nBase = model.base_dofs || 0;
+  var rootBody = nBase > 0 ? nBase - 1 : null;
+  var JOINTS = [];
+  for (var jj = nBase; jj < nv; jj++) JOINTS.push(jj);
   var time = decode(D.series.time);
   var N = time.length;
   var Q = decode(D.series.q);
@@ -128,6 +135,9 @@
   model.frames.forEach(function (f) {
     if (f.body === null && norm(f.offset.pos) === 0) basePos = f.offset.pos;
   });
+  /** Where the base is at pose P: the fixed base point, or a free base's moving root link. */
+  function baseAt(P) { return rootBody === null ? basePos : P.pos[rootBody]; }
+  var baseDrawnAt = null; // where the last frame drew the base
 
   /** The 8 corners of box b at the given frame poses. */
   function boxCorners(b, frames) {
@@ -212,7 +222,8 @@
     return 'hsl(' + hue.toFixed(1) + ',78%,' + light.toFixed(1) + '%)';
   }
   var PALETTE = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
-  function jointColour(j) { return PALETTE[j % PALETTE.length]; }
+  /** The colour of degree of freedom j (the first joint after a free base's coordinates first). */
+  function jointColour(j) { return PALETTE[(j - nBase) % PALETTE.length]; }
 
   // ---------------------------------------------------------------------------------------------
   // The view: planar (every joint axis parallel) or orbit.
@@ -244,14 +255,16 @@
     collect(N - 1);
     function collect(k) {
       var P = pose(k);
-      P.pos.forEach(function (p) { scenePoints.push(p); });
+      // A free base's first virtual bodies sit at partial sums of the root's position (x, then
+      // x + y): no point of the body, so not part of the scene.
+      P.pos.forEach(function (p, i) { if (rootBody === null || i >= rootBody) scenePoints.push(p); });
       P.frames.forEach(function (f) { scenePoints.push(f.pos); });
       D.boxes.forEach(function (b) { boxCorners(b, P.frames).forEach(function (c) { scenePoints.push(c); }); });
       SHAPES.forEach(function (sh) { shapePoints(sh, P.frames).forEach(function (c) { scenePoints.push(c); }); });
       if (GRASP) graspCorners(k).forEach(function (c) { scenePoints.push(c); });
       scenePoints.push(point(TARGET, k), point(EE, k));
     }
-    scenePoints.push(basePos);
+    if (rootBody === null) scenePoints.push(basePos);
   })();
   var centre = [0, 0, 0], radius = 0;
   (function () {
@@ -472,7 +485,8 @@
     // Links between joint origins, and from each body to the frames fixed in it.
     ctx.strokeStyle = '#2b2b2b'; ctx.lineWidth = 4;
     ctx.beginPath();
-    model.bodies.forEach(function (b, i) { line(b.parent === null ? basePos : P.pos[b.parent], P.pos[i]); });
+    // A free base's virtual bodies (up to the root link) are no links: nothing to draw.
+    model.bodies.forEach(function (b, i) { if (i >= nBase) line(b.parent === null ? basePos : P.pos[b.parent], P.pos[i]); });
     ctx.stroke();
     ctx.strokeStyle = '#777'; ctx.lineWidth = 2;
     ctx.beginPath();
@@ -481,8 +495,18 @@
     });
     ctx.stroke();
 
+    var bp = px(baseAt(P));
+    baseDrawnAt = baseAt(P);
+    if (rootBody !== null) {
+      // A free base: an open triangle at the moving root link, held by nothing (no hatching).
+      ctx.strokeStyle = '#444'; ctx.lineWidth = 1.5; ctx.fillStyle = 'rgba(255,255,255,0.85)';
+      ctx.beginPath(); ctx.moveTo(bp[0], bp[1]); ctx.lineTo(bp[0] - 9, bp[1] + 13); ctx.lineTo(bp[0] + 9, bp[1] + 13); ctx.closePath();
+      ctx.fill(); ctx.stroke();
+      ctx.fillStyle = '#444'; ctx.font = '11px sans-serif';
+      ctx.fillText('free base', bp[0] + 12, bp[1] + 13);
+      return;
+    }
     // The base: a hatched block under the root.
-    var bp = px(basePos);
     ctx.fillStyle = '#444';
     ctx.beginPath(); ctx.moveTo(bp[0], bp[1]); ctx.lineTo(bp[0] - 9, bp[1] + 13); ctx.lineTo(bp[0] + 9, bp[1] + 13); ctx.closePath(); ctx.fill();
     ctx.strokeStyle = '#444'; ctx.lineWidth = 1;
@@ -492,22 +516,23 @@
     ctx.stroke();
   }
 
+  // The largest base force of the run: the arrow's scale, and no arrow (nor legend row) when 0.
+  var baseForceMax = 0;
+  if (BASE_FORCE) for (var qb = 0; qb < BASE_FORCE.length / 3; qb++) baseForceMax = Math.max(baseForceMax, norm(point(BASE_FORCE, qb)));
+  // A free base has no reaction: an older block's base force is zero by construction there.
+  var baseForceShown = BASE_FORCE !== null && rootBody === null && baseForceMax > 0;
+
   /** The base reaction force as an arrow, when the data has one. */
   function drawBaseForce(g, P) {
     var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Base reaction force, when given.
-    if (BASE_FORCE) {
-      var F = point(BASE_FORCE, Math.min(current, BASE_FORCE.length / 3 - 1));
-      var fmax = 0;
-      for (var q = 0; q < BASE_FORCE.length / 3; q++) fmax = Math.max(fmax, norm(point(BASE_FORCE, q)));
-      if (fmax > 0) {
-        var tip = add(basePos, scale(F, 0.6 * radius / fmax));
-        arrow(ctx, px(basePos), px(tip), '#0a7f6f');
-        var tp = px(tip);
-        ctx.fillStyle = '#0a7f6f'; ctx.font = '12px sans-serif';
-        ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1] - 9);
-      }
-    }
+    if (!baseForceShown) return;
+    var F = point(BASE_FORCE, Math.min(current, BASE_FORCE.length / 3 - 1));
+    var tip = add(basePos, scale(F, 0.6 * radius / baseForceMax));
+    arrow(ctx, px(basePos), px(tip), '#0a7f6f');
+    var tp = px(tip);
+    ctx.fillStyle = '#0a7f6f'; ctx.font = '12px sans-serif';
+    ctx.fillText('base force ' + fmt(norm(F), 1) + ' N', tp[0] + 5, tp[1] - 9);
   }
 
   /** Each contact's force as an arrow at its link (the world's force on it), when the data has contacts. */
@@ -532,6 +557,7 @@
     var ctx = g.ctx, px = g.px, line = g.line, path = g.path, w = g.w, h = g.h;
     // Joints coloured by effort share, centres of mass, end-effector.
     model.bodies.forEach(function (b, i) {
+      if (i < nBase) return; // a free base's virtual coordinates are no joints
       var p = px(P.pos[i]);
       var sh = share(current, b.dof);
       ctx.fillStyle = shareColour(sh);
@@ -588,7 +614,10 @@
 
   function effortRange() {
     var lo = Infinity, hi = -Infinity;
-    for (var i = 0; i < EFFORT.length; i++) { lo = Math.min(lo, EFFORT[i]); hi = Math.max(hi, EFFORT[i]); }
+    for (var i = 0; i < EFFORT.length; i++) {
+      if (i % nv < nBase) continue; // a free base's coordinates carry no effort
+      lo = Math.min(lo, EFFORT[i]); hi = Math.max(hi, EFFORT[i]);
+    }
     if (!(hi > lo)) { lo -= 1; hi += 1; }
     var pad = 0.06 * (hi - lo);
     return [lo - pad, hi + pad];
@@ -609,7 +638,8 @@
     ctx.beginPath();
     for (var v = Math.ceil(tauRange[0] / ys) * ys; v <= tauRange[1]; v += ys) {
       ctx.moveTo(left, Y(v)); ctx.lineTo(left + pw, Y(v));
-      ctx.fillText(fmt(v, ys < 1 ? 2 : 0), 2, Y(v) + 4);
+      // The running sum leaves rounding where a tick is 0 (-5.55e-17): write it as 0.
+      ctx.fillText(fmt(Math.abs(v) < 1e-9 * ys ? 0 : v, ys < 1 ? 2 : 0), 2, Y(v) + 4);
     }
     var ts = niceStep(t1 - t0 || 1, 6);
     for (var t = Math.ceil(t0 / ts) * ts; t <= t1 + 1e-9; t += ts) {
@@ -620,7 +650,7 @@
     ctx.fillText('t (s)', 2, h - 6);
     ctx.strokeStyle = '#999'; ctx.strokeRect(left, top, pw, ph);
     var columns = Math.max(1, Math.round(pw));
-    for (var j = 0; j < nv; j++) {
+    for (var j = nBase; j < nv; j++) {
       ctx.strokeStyle = jointColour(j); ctx.lineWidth = 1.4;
       ctx.beginPath();
       if (N <= 2 * columns) {
@@ -657,7 +687,8 @@
     ['joint', 'effort', CAP ? 'capacity' : 'limit', 'share'].forEach(function (t, i) {
       var cell = head.insertCell(); cell.textContent = t; if (i) cell.className = 'num'; cell.style.color = '#666';
     });
-    model.dofs.forEach(function (d, j) {
+    JOINTS.forEach(function (j) {
+      var d = model.dofs[j];
       var row = table.insertRow();
       var name = row.insertCell();
       var key = document.createElement('span'); key.className = 'key'; key.style.borderColor = jointColour(j);
@@ -669,18 +700,19 @@
   })();
 
   function updateEffortTable() {
-    model.dofs.forEach(function (d, j) {
+    JOINTS.forEach(function (j, row) {
+      var d = model.dofs[j];
       var unitName = d.kind === 'prismatic' ? ' N' : ' N m';
       var effort = EFFORT[current * nv + j];
-      var cells = tableCells[j];
+      var cells = tableCells[row];
       cells[0].textContent = fmt(effort, 2) + unitName;
       var limit;
       var s = share(current, j);
       if (CAP) {
         // The capacity of the side the effort uses, at this angle; none judged: no limit.
-        var row = CAP.perSample ? current : 0;
+        var at = CAP.perSample ? current : 0;
         if (s === null) limit = 'no limit';
-        else limit = effort >= 0 ? '+' + fmt(CAP.positive[row * nv + j], 1) : '-' + fmt(CAP.negative[row * nv + j], 1);
+        else limit = effort >= 0 ? '+' + fmt(CAP.positive[at * nv + j], 1) : '-' + fmt(CAP.negative[at * nv + j], 1);
       } else limit = d.effort ? fmt(d.effort, 1) : 'no limit';
       cells[1].textContent = limit;
       cells[2].textContent = s === null ? '-' : pct(100 * s) + ' %';
@@ -697,11 +729,12 @@
 
   function drawAngles() {
     var rowH = 30;
-    var c = fit(anglesCanvas, 14 + rowH * nv);
+    var c = fit(anglesCanvas, 14 + rowH * JOINTS.length);
     var ctx = c.ctx, w = c.w;
     ctx.clearRect(0, 0, w, c.h);
     var left = 130, right = 66, bw = w - left - right;
-    model.dofs.forEach(function (d, j) {
+    JOINTS.forEach(function (j, row) {
+      var d = model.dofs[j];
       var rot = d.kind !== 'prismatic';
       var conv = rot ? 180 / Math.PI : 1000, unitName = rot ? '°' : ' mm';
       var lower = d.lower === null ? -Infinity : d.lower, upper = d.upper === null ? Infinity : d.upper;
@@ -710,7 +743,7 @@
       var span = hi - lo || (rot ? 0.2 : 0.02);
       lo -= 0.08 * span; hi += 0.08 * span;
       function X(v) { return left + bw * (v - lo) / (hi - lo); }
-      var y = 8 + rowH * j;
+      var y = 8 + rowH * row;
       ctx.font = '12px sans-serif'; ctx.fillStyle = '#222';
       var label = d.name;
       while (label.length > 3 && ctx.measureText(label).width > left - 8) label = label.slice(0, -2) + '…';
@@ -757,7 +790,8 @@
     document.getElementById('subtitle').textContent = D.task.robot + ' · end-effector ' + D.task.end_effector + ' · ' +
       N + ' samples over ' + fmt(D.task.duration, 2) + ' s · gravity ' + (norm(g) > 0 ? '(' + g.join(', ') + ') m/s²' : 'none') +
       ' · ' + (planar ? 'planar view (' + axisName(V.right) + ' right, ' + axisName(V.up) + ' up)' :
-        'orbit view (' + axisName(U) + ' up, from ' + (V.up_source || 'gravity') + ')');
+        'orbit view (' + axisName(U) + ' up, from ' + (V.up_source || 'gravity') + ')') +
+      (nBase ? ' · free base' : '');
     var el = document.getElementById('view-legend');
     var rows = [
       '<div class="row"><span class="swatch" style="border-color:rgba(235,120,120,0.7);border-top-width:6px"></span>commanded path</div>',
@@ -774,7 +808,7 @@
       rows.push('<div class="row"><span class="swatch" style="border-color:rgba(150,170,205,0.8);border-top-width:8px"></span>link shapes (' +
         SHAPES.length + ', ' + sources.join(', ') + ')</div>');
     }
-    if (BASE_FORCE) rows.push('<div class="row"><span class="swatch" style="border-color:#0a7f6f"></span>base reaction force</div>');
+    if (baseForceShown) rows.push('<div class="row"><span class="swatch" style="border-color:#0a7f6f"></span>base reaction force</div>');
     if (CONTACTS.length) rows.push('<div class="row"><span class="swatch" style="border-color:#c05a00"></span>contact force (world on ' +
       CONTACTS.map(function (c) { return c.link; }).join(', ') + ')</div>');
     rows.push('<div class="row"><span class="dot" style="background:#fff;background:conic-gradient(#111 0 25%,#fff 0 50%,#111 0 75%,#fff 0)"></span>centre of mass</div>');
@@ -910,6 +944,8 @@
     document.getElementById('evasolve-status').textContent = JSON.stringify({
       ready: true, samples: N, sample: current, time: time[current], planar: planar,
       up: U, up_source: V.up_source || null, shapes: shapesDrawn, contacts: contactsDrawn,
+      base: rootBody === null ? 'fixed' : 'free', base_at: baseDrawnAt, joints: tableCells.length,
+      base_force_row: baseForceShown,
       fk_max_error: fkError, grasp_payload: grasped, first_draw_ms: firstDrawMs, render_ms: renderMs, errors: window.evasolveErrors ? window.evasolveErrors.length : 0
     });
   }

@@ -11,7 +11,9 @@
 # file's hint) and z-up ones (the torsos under gravity; the free satellite without gravity, up
 # from its shape): tasks/spartan_circle.yaml=y, tasks/twin_arm_reach.yaml=z,
 # tasks/two_hand_box.yaml=z, tasks/two_hand_spartan.yaml=y, tasks/handrail_tool_move.yaml=y (its
-# contact arrow drawn), tasks/satellite_arm7_free.yaml=z.
+# contact arrow drawn), tasks/satellite_arm7_free.yaml=z, tasks/spartan_circle_free.yaml=y. On a
+# free base's page (handrail, satellite, free Spartan) the table lists only the real joints, the
+# base is drawn at the moving root (checked against trajectory.csv) and no base reaction shows.
 #
 # Screenshots go to $EVASOLVE_SCREENSHOTS (default target/browser-check/). Chromium is Debian's
 # `chromium` package; when it is missing the script installs it with apt-get if it can, and
@@ -56,7 +58,7 @@ run_browser() {
 # What the page says about itself in the DOM file $1 at time $2: ready, at that time, no errors,
 # its kinematics as solved. Prints the problems, nothing when there are none.
 page_verdict() {
-  python3 - "$1" "$2" "${3:-}" <<'PY'
+  python3 - "$1" "$2" "${3:-}" "${4:-}" <<'PY'
 import html, json, re, sys
 dom = open(sys.argv[1], encoding='utf-8').read()
 errors = re.search(r'<pre id="evasolve-errors"[^>]*>(.*?)</pre>', dom, re.S)
@@ -91,6 +93,26 @@ else:
             want_contacts = len(data.get('optional', {}).get('contacts', []))
             if want_contacts and s.get('contacts') != want_contacts:
                 bad.append('the page drew %s of its %d contact arrows' % (s.get('contacts'), want_contacts))
+            # A free base's six coordinates are no joints: the table lists the rest only, the
+            # base is drawn at the moving root (trajectory.csv's root.x y z at the page's
+            # sample), and there is no base reaction to show.
+            nbase = data['model'].get('base_dofs', 0)
+            want_joints = len(data['model']['dofs']) - nbase
+            if s.get('joints') != want_joints:
+                bad.append('the page lists %s joints, not %d' % (s.get('joints'), want_joints))
+            if s.get('base') != ('free' if nbase else 'fixed'):
+                bad.append('the page draws a %s base, the data has %d base coordinates' % (s.get('base'), nbase))
+            if nbase and s.get('base_force_row'):
+                bad.append('a free base with a base reaction force in the legend')
+            if nbase and sys.argv[4]:
+                import csv
+                rows = list(csv.reader(open(sys.argv[4], encoding='utf-8')))
+                head, row = rows[0], rows[1 + s['sample']]
+                root = [float(row[head.index('root.' + a)]) for a in 'xyz']
+                at = s.get('base_at') or [float('nan')] * 3
+                # The page poses from f32 joint values: 1e-4 m is their rounding over a body.
+                if not max(abs(a - r) for a, r in zip(at, root)) < 1e-4:
+                    bad.append('the page draws the free base at %s, the root is at %s' % (at, root))
         if sys.argv[3]:
             axes = {'x': [1, 0, 0], 'y': [0, 1, 0], 'z': [0, 0, 1]}
             w = sys.argv[3]
@@ -104,12 +126,13 @@ PY
 }
 
 # Screenshot and DOM of page $1 at time $2, saved as $out/$3.png and .html, its up checked
-# against $4 when given; problems appended to the array `problems`.
+# against $4 when given and a free base's drawn root against the trajectory file $5 when given;
+# problems appended to the array `problems`.
 shoot() {
   run_browser --screenshot="$out/$3.png" "$1#t=$2" >/dev/null
   run_browser --dump-dom "$1#t=$2" >"$out/$3.html"
   local verdict
-  verdict=$(page_verdict "$out/$3.html" "$2" "${4:-}")
+  verdict=$(page_verdict "$out/$3.html" "$2" "${4:-}" "${5:-}")
   [ -z "$verdict" ] || problems+=("$3: $verdict")
 }
 
@@ -133,7 +156,7 @@ report() {
 if [ $# -eq 0 ]; then
   set -- tasks/spartan_circle.yaml=y tasks/twin_arm_reach.yaml=z tasks/two_hand_box.yaml=z tasks/two_hand_spartan.yaml=y \
     tasks/handrail_tool_move.yaml=y \
-    tasks/satellite_arm7_free.yaml=z
+    tasks/satellite_arm7_free.yaml=z tasks/spartan_circle_free.yaml=y
 fi
 failed=0
 passed=0
@@ -148,8 +171,8 @@ for spec in "$@"; do
   half=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['duration'] / 2)" "$dir/summary.json")
   page="file://$(cd "$dir" && pwd)/animation.html"
   problems=()
-  shoot "$page" 0 "$name-t0" "$up"
-  shoot "$page" "$half" "$name-t$half" "$up"
+  shoot "$page" 0 "$name-t0" "$up" "$dir/trajectory.csv"
+  shoot "$page" "$half" "$name-t$half" "$up" "$dir/trajectory.csv"
   compare "$name-t0" "$name-t$half"
   report "$name: t = 0 and t = $half s${up:+, $up up}" "$images"
   [ -n "$first" ] || first="$name $half"

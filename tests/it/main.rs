@@ -30,6 +30,7 @@ mod dynamics_task;
 mod engine;
 mod feasibility;
 mod free_base;
+mod free_base_page;
 mod fuzz_regressions;
 mod grasp;
 mod handrail;
