@@ -104,22 +104,35 @@ pub fn drift(model: &Model, sol: &crate::solve::Solution) -> Option<Drift> {
     Some(out)
 }
 
-/// The drift as summary.json's `free_base` entry (`null` for a fixed base).
+/// Why a free base's momentum drift means nothing when the solution has contacts: they push on
+/// the body, so its momentum changes by what they exchange with the world.
+pub const CONTACTS_EXCHANGE_MOMENTUM: &str = "not conserved: the contacts exchange momentum with the world";
+
+/// The drift as summary.json's `free_base` entry (`null` for a fixed base). With contacts the
+/// momentum is not conserved: `momentum_conserved` is false, the three momentum drifts are null
+/// and `momentum_reason` says why (the report's line says the same); the attitude and centre of
+/// mass drifts are kept, they describe the motion either way.
 pub fn drift_json(model: &Model, sol: &crate::solve::Solution) -> serde_json::Value {
+    let held = !sol.contact.is_empty();
     match drift(model, sol) {
         None => serde_json::Value::Null,
-        Some(d) => serde_json::json!({
-            "attitude_drift_deg": d.attitude.0.to_degrees(),
-            "attitude_drift_time": d.attitude.1,
-            "com_drift": d.com.0,
-            "com_drift_time": d.com.1,
-            "linear_momentum_drift": d.linear_momentum,
-            "angular_momentum_drift": d.angular_momentum,
-            "momentum_relative_drift": d.relative_momentum(),
-            "units": {"attitude_drift_deg": "deg", "attitude_drift_time": "s", "com_drift": "m", "com_drift_time": "s",
-                      "linear_momentum_drift": "N s", "angular_momentum_drift": "N m s (about the world origin)",
-                      "momentum_relative_drift": "1 (of the largest momentum one body carried)"},
-        }),
+        Some(d) => {
+            let if_free = |x: f64| if held { serde_json::Value::Null } else { x.into() };
+            serde_json::json!({
+                "attitude_drift_deg": d.attitude.0.to_degrees(),
+                "attitude_drift_time": d.attitude.1,
+                "com_drift": d.com.0,
+                "com_drift_time": d.com.1,
+                "momentum_conserved": !held,
+                "momentum_reason": if held { serde_json::Value::from(CONTACTS_EXCHANGE_MOMENTUM) } else { serde_json::Value::Null },
+                "linear_momentum_drift": if_free(d.linear_momentum),
+                "angular_momentum_drift": if_free(d.angular_momentum),
+                "momentum_relative_drift": if_free(d.relative_momentum()),
+                "units": {"attitude_drift_deg": "deg", "attitude_drift_time": "s", "com_drift": "m", "com_drift_time": "s",
+                          "linear_momentum_drift": "N s", "angular_momentum_drift": "N m s (about the world origin)",
+                          "momentum_relative_drift": "1 (of the largest momentum one body carried)"},
+            })
+        }
     }
 }
 

@@ -31,6 +31,7 @@ mod engine;
 mod feasibility;
 mod free_base;
 mod free_base_page;
+mod free_base_summary;
 mod fuzz_regressions;
 mod grasp;
 mod handrail;
