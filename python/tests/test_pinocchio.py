@@ -1,6 +1,8 @@
 """Inverse dynamics, mass matrix, frame Jacobians, frame poses and centre of mass against
 Pinocchio, an independent multibody library, on the bundled robots and (when the folder is
-there) the public robots in ../shared/robots. Skipped without the `pin` package."""
+there) the public robots in ../shared/robots; and the free-floating tasks' solutions against
+Pinocchio's free-flyer root (zero base wrench, conserved centroidal momentum, contact wrenches
+balancing the equations of motion). Skipped without the `pin` package."""
 
 import os
 import xml.etree.ElementTree as ET
@@ -121,3 +123,153 @@ def test_forward_dynamics_equals_pinocchios_aba(urdf):
     for k in range(len(q)):
         ref = pair.G.T @ pin.aba(p, d, pair.q(q[k]), pair.G @ qd[k], pair.G @ tau[k])
         assert np.abs(qdd[k] - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max()), k
+
+
+# ---------------------------------------------------------------------------------------------
+# Free floating against Pinocchio's free-flyer root.
+
+FREE_TASKS = ["spartan_circle_free.yaml", "satellite_arm7_free.yaml"]
+FREE_TOL = 1e-9
+
+
+def floating_root(urdf):
+    """True when the URDF joins its root link to the world by a `floating` joint, which
+    Pinocchio reads as a free flyer itself; otherwise the free flyer is added in code."""
+    return any(j.get("type") == "floating" for j in ET.parse(urdf).getroot().iter("joint"))
+
+
+class FreePair:
+    """A solved free-base task and the same robot in Pinocchio on a JointModelFreeFlyer root,
+    with the maps from the solution's columns to Pinocchio's coordinates.
+
+    evasolve writes the root as `root.x y z` (the root link's origin, world), `root.qx qy qz qw`
+    (scalar last, as Pinocchio's free-flyer configuration), `root.vx vy vz` and `root.wx wy wz`
+    (the origin's velocity and the angular velocity, world axes) and `root.ax ay az`, `root.dwx
+    dwy dwz` (their time derivatives, world axes). Pinocchio's free-flyer velocity is the body
+    twist in the root's own axes, v = (R^T v_o, R^T w), and its acceleration is the derivative of
+    those components, a = (R^T a_o - w_l x v_l, R^T dw) with w_l = R^T w, v_l = R^T v_o (the
+    classical acceleration of the origin is v_l' + w_l x v_l in the root's axes)."""
+
+    def __init__(self, task_file):
+        self.task = evasolve.Task(task_file)
+        self.sol = self.task.solve()
+        urdf = self.task.robot_file
+        if floating_root(urdf):
+            self.p = pin.buildModelFromUrdf(str(urdf))
+        else:
+            self.p = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
+        root = self.p.joints[1]
+        assert root.shortname() == "JointModelFreeFlyer" and (root.idx_q, root.idx_v) == (0, 0)
+        self.p.gravity.linear = np.array(self.task.gravity)
+        self.d = self.p.createData()
+        self.names = [c[2:] for c in self.sol.columns if c.startswith("q.")]
+        self.mimic = mimics(urdf)
+        names = list(self.p.names)
+        self.joints = {}
+        for name in self.names + list(self.mimic):
+            jm = self.p.joints[names.index(name)]
+            self.joints[name] = (jm.idx_q, jm.idx_v, jm.nq)
+        # v_pin = G (base twist, joint rates); mimic joints follow their masters.
+        self.G = np.zeros((self.p.nv, 6 + len(self.names)))
+        self.G[:6, :6] = np.eye(6)
+        for i, name in enumerate(self.names):
+            self.G[self.joints[name][1], 6 + i] = 1.0
+        for name, (master, mult, _) in self.mimic.items():
+            self.G[self.joints[name][1], 6 + self.names.index(master)] = mult
+        col = lambda *keys: np.column_stack([self.sol["root." + k] for k in keys])
+        self.pos, self.quat = col("x", "y", "z"), col("qx", "qy", "qz", "qw")
+        self.vel, self.omega = col("vx", "vy", "vz"), col("wx", "wy", "wz")
+        self.acc, self.alpha = col("ax", "ay", "az"), col("dwx", "dwy", "dwz")
+        self.jq, self.jqd, self.jqdd, self.tau = self.sol.q, self.sol.qd, self.sol.qdd, self.sol.tau
+        assert self.jq.shape[1] == len(self.names)
+
+    def __len__(self):
+        return len(self.sol)
+
+    def state(self, k):
+        """Pinocchio's (q, v, a) at sample k."""
+        q = pin.neutral(self.p)
+        q[:7] = np.concatenate([self.pos[k], self.quat[k]])
+        R = pin.XYZQUATToSE3(q[:7]).rotation
+        v_l, w_l = R.T @ self.vel[k], R.T @ self.omega[k]
+        values = dict(zip(self.names, self.jq[k]))
+        for name, (master, mult, offset) in self.mimic.items():
+            values[name] = mult * values[master] + offset
+        for name, x in values.items():
+            iq, _, nq = self.joints[name]
+            q[iq : iq + nq] = [np.cos(x), np.sin(x)] if nq == 2 else [x]
+        base_v = np.concatenate([v_l, w_l])
+        base_a = np.concatenate([R.T @ self.acc[k] - np.cross(w_l, v_l), R.T @ self.alpha[k]])
+        v = self.G @ np.concatenate([base_v, self.jqd[k]])
+        a = self.G @ np.concatenate([base_a, self.jqdd[k]])
+        return q, v, a
+
+
+@pytest.fixture(scope="module", params=FREE_TASKS)
+def free_pair(request):
+    return FreePair(ROOT / "tasks" / request.param)
+
+
+def test_a_free_base_carries_no_wrench_in_pinocchios_rnea(free_pair):
+    fp = free_pair
+    scale = np.abs(fp.tau).max()
+    assert scale > 1e-3, "the joints work"
+    base_worst, joint_worst = 0.0, 0.0
+    for k in range(len(fp)):
+        q, v, a = fp.state(k)
+        tau = fp.G.T @ pin.rnea(fp.p, fp.d, q, v, a)
+        base_worst = max(base_worst, np.abs(tau[:6]).max())
+        joint_worst = max(joint_worst, np.abs(tau[6:] - fp.tau[k]).max())
+    assert base_worst <= FREE_TOL * scale, (base_worst, scale)
+    assert joint_worst <= FREE_TOL * scale, (joint_worst, scale)
+
+
+def test_a_free_base_keeps_pinocchios_centroidal_momentum(free_pair):
+    fp = free_pair
+    h0, drift, scale, com0, com_drift = None, 0.0, 0.0, None, 0.0
+    for k in range(len(fp)):
+        q, v, _ = fp.state(k)
+        hg = pin.computeCentroidalMomentum(fp.p, fp.d, q, v)
+        h = np.concatenate([hg.linear, hg.angular])
+        com = fp.d.com[0].copy()
+        if h0 is None:
+            h0, com0 = h, com
+        drift = max(drift, np.linalg.norm(h[:3] - h0[:3]) + np.linalg.norm(h[3:] - h0[3:]))
+        com_drift = max(com_drift, np.linalg.norm(com - com0))
+        # The scale: the largest momentum one body carries (the whole body's stays zero).
+        pin.forwardKinematics(fp.p, fp.d, q, v)
+        for i in range(1, fp.p.njoints):
+            hb = fp.p.inertias[i] * fp.d.v[i]
+            scale = max(scale, np.linalg.norm(hb.linear) + np.linalg.norm(hb.angular))
+    assert scale > 1e-3, "the bodies move"
+    assert drift <= FREE_TOL * scale, (drift, scale)
+    assert com_drift <= 1e-9, com_drift
+
+
+def test_contact_wrenches_balance_pinocchios_rnea_on_a_free_base():
+    """tasks/two_feet_stance.yaml: a free base held by two feet welded to the ground, under
+    gravity. The equations of motion M a + h = S^T tau + sum J_c^T lambda, with J_c Pinocchio's
+    LOCAL_WORLD_ALIGNED frame Jacobian of each foot (the origin's velocity and the angular
+    velocity, world axes) and lambda the `contact.<link>.*` columns (the world's force on the
+    link and its moment about the link origin, world axes): rnea minus the contacts' part is
+    zero on the six base rows and the solved torques on the joints."""
+    fp = FreePair(ROOT / "tasks" / "two_feet_stance.yaml")
+    links = sorted({c.split(".")[1] for c in fp.sol.columns if c.startswith("contact.")})
+    assert links == ["left_foot", "right_foot"]
+    wrench = {l: np.column_stack([fp.sol[f"contact.{l}.{a}"] for a in ("fx", "fy", "fz", "mx", "my", "mz")]) for l in links}
+    worst, scale = 0.0, 0.0
+    for k in range(len(fp)):
+        q, v, a = fp.state(k)
+        tau = pin.rnea(fp.p, fp.d, q, v, a)
+        pin.computeJointJacobians(fp.p, fp.d, q)
+        pin.updateFramePlacements(fp.p, fp.d)
+        held = np.zeros(fp.p.nv)
+        for l in links:
+            J = pin.getFrameJacobian(fp.p, fp.d, fp.p.getFrameId(l), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            held += J.T @ wrench[l][k]
+        want = np.concatenate([np.zeros(6), fp.tau[k]])
+        worst = max(worst, np.abs(fp.G.T @ (tau - held) - want).max())
+        scale = max(scale, np.abs(tau).max())
+    # The base rows carry the body's weight: the check is not of zeros against zeros.
+    assert scale > 100.0, scale
+    assert worst <= FREE_TOL * scale, (worst, scale)
