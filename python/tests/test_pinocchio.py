@@ -42,6 +42,10 @@ class Pair:
     def __init__(self, urdf):
         self.m = evasolve.Model(urdf)
         self.p = pin.buildModelFromUrdf(str(urdf))
+        if floating_root(urdf):
+            # evasolve.Model welds a `floating` root to the world (a task makes it free);
+            # Pinocchio reads it as a free flyer: lock that joint at the identity to compare.
+            self.p = pin.buildReducedModel(self.p, [1], pin.neutral(self.p))
         self.p.gravity.linear = GRAVITY
         self.d = self.p.createData()
         self.mimic = mimics(urdf)
