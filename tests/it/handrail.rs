@@ -122,8 +122,12 @@ fn task_a(edit: impl Fn(String) -> String) -> String {
     ))
 }
 
+/// A folder of its own for each call, holding the chain's URDF: the tests run in parallel, and
+/// one writing the file while another parses it made the parse fail now and then.
 fn scratch() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("evasolve-handrail-{}", std::process::id()));
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("evasolve-handrail-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("chain_a.urdf"), urdf_a()).unwrap();
     dir
