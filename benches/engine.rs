@@ -145,7 +145,8 @@ fn cases() -> Vec<Case> {
         );
     }
     for n in CHAINS {
-        let model = evasolve::parsers::urdf::parse(&chain_urdf(n), &format!("chain{n}.urdf")).expect("generated chain parses");
+        let model =
+            evasolve::parsers::urdf::parse(&chain_urdf(n), &format!("chain{n}.urdf")).expect("generated chain parses");
         v.push(Case::new(&format!("chain{n}"), model, &format!("l{n}")));
     }
     v

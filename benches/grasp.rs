@@ -37,7 +37,14 @@ fn grasp_sample(c: &mut Criterion) {
                     .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                     .expect("sample");
                 resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
-                evasolve::algorithm::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics_at_poses(
+                    model,
+                    &mut data,
+                    &qd,
+                    &qdd,
+                    &task.loads,
+                    &mut tau,
+                );
                 if let Some(grasp) = &task.grasp {
                     grasp.grip(t, &task.loads.gravity, &mut grip);
                     grasp.add_torques(model, &data, &grip, &mut tau);

@@ -138,7 +138,14 @@ fn two_hand_step(c: &mut Criterion) {
                     .velocity(model, &mut data, q, t, Evaluation::Sample, &mut qd)
                     .expect("sample");
                 resolver.acceleration(model, &mut data, &qd, Acceleration::Consistent, &mut qdd);
-                evasolve::algorithm::kane::inverse_dynamics_at_poses(model, &mut data, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics_at_poses(
+                    model,
+                    &mut data,
+                    &qd,
+                    &qdd,
+                    &task.loads,
+                    &mut tau,
+                );
                 resolver
                     .velocity(model, &mut data, q, t, Evaluation::Stage, &mut k)
                     .expect("stage");

@@ -90,7 +90,8 @@ fn link(s: &mut String, r: &mut Rng, name: &str, massive: bool) {
 
 /// A parsed random robot.
 pub fn random_model(seed: u64, shape: Shape) -> Model {
-    evasolve::parsers::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf")).expect("random URDF parses")
+    evasolve::parsers::urdf::parse(&random_urdf(seed, shape), &format!("random-{seed}.urdf"))
+        .expect("random URDF parses")
 }
 
 /// The robots in the repository's `robots/` folder.

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use approx::assert_relative_eq;
-use evasolve::human::shapes::{self, Shape};
 use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::human::shapes::{self, Shape};
 use evasolve::spatial::Pose;
 use nalgebra::{Matrix3, Vector3};
 
@@ -185,7 +185,9 @@ fn body_masses_take_kilograms_or_grams() {
         &build(&text("75", "0.6", "20")).unwrap(),
     ));
     for (body, seg, pay) in [("75 kg", "600 g", "20 kg"), ("75000 g", "0.6 kg", "20000 g")] {
-        let r = raw(&evasolve::human::urdf_out::write(&build(&text(body, seg, pay)).unwrap()));
+        let r = raw(&evasolve::human::urdf_out::write(
+            &build(&text(body, seg, pay)).unwrap(),
+        ));
         assert_eq!(r.links.len(), plain.links.len());
         for (a, b) in r.links.iter().zip(&plain.links) {
             assert_eq!(a.name, b.name);

@@ -474,7 +474,12 @@ fn a_payload_without_body_shapes_leaves_clearance_unjudged() {
     let task = evasolve::task::parse(text, "t.yaml", dir.path(), "t").unwrap();
     let sol = evasolve::solve::solve(&task).unwrap();
     let v = evasolve::assess::feasibility::assess_task(&task, &sol, None).verdict;
-    assert_eq!(v.status, evasolve::assess::feasibility::Status::Feasible, "{}", v.headline());
+    assert_eq!(
+        v.status,
+        evasolve::assess::feasibility::Status::Feasible,
+        "{}",
+        v.headline()
+    );
     let c = v.clearance.unwrap().closest.unwrap();
     assert_eq!(c.segment, "arm");
     // The payload's box stays 0.5 - 0.05 - (0.1 + 0.05) = 0.3 m from the arm's along the arm

@@ -199,7 +199,15 @@ fn the_split_at_a_sample_allocates_nothing() {
             work.apply(&task, &data, &task.q0, &qd, &mut tau);
             let before = allocations();
             for _ in 0..20 {
-                evasolve::algorithm::kane::inverse_dynamics(model, &mut data, &task.q0, &qd, &qdd, &task.loads, &mut tau);
+                evasolve::algorithm::kane::inverse_dynamics(
+                    model,
+                    &mut data,
+                    &task.q0,
+                    &qd,
+                    &qdd,
+                    &task.loads,
+                    &mut tau,
+                );
                 work.apply(&task, &data, &task.q0, &qd, &mut tau);
             }
             assert_eq!(allocations() - before, 0, "{split}, {base} base: the split allocated");
@@ -265,7 +273,12 @@ fn crew_file_contact_limits_are_judged() {
         1.1 * fr,
         1.1 * mr
     ));
-    assert_eq!(ok.status, evasolve::assess::feasibility::Status::Feasible, "{}", ok.headline());
+    assert_eq!(
+        ok.status,
+        evasolve::assess::feasibility::Status::Feasible,
+        "{}",
+        ok.headline()
+    );
     assert!(ok.unjudged.is_empty(), "{:?}", ok.unjudged);
 
     let limit = 0.95 * fr;

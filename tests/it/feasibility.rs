@@ -4,8 +4,8 @@
 
 use crate::common;
 
-use evasolve::human::capacity::Capacity;
 use evasolve::assess::feasibility::{assess, efforts};
+use evasolve::human::capacity::Capacity;
 use evasolve::human::suit::Suit;
 
 #[test]

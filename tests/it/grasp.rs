@@ -7,9 +7,9 @@
 
 use crate::common;
 
-use evasolve::grasp::{split, torques, Payload};
 use evasolve::algorithm::kane::{inverse_dynamics, Loads};
 use evasolve::algorithm::kinematics::{self, Data};
+use evasolve::grasp::{split, torques, Payload};
 use evasolve::ik::path::{Path, Target};
 use evasolve::spatial::{rpy_matrix, skew};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6xX, Vector3, Vector6};

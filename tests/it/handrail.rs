@@ -304,7 +304,8 @@ fn the_constrained_replay_of_a_held_chain_moves_as_the_chain_rooted_there() {
                 moment: rot.transpose() * vec3(MOMENT),
             }],
         };
-        evasolve::algorithm::forward_dynamics::forward_dynamics(&b, &mut db, &qb, &qdb, &taub, &loads, &mut qddb).unwrap();
+        evasolve::algorithm::forward_dynamics::forward_dynamics(&b, &mut db, &qb, &qdb, &taub, &loads, &mut qddb)
+            .unwrap();
         for name in ["j1", "j2", "j3"] {
             let qdd_a = r.replay.qdd[k * na + dof_a(name)];
             worst = worst.max((qdd_a + qddb[dof_b(name)]).abs());

@@ -6,10 +6,10 @@
 
 use crate::common;
 
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;
 use evasolve::ik::settings::Acceleration;
-use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::task::{Method, Task};
 
 fn circle(redundancy: &str, duration: f64) -> Task {

@@ -5,9 +5,9 @@
 
 use crate::common;
 
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::error::Error;
 use evasolve::ik::joint_limits::{LimitMode, Zone, TOLERANCE};
-use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::ik::redundancy::Evaluation;
 use evasolve::solve::{solve, Solution};
 use evasolve::task::{self, Acceleration, Task};

@@ -5,9 +5,9 @@
 use crate::common;
 
 use common::alloc::allocations;
+use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::ik::least_effort::{LeastEffort, Strength};
 use evasolve::ik::redundancy::Evaluation;
-use evasolve::algorithm::kinematics::{self, Data};
 use evasolve::task::Method;
 
 #[test]

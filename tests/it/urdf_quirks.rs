@@ -464,7 +464,10 @@ fn a_mass_edited_without_its_inertia_warns() {
         (principal_moments(&t)[2] / l.inertial.mass.value).sqrt()
     };
     let (upper, tool) = (gyration("upper"), gyration("tool"));
-    assert!(upper < 0.1 * evasolve::parsers::urdf::smallest_gyration(1500.0), "{upper}");
+    assert!(
+        upper < 0.1 * evasolve::parsers::urdf::smallest_gyration(1500.0),
+        "{upper}"
+    );
     assert!(tool > evasolve::parsers::urdf::LARGEST_GYRATION, "{tool}");
     let shown = |w: &ModelWarning| -> f64 {
         let at = w.message.find("sqrt(I_max/m) = ").unwrap() + "sqrt(I_max/m) = ".len();
