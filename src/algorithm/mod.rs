@@ -9,3 +9,4 @@ pub mod kane;
 pub mod kinematics;
 pub mod mass_matrix;
 pub mod momentum;
+pub mod regressor;

@@ -68,7 +68,7 @@ pub struct Closest {
 }
 
 /// What carries a payload's shape.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 enum Carrier {
     /// A frame of the model.
     Frame(usize),
@@ -76,7 +76,7 @@ enum Carrier {
     Grasp,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Piece {
     name: String,
     carrier: Carrier,
@@ -188,6 +188,26 @@ impl Check {
         }
     }
 
+    /// Whether `other` checks the same shapes on the same carriers (a sweep's variants that
+    /// differ only in a payload's mass: their clearance is the same along the same motion).
+    /// `model` and `other_model` are the two tasks' robots (the frames that carry the shapes
+    /// must sit at the same places on their bodies).
+    pub fn same_shapes(&self, model: &Model, other: &Check, other_model: &Model) -> bool {
+        let carriers_stay = self.payloads.iter().chain(&self.segments).all(|p| match p.carrier {
+            Carrier::Frame(f) => {
+                let (a, b) = (model.frames.get(f), other_model.frames.get(f));
+                a.map(|a| (a.body, a.offset)) == b.map(|b| (b.body, b.offset))
+            }
+            Carrier::Grasp => true,
+        });
+        carriers_stay
+            && self.payloads == other.payloads
+            && self.segments == other.segments
+            && self.excluded == other.excluded
+            && self.estimated == other.estimated
+            && self.grasp.is_some() == other.grasp.is_some()
+    }
+
     /// Number of (payload, segment) pairs: the length of [`Check::at`]'s output.
     pub fn pairs(&self) -> usize {
         self.payloads.len() * self.segments.len()
@@ -244,7 +264,11 @@ fn frame_pieces(model: &Model, f: usize) -> (Vec<Piece>, bool) {
 /// The clearance of `sol`, with its penetrations (the verdict's limiting items,
 /// [`crate::assess::feasibility::add_task_judgements`]); `None` when the task has no payload.
 pub fn judge(task: &Task, sol: &Solution) -> Option<(Clearance, Vec<Penetration>)> {
-    let check = Check::new(task);
+    judge_with(task, sol, &Check::new(task))
+}
+
+/// [`judge`] with the task's [`Check`] already built.
+pub fn judge_with(task: &Task, sol: &Solution, check: &Check) -> Option<(Clearance, Vec<Penetration>)> {
     let has_payload = !task.model.payloads.is_empty()
         || task.grasp.is_some()
         || task

@@ -551,7 +551,19 @@ pub fn assess_task(task: &Task, sol: &Solution, base: Option<Vec<Wrench>>) -> As
 /// Adds to `verdict` what the task judges beyond the joints, for every caller (the run, sweeps,
 /// the animation page): the clearance of `sol` and the task's contacts.
 pub fn add_task_judgements(task: &Task, sol: &Solution, verdict: &mut Verdict) {
-    add_clearance(task, sol, verdict);
+    add_clearance(crate::assess::clearance::judge(task, sol), verdict);
+    add_contacts(task, sol, verdict);
+}
+
+/// [`add_task_judgements`] with the clearance already judged (`clearance::judge` of this task
+/// and motion, kept by a sweep whose variants share both).
+pub fn add_task_judgements_with(
+    task: &Task,
+    sol: &Solution,
+    clearance: Option<(crate::assess::clearance::Clearance, Vec<crate::assess::clearance::Penetration>)>,
+    verdict: &mut Verdict,
+) {
+    add_clearance(clearance, verdict);
     add_contacts(task, sol, verdict);
 }
 
@@ -584,8 +596,11 @@ fn add_contacts(task: &Task, sol: &Solution, verdict: &mut Verdict) {
 /// The clearance of `sol` ([`crate::assess::clearance`]): its penetrations as limiting items
 /// (NOT FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance could not be
 /// judged.
-fn add_clearance(task: &Task, sol: &Solution, verdict: &mut Verdict) {
-    let Some((c, penetrations)) = crate::assess::clearance::judge(task, sol) else {
+fn add_clearance(
+    judged: Option<(crate::assess::clearance::Clearance, Vec<crate::assess::clearance::Penetration>)>,
+    verdict: &mut Verdict,
+) {
+    let Some((c, penetrations)) = judged else {
         return;
     };
     verdict.limiting.extend(penetrations.into_iter().map(|p| Limiting {

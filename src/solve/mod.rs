@@ -18,6 +18,7 @@ use crate::task::{Acceleration, Method, Task};
 pub mod contacts;
 mod least_effort;
 pub mod recorded;
+pub mod reuse;
 pub mod steered;
 
 /// The solved motion, sample by sample. Joint arrays are flat, `samples x nv`, row-major.
@@ -869,8 +870,11 @@ pub fn sample(
 /// Recomputes the torques (and, with a grasp, the hands' wrenches) of `sol` for `task`, whose
 /// motion must be `sol`'s: a task that differs from the solved one only in what changes the
 /// torques (gravity, loads, payload inertia). The same calls as [`sample`] in the same order,
-/// so the numbers are those `task`'s own solve gives, to the last bit.
-pub fn retorque(task: &Task, sol: &mut Solution) {
+/// so the numbers are those `task`'s own solve gives, to the last bit. Returns the largest share
+/// of the torques the contacts leave unheld (0 without contacts), which the solve refuses above
+/// [`UNBALANCED`].
+pub fn retorque(task: &Task, sol: &mut Solution) -> f64 {
+    let mut unbalanced = 0.0f64;
     let model = &task.model;
     let nv = sol.nv;
     let mut data = Data::new(model);
@@ -897,11 +901,12 @@ pub fn retorque(task: &Task, sol: &mut Solution) {
         if let Some(w) = &mut work {
             let rows = k * nv..(k + 1) * nv;
             let (q, qd) = (&sol.q[rows.clone()], &sol.qd[rows.clone()]);
-            w.apply(task, &data, q, qd, &mut sol.tau[rows]);
+            unbalanced = unbalanced.max(w.apply(task, &data, q, qd, &mut sol.tau[rows]));
             let m = w.rows();
             sol.contact[k * m..(k + 1) * m].copy_from_slice(&w.split.lambda);
         }
     }
+    unbalanced
 }
 
 /// The joint velocities and their consistent acceleration at an integration stage between

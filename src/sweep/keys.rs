@@ -6,7 +6,50 @@
 use serde_yaml::Value;
 
 use crate::error::{Error, Result};
+use crate::task::Task;
 use crate::units::{parse_quantity, Dim};
+
+/// What a sweep key can change, from the most to the least: a variant that differs from
+/// another only in keys below [`Class::Motion`] has that variant's motion, and one that differs
+/// only in [`Class::Judgement`] keys its torques too ([`Key::classify`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Class {
+    /// Only the verdict (the capacity, the suit).
+    Judgement,
+    /// The torques and loads, not the motion (a payload's mass on a fixed base, gravity).
+    Dynamics,
+    /// The motion itself, or not known not to: each value is solved in full.
+    Motion,
+}
+
+impl Class {
+    /// `motion`, `dynamics` or `judgement`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Class::Motion => "motion",
+            Class::Dynamics => "dynamics",
+            Class::Judgement => "judgement",
+        }
+    }
+}
+
+/// Whether a payload's frame is one the motion controls or holds: an end-effector, a grasp hand
+/// or a contact (then its offset moves the motion).
+fn frame_is_kinematic(task: &Task) -> bool {
+    let frames: Vec<usize> = task.model.payloads.iter().map(|p| p.frame).collect();
+    let payload_names: Vec<&str> = task.model.payloads.iter().map(|p| p.link.as_str()).collect();
+    // Only payload frames hang from a payload's frame (a payload attached to another), and the
+    // offset of a payload moves nothing else: its body and the frames of the robot stay.
+    let controlled = task
+        .effectors
+        .iter()
+        .map(|e| e.frame)
+        .chain(std::iter::once(task.frame))
+        .chain(task.grasp.iter().flat_map(|g| g.hands.iter().map(|h| h.frame)))
+        .chain(task.contacts.iter().map(|c| c.frame));
+    let mut controlled = controlled;
+    controlled.any(|f| frames.contains(&f) || payload_names.contains(&task.model.frames[f].name.as_str()))
+}
 
 /// One step into a YAML document.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -196,35 +239,89 @@ fn not_in_task(doc: &Value, name: &str, file: &str) -> Error {
 }
 
 impl Key {
-    /// True for a key of `capacity` or `suit`, which judge the motion but do not change it.
-    pub fn judges_only(&self) -> bool {
-        matches!(self.steps.first(), Some(Step::Key(k)) if FROM_FILES.contains(&k.as_str()))
-    }
-
-    /// True for a key that changes only the torques, never the motion: the gravity (the base
-    /// is fixed: a floating joint is held fixed), the external `loads`, and a payload's mass,
-    /// inertia, box and centre of mass (its link's frame stays where it is). A sweep reuses the
-    /// motion of such variants and recomputes only their torques ([`crate::solve::retorque`]).
-    pub fn dynamics_only(&self) -> bool {
-        let names: Vec<&str> = self
-            .steps
+    /// The key's names, list indices left out (`payload.1.mass` is `[payload, mass]`).
+    fn names(&self) -> Vec<&str> {
+        self.steps
             .iter()
             .filter_map(|s| match s {
                 Step::Key(k) => Some(k.as_str()),
                 Step::Index(_) => None,
             })
-            .collect();
-        match names.as_slice() {
-            ["gravity", ..] | ["loads", ..] => true,
-            ["payload", field, ..] => matches!(*field, "mass" | "inertia" | "size" | "com"),
-            _ => false,
-        }
+            .collect()
     }
 
-    /// True for a key that may change the motion (neither [`Key::judges_only`] nor
-    /// [`Key::dynamics_only`]).
-    pub fn changes_motion(&self) -> bool {
-        !self.judges_only() && !self.dynamics_only()
+    /// What this key can change in `task` (the task as written: what decides the class, its
+    /// method, base, contacts and frames, is text no sweep varies), with the reason; see
+    /// [`Class`] and the table in the book's sweep chapter. Whatever is not known to keep the
+    /// motion is [`Class::Motion`]: its variants are solved in full.
+    pub fn classify(&self, task: &Task) -> (Class, &'static str) {
+        use Class::*;
+        let names = self.names();
+        let least_effort = matches!(task.method, crate::ik::settings::Method::LeastEffort { .. });
+        if task.optimize.is_some() {
+            return (Motion, "`optimize` chooses the motion by its efforts, which every key may change");
+        }
+        let head = names.first().copied().unwrap_or("");
+        match head {
+            "capacity" | "suit" => {
+                if least_effort {
+                    (Motion, "`least-effort` picks the motion by the effort shares, which the capacity and the suit set")
+                } else if !task.contacts.is_empty() {
+                    (Dynamics, "with contacts, the split of the load between the joints and the contacts weighs the joints by their capacity and suit (effort shares): the torques change, not the motion")
+                } else {
+                    (Judgement, "the capacity and the suit judge the motion and its torques without changing either")
+                }
+            }
+            "gravity" | "loads" => {
+                if task.model.is_free() {
+                    (Motion, "on a free base the loads change the momentum, hence the motion")
+                } else if least_effort {
+                    (Motion, "`least-effort` picks the motion by the torques, which the loads change")
+                } else {
+                    (Dynamics, "on a fixed base the loads enter Kane's torques only: the motion is kinematic")
+                }
+            }
+            "payload" => {
+                let field = names.get(1).copied().unwrap_or("");
+                if task.model.is_free() {
+                    (Motion, "on a free base a payload's mass properties change the momentum, hence the motion")
+                } else if least_effort {
+                    (Motion, "`least-effort` picks the motion by the torques, which the payload changes")
+                } else {
+                    match field {
+                        "mass" | "inertia" | "box" | "com" | "axes" => (
+                            Dynamics,
+                            "a payload's mass properties on a fixed attachment change the torques (affinely: tau = tau_rest + Y pi) and, for `box`, the clearance's shape: its link's frame stays where it is",
+                        ),
+                        "offset" | "rpy" if !frame_is_kinematic(task) => (
+                            Dynamics,
+                            "an attached payload's frame that no end-effector, grasp hand or contact uses moves only its mass properties and its box",
+                        ),
+                        "offset" | "rpy" => (Motion, "the payload's frame is one the motion controls (an end-effector, grasp hand or contact)"),
+                        _ => (Motion, "not known to keep the motion"),
+                    }
+                }
+            }
+            "grasp" => match names.get(1).copied() {
+                Some("squeeze") | Some("weights") => (
+                    Dynamics,
+                    "the grip's squeeze and weights split the payload's wrench between the hands: the torques change, not the hands' paths",
+                ),
+                Some("payload") if matches!(names.get(2).copied(), Some("mass" | "inertia" | "box")) => (
+                    Dynamics,
+                    "the grasped payload's mass properties change the wrench the hands apply, not its path (the hands follow it kinematically)",
+                ),
+                _ => (Motion, "the grasped payload's path, offset and axes move the hands"),
+            },
+            "view" => (Judgement, "`view` sets only the animation's camera"),
+            "replay_window" => (Judgement, "`replay_window` is `verify`'s, not the solve's"),
+            "path" | "initial" | "duration" | "rate" | "redundancy" | "feedback" | "substeps" | "step_tolerance"
+            | "max_path_error" | "effectors" | "end_effectors" => (
+                Motion,
+                "the path, timing, initial posture, resolution and its tolerances decide the motion",
+            ),
+            _ => (Motion, "not known to keep the motion"),
+        }
     }
 
     /// Sets this key of `doc` (a copy of the document it was resolved in) to `value` (SI).

@@ -16,13 +16,14 @@ pub mod find;
 pub mod keys;
 pub mod portable;
 pub mod range;
+pub mod reuse;
 pub mod study;
 pub mod table;
 pub mod warnings;
 
 use rayon::prelude::*;
 
-pub use keys::Key;
+pub use keys::{Class, Key};
 pub use range::{parse_range, Axis, Grid, Shard};
 pub use study::{Metrics, Row, Study};
 
@@ -30,6 +31,10 @@ use crate::error::{Error, Result};
 
 /// Solves the variants of `grid` that `shard` holds on `jobs` threads (0: one per core),
 /// calling `progress` after each; the rows come back in variant order, whatever `jobs`.
+///
+/// With keys that do not change the motion ([`Class`]), the variants are grouped by the values
+/// of those that do: each group's first variant is solved, and the others, on every thread,
+/// take its motion ([`Study::evaluate`]), whatever the order of the axes.
 pub fn run(
     study: &Study,
     grid: &Grid,
@@ -41,20 +46,61 @@ pub fn run(
     let total = grid.len();
     let count = shard.variants(total).count();
     let pool = thread_pool(jobs)?;
-    Ok(pool.install(|| {
-        (0..count)
-            .into_par_iter()
-            .map_init(
-                || study.scratch(),
-                |scratch, j| {
-                    let i = shard.index + j * shard.count;
-                    let row = study.evaluate(scratch, keys, i, &grid.point(i));
-                    progress();
-                    row
-                },
-            )
+    let index = |j: usize| shard.index + j * shard.count;
+    if keys.iter().all(|k| study.class(k) == Class::Motion) {
+        return Ok(pool.install(|| {
+            (0..count)
+                .into_par_iter()
+                .map_init(
+                    || study.scratch(),
+                    |scratch, j| {
+                        let i = index(j);
+                        let row = study.evaluate(scratch, keys, i, &grid.point(i));
+                        progress();
+                        row
+                    },
+                )
+                .collect()
+        }));
+    }
+    // The groups of variants that share their motion, in order of their first variant.
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut by_signature: std::collections::HashMap<Vec<u64>, usize> = std::collections::HashMap::new();
+    for j in 0..count {
+        let i = index(j);
+        let signature = study.signature(keys, &grid.point(i));
+        let g = *by_signature.entry(signature).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(i);
+    }
+    let mut rows: Vec<Row> = pool.install(|| {
+        groups
+            .par_iter()
+            .flat_map(|group| {
+                let mut first = study.scratch();
+                let head = study.evaluate(&mut first, keys, group[0], &grid.point(group[0]));
+                progress();
+                let motion = first.motion();
+                let mut rows: Vec<Row> = group[1..]
+                    .par_iter()
+                    .map_init(
+                        || study.scratch_with(motion.clone()),
+                        |scratch, &i| {
+                            let row = study.evaluate(scratch, keys, i, &grid.point(i));
+                            progress();
+                            row
+                        },
+                    )
+                    .collect();
+                rows.insert(0, head);
+                rows
+            })
             .collect()
-    }))
+    });
+    rows.sort_by_key(|r| r.variant);
+    Ok(rows)
 }
 
 /// A pool of `jobs` threads (0: as many as the machine has cores).

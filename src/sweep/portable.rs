@@ -232,6 +232,7 @@ impl Study {
             original,
             samples,
             base_warnings,
+            reuse: true,
         })
     }
 }

@@ -8,8 +8,11 @@ use std::path::{Path, PathBuf};
 
 use serde_yaml::Value;
 
-use super::keys::{self, Key};
+use std::sync::Arc;
+
+use super::keys::{self, Class, Key};
 use super::range::Grid;
+use super::reuse::{Buffers, Motion};
 use crate::algorithm::interface_loads::Wrench;
 use crate::assess::feasibility::{self, Verdict};
 use crate::error::{Error, Result};
@@ -44,6 +47,9 @@ pub struct Study {
     /// The warnings of the document as it is, built as the variants are (their texts name keys,
     /// not lines): a variant's warning among them is not its own.
     pub(super) base_warnings: Vec<String>,
+    /// Whether variants reuse the motion of others that share their motion keys (on unless
+    /// set off: `evasolve sweep --no-reuse`, and the tests' reference of full solves).
+    pub reuse: bool,
 }
 
 /// What one variant gave: its numbers, or the one line of its error.
@@ -87,11 +93,20 @@ pub struct Row {
     pub warnings: Vec<String>,
 }
 
-/// A thread's own copy of the document and the last solution with the values of the keys that decide it (see [`Study::evaluate`]).
+/// A thread's own copy of the document, the motion it solved or was given last (see
+/// [`Study::evaluate`]) and the buffers of reused variants.
 #[derive(Debug, Clone)]
 pub struct Scratch {
     doc: Value,
-    last: Option<(Vec<u64>, Solution)>,
+    motion: Option<Arc<Motion>>,
+    buffers: Buffers,
+}
+
+impl Scratch {
+    /// The motion this scratch holds, for other threads' scratch ([`Study::scratch_with`]).
+    pub fn motion(&self) -> Option<Arc<Motion>> {
+        self.motion.clone()
+    }
 }
 
 impl Study {
@@ -131,6 +146,7 @@ impl Study {
             original,
             samples,
             base_warnings,
+            reuse: true,
         })
     }
 
@@ -179,10 +195,36 @@ impl Study {
 
     /// A scratch for one thread.
     pub fn scratch(&self) -> Scratch {
+        self.scratch_with(None)
+    }
+
+    /// A scratch for one thread that starts with `motion` (another scratch's, [`Scratch::motion`]).
+    pub fn scratch_with(&self, motion: Option<Arc<Motion>>) -> Scratch {
         Scratch {
             doc: self.doc.clone(),
-            last: None,
+            motion,
+            buffers: Buffers::default(),
         }
+    }
+
+    /// What `key` can change in this task ([`Key::classify`]); every key changes the motion
+    /// when reuse is off ([`Study::reuse`]).
+    pub fn class(&self, key: &Key) -> Class {
+        if self.reuse {
+            key.classify(&self.task).0
+        } else {
+            Class::Motion
+        }
+    }
+
+    /// The bits of the values of `keys` that change the motion: variants with the same
+    /// signature share their motion.
+    pub fn signature(&self, keys: &[Key], values: &[f64]) -> Vec<u64> {
+        keys.iter()
+            .zip(values)
+            .filter(|(k, _)| self.class(k) == Class::Motion)
+            .map(|(_, v)| v.to_bits())
+            .collect()
     }
 
     /// The task with `keys` set to `values`, built as a task file with those values would be.
@@ -193,25 +235,18 @@ impl Study {
         task::from_value_with(&scratch.doc, &self.file, &self.dir, Some(&self.model), &self.samples)
     }
 
-    /// Solves and judges one variant. The capacity and the suit judge a motion without
-    /// changing it, and the gravity, the loads and a payload's inertial values change only its
-    /// torques ([`Key::dynamics_only`]), so a variant whose other keys have the values of the
-    /// thread's previous one (a sweep over those keys alone, or with them swept fastest) takes
-    /// that variant's motion, with its torques recomputed when needed: what its own solve
-    /// would give, to the last bit.
+    /// Solves and judges one variant. A variant whose keys that change the motion
+    /// ([`Class::Motion`]) have the values of the motion the scratch holds takes that motion
+    /// (solved once per thread, or handed over by [`super::run`]) with its torques the same,
+    /// from the payloads' regressor or from Kane's pass ([`super::reuse`]), and its clearance
+    /// kept per payload shape: what its own solve would give, to the last bit.
     pub fn evaluate(&self, scratch: &mut Scratch, keys: &[Key], variant: usize, values: &[f64]) -> Row {
-        let motion: Vec<u64> = keys
-            .iter()
-            .zip(values)
-            .filter(|(k, _)| k.changes_motion())
-            .map(|(_, v)| v.to_bits())
-            .collect();
-        let dynamics = keys.iter().any(Key::dynamics_only);
+        let signature = self.signature(keys, values);
         let (outcome, warnings) = match self.variant_task(scratch, keys, values) {
             Err(e) => (Err(e.to_string()), Vec::new()),
             Ok(mut task) => {
                 let warnings = self.own_warnings(&mut task);
-                let outcome = self.judge(scratch, &task, motion, dynamics);
+                let outcome = self.judge(scratch, keys, task, values, signature);
                 (outcome.map_err(|e| e.to_string()), warnings)
             }
         };
@@ -223,23 +258,54 @@ impl Study {
         }
     }
 
-    /// Solves `task` (or takes the thread's previous solution when `motion`, the values of the
-    /// keys that change the motion, are the previous variant's) and judges it.
-    /// With `dynamics` (a key that changes only the torques), a reused motion has its torques
-    /// recomputed for `task`, exactly as its own solve computes them.
-    fn judge(&self, scratch: &mut Scratch, task: &Task, motion: Vec<u64>, dynamics: bool) -> Result<Metrics> {
-        let sol = match scratch.last.take() {
-            Some((m, mut sol)) if m == motion => {
-                if dynamics {
-                    crate::solve::retorque(task, &mut sol);
-                }
-                sol
+    /// Solves `task` (or reuses the scratch's motion when its `signature` is that motion's) and
+    /// judges it.
+    fn judge(&self, scratch: &mut Scratch, keys: &[Key], task: Task, values: &[f64], signature: Vec<u64>) -> Result<Metrics> {
+        if !self.reuse {
+            let sol = crate::solve::solve(&task)?;
+            return Ok(self.metrics(&task, &sol, &sol.tau, None));
+        }
+        if let Some(motion) = scratch.motion.clone().filter(|m| m.signature == signature) {
+            if let Some(metrics) = self.reused(scratch, keys, &task, values, &motion) {
+                return Ok(metrics);
             }
-            _ => crate::solve::solve(task)?,
-        };
-        let metrics = self.metrics(task, &sol);
-        scratch.last = Some((motion, sol));
+        }
+        let sol = crate::solve::solve(&task)?;
+        let motion = Motion::new(signature, values, task, sol);
+        let clearance = motion.clearance(&motion.task);
+        let metrics = self.metrics(&motion.task, &motion.sol, &motion.sol.tau, Some(clearance));
+        scratch.motion = Some(motion);
         Ok(metrics)
+    }
+
+    /// The metrics of `task`, a variant of `motion` (same motion keys), from that motion:
+    /// `None` when its own solve must decide (its torques are not finite, or its contacts
+    /// cannot hold them, which the solve refuses).
+    fn reused(&self, scratch: &mut Scratch, keys: &[Key], task: &Task, values: &[f64], motion: &Motion) -> Option<Metrics> {
+        let mut torques_differ = false;
+        let mut payload_only = task.contacts.is_empty();
+        for ((k, v), w) in keys.iter().zip(values).zip(&motion.values) {
+            if v.to_bits() != w.to_bits() && self.class(k) == Class::Dynamics {
+                torques_differ = true;
+                payload_only &= k.name.starts_with("payload.");
+            }
+        }
+        let clearance = motion.clearance(task);
+        if !torques_differ {
+            return Some(self.metrics(task, &motion.sol, &motion.sol.tau, Some(clearance)));
+        }
+        if payload_only && super::reuse::regressed_torques(motion, task, &mut scratch.buffers) {
+            let tau = std::mem::take(&mut scratch.buffers.tau);
+            let metrics = self.metrics(task, &motion.sol, &tau, Some(clearance));
+            scratch.buffers.tau = tau;
+            return Some(metrics);
+        }
+        let mut sol = motion.sol.clone();
+        let unbalanced = crate::solve::retorque(task, &mut sol);
+        if unbalanced > crate::solve::UNBALANCED || sol.tau.iter().any(|t| !t.is_finite()) {
+            return None;
+        }
+        Some(self.metrics(task, &sol, &sol.tau, Some(clearance)))
     }
 
     /// The warnings of a variant's task that the task as written does not give (taken from it).
@@ -259,13 +325,21 @@ impl Study {
         Some(crate::assess::feasibility::base_reactions(task, sol))
     }
 
-    /// The row's numbers from a solution.
-    fn metrics(&self, task: &Task, sol: &Solution) -> Metrics {
-        let (_, effort) = feasibility::efforts(sol, &task.suit);
+    /// The row's numbers from a solution of `task`'s motion with the torques `tau` (the
+    /// solution's own, or a reused motion's for this task) and, when already judged, the
+    /// clearance.
+    fn metrics(&self, task: &Task, sol: &Solution, tau: &[f64], clearance: Option<super::reuse::Judged>) -> Metrics {
+        let n = sol.nv;
+        // As feasibility::efforts: tau + suit.
+        let effort: Vec<f64> = (0..tau.len())
+            .map(|i| tau[i] + task.suit.torque(i % n, sol.q[i], sol.qd[i]))
+            .collect();
         let base = self.base_reaction(task, sol);
         let mut verdict = feasibility::assess(&task.model, sol, &effort, &task.capacity, base.as_deref());
-        crate::assess::feasibility::add_task_judgements(task, sol, &mut verdict);
-        let n = sol.nv;
+        match clearance {
+            Some(c) => feasibility::add_task_judgements_with(task, sol, c, &mut verdict),
+            None => feasibility::add_task_judgements(task, sol, &mut verdict),
+        }
         let peak = |v: &[f64], d: usize| (0..sol.len()).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
         let mut peak_capacity = Vec::with_capacity(n);
         for d in 0..n {
@@ -299,7 +373,7 @@ impl Study {
                 .collect(),
             tightest,
             min_margin_pct: margins.iter().map(|m| m.1).reduce(f64::min),
-            peak_tau: (0..n).map(|d| peak(&sol.tau, d)).collect(),
+            peak_tau: (0..n).map(|d| peak(tau, d)).collect(),
             peak_effort: (0..n).map(|d| peak(&effort, d)).collect(),
             peak_capacity,
             effort_margin_pct: verdict.joints.iter().map(|j| j.effort_pct).collect(),

@@ -1,0 +1,224 @@
+//! What a sweep keeps of one solved motion for the variants that share it (their motion keys
+//! have the same values, [`super::keys::Class`]): the solution, the regressor of the payloads'
+//! bodies along it (built when first needed) and the clearance of each payload shape met.
+//!
+//! A variant's torques then come one of three ways, each giving its row exactly as its own solve
+//! would, to the last bit:
+//!
+//! - **the same**: no key that changes the torques differs from the solved variant's;
+//! - **by the regressor**: only payloads' mass properties differ (a fixed base, no contacts):
+//!   `tau = tau_solved + Y (pi - pi_solved)` at every sample, a 10-term product per joint,
+//!   within rounding of Kane's pass; the row reads the torques only through the extremes over
+//!   time of `|tau|`, `|tau + suit|` and the effort margin, so every sample whose bound could
+//!   reach an extreme is recomputed exactly by Kane's pass ([`candidates`], a handful), and the
+//!   extremes and their samples are those of the exact torques ([`regressed_torques`]);
+//! - **by Kane's pass** at every sample ([`crate::solve::retorque`]): gravity, loads, a grasp,
+//!   contacts, or when the regressor's checks fail.
+
+use std::sync::{Arc, Mutex, OnceLock};
+
+use crate::algorithm::kinematics::Data;
+use crate::assess::clearance::{self, Check, Clearance, Penetration};
+use crate::assess::feasibility::effort_margin_at;
+use crate::solve::reuse::{self, Regressor};
+use crate::solve::Solution;
+use crate::task::Task;
+
+/// The clearance of one payload shape along the motion (`None`: the task has no payload).
+pub(super) type Judged = Option<(Clearance, Vec<Penetration>)>;
+
+/// Most distinct payload shapes whose clearance one motion keeps (a sweep of `payload.box`
+/// meets a new one at every variant: those are judged without being kept).
+const SHAPES_KEPT: usize = 8;
+
+/// One solved motion and what its variants reuse.
+#[derive(Debug)]
+pub struct Motion {
+    /// The bits of the values of the keys that change the motion.
+    pub(super) signature: Vec<u64>,
+    /// The values of every key of the solved variant.
+    pub(super) values: Vec<f64>,
+    /// The solved variant's task and solution.
+    pub(super) task: Task,
+    pub(super) sol: Solution,
+    regressor: OnceLock<Option<Regressor>>,
+    /// Each payload shape met with the robot it was judged on (its frames) and its clearance.
+    clearance: Mutex<Vec<(Check, crate::multibody::model::Model, Judged)>>,
+}
+
+impl Motion {
+    pub(super) fn new(signature: Vec<u64>, values: &[f64], task: Task, sol: Solution) -> Arc<Motion> {
+        Arc::new(Motion {
+            signature,
+            values: values.to_vec(),
+            task,
+            sol,
+            regressor: OnceLock::new(),
+            clearance: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The clearance of `task` (a variant of this motion) along it, judged once per payload
+    /// shape.
+    pub(super) fn clearance(&self, task: &Task) -> Judged {
+        let check = Check::new(task);
+        let kept = self.clearance.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, _, judged)) = kept.iter().find(|(c, m, _)| c.same_shapes(m, &check, &task.model)) {
+            return judged.clone();
+        }
+        drop(kept);
+        let judged = clearance::judge_with(task, &self.sol, &check);
+        let mut kept = self.clearance.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.len() < SHAPES_KEPT {
+            kept.push((check, task.model.clone(), judged.clone()));
+        }
+        judged
+    }
+
+    /// The regressor of the payloads' bodies along the motion (`None`: no payload on a body).
+    fn regressor(&self) -> Option<&Regressor> {
+        self.regressor
+            .get_or_init(|| {
+                let model = &self.task.model;
+                let mut bodies: Vec<usize> = model
+                    .payloads
+                    .iter()
+                    .filter_map(|p| model.frames[p.frame].body)
+                    .collect();
+                bodies.sort_unstable();
+                bodies.dedup();
+                (!bodies.is_empty()).then(|| Regressor::new(&self.task, &self.sol, &bodies))
+            })
+            .as_ref()
+    }
+}
+
+/// A thread's buffers for [`regressed_torques`], kept from variant to variant.
+#[derive(Debug, Clone, Default)]
+pub struct Buffers {
+    pub(super) tau: Vec<f64>,
+    size: Vec<f64>,
+    suit: Vec<f64>,
+    low: Vec<f64>,
+    candidate: Vec<bool>,
+    exact: Vec<f64>,
+    grip: Vec<nalgebra::Vector6<f64>>,
+    data: Option<Data>,
+}
+
+/// Relative bound on the regressor's rounding against Kane's pass: both are within a few ulps
+/// of the same real number, relative to the sizes of their terms; this leaves six orders of
+/// magnitude more, and each exactly recomputed sample checks it ([`CHECKED`]).
+const BOUND: f64 = 1e-9;
+
+/// The largest difference, relative to the bound, between the regressor and Kane's pass at a
+/// recomputed sample before the regressor is not trusted for the variant.
+const CHECKED: f64 = 1e-3;
+
+/// Into `buf.tau`: the torques of `task` (a variant of `motion` whose torques differ only by its
+/// payloads' mass properties) from the regressor, exact (Kane's pass, bit for bit the solve's)
+/// at every sample where `|tau|`, `|tau + suit|` or the effort margin of some joint could be
+/// at its extreme, within the bound. `false` when the regressor does not apply or its checks
+/// fail (the caller then recomputes every sample).
+pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers) -> bool {
+    let Some(reg) = motion.regressor() else {
+        return false;
+    };
+    let Some(change) = reg.change(&motion.task, task) else {
+        return false;
+    };
+    let sol = &motion.sol;
+    let (n, samples) = (sol.nv, sol.len());
+    let len = n * samples;
+    buf.tau.resize(len, 0.0);
+    buf.size.resize(len, 0.0);
+    reg.torques(sol, &change, &mut buf.tau, &mut buf.size);
+    if buf.tau.iter().any(|t| !(t.abs() < 1e300)) {
+        return false;
+    }
+    let peak = |v: &[f64], d: usize| (0..samples).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
+    let global = (0..n).map(|d| peak(&buf.tau, d)).fold(0.0, f64::max);
+    let delta: Vec<f64> = (0..n)
+        .map(|d| {
+            BOUND * (peak(&buf.tau, d) + peak(&sol.tau, d) + peak(&buf.size, d) + global) + f64::MIN_POSITIVE
+        })
+        .collect();
+    candidates(task, sol, &delta, buf);
+    // The exact torques at the candidates, checked against the regressor's.
+    let data = buf.data.get_or_insert_with(|| Data::new(&task.model));
+    let hands = if samples == 0 { 0 } else { sol.grip.len() / samples };
+    buf.grip.resize(hands, nalgebra::Vector6::zeros());
+    buf.exact.resize(n, 0.0);
+    for k in 0..samples {
+        if !buf.candidate[k] {
+            continue;
+        }
+        reuse::exact_torques_at(task, sol, k, data, &mut buf.grip, &mut buf.exact);
+        for d in 0..n {
+            let approx = &mut buf.tau[k * n + d];
+            if !((buf.exact[d] - *approx).abs() <= CHECKED * delta[d]) {
+                return false;
+            }
+            *approx = buf.exact[d];
+        }
+    }
+    true
+}
+
+/// Marks in `buf.candidate` every sample where, for some joint `d`, the exact torque could be
+/// the largest `|tau|`, the largest `|tau + suit|` or the smallest effort margin, given the
+/// regressor's torques in `buf.tau` within `delta[d]` of the exact ones. A sample not marked
+/// is strictly inside every extreme whatever the rounding, so the extremes over time, their
+/// samples (first or last of ties as the verdict takes them) and every sign of the verdict are
+/// those of the exact torques once the marked samples are exact. The margin is monotone in the
+/// effort on each side of zero (also in floating point), so its range over an interval of
+/// efforts is that of its ends and of zero.
+fn candidates(task: &Task, sol: &Solution, delta: &[f64], buf: &mut Buffers) {
+    let (n, samples) = (sol.nv, sol.len());
+    buf.candidate.clear();
+    buf.candidate.resize(samples, false);
+    buf.suit.resize(n * samples, 0.0);
+    buf.low.resize(samples, 0.0);
+    for i in 0..n * samples {
+        buf.suit[i] = buf.tau[i] + task.suit.torque(i % n, sol.q[i], sol.qd[i]);
+    }
+    for d in 0..n {
+        let (t, e) = (&buf.tau, &buf.suit);
+        let de = 2.0 * delta[d];
+        let at = |v: &[f64], k: usize| v[k * n + d].abs();
+        let top_t = (0..samples).map(|k| at(t, k)).fold(0.0, f64::max);
+        let top_e = (0..samples).map(|k| at(e, k)).fold(0.0, f64::max);
+        for k in 0..samples {
+            if at(t, k) >= top_t - 2.0 * delta[d] || at(e, k) >= top_e - 2.0 * de {
+                buf.candidate[k] = true;
+            }
+        }
+        if d < task.model.base_dofs || task.capacity.joints[d].is_none() {
+            continue;
+        }
+        let mut upper = f64::INFINITY;
+        for k in 0..samples {
+            let i = k * n + d;
+            let Some((lo, hi)) = task.capacity.at_rate(d, sol.q[i], sol.qd[i]) else {
+                buf.low[k] = f64::INFINITY;
+                continue;
+            };
+            let (a, b) = (e[i] - de, e[i] + de);
+            let m = |x: f64| effort_margin_at(x, lo, hi).0;
+            let (mut low, mut high) = (m(a).min(m(b)), m(a).max(m(b)));
+            if a <= 0.0 && b >= 0.0 {
+                for x in [0.0, -f64::MIN_POSITIVE, f64::MIN_POSITIVE] {
+                    low = low.min(m(x));
+                    high = high.max(m(x));
+                }
+            }
+            buf.low[k] = low;
+            upper = upper.min(high);
+        }
+        for k in 0..samples {
+            if buf.low[k] <= upper {
+                buf.candidate[k] = true;
+            }
+        }
+    }
+}
