@@ -162,6 +162,10 @@ pub enum Command {
         /// Solve only the variants whose index is K modulo N (a job array's task K of N).
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+        /// Solve every variant in full, without reusing the motion of variants that differ
+        /// only in keys that cannot change it (the same rows, slower: for checking).
+        #[arg(long)]
+        no_reuse: bool,
     },
     /// Join the folders of a sharded sweep into the files the unsharded sweep writes.
     SweepMerge {

@@ -71,6 +71,7 @@ pub fn execute(cli: Cli) -> Result<()> {
             output,
             jobs,
             shard,
+            no_reuse,
         } => sweep::sweep_command(
             &task,
             &sweep::SweepOptions {
@@ -80,6 +81,7 @@ pub fn execute(cli: Cli) -> Result<()> {
                 output,
                 jobs,
                 shard,
+                no_reuse,
             },
         ),
         Command::SweepMerge { dirs, output } => sweep::merge_command(&dirs, &output),

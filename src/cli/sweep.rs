@@ -22,11 +22,14 @@ pub struct SweepOptions {
     pub output: Option<PathBuf>,
     pub jobs: usize,
     pub shard: Option<String>,
+    /// Every variant solved in full (`--no-reuse`).
+    pub no_reuse: bool,
 }
 
 /// Runs `evasolve sweep`.
 pub fn sweep_command(task: &Path, options: &SweepOptions) -> Result<()> {
-    let study = Study::load(task)?;
+    let mut study = Study::load(task)?;
+    study.reuse = !options.no_reuse;
     super::warn_or_refuse(&study.model, &study.task.robot_file.display().to_string(), false)?;
     for w in &study.task.warnings {
         eprintln!("warning: {w}");

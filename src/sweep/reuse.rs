@@ -19,7 +19,7 @@ use std::sync::{Arc, Mutex, OnceLock};
 
 use crate::algorithm::kinematics::Data;
 use crate::assess::clearance::{self, Check, Clearance, Penetration};
-use crate::assess::feasibility::effort_margin_at;
+use crate::assess::feasibility::{self, effort_margin_at, Verdict};
 use crate::solve::reuse::{self, Regressor};
 use crate::solve::Solution;
 use crate::task::Task;
@@ -42,6 +42,8 @@ pub struct Motion {
     pub(super) task: Task,
     pub(super) sol: Solution,
     regressor: OnceLock<Option<Regressor>>,
+    /// The verdict's angle and rate items along the motion (its effort items are not used).
+    kinematic: OnceLock<Verdict>,
     /// Each payload shape met with the robot it was judged on (its frames) and its clearance.
     clearance: Mutex<Vec<(Check, crate::multibody::model::Model, Judged)>>,
 }
@@ -54,6 +56,7 @@ impl Motion {
             task,
             sol,
             regressor: OnceLock::new(),
+            kinematic: OnceLock::new(),
             clearance: Mutex::new(Vec::new()),
         })
     }
@@ -73,6 +76,15 @@ impl Motion {
             kept.push((check, task.model.clone(), judged.clone()));
         }
         judged
+    }
+
+    /// The verdict's items that depend on the motion alone (angles against the ranges, rates
+    /// against the limits, per joint in [`Verdict::joints`] and [`Verdict::limiting`]); its
+    /// effort items are the solved variant's and not to be used.
+    pub(super) fn kinematic_verdict(&self) -> &Verdict {
+        self.kinematic.get_or_init(|| {
+            feasibility::assess(&self.task.model, &self.sol, &self.sol.tau, &self.task.capacity, None)
+        })
     }
 
     /// The regressor of the payloads' bodies along the motion (`None`: no payload on a body).
@@ -96,10 +108,15 @@ impl Motion {
 /// A thread's buffers for [`regressed_torques`], kept from variant to variant.
 #[derive(Debug, Clone, Default)]
 pub struct Buffers {
+    /// The variant's torques, exact at least at the candidates (samples x nv).
     pub(super) tau: Vec<f64>,
     size: Vec<f64>,
-    suit: Vec<f64>,
+    /// The suit's torques and the efforts `tau + suit` (samples x nv).
+    pub(super) suit: Vec<f64>,
+    effort: Vec<f64>,
     low: Vec<f64>,
+    /// The samples where some extreme of the row may be ([`candidates`]), in order.
+    pub(super) candidates: Vec<usize>,
     candidate: Vec<bool>,
     exact: Vec<f64>,
     grip: Vec<nalgebra::Vector6<f64>>,
@@ -165,6 +182,15 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     true
 }
 
+/// Into `buf`: the torques of `motion`'s solution (those of `task`, which differs from the
+/// solved variant only in what judges the motion) and the candidates of the row's extremes.
+pub(super) fn same_torques(motion: &Motion, task: &Task, buf: &mut Buffers) {
+    buf.tau.clear();
+    buf.tau.extend_from_slice(&motion.sol.tau);
+    let delta = vec![0.0; motion.sol.nv];
+    candidates(task, &motion.sol, &delta, buf);
+}
+
 /// Marks in `buf.candidate` every sample where, for some joint `d`, the exact torque could be
 /// the largest `|tau|`, the largest `|tau + suit|` or the smallest effort margin, given the
 /// regressor's torques in `buf.tau` within `delta[d]` of the exact ones. A sample not marked
@@ -180,10 +206,14 @@ fn candidates(task: &Task, sol: &Solution, delta: &[f64], buf: &mut Buffers) {
     buf.suit.resize(n * samples, 0.0);
     buf.low.resize(samples, 0.0);
     for i in 0..n * samples {
-        buf.suit[i] = buf.tau[i] + task.suit.torque(i % n, sol.q[i], sol.qd[i]);
+        buf.suit[i] = task.suit.torque(i % n, sol.q[i], sol.qd[i]);
+    }
+    buf.effort.resize(n * samples, 0.0);
+    for i in 0..n * samples {
+        buf.effort[i] = buf.tau[i] + buf.suit[i];
     }
     for d in 0..n {
-        let (t, e) = (&buf.tau, &buf.suit);
+        let (t, e) = (&buf.tau, &buf.effort);
         let de = 2.0 * delta[d];
         let at = |v: &[f64], k: usize| v[k * n + d].abs();
         let top_t = (0..samples).map(|k| at(t, k)).fold(0.0, f64::max);
@@ -221,4 +251,6 @@ fn candidates(task: &Task, sol: &Solution, delta: &[f64], buf: &mut Buffers) {
             }
         }
     }
+    buf.candidates.clear();
+    buf.candidates.extend((0..samples).filter(|&k| buf.candidate[k]));
 }

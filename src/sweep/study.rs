@@ -291,10 +291,21 @@ impl Study {
             }
         }
         let clearance = motion.clearance(task);
+        let cap = &task.capacity;
+        // The row from the candidates alone: no contacts, no base limits (their items read
+        // every sample's loads).
+        let by_candidates = task.contacts.is_empty() && cap.base_force.is_none() && cap.base_moment.is_none();
         if !torques_differ {
+            if by_candidates {
+                super::reuse::same_torques(motion, task, &mut scratch.buffers);
+                return Some(self.reused_metrics(task, motion, &scratch.buffers, clearance));
+            }
             return Some(self.metrics(task, &motion.sol, &motion.sol.tau, Some(clearance)));
         }
         if payload_only && super::reuse::regressed_torques(motion, task, &mut scratch.buffers) {
+            if by_candidates {
+                return Some(self.reused_metrics(task, motion, &scratch.buffers, clearance));
+            }
             let tau = std::mem::take(&mut scratch.buffers.tau);
             let metrics = self.metrics(task, &motion.sol, &tau, Some(clearance));
             scratch.buffers.tau = tau;
@@ -306,6 +317,117 @@ impl Study {
             return None;
         }
         Some(self.metrics(task, &sol, &sol.tau, Some(clearance)))
+    }
+
+    /// The row of `task`, a variant of `motion`, from the torques in `buf` (exact at its
+    /// candidates, [`super::reuse`]): [`Study::metrics`] where every extreme over time is taken
+    /// over the candidates, which hold every sample an extreme can be at, and the angle and
+    /// rate items are the motion's. The same numbers, to the last bit, as [`Study::metrics`] on
+    /// the variant's own solve (`tests/it/sweep_reuse.rs` compares every column).
+    fn reused_metrics(&self, task: &Task, motion: &Motion, buf: &Buffers, clearance: super::reuse::Judged) -> Metrics {
+        let sol = &motion.sol;
+        let model = &task.model;
+        let n = sol.nv;
+        let (tau, suit, cands) = (&buf.tau, &buf.suit, &buf.candidates);
+        // As feasibility::efforts: tau + suit.
+        let effort = |k: usize, d: usize| tau[k * n + d] + suit[k * n + d];
+        let kinematic = motion.kinematic_verdict();
+        let mut joints = kinematic.joints.clone();
+        let mut limiting = Vec::new();
+        let (mut peak_tau, mut peak_effort, mut peak_capacity) = (Vec::new(), Vec::new(), Vec::new());
+        for d in 0..n {
+            peak_tau.push(cands.iter().map(|&k| tau[k * n + d].abs()).fold(0.0, f64::max));
+            peak_effort.push(cands.iter().map(|&k| effort(k, d).abs()).fold(0.0, f64::max));
+            // The last sample of the largest |effort|, as `max_by` takes it.
+            let mut at = cands.first().copied().unwrap_or(0);
+            for &k in cands {
+                if effort(k, d).abs().total_cmp(&effort(at, d).abs()).is_ge() {
+                    at = k;
+                }
+            }
+            let e = effort(at, d);
+            let i = at * n + d;
+            peak_capacity.push(
+                task.capacity
+                    .at_rate(d, sol.q[i], sol.qd[i])
+                    .map(|(lo, hi)| if e >= 0.0 { hi.abs() } else { lo.abs() }),
+            );
+            if d < model.base_dofs {
+                continue;
+            }
+            let j = &mut joints[d - model.base_dofs];
+            j.capacity_source = task.capacity.joints[d].as_ref().map(|c| c.source);
+            j.effort_pct = task.capacity.joints[d].as_ref().map(|_| {
+                cands
+                    .iter()
+                    .map(|&k| {
+                        let i = k * n + d;
+                        let (lo, hi) = task.capacity.at_rate(d, sol.q[i], sol.qd[i]).expect("a joint with a capacity");
+                        feasibility::effort_margin_at(effort(k, d), lo, hi).0
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            });
+            // The verdict's items of this joint in its order: effort (beyond by more than the
+            // excursion's slack), then the motion's angle and rate.
+            if j.effort_pct.is_some_and(|p| -p > 1e-9) {
+                limiting.push(format!("{} effort", j.name));
+            }
+            for l in kinematic.limiting.iter().filter(|l| l.item == j.name && l.quantity != "effort") {
+                limiting.push(format!("{} {}", l.item, l.quantity));
+            }
+        }
+        let (unjudged, waived) = feasibility::coverage(model, &task.capacity);
+        let mut status = if !limiting.is_empty() {
+            feasibility::Status::NotFeasible
+        } else if !unjudged.is_empty() {
+            feasibility::Status::Undetermined
+        } else {
+            feasibility::Status::Feasible
+        };
+        let mut closest = None;
+        if let Some((c, penetrations)) = clearance {
+            limiting.extend(penetrations.iter().map(|p| format!("{} clearance", p.segment)));
+            if !limiting.is_empty() {
+                status = feasibility::Status::NotFeasible;
+            } else if c.not_judged.is_some() && status == feasibility::Status::Feasible {
+                status = feasibility::Status::Undetermined;
+            }
+            closest = c.closest.as_ref().map(|c| (c.distance, c.segment.clone()));
+        }
+        let verdict = Verdict {
+            feasible: status == feasibility::Status::Feasible,
+            status,
+            unjudged,
+            waived,
+            joints,
+            limiting: Vec::new(),
+            min_effort_margin_pct: None,
+            base: None,
+            clearance: None,
+        };
+        let margins = margin_pct(task, &verdict, None);
+        let tightest = margins
+            .iter()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(item, _)| item.clone());
+        Metrics {
+            feasible: verdict.feasible,
+            status,
+            unjudged: verdict
+                .unjudged
+                .iter()
+                .map(|u| format!("{} {}", u.joint, u.what.name()))
+                .collect(),
+            limiting,
+            tightest,
+            min_margin_pct: margins.iter().map(|m| m.1).reduce(f64::min),
+            peak_tau,
+            peak_effort,
+            peak_capacity,
+            effort_margin_pct: verdict.joints.iter().map(|j| j.effort_pct).collect(),
+            max_path_error: sol.position_error.iter().copied().fold(0.0, f64::max),
+            clearance: closest,
+        }
     }
 
     /// The warnings of a variant's task that the task as written does not give (taken from it).
