@@ -21,6 +21,8 @@ pub struct Regressor {
     nv: usize,
     /// `y[((k * bodies) + b) * nv * PARAMS + d * PARAMS + p]`.
     y: Vec<f64>,
+    /// The largest `|y|` over the samples, `[(b * nv + d) * PARAMS + p]`.
+    y_max: Vec<f64>,
 }
 
 impl Regressor {
@@ -40,7 +42,14 @@ impl Regressor {
                 regressor::body_regressor(model, &data, body, &task.loads.gravity, &mut y[at..at + per]);
             }
         }
+        let mut y_max = vec![0.0f64; bodies.len() * per];
+        for row in y.chunks_exact(bodies.len() * per) {
+            for (m, v) in y_max.iter_mut().zip(row) {
+                *m = m.max(v.abs());
+            }
+        }
         Regressor {
+            y_max,
             bodies: bodies.to_vec(),
             base: bodies
                 .iter()
@@ -89,28 +98,34 @@ impl Regressor {
     }
 
     /// The torques of `sol` (the solved task's) changed by the parameters `change`
-    /// ([`Regressor::change`]) into `tau` (samples x nv), and into `size` the magnitude of the
-    /// change's terms, `sum_p |Y_dp change_p|`, per sample and degree of freedom, for bounds on
-    /// the rounding. Allocates nothing.
-    pub fn torques(&self, sol: &Solution, change: &[[f64; PARAMS]], tau: &mut [f64], size: &mut [f64]) {
+    /// ([`Regressor::change`]) into `tau` (samples x nv). Allocates nothing.
+    pub fn torques(&self, sol: &Solution, change: &[[f64; PARAMS]], tau: &mut [f64]) {
         let (nv, nb) = (self.nv, self.bodies.len());
         let per = nv * PARAMS;
         tau.copy_from_slice(&sol.tau);
-        size.fill(0.0);
-        for k in 0..sol.len() {
-            for (b, dp) in change.iter().enumerate() {
-                let y = &self.y[(k * nb + b) * per..(k * nb + b + 1) * per];
-                for d in 0..nv {
-                    let row = &y[d * PARAMS..(d + 1) * PARAMS];
-                    let (mut t, mut s) = (0.0, 0.0);
+        for (k, (tau, y)) in tau.chunks_exact_mut(nv).zip(self.y.chunks_exact(nb * per)).enumerate() {
+            debug_assert!(k < sol.len());
+            for (dp, y) in change.iter().zip(y.chunks_exact(per)) {
+                for (t, row) in tau.iter_mut().zip(y.chunks_exact(PARAMS)) {
+                    let mut sum = 0.0;
                     for p in 0..PARAMS {
-                        let v = row[p] * dp[p];
-                        t += v;
-                        s += v.abs();
+                        sum += row[p] * dp[p];
                     }
-                    tau[k * nv + d] += t;
-                    size[k * nv + d] += s;
+                    *t += sum;
                 }
+            }
+        }
+    }
+
+    /// For each degree of freedom, a bound over the samples on the size of the change's terms,
+    /// `sum_p |Y_dp change_p|` (for bounds on the rounding).
+    pub fn term_bound(&self, change: &[[f64; PARAMS]], out: &mut [f64]) {
+        let nv = self.nv;
+        out.fill(0.0);
+        for (b, dp) in change.iter().enumerate() {
+            for (d, o) in out.iter_mut().enumerate() {
+                let m = &self.y_max[(b * nv + d) * PARAMS..(b * nv + d + 1) * PARAMS];
+                *o += (0..PARAMS).map(|p| m[p] * dp[p].abs()).sum::<f64>();
             }
         }
     }

@@ -42,6 +42,8 @@ pub struct Motion {
     pub(super) task: Task,
     pub(super) sol: Solution,
     regressor: OnceLock<Option<Regressor>>,
+    /// The solved task's suit torques and capacities along the motion.
+    judging: OnceLock<Judging>,
     /// The verdict's angle and rate items along the motion (its effort items are not used).
     kinematic: OnceLock<Verdict>,
     /// Each payload shape met with the robot it was judged on (its frames) and its clearance.
@@ -57,6 +59,7 @@ impl Motion {
             sol,
             regressor: OnceLock::new(),
             kinematic: OnceLock::new(),
+            judging: OnceLock::new(),
             clearance: Mutex::new(Vec::new()),
         })
     }
@@ -76,6 +79,20 @@ impl Motion {
             kept.push((check, task.model.clone(), judged.clone()));
         }
         judged
+    }
+
+    /// The solved task's suit torques and capacity bounds at every sample and degree of
+    /// freedom (samples x nv), for the variants with the same suit and capacity.
+    fn judging(&self) -> &Judging {
+        self.judging.get_or_init(|| {
+            let (sol, task) = (&self.sol, &self.task);
+            let n = sol.nv;
+            let idx = 0..sol.q.len();
+            Judging {
+                suit: idx.clone().map(|i| task.suit.torque(i % n, sol.q[i], sol.qd[i])).collect(),
+                bounds: idx.map(|i| task.capacity.at_rate(i % n, sol.q[i], sol.qd[i])).collect(),
+            }
+        })
     }
 
     /// The verdict's items that depend on the motion alone (angles against the ranges, rates
@@ -105,14 +122,22 @@ impl Motion {
     }
 }
 
+/// A motion's suit torques and capacity bounds (`None`: no capacity), samples x nv.
+#[derive(Debug)]
+struct Judging {
+    suit: Vec<f64>,
+    bounds: Vec<Option<(f64, f64)>>,
+}
+
 /// A thread's buffers for [`regressed_torques`], kept from variant to variant.
 #[derive(Debug, Clone, Default)]
 pub struct Buffers {
     /// The variant's torques, exact at least at the candidates (samples x nv).
     pub(super) tau: Vec<f64>,
     size: Vec<f64>,
-    /// The suit's torques and the efforts `tau + suit` (samples x nv).
-    pub(super) suit: Vec<f64>,
+    /// The suit's torques (when the variant's suit or capacity are not the motion's) and the
+    /// efforts `tau + suit` (samples x nv).
+    suit: Vec<f64>,
     effort: Vec<f64>,
     low: Vec<f64>,
     /// The samples where some extreme of the row may be ([`candidates`]), in order.
@@ -148,8 +173,9 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     let (n, samples) = (sol.nv, sol.len());
     let len = n * samples;
     buf.tau.resize(len, 0.0);
-    buf.size.resize(len, 0.0);
-    reg.torques(sol, &change, &mut buf.tau, &mut buf.size);
+    buf.size.resize(n, 0.0);
+    reg.torques(sol, &change, &mut buf.tau);
+    reg.term_bound(&change, &mut buf.size);
     if buf.tau.iter().any(|t| !(t.abs() < 1e300)) {
         return false;
     }
@@ -157,10 +183,10 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     let global = (0..n).map(|d| peak(&buf.tau, d)).fold(0.0, f64::max);
     let delta: Vec<f64> = (0..n)
         .map(|d| {
-            BOUND * (peak(&buf.tau, d) + peak(&sol.tau, d) + peak(&buf.size, d) + global) + f64::MIN_POSITIVE
+            BOUND * (peak(&buf.tau, d) + peak(&sol.tau, d) + buf.size[d] + global) + f64::MIN_POSITIVE
         })
         .collect();
-    candidates(task, sol, &delta, buf);
+    candidates(motion, task, &delta, buf);
     // The exact torques at the candidates, checked against the regressor's.
     let data = buf.data.get_or_insert_with(|| Data::new(&task.model));
     let hands = if samples == 0 { 0 } else { sol.grip.len() / samples };
@@ -188,7 +214,7 @@ pub(super) fn same_torques(motion: &Motion, task: &Task, buf: &mut Buffers) {
     buf.tau.clear();
     buf.tau.extend_from_slice(&motion.sol.tau);
     let delta = vec![0.0; motion.sol.nv];
-    candidates(task, &motion.sol, &delta, buf);
+    candidates(motion, task, &delta, buf);
 }
 
 /// Marks in `buf.candidate` every sample where, for some joint `d`, the exact torque could be
@@ -199,18 +225,26 @@ pub(super) fn same_torques(motion: &Motion, task: &Task, buf: &mut Buffers) {
 /// those of the exact torques once the marked samples are exact. The margin is monotone in the
 /// effort on each side of zero (also in floating point), so its range over an interval of
 /// efforts is that of its ends and of zero.
-fn candidates(task: &Task, sol: &Solution, delta: &[f64], buf: &mut Buffers) {
+fn candidates(motion: &Motion, task: &Task, delta: &[f64], buf: &mut Buffers) {
+    let sol = &motion.sol;
     let (n, samples) = (sol.nv, sol.len());
     buf.candidate.clear();
     buf.candidate.resize(samples, false);
-    buf.suit.resize(n * samples, 0.0);
     buf.low.resize(samples, 0.0);
-    for i in 0..n * samples {
-        buf.suit[i] = task.suit.torque(i % n, sol.q[i], sol.qd[i]);
-    }
+    let kept = motion.judging();
+    let same = task.suit == motion.task.suit && task.capacity == motion.task.capacity;
+    let (suit, bounds) = if same {
+        (&kept.suit[..], Some(&kept.bounds[..]))
+    } else {
+        buf.suit.resize(n * samples, 0.0);
+        for i in 0..n * samples {
+            buf.suit[i] = task.suit.torque(i % n, sol.q[i], sol.qd[i]);
+        }
+        (&buf.suit[..], None)
+    };
     buf.effort.resize(n * samples, 0.0);
     for i in 0..n * samples {
-        buf.effort[i] = buf.tau[i] + buf.suit[i];
+        buf.effort[i] = buf.tau[i] + suit[i];
     }
     for d in 0..n {
         let (t, e) = (&buf.tau, &buf.effort);
@@ -229,7 +263,11 @@ fn candidates(task: &Task, sol: &Solution, delta: &[f64], buf: &mut Buffers) {
         let mut upper = f64::INFINITY;
         for k in 0..samples {
             let i = k * n + d;
-            let Some((lo, hi)) = task.capacity.at_rate(d, sol.q[i], sol.qd[i]) else {
+            let bound = match bounds {
+                Some(b) => b[i],
+                None => task.capacity.at_rate(d, sol.q[i], sol.qd[i]),
+            };
+            let Some((lo, hi)) = bound else {
                 buf.low[k] = f64::INFINITY;
                 continue;
             };

@@ -328,9 +328,12 @@ impl Study {
         let sol = &motion.sol;
         let model = &task.model;
         let n = sol.nv;
-        let (tau, suit, cands) = (&buf.tau, &buf.suit, &buf.candidates);
+        let (tau, cands) = (&buf.tau, &buf.candidates);
         // As feasibility::efforts: tau + suit.
-        let effort = |k: usize, d: usize| tau[k * n + d] + suit[k * n + d];
+        let effort = |k: usize, d: usize| {
+            let i = k * n + d;
+            tau[i] + task.suit.torque(d, sol.q[i], sol.qd[i])
+        };
         let kinematic = motion.kinematic_verdict();
         let mut joints = kinematic.joints.clone();
         let mut limiting = Vec::new();
