@@ -145,7 +145,10 @@ mod tests {
         for d in 0..n {
             let change: f64 = (0..PARAMS).map(|p| y[d * PARAMS + p] * (new[p] - old[p])).sum();
             let want = after[d] - before[d];
-            assert!((change - want).abs() <= 1e-12 * scale, "dof {d}: {change} against {want}");
+            assert!(
+                (change - want).abs() <= 1e-12 * scale,
+                "dof {d}: {change} against {want}"
+            );
         }
     }
 }

@@ -560,7 +560,10 @@ pub fn add_task_judgements(task: &Task, sol: &Solution, verdict: &mut Verdict) {
 pub fn add_task_judgements_with(
     task: &Task,
     sol: &Solution,
-    clearance: Option<(crate::assess::clearance::Clearance, Vec<crate::assess::clearance::Penetration>)>,
+    clearance: Option<(
+        crate::assess::clearance::Clearance,
+        Vec<crate::assess::clearance::Penetration>,
+    )>,
     verdict: &mut Verdict,
 ) {
     add_clearance(clearance, verdict);
@@ -597,7 +600,10 @@ fn add_contacts(task: &Task, sol: &Solution, verdict: &mut Verdict) {
 /// (NOT FEASIBLE), and a FEASIBLE verdict becomes UNDETERMINED when clearance could not be
 /// judged.
 fn add_clearance(
-    judged: Option<(crate::assess::clearance::Clearance, Vec<crate::assess::clearance::Penetration>)>,
+    judged: Option<(
+        crate::assess::clearance::Clearance,
+        Vec<crate::assess::clearance::Penetration>,
+    )>,
     verdict: &mut Verdict,
 ) {
     let Some((c, penetrations)) = judged else {

@@ -259,7 +259,10 @@ impl Key {
         let names = self.names();
         let least_effort = matches!(task.method, crate::ik::settings::Method::LeastEffort { .. });
         if task.optimize.is_some() {
-            return (Motion, "`optimize` chooses the motion by its efforts, which every key may change");
+            return (
+                Motion,
+                "`optimize` chooses the motion by its efforts, which every key may change",
+            );
         }
         let head = names.first().copied().unwrap_or("");
         match head {

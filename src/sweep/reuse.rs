@@ -89,7 +89,10 @@ impl Motion {
             let n = sol.nv;
             let idx = 0..sol.q.len();
             Judging {
-                suit: idx.clone().map(|i| task.suit.torque(i % n, sol.q[i], sol.qd[i])).collect(),
+                suit: idx
+                    .clone()
+                    .map(|i| task.suit.torque(i % n, sol.q[i], sol.qd[i]))
+                    .collect(),
                 bounds: idx.map(|i| task.capacity.at_rate(i % n, sol.q[i], sol.qd[i])).collect(),
             }
         })
@@ -99,9 +102,8 @@ impl Motion {
     /// against the limits, per joint in [`Verdict::joints`] and [`Verdict::limiting`]); its
     /// effort items are the solved variant's and not to be used.
     pub(super) fn kinematic_verdict(&self) -> &Verdict {
-        self.kinematic.get_or_init(|| {
-            feasibility::assess(&self.task.model, &self.sol, &self.sol.tau, &self.task.capacity, None)
-        })
+        self.kinematic
+            .get_or_init(|| feasibility::assess(&self.task.model, &self.sol, &self.sol.tau, &self.task.capacity, None))
     }
 
     /// The regressor of the payloads' bodies along the motion (`None`: no payload on a body).
@@ -182,9 +184,7 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     let peak = |v: &[f64], d: usize| (0..samples).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
     let global = (0..n).map(|d| peak(&buf.tau, d)).fold(0.0, f64::max);
     let delta: Vec<f64> = (0..n)
-        .map(|d| {
-            BOUND * (peak(&buf.tau, d) + peak(&sol.tau, d) + buf.size[d] + global) + f64::MIN_POSITIVE
-        })
+        .map(|d| BOUND * (peak(&buf.tau, d) + peak(&sol.tau, d) + buf.size[d] + global) + f64::MIN_POSITIVE)
         .collect();
     candidates(motion, task, &delta, buf);
     // The exact torques at the candidates, checked against the regressor's.

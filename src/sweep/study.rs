@@ -260,7 +260,14 @@ impl Study {
 
     /// Solves `task` (or reuses the scratch's motion when its `signature` is that motion's) and
     /// judges it.
-    fn judge(&self, scratch: &mut Scratch, keys: &[Key], task: Task, values: &[f64], signature: Vec<u64>) -> Result<Metrics> {
+    fn judge(
+        &self,
+        scratch: &mut Scratch,
+        keys: &[Key],
+        task: Task,
+        values: &[f64],
+        signature: Vec<u64>,
+    ) -> Result<Metrics> {
         if !self.reuse {
             let sol = crate::solve::solve(&task)?;
             return Ok(self.metrics(&task, &sol, &sol.tau, None));
@@ -281,7 +288,14 @@ impl Study {
     /// The metrics of `task`, a variant of `motion` (same motion keys), from that motion:
     /// `None` when its own solve must decide (its torques are not finite, or its contacts
     /// cannot hold them, which the solve refuses).
-    fn reused(&self, scratch: &mut Scratch, keys: &[Key], task: &Task, values: &[f64], motion: &Motion) -> Option<Metrics> {
+    fn reused(
+        &self,
+        scratch: &mut Scratch,
+        keys: &[Key],
+        task: &Task,
+        values: &[f64],
+        motion: &Motion,
+    ) -> Option<Metrics> {
         let mut torques_differ = false;
         let mut payload_only = task.contacts.is_empty();
         for ((k, v), w) in keys.iter().zip(values).zip(&motion.values) {
@@ -350,11 +364,13 @@ impl Study {
             }
             let e = effort(at, d);
             let i = at * n + d;
-            peak_capacity.push(
-                task.capacity
-                    .at_rate(d, sol.q[i], sol.qd[i])
-                    .map(|(lo, hi)| if e >= 0.0 { hi.abs() } else { lo.abs() }),
-            );
+            peak_capacity.push(task.capacity.at_rate(d, sol.q[i], sol.qd[i]).map(|(lo, hi)| {
+                if e >= 0.0 {
+                    hi.abs()
+                } else {
+                    lo.abs()
+                }
+            }));
             if d < model.base_dofs {
                 continue;
             }
@@ -365,7 +381,10 @@ impl Study {
                     .iter()
                     .map(|&k| {
                         let i = k * n + d;
-                        let (lo, hi) = task.capacity.at_rate(d, sol.q[i], sol.qd[i]).expect("a joint with a capacity");
+                        let (lo, hi) = task
+                            .capacity
+                            .at_rate(d, sol.q[i], sol.qd[i])
+                            .expect("a joint with a capacity");
                         feasibility::effort_margin_at(effort(k, d), lo, hi).0
                     })
                     .fold(f64::INFINITY, f64::min)
@@ -375,7 +394,11 @@ impl Study {
             if j.effort_pct.is_some_and(|p| -p > 1e-9) {
                 limiting.push(format!("{} effort", j.name));
             }
-            for l in kinematic.limiting.iter().filter(|l| l.item == j.name && l.quantity != "effort") {
+            for l in kinematic
+                .limiting
+                .iter()
+                .filter(|l| l.item == j.name && l.quantity != "effort")
+            {
                 limiting.push(format!("{} {}", l.item, l.quantity));
             }
         }
