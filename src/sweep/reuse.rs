@@ -178,7 +178,7 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     buf.size.resize(n, 0.0);
     reg.torques(sol, &change, &mut buf.tau);
     reg.term_bound(&change, &mut buf.size);
-    if buf.tau.iter().any(|t| !(t.abs() < 1e300)) {
+    if !buf.tau.iter().all(|t| t.abs() < 1e300) {
         return false;
     }
     let peak = |v: &[f64], d: usize| (0..samples).map(|k| v[k * n + d].abs()).fold(0.0, f64::max);
@@ -189,7 +189,7 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
     candidates(motion, task, &delta, buf);
     // The exact torques at the candidates, checked against the regressor's.
     let data = buf.data.get_or_insert_with(|| Data::new(&task.model));
-    let hands = if samples == 0 { 0 } else { sol.grip.len() / samples };
+    let hands = sol.grip.len().checked_div(samples).unwrap_or(0);
     buf.grip.resize(hands, nalgebra::Vector6::zeros());
     buf.exact.resize(n, 0.0);
     for k in 0..samples {
@@ -199,7 +199,8 @@ pub(super) fn regressed_torques(motion: &Motion, task: &Task, buf: &mut Buffers)
         reuse::exact_torques_at(task, sol, k, data, &mut buf.grip, &mut buf.exact);
         for d in 0..n {
             let approx = &mut buf.tau[k * n + d];
-            if !((buf.exact[d] - *approx).abs() <= CHECKED * delta[d]) {
+            let close = (buf.exact[d] - *approx).abs() <= CHECKED * delta[d];
+            if !close {
                 return false;
             }
             *approx = buf.exact[d];
