@@ -337,7 +337,8 @@ pub fn meta(study: &Study, grid: &Grid, keys: &[Key]) -> Result<Meta> {
 
 /// Solves the variants `variants` of `grid` (indices into it, in any order) one after the
 /// other on this thread, as [`super::run`] solves each: the rows do not depend on how a grid
-/// is split.
+/// is split. They are solved grouped by their motion keys' values (stably), so each motion is
+/// solved once in the chunk ([`Study::evaluate`]), and returned in the order given.
 pub fn run_variants(study: &Study, grid: &Grid, keys: &[Key], variants: &[usize]) -> Result<Vec<Row>> {
     if let Some(&i) = variants.iter().find(|&&i| i >= grid.len()) {
         return Err(Error::input(
@@ -347,10 +348,18 @@ pub fn run_variants(study: &Study, grid: &Grid, keys: &[Key], variants: &[usize]
         ));
     }
     let mut scratch = study.scratch();
-    Ok(variants
+    let mut order: Vec<(Vec<u64>, usize)> = variants
         .iter()
-        .map(|&i| study.evaluate(&mut scratch, keys, i, &grid.point(i)))
-        .collect())
+        .enumerate()
+        .map(|(at, &i)| (study.signature(keys, &grid.point(i)), at))
+        .collect();
+    order.sort();
+    let mut rows: Vec<Option<Row>> = vec![None; variants.len()];
+    for (_, at) in order {
+        let i = variants[at];
+        rows[at] = Some(study.evaluate(&mut scratch, keys, i, &grid.point(i)));
+    }
+    Ok(rows.into_iter().flatten().collect())
 }
 
 /// Rows as bytes: each its variant, its `sweep.csv` line and its warnings.
