@@ -63,31 +63,37 @@ pub fn run(
                 .collect()
         }));
     }
-    // The groups of variants that share their motion, in order of their first variant.
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut by_signature: std::collections::HashMap<Vec<u64>, usize> = std::collections::HashMap::new();
-    for j in 0..count {
-        let i = index(j);
-        let signature = study.signature(keys, &grid.point(i));
-        let g = *by_signature.entry(signature).or_insert_with(|| {
-            groups.push(Vec::new());
-            groups.len() - 1
-        });
-        groups[g].push(i);
-    }
+    // The variants by the grid indices of their motion keys (mixed radix), stably: runs of
+    // one motion each, without a map.
+    let motion: Vec<bool> = keys.iter().map(|k| study.class(k) == Class::Motion).collect();
+    let mut order: Vec<(usize, usize)> = (0..count)
+        .map(|j| {
+            let i = index(j);
+            let m = grid
+                .digits(i)
+                .iter()
+                .zip(&grid.axes)
+                .zip(&motion)
+                .filter(|(_, &m)| m)
+                .fold(0, |acc, ((&d, a), _)| acc * a.values.len() + d);
+            (m, i)
+        })
+        .collect();
+    order.sort_unstable();
+    let groups: Vec<&[(usize, usize)]> = order.chunk_by(|a, b| a.0 == b.0).collect();
     let mut rows: Vec<Row> = pool.install(|| {
         groups
             .par_iter()
             .flat_map(|group| {
                 let mut first = study.scratch();
-                let head = study.evaluate(&mut first, keys, group[0], &grid.point(group[0]));
+                let head = study.evaluate(&mut first, keys, group[0].1, &grid.point(group[0].1));
                 progress();
                 let motion = first.motion();
                 let mut rows: Vec<Row> = group[1..]
                     .par_iter()
                     .map_init(
                         || study.scratch_with(motion.clone()),
-                        |scratch, &i| {
+                        |scratch, &(_, i)| {
                             let row = study.evaluate(scratch, keys, i, &grid.point(i));
                             progress();
                             row
