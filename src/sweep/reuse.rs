@@ -218,6 +218,22 @@ pub(super) fn same_torques(motion: &Motion, task: &Task, buf: &mut Buffers) {
     candidates(motion, task, &delta, buf);
 }
 
+/// The smallest and largest effort margin ([`effort_margin_at`]) over the efforts within `de`
+/// of `e`: those of the ends, and of zero (either side) when the interval holds it, since the
+/// margin is monotone in the effort on each side of zero (in floating point too).
+fn margin_range(e: f64, de: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let (a, b) = (e - de, e + de);
+    let m = |x: f64| effort_margin_at(x, lo, hi).0;
+    let (mut low, mut high) = (m(a).min(m(b)), m(a).max(m(b)));
+    if a <= 0.0 && b >= 0.0 {
+        for x in [0.0, -f64::MIN_POSITIVE, f64::MIN_POSITIVE] {
+            low = low.min(m(x));
+            high = high.max(m(x));
+        }
+    }
+    (low, high)
+}
+
 /// Marks in `buf.candidate` every sample where, for some joint `d`, the exact torque could be
 /// the largest `|tau|`, the largest `|tau + suit|` or the smallest effort margin, given the
 /// regressor's torques in `buf.tau` within `delta[d]` of the exact ones. A sample not marked
@@ -261,31 +277,44 @@ fn candidates(motion: &Motion, task: &Task, delta: &[f64], buf: &mut Buffers) {
         if d < task.model.base_dofs || task.capacity.joints[d].is_none() {
             continue;
         }
-        let mut upper = f64::INFINITY;
+        let bound = |i: usize| match bounds {
+            Some(b) => b[i],
+            None => task.capacity.at_rate(d, sol.q[i], sol.qd[i]),
+        };
+        // The margin at each sample's effort, the sample where it is smallest, and the
+        // steepest the margin gets in the effort (% per N m: 100 / |capacity| on a side the
+        // capacity acts, 100 on one it cannot).
+        let (mut smallest, mut steepest) = ((f64::INFINITY, usize::MAX), 100.0f64);
         for k in 0..samples {
             let i = k * n + d;
-            let bound = match bounds {
-                Some(b) => b[i],
-                None => task.capacity.at_rate(d, sol.q[i], sol.qd[i]),
-            };
-            let Some((lo, hi)) = bound else {
+            let Some((lo, hi)) = bound(i) else {
                 buf.low[k] = f64::INFINITY;
                 continue;
             };
-            let (a, b) = (e[i] - de, e[i] + de);
-            let m = |x: f64| effort_margin_at(x, lo, hi).0;
-            let (mut low, mut high) = (m(a).min(m(b)), m(a).max(m(b)));
-            if a <= 0.0 && b >= 0.0 {
-                for x in [0.0, -f64::MIN_POSITIVE, f64::MIN_POSITIVE] {
-                    low = low.min(m(x));
-                    high = high.max(m(x));
-                }
+            let p = effort_margin_at(e[i], lo, hi).0;
+            buf.low[k] = p;
+            if p < smallest.0 {
+                smallest = (p, k);
             }
-            buf.low[k] = low;
-            upper = upper.min(high);
+            steepest = steepest.max(100.0 / lo.abs().min(hi.abs()));
         }
+        let Some((lo, hi)) = (smallest.1 < samples).then(|| bound(smallest.1 * n + d)).flatten() else {
+            continue;
+        };
+        // The most the smallest exact margin can be: the top of the range at its sample.
+        let upper = margin_range(e[smallest.1 * n + d], de, lo, hi).1;
         for k in 0..samples {
-            if buf.low[k] <= upper {
+            let i = k * n + d;
+            // Away from zero effort the range is within `steepest * de` of the sample's own
+            // margin (and its rounding): a margin far above `upper` cannot be the smallest.
+            let slack = steepest * de * (1.0 + 1e-6) + 1e-12 * (buf.low[k].abs() + 100.0);
+            if e[i].abs() > de && buf.low[k] - slack > upper {
+                continue;
+            }
+            let Some((lo, hi)) = bound(i) else {
+                continue;
+            };
+            if margin_range(e[i], de, lo, hi).0 <= upper {
                 buf.candidate[k] = true;
             }
         }
