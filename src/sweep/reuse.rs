@@ -10,8 +10,8 @@
 //!   `tau = tau_solved + Y (pi - pi_solved)` at every sample, a 10-term product per joint,
 //!   within rounding of Kane's pass; the row reads the torques only through the extremes over
 //!   time of `|tau|`, `|tau + suit|` and the effort margin, so every sample whose bound could
-//!   reach an extreme is recomputed exactly by Kane's pass ([`candidates`], a handful), and the
-//!   extremes and their samples are those of the exact torques ([`regressed_torques`]);
+//!   reach an extreme is recomputed exactly by Kane's pass (a handful), and the
+//!   extremes and their samples are those of the exact torques;
 //! - **by Kane's pass** at every sample ([`crate::solve::retorque`]): gravity, loads, a grasp,
 //!   contacts, or when the regressor's checks fail.
 
@@ -131,7 +131,7 @@ struct Judging {
     bounds: Vec<Option<(f64, f64)>>,
 }
 
-/// A thread's buffers for [`regressed_torques`], kept from variant to variant.
+/// A thread's buffers for the regressed torques, kept from variant to variant.
 #[derive(Debug, Clone, Default)]
 pub struct Buffers {
     /// The variant's torques, exact at least at the candidates (samples x nv).
@@ -321,4 +321,48 @@ fn candidates(motion: &Motion, task: &Task, delta: &[f64], buf: &mut Buffers) {
     }
     buf.candidates.clear();
     buf.candidates.extend((0..samples).filter(|&k| buf.candidate[k]));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The regressor applies to another payload mass along the paper's circle, a few samples
+    /// are recomputed, and those are the variant's own solve's torques bit for bit.
+    #[test]
+    fn another_mass_takes_the_regressor_and_few_exact_samples() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tasks/spartan_circle_300kg.yaml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let dir = path.parent().unwrap();
+        let solved = crate::task::parse(&text, "t.yaml", dir, "t").unwrap();
+        let other = crate::task::parse(&text.replace("  mass: 300 ", "  mass: 950.5 "), "t.yaml", dir, "t").unwrap();
+        let sol = crate::solve::solve(&solved).unwrap();
+        let full = crate::solve::solve(&other).unwrap();
+        let motion = Motion::new(Vec::new(), &[], solved, sol);
+        let mut buf = Buffers::default();
+        assert!(regressed_torques(&motion, &other, &mut buf));
+        let n = full.nv;
+        assert!(
+            !buf.candidates.is_empty() && buf.candidates.len() < full.len() / 50,
+            "{}",
+            buf.candidates.len()
+        );
+        for &k in &buf.candidates {
+            for d in 0..n {
+                assert_eq!(
+                    buf.tau[k * n + d].to_bits(),
+                    full.tau[k * n + d].to_bits(),
+                    "sample {k}"
+                );
+            }
+        }
+        // Elsewhere the regressor's torques are within rounding of the solve's.
+        let scale = full.tau.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+        let worst = buf
+            .tau
+            .iter()
+            .zip(&full.tau)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        assert!(worst <= 1e-12 * scale, "{worst} of {scale}");
+    }
 }
