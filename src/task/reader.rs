@@ -142,10 +142,15 @@ fn duplicate_line(text: &str, key: &str) -> Option<usize> {
     None
 }
 
-/// Reads the task file's mappings from a YAML document already parsed. The document goes
-/// through its text, so that messages name the key path (`path.radius: ...`) as they do for a
-/// file; the lines of that text are not the user's, and are left out.
+/// Reads the task file's mappings from a YAML document already parsed: straight from the
+/// document (a sweep builds one per variant, and writing it out and reading it again was a
+/// quarter of a reused variant's time), and, when that fails, through its text, so that
+/// messages name the key path (`path.radius: ...`) as they do for a file; the lines of that
+/// text are not the user's, and are left out.
 pub(crate) fn raw_from_value(value: &serde_yaml::Value, file: &str) -> Result<TaskFile> {
+    if let Ok(raw) = serde_yaml::from_value(value.clone()) {
+        return Ok(raw);
+    }
     let text = serde_yaml::to_string(value)
         .map_err(|e| Error::input(file, "", format!("the task document cannot be written as YAML ({e})")))?;
     serde_yaml::from_str(&text).map_err(|e| yaml_error(&e, None, file))
