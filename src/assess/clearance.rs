@@ -299,7 +299,7 @@ pub fn judge_with(task: &Task, sol: &Solution, check: &Check) -> Option<(Clearan
         return Some((c, Vec::new()));
     }
     let (np, ns, n) = (check.payloads.len(), check.segments.len(), sol.len());
-    let (seg, who) = closest_over_payloads(&check, task, sol);
+    let (seg, who) = closest_over_payloads(check, task, sol);
     let mut limiting: Vec<Penetration> = Vec::new();
     for j in 0..ns {
         let series = &seg[j * n..(j + 1) * n];
