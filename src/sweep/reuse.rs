@@ -245,79 +245,94 @@ fn margin_range(e: f64, de: f64, lo: f64, hi: f64) -> (f64, f64) {
 fn candidates(motion: &Motion, task: &Task, delta: &[f64], buf: &mut Buffers) {
     let sol = &motion.sol;
     let (n, samples) = (sol.nv, sol.len());
+    let len = n * samples;
     buf.candidate.clear();
     buf.candidate.resize(samples, false);
-    buf.low.resize(samples, 0.0);
     let kept = motion.judging();
     let same = task.suit == motion.task.suit && task.capacity == motion.task.capacity;
     let (suit, bounds) = if same {
         (&kept.suit[..], Some(&kept.bounds[..]))
     } else {
-        buf.suit.resize(n * samples, 0.0);
-        for i in 0..n * samples {
+        buf.suit.resize(len, 0.0);
+        for i in 0..len {
             buf.suit[i] = task.suit.torque(i % n, sol.q[i], sol.qd[i]);
         }
         (&buf.suit[..], None)
     };
-    buf.effort.resize(n * samples, 0.0);
-    for i in 0..n * samples {
-        buf.effort[i] = buf.tau[i] + suit[i];
-    }
-    for d in 0..n {
-        let (t, e) = (&buf.tau, &buf.effort);
-        let de = 2.0 * delta[d];
-        let at = |v: &[f64], k: usize| v[k * n + d].abs();
-        let top_t = (0..samples).map(|k| at(t, k)).fold(0.0, f64::max);
-        let top_e = (0..samples).map(|k| at(e, k)).fold(0.0, f64::max);
-        for k in 0..samples {
-            if at(t, k) >= top_t - 2.0 * delta[d] || at(e, k) >= top_e - 2.0 * de {
-                buf.candidate[k] = true;
-            }
-        }
-        if d < task.model.base_dofs || task.capacity.joints[d].is_none() {
-            continue;
-        }
-        let bound = |i: usize| match bounds {
-            Some(b) => b[i],
-            None => task.capacity.at_rate(d, sol.q[i], sol.qd[i]),
-        };
-        // The margin at each sample's effort, the sample where it is smallest, and the
-        // steepest the margin gets in the effort (% per N m: 100 / |capacity| on a side the
-        // capacity acts, 100 on one it cannot).
-        let (mut smallest, mut steepest) = ((f64::INFINITY, usize::MAX), 100.0f64);
-        for k in 0..samples {
+    let bound = |i: usize| match bounds {
+        Some(b) => b[i],
+        None => task.capacity.at_rate(i % n, sol.q[i], sol.qd[i]),
+    };
+    // The joints whose effort margin is judged.
+    let judged: Vec<bool> = (0..n)
+        .map(|d| d >= task.model.base_dofs && task.capacity.joints[d].is_some())
+        .collect();
+    // One pass: the efforts, the largest |tau| and |effort| of each joint, the margin at each
+    // sample's effort (in `low`), the sample where it is smallest and the smallest capacity
+    // met (the margin's steepest slope in the effort is 100 / |capacity| on a side the
+    // capacity acts, 100 on one it cannot).
+    buf.effort.resize(len, 0.0);
+    buf.low.resize(len, f64::INFINITY);
+    let (mut top_t, mut top_e) = (vec![0.0f64; n], vec![0.0f64; n]);
+    let (mut smallest, mut least_capacity) = (vec![(f64::INFINITY, usize::MAX); n], vec![f64::INFINITY; n]);
+    for k in 0..samples {
+        for d in 0..n {
             let i = k * n + d;
+            let e = buf.tau[i] + suit[i];
+            buf.effort[i] = e;
+            top_t[d] = top_t[d].max(buf.tau[i].abs());
+            top_e[d] = top_e[d].max(e.abs());
+            if !judged[d] {
+                continue;
+            }
             let Some((lo, hi)) = bound(i) else {
-                buf.low[k] = f64::INFINITY;
+                buf.low[i] = f64::INFINITY;
                 continue;
             };
-            let p = effort_margin_at(e[i], lo, hi).0;
-            buf.low[k] = p;
-            if p < smallest.0 {
-                smallest = (p, k);
+            let p = effort_margin_at(e, lo, hi).0;
+            buf.low[i] = p;
+            if p < smallest[d].0 {
+                smallest[d] = (p, k);
             }
-            steepest = steepest.max(100.0 / lo.abs().min(hi.abs()));
+            least_capacity[d] = least_capacity[d].min(lo.abs().min(hi.abs()));
         }
-        let Some((lo, hi)) = (smallest.1 < samples).then(|| bound(smallest.1 * n + d)).flatten() else {
-            continue;
-        };
-        // The most the smallest exact margin can be: the top of the range at its sample.
-        let upper = margin_range(e[smallest.1 * n + d], de, lo, hi).1;
-        for k in 0..samples {
+    }
+    // The most the smallest exact margin of each joint can be: the top of the range at the
+    // sample where the margin is smallest.
+    let upper: Vec<f64> = (0..n)
+        .map(|d| {
+            let (_, k) = smallest[d];
+            match (k < samples).then(|| bound(k * n + d)).flatten() {
+                Some((lo, hi)) => margin_range(buf.effort[k * n + d], 2.0 * delta[d], lo, hi).1,
+                None => f64::NEG_INFINITY,
+            }
+        })
+        .collect();
+    let steepest: Vec<f64> = least_capacity.iter().map(|c| (100.0 / c).max(100.0)).collect();
+    for k in 0..samples {
+        let mut mark = false;
+        for d in 0..n {
             let i = k * n + d;
+            let (dt, de) = (delta[d], 2.0 * delta[d]);
+            let e = buf.effort[i];
+            if buf.tau[i].abs() >= top_t[d] - 2.0 * dt || e.abs() >= top_e[d] - 2.0 * de {
+                mark = true;
+                continue;
+            }
+            if !judged[d] || mark {
+                continue;
+            }
             // Away from zero effort the range is within `steepest * de` of the sample's own
             // margin (and its rounding): a margin far above `upper` cannot be the smallest.
-            let slack = steepest * de * (1.0 + 1e-6) + 1e-12 * (buf.low[k].abs() + 100.0);
-            if e[i].abs() > de && buf.low[k] - slack > upper {
+            let slack = steepest[d] * de * (1.0 + 1e-6) + 1e-12 * (buf.low[i].abs() + 100.0);
+            if e.abs() > de && buf.low[i] - slack > upper[d] {
                 continue;
             }
-            let Some((lo, hi)) = bound(i) else {
-                continue;
-            };
-            if margin_range(e[i], de, lo, hi).0 <= upper {
-                buf.candidate[k] = true;
+            if let Some((lo, hi)) = bound(i) {
+                mark |= margin_range(e, de, lo, hi).0 <= upper[d];
             }
         }
+        buf.candidate[k] = mark;
     }
     buf.candidates.clear();
     buf.candidates.extend((0..samples).filter(|&k| buf.candidate[k]));
