@@ -196,20 +196,24 @@ pub fn solve(path: &Path, options: &RunOptions) -> Result<Outcome> {
         None
     };
     // What does not depend on the verdict (the solve's plots, the OpenSim and verification
-    // files) is prepared on threads of its own while this one judges; the feasibility plots and
-    // the page, which show the verdict, follow it, on two threads.
+    // files) is prepared on threads of its own while this one judges; the feasibility plots, the
+    // page and the summary with the table, which show the verdict, follow it, on three threads.
     let (assessment, joints, text, summary, plots, feasibility, page, others) = std::thread::scope(|scope| {
         let plots = scope.spawn(|| crate::plot::solve::solve_plots(&dir.join("plots"), &task, &solution));
         let others = scope.spawn(|| other_files(&dir, &task, &solution, replay.as_ref()));
         let assessment = crate::assess::feasibility::assess_task(&task, &solution, Some(base));
-        let (feasibility, page) = std::thread::scope(|inner| {
+        let (feasibility, page, (joints, summary, text)) = std::thread::scope(|inner| {
             let feasibility =
                 inner.spawn(|| crate::plot::feasibility::plots(&dir.join("plots"), &task, &solution, &assessment));
+            let summary = inner.spawn(|| {
+                let joints = report::summarise_with(&task, &solution, &assessment.effort);
+                let (summary, text) =
+                    summary_and_table(&dir, &task, &solution, &joints, &assessment, optimized.as_ref());
+                (joints, summary, text)
+            });
             let page = animation_page(&dir, &task, &solution, replay.as_ref(), &assessment, options);
-            (feasibility.join().expect(JOINED), page)
+            (feasibility.join().expect(JOINED), page, summary.join().expect(JOINED))
         });
-        let joints = report::summarise_with(&task, &solution, &assessment.effort);
-        let (summary, text) = summary_and_table(&dir, &task, &solution, &joints, &assessment, optimized.as_ref());
         let plots = plots.join().expect(JOINED);
         let others = others.join().expect(JOINED);
         (assessment, joints, text, summary, plots, feasibility, page, others)
