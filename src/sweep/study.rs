@@ -245,8 +245,8 @@ impl Study {
         let (outcome, warnings) = match self.variant_task(scratch, keys, values) {
             Err(e) => (Err(e.to_string()), Vec::new()),
             Ok(mut task) => {
-                let warnings = self.own_warnings(&mut task);
-                let outcome = self.judge(scratch, keys, task, values, signature);
+                let mut warnings = self.own_warnings(&mut task);
+                let outcome = self.judge(scratch, keys, task, values, signature, &mut warnings);
                 (outcome.map_err(|e| e.to_string()), warnings)
             }
         };
@@ -259,7 +259,8 @@ impl Study {
     }
 
     /// Solves `task` (or reuses the scratch's motion when its `signature` is that motion's) and
-    /// judges it.
+    /// judges it; a damped motion that leaves its path beyond verify's tolerance adds the
+    /// solve's own warning to `warnings` ([`crate::verify::damping::departure`]).
     fn judge(
         &self,
         scratch: &mut Scratch,
@@ -267,17 +268,26 @@ impl Study {
         task: Task,
         values: &[f64],
         signature: Vec<u64>,
+        warnings: &mut Vec<String>,
     ) -> Result<Metrics> {
+        let mut departed = |task: &Task, sol: &Solution| {
+            if let Some(d) = crate::verify::damping::departure(task, sol) {
+                warnings.push(d.warning(task));
+            }
+        };
         if !self.reuse {
             let sol = crate::solve::solve(&task)?;
+            departed(&task, &sol);
             return Ok(self.metrics(&task, &sol, &sol.tau, None));
         }
         if let Some(motion) = scratch.motion.clone().filter(|m| m.signature == signature) {
             if let Some(metrics) = self.reused(scratch, keys, &task, values, &motion) {
+                departed(&task, &motion.sol);
                 return Ok(metrics);
             }
         }
         let sol = crate::solve::solve(&task)?;
+        departed(&task, &sol);
         let motion = Motion::new(signature, values, task, sol);
         let clearance = motion.clearance(&motion.task);
         let metrics = self.metrics(&motion.task, &motion.sol, &motion.sol.tau, Some(clearance));

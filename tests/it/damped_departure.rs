@@ -173,3 +173,40 @@ fn no_departure_warning_when_the_damping_costs_nothing_or_the_method_is_not_damp
         "clear of the threshold and on the path"
     );
 }
+
+/// `evasolve sweep` in `dir` on `t.yaml` with `--vary vary`; its standard error.
+fn sweep(dir: &Path, text: &str, vary: &str) -> String {
+    std::fs::write(dir.join("arm2.urdf"), URDF).unwrap();
+    std::fs::write(dir.join("t.yaml"), text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_evasolve"))
+        .current_dir(dir)
+        .args(["sweep", "t.yaml", "--vary", vary, "-o", "out"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    err
+}
+
+#[test]
+fn a_sweep_warns_of_the_variants_whose_damped_solve_leaves_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    // A motion key: the two shorter reaches stay on their path, the one nearest the singular
+    // posture leaves it; the warning is grouped, with the count and the first departing variant.
+    let err = sweep(dir.path(), &task(0.05, DAMPED), "path.by.0=0.01..0.058:3");
+    let line = err
+        .lines()
+        .find(|l| l.contains("the damped solve leaves the path"))
+        .unwrap_or_else(|| panic!("no departure warning in {err}"));
+    assert!(line.starts_with("warning: 1 variant(s), first variant 2:"), "{line}");
+    // A dynamics key keeps the motion: every variant of the departing motion says so.
+    let err = sweep(dir.path(), &task(0.058, DAMPED), "gravity.1=-1..1:4");
+    let line = err
+        .lines()
+        .find(|l| l.contains("the damped solve leaves the path"))
+        .unwrap_or_else(|| panic!("no departure warning in {err}"));
+    assert!(line.starts_with("warning: 4 variant(s), first variant 0:"), "{line}");
+    // Min-norm follows the path: no warning.
+    let err = sweep(dir.path(), &task(0.058, "{ method: min-norm }"), "gravity.1=-1..1:2");
+    assert!(!err.contains("leaves the path"), "{err}");
+}
