@@ -340,6 +340,8 @@ pub fn relumped(model: &Model, frames: Vec<Frame>, joints: Vec<JointInfo>) -> Mo
     // A payload changes what the model carries, not the body it was made for.
     out.body = model.body;
     out.floating_root = model.floating_root;
+    // A free base's six virtual coordinates stay the base's: relumping keeps the body tree.
+    out.base_dofs = model.base_dofs;
     out.shapes = model.shapes.clone();
     out.up = model.up;
     out

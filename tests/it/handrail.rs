@@ -371,3 +371,68 @@ fn attached_at_the_root_is_the_fixed_base() {
         "the weld's wrench differs from the base reaction by {dw:e} of {peak_w}"
     );
 }
+
+/// A sweep of the bundled handrail task (its `payload` on the free base that `attached` makes)
+/// gives, for the task's own payload, the peak torques of `evasolve solve`'s trajectory.csv to
+/// the last bit: a variant's payload, laid on the already-free model, keeps the six base
+/// coordinates the base's (before, relumping dropped them and the sweep solved another body).
+#[test]
+fn a_sweep_of_the_handrail_task_has_the_solves_torques() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_evasolve");
+    let task = root.join("tasks/handrail_tool_move.yaml");
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(bin).args(args).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    };
+    let (solved, swept) = (dir.path().join("solve"), dir.path().join("sweep"));
+    run(&[
+        "solve",
+        task.to_str().unwrap(),
+        "-o",
+        solved.to_str().unwrap(),
+        "--no-animation",
+    ]);
+    run(&[
+        "sweep",
+        task.to_str().unwrap(),
+        "--vary",
+        "payload.mass=20,30",
+        "-o",
+        swept.to_str().unwrap(),
+    ]);
+    let table = |p: PathBuf| {
+        let text = std::fs::read_to_string(p).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+        let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+        (header, rows)
+    };
+    let (th, trows) = table(solved.join("trajectory.csv"));
+    let (sh, srows) = table(swept.join("sweep.csv"));
+    let row = &srows[0];
+    assert_eq!(
+        row[sh.iter().position(|c| c == "payload.mass").unwrap()]
+            .parse::<f64>()
+            .unwrap(),
+        20.0
+    );
+    let mut compared = 0;
+    for (c, name) in th.iter().enumerate() {
+        let Some(joint) = name.strip_prefix("tau.") else {
+            continue;
+        };
+        let peak = trows
+            .iter()
+            .map(|r| r[c].parse::<f64>().unwrap().abs())
+            .fold(0.0, f64::max);
+        let at = sh.iter().position(|h| *h == format!("peak_tau.{joint}")).unwrap();
+        assert_eq!(row[at].parse::<f64>().unwrap(), peak, "{joint}");
+        compared += 1;
+    }
+    assert!(compared >= 20, "{compared} joints compared");
+    // The base's coordinates are not joints to judge.
+    let unjudged = &row[sh.iter().position(|c| c == "unjudged").unwrap()];
+    assert!(!unjudged.contains("root."), "{unjudged}");
+}
